@@ -1,0 +1,40 @@
+# Set-up and checks of wire_interference. `make demo` and `make test` each create the venv
+# they need (.venv, pinned versions from requirements/venv.txt) and install the package in it.
+
+# DDS stays on loopback for everything started from here (../shared/ros-jazzy-from-pip.md);
+# each target may override the domain id, tests choose their own per run.
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export ROS_DOMAIN_ID ?= 61
+export ROS_PYTHON_CHECK_FIELDS := 1
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py) \
+           $(wildcard config/*.yaml) resource/wire_interference
+
+.PHONY: venv demo test clean
+
+venv: $(VENV)/.package
+
+$(VENV)/.requirements: requirements/venv.txt
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --disable-pip-version-check -r requirements/venv.txt
+	touch $@
+
+$(VENV)/.package: $(VENV)/.requirements $(SOURCES)
+	rm -rf build *.egg-info
+	$(BIN)/pip install --quiet --disable-pip-version-check --no-deps --force-reinstall .
+	rm -rf build *.egg-info
+	touch $@
+
+demo: venv
+	mkdir -p docs out
+	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml \
+	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004.png --json out/fig1_merlet2004.json
+
+test: venv
+	$(BIN)/python -m pytest test
+
+clean:
+	rm -rf $(VENV) build install log out *.egg-info .pytest_cache .hypothesis

@@ -1,0 +1,62 @@
+"""Robots used by the tests: the paper's, a box-frame robot, and random ones (hypothesis)."""
+
+import numpy as np
+from hypothesis import assume, strategies as st
+
+from conftest import CONFIG
+from wire_interference.errors import InputError
+from wire_interference.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.robot import WireRobot
+from wire_interference.rotation import quaternion_to_matrix
+
+PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'
+
+
+def paper_robot():
+    """Return the example robot of the paper's §3.2 (metres)."""
+    return robot_from_parameters(load_parameter_file(PAPER_FILE, 'wire_interference'))
+
+
+def box_frame_robot(crossed=False):
+    """
+    Return an 8-wire robot with anchors at the corners of a 4 x 3 x 2.5 box frame and a box
+    platform 0.5 x 0.3 x 0.2 (IPAnema-like). Wire k joins corner k of the frame to corner k of
+    the platform, so at identity the 12 edge pairs are parallel. With ``crossed`` every wire
+    goes to the platform corner on the other side in x: the 4 pairs along x are antiparallel.
+    """
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
+                     dtype=float)
+    anchors = signs * [2.0, 1.5, 1.25]
+    platform = signs * [0.25, 0.15, 0.1]
+    if crossed:
+        platform[:, 0] *= -1.0
+    return WireRobot(anchors, platform, 0.1, 6.0)
+
+
+@st.composite
+def random_robots(draw, min_wires=6, max_wires=16):
+    """Draw a valid robot: anchors in a 6 m box, attachments within 0.6 m of C."""
+    n = draw(st.integers(min_wires, max_wires))
+    coordinate = st.floats(-3.0, 3.0, allow_nan=False)
+    small = st.floats(-0.6, 0.6, allow_nan=False)
+    anchors = draw(st.lists(st.tuples(coordinate, coordinate, coordinate),
+                            min_size=n, max_size=n))
+    attachments = draw(st.lists(st.tuples(small, small, small), min_size=n, max_size=n))
+    try:
+        robot = WireRobot(np.array(anchors), np.array(attachments), 0.2, 8.0)
+    except InputError:
+        assume(False)
+    distances = np.linalg.norm(robot.anchors[:, None] - robot.anchors[None], axis=2)
+    assume(np.min(distances[np.triu_indices(n, 1)]) > 1e-3)
+    spread = np.linalg.norm(robot.attachments[:, None] - robot.attachments[None], axis=2)
+    assume(np.min(spread[np.triu_indices(n, 1)]) > 1e-3)
+    return robot
+
+
+@st.composite
+def rotations(draw):
+    """Draw a rotation matrix from a random non-zero quaternion."""
+    component = st.floats(-1.0, 1.0, allow_nan=False)
+    q = np.array(draw(st.tuples(component, component, component, component)))
+    assume(np.linalg.norm(q) > 0.1)
+    return quaternion_to_matrix(q)

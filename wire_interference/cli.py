@@ -1,0 +1,166 @@
+"""
+``wire-interference``: offline analysis of a robot described by a ROS 2 parameter file.
+
+Commands:
+
+- ``section``: the workspace section and the interference lines at one height and
+  orientation (the paper's Fig. 1), as JSON and as a figure.
+
+Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import sys
+
+from wire_interference.errors import InputError
+from wire_interference.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.report import section_document
+from wire_interference.rotation import euler_zxz_to_matrix, quaternion_to_matrix
+from wire_interference.section import analyse_section, ARC_SEGMENTS
+
+DEFAULT_NODE_NAME = 'wire_interference'
+
+
+def main(argv=None):
+    """Run the CLI; return the exit code (0, or 2 for invalid input)."""
+    parser = _parser()
+    arguments = parser.parse_args(argv)
+    try:
+        return arguments.command(arguments)
+    except InputError as error:
+        parser.exit(2, f'{parser.prog}: error: {error}\n')
+
+
+def run_section(arguments):
+    """Analyse one section and write the requested outputs."""
+    robot = _robot(arguments)
+    rotation, euler = _rotation(arguments)
+    z = _finite(arguments.z, '--z')
+    extent = _extent(arguments.extent)
+    if arguments.arc_segments < 8:
+        raise InputError('--arc-segments', f'{arguments.arc_segments} is below 8')
+    figure = _figure_path(arguments.figure)
+    analysis = analyse_section(robot, rotation, z, extent, arguments.arc_segments)
+    document = section_document(robot, analysis, euler)
+    if arguments.point:
+        document['located'] = [{'point': point, 'cell': analysis.locate(point)}
+                               for point in arguments.point]
+    _write_json(document, arguments.json)
+    if figure is not None:
+        from wire_interference.figure import draw_section
+        draw_section(robot, analysis, figure)
+    if arguments.json != '-':
+        print(_section_summary(robot, analysis, document, figure))
+    return 0
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog='wire-interference',
+        description='Exact wire interference analysis of a wire robot (Merlet 2004).')
+    commands = parser.add_subparsers(required=True, metavar='COMMAND')
+    section = commands.add_parser(
+        'section', help='workspace section and interference lines at Z = z (Fig. 1)',
+        description='Workspace section and interference lines at Z = z for a fixed '
+                    "orientation, as JSON and as the paper's Fig. 1.")
+    _robot_arguments(section)
+    section.add_argument('--z', type=float, required=True, help='height of the section')
+    _orientation_arguments(section)
+    section.add_argument('--extent', type=float, nargs=4,
+                         metavar=('XMIN', 'XMAX', 'YMIN', 'YMAX'),
+                         help='window of the output (default: the workspace section with a '
+                              'margin)')
+    section.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
+    section.add_argument('--figure', metavar='OUT.png|OUT.svg', help='write the figure here')
+    section.add_argument('--point', type=float, nargs=2, action='append', metavar=('X', 'Y'),
+                         help='report the cell containing this point (repeatable)')
+    section.add_argument('--arc-segments', type=int, default=ARC_SEGMENTS,
+                         help=f'polygon vertices per circle (default {ARC_SEGMENTS})')
+    section.set_defaults(command=run_section)
+    return parser
+
+
+def _robot_arguments(parser):
+    parser.add_argument('--params-file', required=True, metavar='FILE',
+                        help='ROS 2 parameter YAML file describing the robot')
+    parser.add_argument('--node-name', default=DEFAULT_NODE_NAME, metavar='NAME',
+                        help=f'node whose parameters to read (default {DEFAULT_NODE_NAME})')
+
+
+def _orientation_arguments(parser):
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument('--euler', type=float, nargs=3, metavar=('PSI', 'THETA', 'PHI'),
+                       help='z-x-z Euler angles in degrees: R = Rz(psi) Rx(theta) Rz(phi)')
+    group.add_argument('--quaternion', type=float, nargs=4, metavar=('QX', 'QY', 'QZ', 'QW'),
+                       help='orientation quaternion (normalised)')
+
+
+def _robot(arguments):
+    values = load_parameter_file(arguments.params_file, arguments.node_name)
+    return robot_from_parameters(values)
+
+
+def _rotation(arguments):
+    if arguments.euler is not None:
+        return euler_zxz_to_matrix(*arguments.euler, parameter='--euler'), arguments.euler
+    return quaternion_to_matrix(arguments.quaternion, parameter='--quaternion'), None
+
+
+def _finite(value, name):
+    if not math.isfinite(value):
+        raise InputError(name, f'{value} is not finite')
+    return value
+
+
+def _extent(extent):
+    if extent is None:
+        return None
+    xmin, xmax, ymin, ymax = (_finite(v, '--extent') for v in extent)
+    if not (xmin < xmax and ymin < ymax):
+        raise InputError('--extent', 'needs XMIN < XMAX and YMIN < YMAX')
+    return (xmin, xmax, ymin, ymax)
+
+
+def _figure_path(path):
+    if path is None:
+        return None
+    from wire_interference.figure import FIGURE_SUFFIXES
+    if pathlib.Path(path).suffix.lower() not in FIGURE_SUFFIXES:
+        raise InputError('--figure', f'{path} does not end in {" or ".join(FIGURE_SUFFIXES)}')
+    return path
+
+
+def _write_json(document, destination):
+    if destination is None:
+        return
+    text = json.dumps(document, indent=1, allow_nan=False)
+    if destination == '-':
+        sys.stdout.write(text + '\n')
+        return
+    try:
+        pathlib.Path(destination).write_text(text + '\n', encoding='utf-8')
+    except OSError as error:
+        raise InputError('--json', f'cannot write {destination}: {error.strerror}') from None
+
+
+def _section_summary(robot, analysis, document, figure):
+    crossing = [entry['name'] for entry in document['interference_lines']
+                if entry['segments'] or entry['points'] or entry['regions']]
+    everywhere = [entry['name'] for entry in document['interference_lines']
+                  if entry['everywhere']]
+    lines = [f'section Z = {analysis.z:g} of {robot.wire_count} wires in {robot.frame_id!r}: '
+             f'workspace area {analysis.workspace.area:.6g}, '
+             f'{len(analysis.cells)} interference-free cell(s)',
+             f'pairs with interference lines in the extent: {", ".join(crossing) or "none"}']
+    if everywhere:
+        lines.append(f'pairs crossing at every position: {", ".join(everywhere)}')
+    if figure is not None:
+        lines.append(f'figure written to {figure}')
+    return '\n'.join(lines)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,82 @@
+"""The paper's Fig. 1 for any robot: workspace section and dashed interference lines."""
+
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+
+from wire_interference.section import interference_geometry
+
+FIGURE_SUFFIXES = ('.png', '.svg')
+
+
+def draw_section(robot, analysis, path, title=None):
+    """Write the figure of a SectionAnalysis to ``path`` (.png or .svg)."""
+    figure = Figure(figsize=(8.0, 8.0))
+    axes = figure.subplots()
+    _draw_workspace(axes, analysis)
+    _draw_interference(axes, robot, analysis)
+    _decorate(axes, robot, analysis, title)
+    figure.savefig(path, dpi=120, bbox_inches='tight')
+
+
+def _draw_workspace(axes, analysis):
+    for k, polygon in enumerate(analysis.workspace.geoms):
+        for ring in [polygon.exterior, *polygon.interiors]:
+            x, y = ring.xy
+            axes.plot(x, y, color='black', linewidth=1.5,
+                      label='workspace (wire lengths)' if k == 0 and ring is polygon.exterior
+                      else None)
+
+
+def _draw_interference(axes, robot, analysis):
+    colours = colormaps['tab20']
+    for index, section in enumerate(analysis.pair_sections):
+        if section.empty or section.everywhere:
+            continue
+        colour = colours(index % 20)
+        name = robot.pair_name(section.i, section.j)
+        lines, points, regions = interference_geometry([section], analysis.extent)
+        for line in lines:
+            x, y = line.xy
+            axes.plot(x, y, linestyle='--', color=colour, linewidth=1.2)
+            _label(axes, line.interpolate(0.5, normalized=True), name, colour)
+        for point in points:
+            axes.plot(point.x, point.y, marker='x', color=colour, markersize=8)
+            _label(axes, point, name, colour)
+        for region in regions:
+            if region.is_empty:
+                continue
+            x, y = region.exterior.xy
+            axes.fill(x, y, facecolor=colour, alpha=0.25, edgecolor=colour, hatch='//')
+            _label(axes, region.representative_point(), name, colour)
+
+
+def _label(axes, point, text, colour):
+    axes.annotate(text, (point.x, point.y), color=colour, fontsize=9, ha='center',
+                  va='bottom', bbox={'boxstyle': 'round,pad=0.15', 'facecolor': 'white',
+                                     'edgecolor': 'none', 'alpha': 0.7})
+
+
+def _decorate(axes, robot, analysis, title):
+    xmin, xmax, ymin, ymax = analysis.extent
+    axes.set_xlim(xmin, xmax)
+    axes.set_ylim(ymin, ymax)
+    axes.set_aspect('equal')
+    axes.set_xlabel(f'X [m] in frame {robot.frame_id!r}')
+    axes.set_ylabel(f'Y [m] in frame {robot.frame_id!r}')
+    axes.grid(True, linewidth=0.3)
+    everywhere = [robot.pair_name(s.i, s.j) for s in analysis.pair_sections if s.everywhere]
+    if everywhere:
+        axes.text(0.02, 0.02, 'wires crossing at every position: ' + ', '.join(everywhere),
+                  transform=axes.transAxes, color='red', fontsize=9)
+    if analysis.workspace.is_empty:
+        axes.text(0.5, 0.5, 'empty workspace section', transform=axes.transAxes,
+                  ha='center', fontsize=12)
+    axes.plot([], [], linestyle='--', color='grey', label='interference lines (pair i-j)')
+    axes.legend(loc='upper right', fontsize=9)
+    axes.set_title(title or f'Cross-section Z = {analysis.z:g}: workspace and interference '
+                            f'lines ({_cell_count(analysis)})')
+
+
+def _cell_count(analysis):
+    count = len(analysis.cells)
+    return f'{count} interference-free cell{"s" if count != 1 else ""}'

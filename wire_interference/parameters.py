@@ -1,0 +1,205 @@
+"""
+The parameter contract shared by the node and the CLI: names, types, defaults, validation.
+
+A robot is described by ROS 2 parameters. The node declares them from ``GEOMETRY_PARAMETERS``;
+the CLI reads the same ROS 2 parameter YAML file with ``load_parameter_file``. Both turn the
+values into a ``WireRobot`` with ``robot_from_parameters``, so a file accepted by one is
+accepted by the other. Types follow ROS 2: a double parameter does not accept an integer
+(write ``1.0``, not ``1``), as the node would refuse it.
+"""
+
+from dataclasses import dataclass
+import math
+
+from wire_interference.errors import InputError
+from wire_interference.robot import WireRobot
+import yaml
+
+#: Kinds of parameter values, named after their ROS 2 types. ``double_or_double_array`` is a
+#: dynamically typed parameter that takes either.
+KINDS = ('bool', 'double', 'double_array', 'double_or_double_array', 'integer',
+         'integer_array', 'string', 'string_array')
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: its name, kind, default (None: no default) and description."""
+
+    name: str
+    kind: str
+    description: str
+    default: object = None
+    minimum: float = None
+    maximum: float = None
+
+
+GEOMETRY_PARAMETERS = (
+    ParameterSpec('frame_id', 'string', 'Base frame of the anchors and of the poses.', 'world'),
+    ParameterSpec('anchors', 'double_array',
+                  'Anchor points A_1..A_n in frame_id, 3n values x, y, z.'),
+    ParameterSpec('attachments', 'double_array',
+                  'Attachment points B_1..B_n in the platform frame relative to C, 3n values.'),
+    ParameterSpec('wire_names', 'string_array',
+                  'Names of the wires, n values; default "1".."n" as in the paper.'),
+    ParameterSpec('min_wire_length', 'double_or_double_array',
+                  'Smallest wire length: one value, or one per wire.'),
+    ParameterSpec('max_wire_length', 'double_or_double_array',
+                  'Largest wire length: one value, or one per wire.'),
+    ParameterSpec('wire_diameter', 'double',
+                  "Wire diameter; 0 is the paper's line model.", 0.0, minimum=0.0),
+)
+
+GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
+
+
+def check_kind(spec, value):
+    """Return ``value`` converted to plain Python if it fits ``spec.kind``, else raise."""
+    name, kind = spec.name, spec.kind
+    if kind == 'double_or_double_array':
+        return _as_double_array(name, value) if _is_sequence(value) else _as_double(name, value)
+    if kind == 'double':
+        return _as_double(name, value)
+    if kind == 'double_array':
+        return _as_double_array(name, value)
+    if kind == 'integer':
+        return _as_integer(name, value)
+    if kind == 'integer_array':
+        if not _is_sequence(value):
+            raise InputError(name, f'expected a list of integers, got {_type_name(value)}')
+        return [_as_integer(name, item) for item in value]
+    if kind == 'string':
+        if not isinstance(value, str):
+            raise InputError(name, f'expected a string, got {_type_name(value)}')
+        return value
+    if kind == 'string_array':
+        if not _is_sequence(value) or not all(isinstance(item, str) for item in value):
+            raise InputError(name, f'expected a list of strings, got {_type_name(value)}')
+        return list(value)
+    if kind == 'bool':
+        if not isinstance(value, bool):
+            raise InputError(name, f'expected true or false, got {_type_name(value)}')
+        return value
+    raise ValueError(f'unknown parameter kind {kind!r}')
+
+
+def robot_from_parameters(values):
+    """
+    Build a WireRobot from a mapping of parameter names to values.
+
+    Missing optional parameters take their defaults; ``anchors``, ``attachments``,
+    ``min_wire_length`` and ``max_wire_length`` are required. Raises InputError naming the
+    parameter and the problem.
+    """
+    checked = {}
+    for spec in GEOMETRY_PARAMETERS:
+        value = values.get(spec.name)
+        if value is None:
+            value = spec.default
+        if value is None:
+            if spec.name in ('anchors', 'attachments', 'min_wire_length', 'max_wire_length'):
+                raise InputError(spec.name, 'required parameter is not set')
+            checked[spec.name] = None
+            continue
+        checked[spec.name] = check_kind(spec, value)
+        if spec.minimum is not None and checked[spec.name] < spec.minimum:
+            raise InputError(spec.name, f'{checked[spec.name]:g} is below {spec.minimum:g}')
+    return WireRobot(
+        anchors=checked['anchors'],
+        attachments=checked['attachments'],
+        min_lengths=checked['min_wire_length'],
+        max_lengths=checked['max_wire_length'],
+        wire_names=checked['wire_names'],
+        wire_diameter=checked['wire_diameter'],
+        frame_id=checked['frame_id'],
+    )
+
+
+def load_parameter_file(path, node_name):
+    """
+    Return the parameters a node called ``node_name`` would get from a ROS 2 parameter file.
+
+    Sections that apply, in increasing precedence: ``/**``, ``/**/<node>``, ``<node>`` and
+    ``/<node>`` (``node_name`` may carry a namespace, ``/ns/node``). Nested mappings under
+    ``ros__parameters`` become dotted names, as in ROS 2.
+    """
+    try:
+        with open(path, encoding='utf-8') as stream:
+            document = yaml.safe_load(stream)
+    except OSError as error:
+        raise InputError('--params-file', f'cannot read {path}: {error.strerror}') from None
+    except yaml.YAMLError as error:
+        raise InputError('--params-file', f'{path} is not valid YAML: {error}') from None
+    if not isinstance(document, dict):
+        raise InputError('--params-file', f'{path} is not a mapping of node names')
+    base = node_name.rsplit('/', 1)[-1]
+    keys = ['/**', '**', f'/**/{base}', base, f'/{base}', node_name, '/' + node_name.lstrip('/')]
+    merged = {}
+    found = False
+    for key in dict.fromkeys(keys):
+        section = document.get(key)
+        if section is None:
+            continue
+        if not isinstance(section, dict) or not isinstance(
+                section.get('ros__parameters'), dict):
+            raise InputError('--params-file', f'section {key!r} has no ros__parameters mapping')
+        found = True
+        merged.update(_flatten(section['ros__parameters']))
+    if not found:
+        raise InputError('--params-file', f'{path} has no section for node {node_name!r} '
+                         f'(sections: {", ".join(map(str, document))})')
+    return merged
+
+
+def _flatten(mapping, prefix=''):
+    flat = {}
+    for key, value in mapping.items():
+        name = f'{prefix}{key}'
+        if isinstance(value, dict):
+            flat.update(_flatten(value, name + '.'))
+        else:
+            flat[name] = value
+    return flat
+
+
+def _is_sequence(value):
+    return isinstance(value, (list, tuple))
+
+
+def _type_name(value):
+    if isinstance(value, bool):
+        return 'a bool'
+    if isinstance(value, int):
+        return f'the integer {value}'
+    if isinstance(value, float):
+        return f'the double {value}'
+    if isinstance(value, str):
+        return f'the string {value!r}'
+    if _is_sequence(value):
+        return 'a list'
+    return type(value).__name__
+
+
+def _as_double(name, value):
+    if isinstance(value, bool) or not isinstance(value, float):
+        hint = f' (write {value}.0)' if isinstance(value, int) and not isinstance(
+            value, bool) else ''
+        raise InputError(name, f'expected a double, got {_type_name(value)}{hint}')
+    if not math.isfinite(value):
+        raise InputError(name, f'{value} is not finite')
+    return value
+
+
+def _as_double_array(name, value):
+    if not _is_sequence(value):
+        raise InputError(name, f'expected a list of doubles, got {_type_name(value)}')
+    for index, item in enumerate(value):
+        if isinstance(item, bool) or not isinstance(item, float):
+            raise InputError(
+                name, f'item {index} is {_type_name(item)}, expected a double (write 1.0, not 1)')
+    return [float(item) for item in value]
+
+
+def _as_integer(name, value):
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(name, f'expected an integer, got {_type_name(value)}')
+    return value

@@ -1,0 +1,144 @@
+"""
+The robot model of the paper (§2): anchors A_i on the base, attachments B_i on the platform.
+
+Lengths are in the units of the frame (metres for ROS). Wire i runs from A_i (base frame) to
+``B_i = C + R b_i``, where C is the reference point of the platform and ``b_i`` the
+attachment point in the platform frame.
+"""
+
+from dataclasses import dataclass, field
+import itertools
+
+import numpy as np
+
+from wire_interference.errors import InputError
+from wire_interference.tolerance import RELATIVE_TOLERANCE
+
+
+@dataclass(frozen=True, eq=False)
+class WireRobot:
+    """
+    A validated wire robot; construction raises InputError naming the parameter at fault.
+
+    ``anchors`` and ``attachments`` are (n, 3) arrays, ``min_lengths`` and ``max_lengths``
+    (n,) arrays. The arrays are made read-only so that a robot can be shared safely.
+    """
+
+    anchors: np.ndarray
+    attachments: np.ndarray
+    min_lengths: np.ndarray
+    max_lengths: np.ndarray
+    wire_names: tuple = None
+    wire_diameter: float = 0.0
+    frame_id: str = 'world'
+    pairs: tuple = field(init=False)
+
+    def __post_init__(self):
+        anchors = _points(self.anchors, 'anchors', 'A')
+        attachments = _points(self.attachments, 'attachments', 'B')
+        n = len(anchors)
+        if n < 2:
+            raise InputError('anchors', f'{n} wire given, at least 2 are needed')
+        if len(attachments) != n:
+            raise InputError(
+                'attachments', f'{len(attachments)} attachment points for {n} anchors')
+        scale = _scale(anchors, attachments)
+        _reject_coincident(anchors, 'anchors', 'A', scale)
+        _reject_coincident(attachments, 'attachments', 'B', scale)
+        names = _wire_names(self.wire_names, n)
+        min_lengths = _lengths(self.min_lengths, 'min_wire_length', names)
+        max_lengths = _lengths(self.max_lengths, 'max_wire_length', names)
+        for k in range(n):
+            if min_lengths[k] > max_lengths[k]:
+                raise InputError(
+                    'min_wire_length',
+                    f'{min_lengths[k]:g} for wire {names[k]!r} exceeds max_wire_length '
+                    f'{max_lengths[k]:g}')
+            if max_lengths[k] == 0.0:
+                raise InputError('max_wire_length', f'0 for wire {names[k]!r}: must be > 0')
+        diameter = float(self.wire_diameter)
+        if not np.isfinite(diameter) or diameter < 0.0:
+            raise InputError('wire_diameter', f'{diameter:g} is not a finite value >= 0')
+        if not isinstance(self.frame_id, str) or not self.frame_id:
+            raise InputError('frame_id', 'must be a non-empty string')
+        for name, value in (('anchors', anchors), ('attachments', attachments),
+                            ('min_lengths', min_lengths), ('max_lengths', max_lengths)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, 'wire_names', names)
+        object.__setattr__(self, 'wire_diameter', diameter)
+        object.__setattr__(self, 'pairs', tuple(itertools.combinations(range(n), 2)))
+
+    @property
+    def wire_count(self):
+        """Return n, the number of wires."""
+        return len(self.anchors)
+
+    @property
+    def scale(self):
+        """Return a length that sizes the robot; tolerances on lengths are relative to it."""
+        return max(_scale(self.anchors, self.attachments), float(self.max_lengths.max()))
+
+    def pair_name(self, i, j):
+        """Return the display name ``"<name_i>-<name_j>"`` of a wire pair."""
+        return f'{self.wire_names[i]}-{self.wire_names[j]}'
+
+    def attachment_points(self, position, rotation):
+        """Return the (n, 3) base-frame points B_i = C + R b_i for a pose."""
+        return np.asarray(position, dtype=float) + self.attachments @ np.asarray(rotation).T
+
+
+def _points(values, parameter, letter):
+    array = np.asarray(values, dtype=float).ravel()
+    if array.size % 3:
+        raise InputError(
+            parameter, f'{array.size} values is not a multiple of 3 (x, y, z per point)')
+    points = array.reshape(-1, 3).copy()
+    bad = np.argwhere(~np.isfinite(points))
+    if len(bad):
+        k, axis = bad[0]
+        raise InputError(
+            parameter, f'{letter}_{k + 1} {"xyz"[axis]} is {points[k, axis]} (not finite)')
+    return points
+
+
+def _scale(anchors, attachments):
+    span = float(np.ptp(anchors, axis=0).max())
+    reach = float(np.linalg.norm(attachments, axis=1).max())
+    return max(span + 2.0 * reach, 1e-300)
+
+
+def _reject_coincident(points, parameter, letter, scale):
+    tolerance = RELATIVE_TOLERANCE * scale
+    for i, j in itertools.combinations(range(len(points)), 2):
+        if np.linalg.norm(points[i] - points[j]) <= tolerance:
+            raise InputError(parameter, f'{letter}_{i + 1} and {letter}_{j + 1} coincide')
+
+
+def _wire_names(names, n):
+    if names is None or len(names) == 0:
+        return tuple(str(k + 1) for k in range(n))
+    names = tuple(names)
+    if len(names) != n:
+        raise InputError('wire_names', f'{len(names)} names for {n} wires')
+    for name in names:
+        if not isinstance(name, str) or not name.strip():
+            raise InputError('wire_names', f'{name!r} is not a non-empty string')
+    if len(set(names)) != n:
+        duplicate = next(name for name in names if names.count(name) > 1)
+        raise InputError('wire_names', f'{duplicate!r} is used twice')
+    return names
+
+
+def _lengths(values, parameter, names):
+    n = len(names)
+    array = np.atleast_1d(np.asarray(values, dtype=float)).ravel()
+    if array.size == 1:
+        array = np.full(n, array[0])
+    if array.size != n:
+        raise InputError(parameter, f'{array.size} values for {n} wires (give 1 or {n})')
+    for k, value in enumerate(array):
+        if not np.isfinite(value) or value < 0.0:
+            raise InputError(
+                parameter, f'{value:g} for wire {names[k]!r} is not a finite value >= 0')
+    return array.copy()

@@ -1,0 +1,223 @@
+"""
+The section Z = z of the workspace at a fixed orientation, as drawn in the paper's Fig. 1.
+
+- The length-limit workspace section: the positions (x, y) of C where every wire length lies
+  in [min, max]. Wire i contributes an annulus centred on (A_i - R b_i)_xy; the section is the
+  intersection of the annuli (shapely). Circles become polygons with ``arc_segments``
+  vertices: the outer circles inscribed, the inner circles circumscribed, so the polygon lies
+  inside the exact section and its border is within ``arc_error`` of it.
+- The interference lines of every pair (``interference_lines``).
+- The interference-free cells: the workspace section cut by the interference lines. A planner
+  that keeps C in one cell never carries two wires through each other at this orientation.
+  Interference lines that end inside a cell do not split it; they are the cell's
+  ``barriers``, which a path inside the cell must still go around.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+from shapely.geometry import box, LineString, MultiPolygon, Point, Polygon
+from shapely.ops import polygonize, unary_union
+
+from wire_interference.interference_lines import pair_section
+from wire_interference.wire_pair import wire_pairs
+
+#: Polygon vertices per full circle of an annulus (the arc resolution).
+ARC_SEGMENTS = 256
+#: Margin added around the workspace section by the default extent, as a fraction of its span.
+EXTENT_MARGIN = 0.1
+
+
+@dataclass(frozen=True, eq=False)
+class Cell:
+    """One interference-free cell: a polygon, and the barriers (lines, points) inside it."""
+
+    polygon: Polygon
+    barriers: tuple = ()
+
+
+@dataclass(frozen=True, eq=False)
+class SectionAnalysis:
+    """Everything drawn in Fig. 1 for one height and orientation."""
+
+    z: float
+    rotation: np.ndarray
+    extent: tuple
+    workspace: MultiPolygon
+    arc_error: float
+    pair_sections: tuple
+    cells: tuple
+    excluded: MultiPolygon = None
+
+    def locate(self, point):
+        """Return the index of the cell that contains (x, y), or None (outside or on a line)."""
+        target = Point(float(point[0]), float(point[1]))
+        for index, cell in enumerate(self.cells):
+            if cell.polygon.contains(target) and not any(
+                    barrier.intersects(target) for barrier in cell.barriers):
+                return index
+        return None
+
+
+def analyse_section(robot, rotation, z, extent=None, arc_segments=ARC_SEGMENTS):
+    """
+    Return the SectionAnalysis of ``robot`` at orientation ``rotation`` and height z.
+
+    ``extent`` (xmin, xmax, ymin, ymax) is the window of the output: interference lines,
+    regions and cells are exact and clipped to it. By default it is the workspace section's
+    bounding box grown by EXTENT_MARGIN of its span on each side.
+    """
+    rotation = np.asarray(rotation, dtype=float)
+    workspace, arc_error = workspace_section(robot, rotation, z, arc_segments)
+    if extent is None:
+        extent = default_extent(robot, rotation, workspace)
+    sections = tuple(pair_section(pair, z, robot.scale) for pair in wire_pairs(robot, rotation))
+    cells = interference_free_cells(workspace, sections, extent)
+    return SectionAnalysis(z, rotation, tuple(extent), workspace, arc_error, sections, cells)
+
+
+def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS):
+    """Return (polygons, arc_error): the length-limit workspace section at height z."""
+    rotated = robot.attachments @ rotation.T
+    centres = robot.anchors - rotated
+    inner_factor = 1.0 / math.cos(math.pi / arc_segments)
+    region = None
+    arc_error = 0.0
+    for k in range(robot.wire_count):
+        height = z - centres[k, 2]
+        outer_squared = robot.max_lengths[k] ** 2 - height ** 2
+        if outer_squared < 0.0:
+            return MultiPolygon(), arc_error
+        outer = math.sqrt(outer_squared)
+        annulus = _regular_polygon(centres[k, :2], outer, arc_segments)
+        arc_error = max(arc_error, outer * (1.0 - math.cos(math.pi / arc_segments)))
+        inner_squared = robot.min_lengths[k] ** 2 - height ** 2
+        if inner_squared > 0.0:
+            inner = math.sqrt(inner_squared)
+            annulus = annulus.difference(
+                _regular_polygon(centres[k, :2], inner * inner_factor, arc_segments))
+            arc_error = max(arc_error, inner * (inner_factor - 1.0))
+        region = annulus if region is None else region.intersection(annulus)
+        if region.is_empty:
+            return MultiPolygon(), arc_error
+    return _as_multipolygon(region), arc_error
+
+
+def default_extent(robot, rotation, workspace):
+    """Return the workspace's bounds grown by EXTENT_MARGIN, or the anchors' when empty."""
+    if workspace.is_empty:
+        centres = robot.anchors - robot.attachments @ rotation.T
+        reach = float(robot.max_lengths.max())
+        xmin, ymin = centres[:, :2].min(axis=0) - reach
+        xmax, ymax = centres[:, :2].max(axis=0) + reach
+    else:
+        xmin, ymin, xmax, ymax = workspace.bounds
+    margin = EXTENT_MARGIN * max(xmax - xmin, ymax - ymin, robot.scale * 1e-3)
+    return (xmin - margin, xmax + margin, ymin - margin, ymax + margin)
+
+
+def clip_piece(piece, extent):
+    """Return the part of a LinePiece inside the extent as ((x0, y0), (x1, y1)), or None."""
+    t0, t1 = piece.t_min, piece.t_max
+    for axis, (low, high) in enumerate(((extent[0], extent[1]), (extent[2], extent[3]))):
+        start, step = piece.point[axis], piece.direction[axis]
+        if step == 0.0:
+            if not low <= start <= high:
+                return None
+            continue
+        a, b = sorted(((low - start) / step, (high - start) / step))
+        t0, t1 = max(t0, a), min(t1, b)
+    if t0 > t1:
+        return None
+    return tuple(piece.at(t0)), tuple(piece.at(t1))
+
+
+def wedge_polygon(wedge, extent):
+    """Return a PlanarWedge clipped to the extent as a shapely Polygon (exact in the box)."""
+    xmin, xmax, ymin, ymax = extent
+    corners = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
+    turn = 1.0 if _cross(wedge.first, wedge.second) > 0.0 else -1.0
+    # The wedge (angle below 180 degrees) is the intersection of two half-planes.
+    for normal in (turn * np.array([-wedge.first[1], wedge.first[0]]),
+                   turn * np.array([wedge.second[1], -wedge.second[0]])):
+        corners = _clip_half_plane(corners, normal, float(normal @ wedge.apex))
+        if len(corners) < 3:
+            return Polygon()
+    return Polygon(corners)
+
+
+def _cross(a, b):
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _clip_half_plane(points, normal, offset):
+    """Clip a convex polygon to {x : normal . x >= offset} (Sutherland–Hodgman)."""
+    points = np.asarray(points, dtype=float)
+    clipped = []
+    for k, current in enumerate(points):
+        previous = points[k - 1]
+        a = float(normal @ previous) - offset
+        b = float(normal @ current) - offset
+        if (a >= 0.0) != (b >= 0.0):
+            clipped.append(tuple(previous + a / (a - b) * (current - previous)))
+        if b >= 0.0:
+            clipped.append(tuple(current))
+    return clipped
+
+
+def interference_geometry(sections, extent):
+    """Return (lines, points, regions) of all pair sections, clipped to the extent."""
+    lines, points, regions = [], [], []
+    window = box(extent[0], extent[2], extent[1], extent[3])
+    for section in sections:
+        for piece in section.pieces:
+            clipped = clip_piece(piece, extent)
+            if clipped is not None and clipped[0] != clipped[1]:
+                lines.append(LineString(clipped))
+        points.extend(Point(*p) for p in section.points if window.covers(Point(*p)))
+        regions.extend(wedge_polygon(wedge, extent) for wedge in section.regions)
+    return lines, points, regions
+
+
+def interference_free_cells(workspace, sections, extent, excluded=None):
+    """
+    Split the workspace section by the interference lines into cells (see module doc).
+
+    Two-dimensional interference regions lying in the section plane, and ``excluded`` (a
+    shapely geometry, for example end-effector interference regions), are removed first.
+    With a pair whose wires cross everywhere there is no interference-free cell.
+    """
+    if workspace.is_empty or any(section.everywhere for section in sections):
+        return ()
+    lines, points, regions = interference_geometry(sections, extent)
+    free = workspace.intersection(box(extent[0], extent[2], extent[1], extent[3]))
+    removed = unary_union(regions + ([excluded] if excluded is not None else []))
+    if not removed.is_empty:
+        free = free.difference(removed)
+    if free.is_empty:
+        return ()
+    linework = unary_union([free.boundary] + lines)
+    cells = []
+    for face in polygonize(linework):
+        if not free.contains(face.representative_point()):
+            continue
+        inside = [line.intersection(face).difference(face.boundary) for line in lines]
+        barriers = [g for g in inside if not g.is_empty and g.length > 0.0]
+        barriers += [p for p in points if face.contains(p)]
+        cells.append(Cell(face, tuple(barriers)))
+    cells.sort(key=lambda cell: -cell.polygon.area)
+    return tuple(cells)
+
+
+def _regular_polygon(centre, radius, segments):
+    angles = np.linspace(0.0, 2.0 * math.pi, segments, endpoint=False)
+    ring = np.column_stack([centre[0] + radius * np.cos(angles),
+                            centre[1] + radius * np.sin(angles)])
+    return Polygon(ring)
+
+
+def _as_multipolygon(geometry):
+    polygons = [g for g in getattr(geometry, 'geoms', [geometry])
+                if isinstance(g, Polygon) and not g.is_empty]
+    return MultiPolygon(polygons) if polygons else MultiPolygon()

@@ -1,0 +1,309 @@
+"""
+Wire–wire interference at a fixed orientation (Merlet 2004, §2 and §3).
+
+Notation, for wires i < j at orientation R and platform position C:
+``p_i = R b_i``, ``d = A_j - A_i``, ``e = p_j - p_i = R(b_j - b_i)``,
+``u = B_i - A_i = C + p_i - A_i`` and ``v = B_j - A_j = u + e - d``.
+
+The wires meet at M with ``A_i M = l_i u`` and ``A_j M = l_j v`` (eq. (1)). Crossing eq. (1)
+with v and with u and projecting on ``n = d x e`` gives the paper's ratios with numerators and
+denominator that are affine in C (the products C x C cancel):
+
+    l_i = N(l_i) / D,   N(l_i) = n . (d x v),   D = D(l_i) = D(l_j) = n . (u x v),
+    l_j = N(l_j) / D,   N(l_j) = n . (d x u).
+
+Their zero sets and ``N = D`` are the five constraint planes (§3.1). Using n for the
+projection, rather than two of the three coordinate equations, keeps them well defined for any
+orientation of the plane P.
+"""
+
+from dataclasses import dataclass
+import enum
+import math
+
+import numpy as np
+
+from wire_interference.arrangement import line_from_coefficients, region_border
+from wire_interference.tolerance import RELATIVE_TOLERANCE
+
+
+class PairKind(enum.Enum):
+    """How the two wires of a pair can meet at this orientation."""
+
+    #: d and e not parallel: the wires meet only when C lies on the interference region, two
+    #: opposite wedges in the interference plane P.
+    GENERAL = 'general'
+    #: d and e parallel and in the same direction: A_i, A_j, B_i, B_j are coplanar for every C
+    #: and form a trapezoid whose legs are the wires, so the wires never cross; they overlap
+    #: only when the four points are collinear, on two rays of positions of C.
+    PARALLEL = 'parallel'
+    #: d and e antiparallel: the wires are the diagonals of a convex trapezoid (or lie on one
+    #: line, overlapping) and cross for every position of C.
+    ANTIPARALLEL = 'antiparallel'
+
+
+@dataclass(frozen=True, eq=False)
+class AffineFunction:
+    """``f(C) = gradient . C + offset``; its zero set is a plane of positions of C."""
+
+    gradient: np.ndarray
+    offset: float
+
+    def __call__(self, points):
+        """Evaluate at one point (3,) or many (k, 3)."""
+        return np.asarray(points) @ self.gradient + self.offset
+
+    def __sub__(self, other):
+        """Return the difference of two affine functions."""
+        return AffineFunction(self.gradient - other.gradient, self.offset - other.offset)
+
+
+@dataclass(frozen=True, eq=False)
+class InterferencePlane:
+    """
+    The interference plane P (§3.1): ``normal . C = offset``, with ``normal`` a unit vector.
+
+    C lies on P exactly when A_i, A_j, B_i, B_j are coplanar. ``height`` is set in the case of
+    the paper's eq. (2): P is the horizontal plane ``Z = height`` (both A_iA_j and B_iB_j are
+    horizontal; for instance anchors and attachments at equal heights).
+    """
+
+    normal: np.ndarray
+    offset: float
+    height: float = None
+
+    def signed_distance(self, points):
+        """Return the signed distance of points to P."""
+        return np.asarray(points) @ self.normal - self.offset
+
+
+@dataclass(frozen=True, eq=False)
+class ConstraintPlanes:
+    """
+    The five constraint planes of §3.1 as affine functions of C, with the ratios l_i, l_j.
+
+    ``numerator_i`` is N(l_i), ``denominator`` D(l_i) = D(l_j), ``numerator_i_minus_denominator``
+    is N(l_i) - D(l_i), whose zero set is the plane C^{N(l_i)=D(l_i)}; likewise for j.
+    N(l_i) and N(l_j) share their gradient (parallel planes), as do the two N - D.
+    """
+
+    numerator_i: AffineFunction
+    numerator_j: AffineFunction
+    denominator: AffineFunction
+    numerator_i_minus_denominator: AffineFunction
+    numerator_j_minus_denominator: AffineFunction
+
+    def wire_parameters(self, points):
+        """Return (l_i, l_j) at points of P (inf where D = 0)."""
+        with np.errstate(divide='ignore', invalid='ignore'):
+            d = self.denominator(points)
+            return self.numerator_i(points) / d, self.numerator_j(points) / d
+
+    def inside(self, points, tolerance=0.0):
+        """
+        Return, for points of P, whether 0 <= l_i <= 1 and 0 <= l_j <= 1 (no division).
+
+        With a ``tolerance`` (a length), a point within that distance of a constraint plane
+        counts as on it: the closed region grown by that much across its borders.
+        """
+        d = self.denominator(points)
+        sign = np.sign(d)
+        return ((d != 0.0)
+                & (sign * self.numerator_i(points) >= -tolerance * _norm(self.numerator_i))
+                & (sign * self.numerator_j(points) >= -tolerance * _norm(self.numerator_j))
+                & (sign * self.numerator_i_minus_denominator(points)
+                   <= tolerance * _norm(self.numerator_i_minus_denominator))
+                & (sign * self.numerator_j_minus_denominator(points)
+                   <= tolerance * _norm(self.numerator_j_minus_denominator)))
+
+
+@dataclass(frozen=True, eq=False)
+class SeparatingPlanes:
+    """
+    The separating planes S1, S2, S3 of §3.1, and their mirrors.
+
+    S1 (S2) is the one of the parallel planes C^{N(l_i)=0}, C^{N(l_j)=0}
+    (C^{N(l_i)=D}, C^{N(l_j)=D}) that bounds the half-space where both numerators are >= 0
+    (both N - D are <= 0), chosen by the paper's test at a point of the first plane; S3 is
+    C^{D=0}. These bound the part of the region where D > 0. Where D < 0 the inequalities
+    reverse and the other plane of each parallel pair bounds the region: ``s1_mirror`` and
+    ``s2_mirror``. §3.1 names only the first three; without the mirrors the §3.2 algorithm
+    finds one of the two wedges of the region.
+    """
+
+    s1: AffineFunction
+    s2: AffineFunction
+    s3: AffineFunction
+    s1_mirror: AffineFunction
+    s2_mirror: AffineFunction
+
+    def planes(self):
+        """Return the five planes, S1, S2, S3 first."""
+        return (self.s1, self.s2, self.s3, self.s1_mirror, self.s2_mirror)
+
+
+@dataclass(frozen=True, eq=False)
+class Wedge:
+    """
+    The closed planar cone ``apex + a * first + b * second`` (a, b >= 0) of positions of C.
+
+    When ``first`` and ``second`` are parallel it is a ray.
+    """
+
+    apex: np.ndarray
+    first: np.ndarray
+    second: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class InterferenceRegion:
+    """
+    The positions of C, at this orientation, where the two wires share a point.
+
+    A union of ``wedges`` (two opposite wedges for a GENERAL pair, two opposite rays for a
+    PARALLEL pair), or every position when ``everywhere`` (ANTIPARALLEL).
+    """
+
+    wedges: tuple = ()
+    everywhere: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class WirePair:
+    """Everything §3 says about wires i and j at one orientation."""
+
+    i: int
+    j: int
+    kind: PairKind
+    d: np.ndarray
+    e: np.ndarray
+    region: InterferenceRegion
+    plane: InterferencePlane = None
+    constraint_planes: ConstraintPlanes = None
+    separating_planes: SeparatingPlanes = None
+
+    @property
+    def angle(self):
+        """Return the angle in radians between d = A_iA_j and e = R(b_j - b_i)."""
+        return math.atan2(np.linalg.norm(np.cross(self.d, self.e)), float(self.d @ self.e))
+
+
+def wire_pairs(robot, rotation):
+    """Return the WirePair of every pair (i < j) of a robot at orientation ``rotation``."""
+    rotated = robot.attachments @ np.asarray(rotation, dtype=float).T
+    return [wire_pair(robot.anchors, rotated, i, j) for i, j in robot.pairs]
+
+
+def wire_pair(anchors, rotated_attachments, i, j):
+    """Return the WirePair of wires i, j given A (n, 3) and p = R b (n, 3)."""
+    a_i, a_j = anchors[i], anchors[j]
+    p_i, p_j = rotated_attachments[i], rotated_attachments[j]
+    d, e = a_j - a_i, p_j - p_i
+    normal = np.cross(d, e)
+    norm = float(np.linalg.norm(normal))
+    if norm <= RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e):
+        return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e)
+    constraint = constraint_planes(a_i, a_j, p_i, p_j)
+    separating = separating_planes(constraint)
+    plane = interference_plane(a_i, p_i, normal)
+    region = interference_region(separating, constraint, a_i - p_i, d, e)
+    return WirePair(i, j, PairKind.GENERAL, d, e, region, plane, constraint, separating)
+
+
+def interference_plane(a_i, p_i, normal):
+    """Return P: C such that det(A_j - A_i, B_i - A_i, B_j - A_i) = 0, through A_i - p_i."""
+    unit = normal / np.linalg.norm(normal)
+    offset = float(unit @ (a_i - p_i))
+    horizontal = math.hypot(unit[0], unit[1]) <= RELATIVE_TOLERANCE
+    return InterferencePlane(unit, offset, offset / unit[2] if horizontal else None)
+
+
+def constraint_planes(a_i, a_j, p_i, p_j):
+    """Return the five constraint planes of §3.1 for a GENERAL pair."""
+    d, e = a_j - a_i, p_j - p_i
+    n = np.cross(d, e)
+    # u = C + (p_i - A_i) and v = C + (p_j - A_j); n . (x x y) = y . (n x x).
+    n_cross_d = np.cross(n, d)
+    numerator_i = AffineFunction(n_cross_d, float((p_j - a_j) @ n_cross_d))
+    numerator_j = AffineFunction(n_cross_d, float((p_i - a_i) @ n_cross_d))
+    k_cross_n = np.cross(e - d, n)
+    denominator = AffineFunction(k_cross_n, float((p_i - a_i) @ k_cross_n))
+    return ConstraintPlanes(numerator_i, numerator_j, denominator,
+                            numerator_i - denominator, numerator_j - denominator)
+
+
+def separating_planes(constraint):
+    """Select S1, S2, S3 (and the mirrors) among the constraint planes by the test of §3.1."""
+    point = _point_on(constraint.numerator_i)
+    if constraint.numerator_j(point) >= 0.0:
+        s1, s1_mirror = constraint.numerator_i, constraint.numerator_j
+    else:
+        s1, s1_mirror = constraint.numerator_j, constraint.numerator_i
+    point = _point_on(constraint.numerator_i_minus_denominator)
+    if constraint.numerator_j_minus_denominator(point) <= 0.0:
+        s2 = constraint.numerator_i_minus_denominator
+        s2_mirror = constraint.numerator_j_minus_denominator
+    else:
+        s2 = constraint.numerator_j_minus_denominator
+        s2_mirror = constraint.numerator_i_minus_denominator
+    return SeparatingPlanes(s1, s2, constraint.denominator, s1_mirror, s2_mirror)
+
+
+def interference_region(separating, constraint, origin, d, e):
+    """
+    Return the interference region on P by the algorithm of §3.2.
+
+    Step 1 intersects P with the separating planes (lines D_k), steps 2–4 find and connect the
+    border pieces (``arrangement.region_border``). The lines are taken in the affine
+    coordinates (a, b) of ``C = origin + a d + b e`` on P, in which the §3.1 planes are lines
+    at unit spacing whatever the angle between d and e, so near-parallel pairs stay well
+    conditioned. Each connected border is a vertex with two rays, and the region is the convex
+    wedge between them; anything else contradicts the paper's analysis and raises
+    ArithmeticError rather than returning a wrong region.
+    """
+    basis = np.array([d, e])
+
+    def to_space(points):
+        return origin + np.atleast_2d(points) @ basis
+
+    lines = [line_from_coefficients(float(f.gradient @ d), float(f.gradient @ e),
+                                    float(f(origin)))
+             for f in separating.planes()]
+    chains = region_border(lines, lambda points: constraint.inside(to_space(points)),
+                           RELATIVE_TOLERANCE)
+    wedges = []
+    for chain in chains:
+        if len(chain.vertices) != 1 or chain.start_direction is None \
+                or chain.end_direction is None:
+            raise ArithmeticError(f'§3.2 border is not a wedge: {chain}')
+        apex = to_space(chain.vertices[0])[0]
+        first, second = chain.start_direction @ basis, chain.end_direction @ basis
+        if not constraint.inside(apex + first + second):
+            raise ArithmeticError('§3.2 region is not the convex side of its border')
+        wedges.append(Wedge(apex, first, second))
+    if len(wedges) != 2:
+        raise ArithmeticError(f'§3.2 found {len(wedges)} wedges instead of 2')
+    return InterferenceRegion(tuple(wedges))
+
+
+def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
+    """
+    Return the WirePair of a pair with d parallel to e (P undefined: always coplanar).
+
+    With ``e = s d``: for s < 0 the wires cross at every C (ANTIPARALLEL). For s > 0 they
+    meet only when B_i lies on the line A_iA_j at ``C = A_i - p_i + t d`` with t >= 1 or
+    t <= -s, the rays from ``A_j - p_i`` along d and from ``A_i - p_j`` along -d.
+    """
+    if float(d @ e) < 0.0:
+        return WirePair(i, j, PairKind.ANTIPARALLEL, d, e, InterferenceRegion(everywhere=True))
+    rays = (Wedge(a_j - p_i, d, d), Wedge(a_i - p_j, -d, -d))
+    return WirePair(i, j, PairKind.PARALLEL, d, e, InterferenceRegion(rays))
+
+
+def _norm(function):
+    return float(np.linalg.norm(function.gradient))
+
+
+def _point_on(function):
+    gradient = function.gradient
+    return -function.offset * gradient / float(gradient @ gradient)
