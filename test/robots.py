@@ -1,9 +1,9 @@
 """Robots used by the tests: the paper's, a box-frame robot, and random ones (hypothesis)."""
 
-import numpy as np
-from hypothesis import assume, strategies as st
-
 from conftest import CONFIG
+from hypothesis import assume, strategies as st
+import numpy as np
+
 from wire_interference.errors import InputError
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
 from wire_interference.robot import WireRobot
@@ -19,9 +19,11 @@ def paper_robot():
 
 def box_frame_robot(crossed=False):
     """
-    Return an 8-wire robot with anchors at the corners of a 4 x 3 x 2.5 box frame and a box
-    platform 0.5 x 0.3 x 0.2 (IPAnema-like). Wire k joins corner k of the frame to corner k of
-    the platform, so at identity the 12 edge pairs are parallel. With ``crossed`` every wire
+    Return an 8-wire box-frame robot (IPAnema-like).
+
+    Anchors are the corners of a 4 x 3 x 2.5 box frame, attachments those of a 0.5 x 0.3 x 0.2
+    box platform. Wire k joins corner k of the frame to corner k of the platform, so at
+    identity the 12 edge pairs are parallel. With ``crossed`` every wire
     goes to the platform corner on the other side in x: the 4 pairs along x are antiparallel.
     """
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],

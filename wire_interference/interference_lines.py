@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import PairKind
+from wire_interference.wire_pair import inside_values, PairKind
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,38 +83,57 @@ def pair_section(pair, z, scale):
 
 def _cut_line(pair, z, tolerance):
     """
-    Cut L = P ∩ {Z = z} by the separating planes and keep the intervals inside the region.
+    Cut L = P ∩ {Z = z} by the constraint planes and keep the intervals inside the region.
 
-    A separating plane that contains L (the section passes along a border of the region)
-    gives no cut; the tolerance then makes the closed region include its border. A cut point
-    inside the region whose neighbouring intervals are not (L touches a wedge at its apex only)
-    is returned as an isolated point.
+    Each of the five functions of ``ConstraintPlanes.inside`` is affine along L. One that
+    vanishes on the whole of L within ``tolerance`` (the section runs along a border of the
+    region, as at the anchors' height) is set to zero, so the closed region keeps that border.
+    Roots closer than ``tolerance`` are one cut point, where all their functions are zero. A
+    cut point inside the region between two intervals outside it (L touches a wedge at its
+    apex only) is an isolated point.
     """
     normal, offset = pair.plane.normal, pair.plane.offset
     horizontal = math.hypot(normal[0], normal[1])
     direction = np.array([normal[1], -normal[0], 0.0]) / horizontal
     point = np.array([*((offset - normal[2] * z) * normal[:2] / horizontal ** 2), z])
-    roots = set()
-    for plane in pair.separating_planes.planes():
-        slope = float(plane.gradient @ direction)
-        if abs(slope) > RELATIVE_TOLERANCE * float(np.linalg.norm(plane.gradient)):
-            roots.add(-float(plane(point)) / slope)
-    stops = [-math.inf] + sorted(roots) + [math.inf]
+    functions = pair.constraint_planes.functions()
+    values = np.array([float(f(point)) for f in functions])
+    slopes = np.array([float(f.gradient @ direction) for f in functions])
+    sizes = np.array([float(np.linalg.norm(f.gradient)) for f in functions])
+    along = np.abs(slopes) <= RELATIVE_TOLERANCE * sizes
+    values[along & (np.abs(values) <= tolerance * sizes)] = 0.0
+    slopes[along] = 0.0
+    cuts = _cuts(values, slopes, tolerance)
 
-    def inside(t):
-        return bool(pair.constraint_planes.inside(point + t * direction, tolerance))
+    def inside(t, zero=()):
+        at = values + t * slopes
+        at[list(zero)] = 0.0
+        return bool(inside_values(*at))
 
-    member = [inside(_interior(t0, t1)) for t0, t1 in zip(stops, stops[1:])]
+    stops = [(-math.inf, ())] + cuts + [(math.inf, ())]
+    member = [inside(_interior(t0, t1)) for (t0, _), (t1, _) in zip(stops, stops[1:])]
     pieces, points = [], []
-    for k, (t0, t1) in enumerate(zip(stops, stops[1:])):
+    for k, ((t0, zero), (t1, _)) in enumerate(zip(stops, stops[1:])):
         if member[k] and pieces and pieces[-1][1] == t0:
             pieces[-1][1] = t1
         elif member[k]:
             pieces.append([t0, t1])
-        elif k > 0 and not member[k - 1] and inside(t0):
+        elif k > 0 and not member[k - 1] and inside(t0, zero):
             points.append((point + t0 * direction)[:2])
     return (tuple(LinePiece(point[:2], direction[:2], t0, t1) for t0, t1 in pieces),
             tuple(points))
+
+
+def _cuts(values, slopes, tolerance):
+    """Return the sorted cut points (t, indices of the functions vanishing there)."""
+    roots = sorted((-values[k] / slopes[k], k) for k in range(len(values)) if slopes[k])
+    cuts = []
+    for t, k in roots:
+        if cuts and t - cuts[-1][0] <= tolerance:
+            cuts[-1][1].append(k)
+        else:
+            cuts.append((t, [k]))
+    return [(t, tuple(indices)) for t, indices in cuts]
 
 
 def _interior(t0, t1):

@@ -21,6 +21,7 @@ from shapely.geometry import box, LineString, MultiPolygon, Point, Polygon
 from shapely.ops import polygonize, unary_union
 
 from wire_interference.interference_lines import pair_section
+from wire_interference.tolerance import RELATIVE_TOLERANCE
 from wire_interference.wire_pair import wire_pairs
 
 #: Polygon vertices per full circle of an annulus (the arc resolution).
@@ -51,12 +52,22 @@ class SectionAnalysis:
     excluded: MultiPolygon = None
 
     def locate(self, point):
-        """Return the index of the cell that contains (x, y), or None (outside or on a line)."""
+        """
+        Return the index of the cell that contains (x, y), or None.
+
+        None means outside the workspace section, or on an interference line or a cell border
+        (within RELATIVE_TOLERANCE of the extent's diagonal).
+        """
         target = Point(float(point[0]), float(point[1]))
+        xmin, xmax, ymin, ymax = self.extent
+        tolerance = RELATIVE_TOLERANCE * math.hypot(xmax - xmin, ymax - ymin)
         for index, cell in enumerate(self.cells):
-            if cell.polygon.contains(target) and not any(
-                    barrier.intersects(target) for barrier in cell.barriers):
-                return index
+            if not cell.polygon.contains(target):
+                continue
+            edges = [cell.polygon.boundary, *cell.barriers]
+            if any(edge.distance(target) <= tolerance for edge in edges):
+                return None
+            return index
         return None
 
 

@@ -99,22 +99,26 @@ class ConstraintPlanes:
             d = self.denominator(points)
             return self.numerator_i(points) / d, self.numerator_j(points) / d
 
-    def inside(self, points, tolerance=0.0):
-        """
-        Return, for points of P, whether 0 <= l_i <= 1 and 0 <= l_j <= 1 (no division).
+    def functions(self):
+        """Return N(l_i), N(l_j), D, N(l_i) - D, N(l_j) - D: the order ``inside_values`` takes."""
+        return (self.numerator_i, self.numerator_j, self.denominator,
+                self.numerator_i_minus_denominator, self.numerator_j_minus_denominator)
 
-        With a ``tolerance`` (a length), a point within that distance of a constraint plane
-        counts as on it: the closed region grown by that much across its borders.
-        """
-        d = self.denominator(points)
-        sign = np.sign(d)
-        return ((d != 0.0)
-                & (sign * self.numerator_i(points) >= -tolerance * _norm(self.numerator_i))
-                & (sign * self.numerator_j(points) >= -tolerance * _norm(self.numerator_j))
-                & (sign * self.numerator_i_minus_denominator(points)
-                   <= tolerance * _norm(self.numerator_i_minus_denominator))
-                & (sign * self.numerator_j_minus_denominator(points)
-                   <= tolerance * _norm(self.numerator_j_minus_denominator)))
+    def inside(self, points):
+        """Return, for points of P, whether 0 <= l_i <= 1 and 0 <= l_j <= 1."""
+        return inside_values(*(f(points) for f in self.functions()))
+
+
+def inside_values(n_i, n_j, d, n_i_minus_d, n_j_minus_d):
+    """
+    Return whether 0 <= l_i = N(l_i)/D <= 1 and 0 <= l_j <= 1, from the five values.
+
+    Written with signs rather than divisions: with D > 0, 0 <= N <= D; with D < 0,
+    D <= N <= 0; D = 0 (parallel wires) is never inside.
+    """
+    sign = np.sign(d)
+    return ((d != 0.0) & (sign * n_i >= 0.0) & (sign * n_j >= 0.0)
+            & (sign * n_i_minus_d <= 0.0) & (sign * n_j_minus_d <= 0.0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -298,10 +302,6 @@ def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
         return WirePair(i, j, PairKind.ANTIPARALLEL, d, e, InterferenceRegion(everywhere=True))
     rays = (Wedge(a_j - p_i, d, d), Wedge(a_i - p_j, -d, -d))
     return WirePair(i, j, PairKind.PARALLEL, d, e, InterferenceRegion(rays))
-
-
-def _norm(function):
-    return float(np.linalg.norm(function.gradient))
 
 
 def _point_on(function):

@@ -1,0 +1,135 @@
+"""Interference lines: the regions cut by Z = z, checked against brute force."""
+
+import math
+
+from brute_force import wedge_distance, wire_distance
+from hypothesis import given, strategies as st
+import numpy as np
+from robots import box_frame_robot, paper_robot, random_robots, rotations
+
+from wire_interference.interference_lines import pair_section
+from wire_interference.robot import WireRobot
+from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.wire_pair import PairKind, wire_pairs
+
+
+def sample_parameters(piece, count=5):
+    """Return parameters spread over a piece (6 long on a ray, around 0 on a whole line)."""
+    if math.isinf(piece.t_min) and math.isinf(piece.t_max):
+        return np.linspace(-3.0, 3.0, count)
+    low = piece.t_min if math.isfinite(piece.t_min) else piece.t_max - 6.0
+    high = piece.t_max if math.isfinite(piece.t_max) else low + 6.0
+    return np.linspace(low, high, count)
+
+
+def tolerance(robot, pair, scale):
+    """
+    Return the accuracy to expect of the interference lines of a pair.
+
+    The lines include the region's border grown by RELATIVE_TOLERANCE x the robot's scale (a
+    section running along a border keeps it); n = d x e loses accuracy for near-parallel d,
+    e, and the line P ∩ {Z = z} does for a nearly horizontal P.
+    """
+    tilt = math.hypot(*pair.plane.normal[:2])
+    return (RELATIVE_TOLERANCE * robot.scale + 1e-9 * scale
+            + 1e-14 * scale / np.sin(pair.angle) + 1e-14 * scale / tilt)
+
+
+@given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0))
+def test_every_point_of_an_interference_line_is_a_crossing(robot, rotation, z):
+    for pair in wire_pairs(robot, rotation):
+        if pair.kind is not PairKind.GENERAL:
+            continue
+        section = pair_section(pair, z, robot.scale)
+        for piece in section.pieces:
+            for t in sample_parameters(piece):
+                position = np.array([*piece.at(t), z])
+                scale = max(1.0, float(np.linalg.norm(position)))
+                distance = wire_distance(robot, rotation, position, pair.i, pair.j)
+                assert distance <= tolerance(robot, pair, scale)
+
+
+@given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0),
+       st.floats(-8.0, 8.0))
+def test_points_of_the_section_line_off_the_pieces_do_not_cross(robot, rotation, z, t):
+    """Along L = P ∩ {Z = z}, brute force finds a crossing exactly on the pieces."""
+    for pair in wire_pairs(robot, rotation):
+        if pair.kind is not PairKind.GENERAL or pair.plane.height is not None:
+            continue
+        normal = pair.plane.normal
+        direction = np.array([normal[1], -normal[0]]) / math.hypot(normal[0], normal[1])
+        section = pair_section(pair, z, robot.scale)
+        origin = (section.pieces[0].point if section.pieces else
+                  (pair.plane.offset - normal[2] * z) * normal[:2]
+                  / (normal[0] ** 2 + normal[1] ** 2))
+        point = origin + t * direction
+        position = np.array([*point, z])
+        scale = max(1.0, float(np.linalg.norm(position)))
+        distance = wire_distance(robot, rotation, position, pair.i, pair.j)
+        on_piece = any(piece.t_min - 1e-7 <= float((point - piece.point) @ piece.direction)
+                       <= piece.t_max + 1e-7 for piece in section.pieces)
+        if distance > 1e-6 * scale:
+            assert not on_piece
+        if distance <= 1e-12 * scale and not section.points:
+            assert on_piece
+
+
+def test_the_papers_eq2_case_gives_a_two_dimensional_section():
+    robot = paper_robot()
+    pairs = {(p.i, p.j): p for p in wire_pairs(robot, np.eye(3))}
+    in_plane = pair_section(pairs[(0, 1)], 1.5, robot.scale)
+    assert len(in_plane.regions) == 2 and not in_plane.pieces
+    for wedge, expected in zip(in_plane.regions, pairs[(0, 1)].region.wedges):
+        np.testing.assert_allclose(wedge.apex, expected.apex[:2])
+    rng = np.random.default_rng(3)
+    for wedge in in_plane.regions:
+        for a, b in rng.uniform(0.0, 2.0, (10, 2)):
+            point = wedge.apex + a * wedge.first + b * wedge.second
+            position = np.array([*point, 1.5])
+            assert wire_distance(robot, np.eye(3), position, 0, 1) <= 1e-12
+    assert pair_section(pairs[(0, 1)], 1.4, robot.scale).empty
+
+
+def test_a_section_along_a_border_of_the_region_keeps_that_border():
+    """At identity and Z = 1.5, the section runs along an edge of a wedge of pair 1-4."""
+    robot = paper_robot()
+    pair = next(p for p in wire_pairs(robot, np.eye(3)) if (p.i, p.j) == (0, 3))
+    section = pair_section(pair, 1.5, robot.scale)
+    assert len(section.pieces) == 1
+    piece = section.pieces[0]
+    assert math.isinf(piece.t_min) != math.isinf(piece.t_max)
+    for t in sample_parameters(piece):
+        position = np.array([*piece.at(t), 1.5])
+        assert wire_distance(robot, np.eye(3), position, 0, 3) <= 1e-12
+
+
+def test_a_section_through_the_apex_only_gives_an_isolated_point():
+    anchors = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 1.0], [3.0, 3.0, 3.0]])
+    attachments = np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.5], [0.2, 0.2, 0.2]])
+    robot = WireRobot(anchors, attachments, 0.0, 9.0)
+    pair = wire_pairs(robot, np.eye(3))[0]
+    section = pair_section(pair, 1.0, robot.scale)
+    assert not section.pieces
+    assert len(section.points) == 1
+    np.testing.assert_allclose(section.points[0], [1.0, 0.0], atol=1e-12)
+    assert wire_distance(robot, np.eye(3), np.array([1.0, 0.0, 1.0]), 0, 1) <= 1e-12
+    for wedge in pair.region.wedges:
+        assert wedge_distance(np.array([1.0, 0.0, 1.0]), wedge.apex, wedge.first,
+                              wedge.second) <= 1e-12 or wedge.apex[2] < 0.0
+
+
+def test_parallel_pairs_cross_a_section_at_points_and_antiparallel_ones_everywhere():
+    """The rays of vertical parallel pairs start beyond the frame, at |Z| = 1.35."""
+    robot = box_frame_robot()
+    sections = [pair_section(p, 1.5, robot.scale) for p in wire_pairs(robot, np.eye(3))
+                if p.kind is PairKind.PARALLEL]
+    vertical = [s for s in sections if s.points]
+    assert len(vertical) == 4 and all(not s.pieces for s in vertical)
+    for section in vertical:
+        for point in section.points:
+            position = np.array([*point, 1.5])
+            assert wire_distance(robot, np.eye(3), position, section.i, section.j) <= 1e-12
+    crossed = box_frame_robot(crossed=True)
+    everywhere = [pair_section(p, 0.3, crossed.scale) for p in wire_pairs(crossed, np.eye(3))
+                  if p.kind is PairKind.ANTIPARALLEL]
+    assert len(everywhere) == 4 and all(s.everywhere for s in everywhere)
