@@ -1,0 +1,107 @@
+"""``wire-interference section``: JSON document, figure, exit codes."""
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+from robots import PAPER_FILE
+
+from wire_interference.cli import main
+
+VENV_BIN = pathlib.Path(sys.executable).parent
+FIG1 = ['section', '--params-file', str(PAPER_FILE), '--z', '0', '--euler', '70', '30', '0']
+
+
+def run_json(capsys, *extra):
+    assert main(FIG1 + ['--json', '-', *extra]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_section_json_document(capsys):
+    document = run_json(capsys, '--point', '0', '0', '--point', '9', '9')
+    assert document['frame_id'] == 'world' and document['z'] == 0.0
+    assert document['euler_zxz_degrees'] == [70.0, 30.0, 0.0]
+    assert len(document['quaternion']) == 4
+    xmin, xmax, ymin, ymax = document['extent']
+    assert xmin < xmax and ymin < ymax
+    assert document['wire_names'] == ['1', '2', '3', '4', '5', '6']
+    assert len(document['workspace']) == 1 and document['workspace_holes'] == [[]]
+    assert document['workspace'][0][0] == document['workspace'][0][-1]
+    entries = document['interference_lines']
+    assert [entry['wires'] for entry in entries] == [
+        [i, j] for i in range(6) for j in range(i + 1, 6)]
+    drawn = {entry['name'] for entry in entries if entry['segments']}
+    assert drawn == {'1-3', '3-5', '5-6'}
+    for entry in entries:
+        assert entry['kind'] == 'general' and entry['everywhere'] is False
+        assert len(entry['segments']) == len(entry['segment_is_ray'])
+        for (x0, y0), (x1, y1) in entry['segments']:
+            for x, y in ((x0, y0), (x1, y1)):
+                assert xmin - 1e-9 <= x <= xmax + 1e-9 and ymin - 1e-9 <= y <= ymax + 1e-9
+        for exact in entry['exact']:
+            assert exact['t_min'] is None or exact['t_max'] is None or \
+                exact['t_min'] <= exact['t_max']
+    assert len(document['cells']) == 1 and len(document['cells'][0]['barriers']) == 4
+    assert document['located'] == [{'point': [0.0, 0.0], 'cell': 0},
+                                   {'point': [9.0, 9.0], 'cell': None}]
+
+
+def test_section_writes_json_and_figure_files(tmp_path, capsys):
+    out, png, svg = tmp_path / 'fig1.json', tmp_path / 'fig1.png', tmp_path / 'fig1.svg'
+    assert main(FIG1 + ['--json', str(out), '--figure', str(png)]) == 0
+    assert 'interference lines in the extent: 1-3, 3-5, 5-6' in capsys.readouterr().out
+    assert json.loads(out.read_text())['z'] == 0.0
+    assert png.read_bytes().startswith(b'\x89PNG')
+    assert main(FIG1 + ['--figure', str(svg)]) == 0
+    assert b'<svg' in svg.read_bytes()[:500]
+
+
+def test_quaternion_and_extent_options(capsys):
+    argv = ['section', '--params-file', str(PAPER_FILE), '--z', '1.5', '--quaternion', '0',
+            '0', '0', '1', '--extent', '-1', '1', '-2', '2', '--json', '-']
+    assert main(argv) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document['extent'] == [-1.0, 1.0, -2.0, 2.0]
+    regions = [entry for entry in document['interference_lines'] if entry['regions']]
+    assert {entry['name'] for entry in regions} == {'1-2', '1-3', '2-3'}
+    for entry in regions:
+        for region in entry['regions']:
+            for x, y in region['polygon']:
+                assert -1 - 1e-9 <= x <= 1 + 1e-9 and -2 - 1e-9 <= y <= 2 + 1e-9
+
+
+@pytest.mark.parametrize('extra, message', [
+    (['--z', 'nan'], '--z: nan is not finite'),
+    (['--extent', '1', '0', '0', '1'], '--extent: needs XMIN < XMAX'),
+    (['--figure', 'out.jpg'], '--figure: out.jpg does not end in .png or .svg'),
+    (['--arc-segments', '3'], '--arc-segments: 3 is below 8'),
+])
+def test_bad_arguments_exit_2_with_the_reason(capsys, extra, message):
+    with pytest.raises(SystemExit) as raised:
+        main(FIG1 + extra)
+    assert raised.value.code == 2
+    error = capsys.readouterr().err
+    assert message in error and 'Traceback' not in error
+
+
+def test_bad_robot_files_exit_2_with_the_parameter_named(tmp_path, capsys):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(PAPER_FILE.read_text().replace('min_wire_length: 1.0',
+                                                   'min_wire_length: 9.0'))
+    with pytest.raises(SystemExit) as raised:
+        main(['section', '--params-file', str(path), '--z', '0', '--euler', '0', '0', '0'])
+    assert raised.value.code == 2
+    assert "min_wire_length: 9 for wire '1' exceeds max_wire_length 5" in \
+        capsys.readouterr().err
+
+
+def test_the_installed_console_script_reports_errors_without_traceback(tmp_path):
+    script = VENV_BIN / 'wire-interference'
+    assert script.exists(), 'run the tests with `make test`, which installs the package'
+    result = subprocess.run([str(script), 'section', '--params-file', str(tmp_path / 'no.yaml'),
+                             '--z', '0', '--euler', '0', '0', '0'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert '--params-file: cannot read' in result.stderr and 'Traceback' not in result.stderr

@@ -1,0 +1,106 @@
+"""The parameter contract: validation of robot descriptions and reading of parameter files."""
+
+import copy
+import math
+
+import pytest
+from robots import PAPER_FILE
+
+from wire_interference.errors import InputError
+from wire_interference.parameters import load_parameter_file, robot_from_parameters
+
+
+def paper_parameters():
+    return load_parameter_file(PAPER_FILE, 'wire_interference')
+
+
+def with_changes(**changes):
+    values = copy.deepcopy(paper_parameters())
+    for name, value in changes.items():
+        if value is None:
+            values.pop(name, None)
+        else:
+            values[name] = value
+    return values
+
+
+def test_the_paper_robot_file_is_valid():
+    robot = robot_from_parameters(paper_parameters())
+    assert robot.wire_count == 6 and robot.frame_id == 'world'
+    assert robot.anchors[0].tolist() == [0.0, 2.0, 1.5]
+    assert robot.min_lengths.tolist() == [1.0] * 6 and robot.max_lengths.tolist() == [5.0] * 6
+    assert robot.wire_names == ('1', '2', '3', '4', '5', '6')
+
+
+A = paper_parameters()['anchors']
+B = paper_parameters()['attachments']
+
+
+@pytest.mark.parametrize('changes, parameter, problem', [
+    ({'anchors': A[:-1]}, 'anchors', 'not a multiple of 3'),
+    ({'attachments': B[:-3]}, 'attachments', '5 attachment points for 6 anchors'),
+    ({'anchors': A[:3], 'attachments': B[:3]}, 'anchors', 'at least 2'),
+    ({'anchors': [math.nan] + A[1:]}, 'anchors', 'A_1 x is nan'),
+    ({'attachments': B[:4] + [math.inf] + B[5:]}, 'attachments', 'B_2 y is inf'),
+    ({'anchors': A[:3] + A[:3] + A[6:]}, 'anchors', 'A_1 and A_2 coincide'),
+    ({'attachments': B[:15] + B[:3]}, 'attachments', 'B_1 and B_6 coincide'),
+    ({'min_wire_length': 6.0}, 'min_wire_length', 'exceeds max_wire_length'),
+    ({'min_wire_length': -1.0}, 'min_wire_length', 'finite value >= 0'),
+    ({'max_wire_length': [5.0, 5.0]}, 'max_wire_length', '2 values for 6 wires'),
+    ({'max_wire_length': [5.0] * 5 + [0.5]}, 'min_wire_length', "wire '6' exceeds"),
+    ({'max_wire_length': math.nan}, 'max_wire_length', 'not finite'),
+    ({'wire_diameter': -0.01}, 'wire_diameter', 'below 0'),
+    ({'wire_names': ['a', 'b']}, 'wire_names', '2 names for 6 wires'),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', 'a']}, 'wire_names', "'a' is used twice"),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', ' ']}, 'wire_names', 'non-empty'),
+    ({'frame_id': ''}, 'frame_id', 'non-empty'),
+    ({'anchors': None}, 'anchors', 'required parameter is not set'),
+    ({'max_wire_length': None}, 'max_wire_length', 'required'),
+    ({'min_wire_length': 1}, 'min_wire_length', 'write 1.0'),
+    ({'anchors': [0, 2, 1] + A[3:]}, 'anchors', 'write 1.0, not 1'),
+    ({'anchors': 'everywhere'}, 'anchors', 'expected a list of doubles'),
+    ({'wire_diameter': True}, 'wire_diameter', 'expected a double, got a bool'),
+    ({'wire_names': [1, 2, 3, 4, 5, 6]}, 'wire_names', 'list of strings'),
+])
+def test_invalid_descriptions_name_the_parameter_and_the_problem(changes, parameter, problem):
+    with pytest.raises(InputError) as raised:
+        robot_from_parameters(with_changes(**changes))
+    assert raised.value.parameter == parameter
+    assert problem in raised.value.problem
+    assert str(raised.value).startswith(f'{parameter}: ')
+
+
+def test_per_wire_lengths_are_accepted():
+    robot = robot_from_parameters(with_changes(min_wire_length=[0.5, 1.0, 1.0, 1.0, 1.0, 1.5]))
+    assert robot.min_lengths.tolist() == [0.5, 1.0, 1.0, 1.0, 1.0, 1.5]
+
+
+def test_parameter_file_sections_apply_by_precedence(tmp_path):
+    path = tmp_path / 'robot.yaml'
+    path.write_text(
+        '/**:\n  ros__parameters:\n    frame_id: base\n    wire_diameter: 0.001\n'
+        'monitor:\n  ros__parameters:\n    frame_id: cell\n    limits:\n      low: 1.0\n'
+        '/other:\n  ros__parameters:\n    frame_id: other\n')
+    assert load_parameter_file(path, 'monitor') == {
+        'frame_id': 'cell', 'wire_diameter': 0.001, 'limits.low': 1.0}
+    assert load_parameter_file(path, 'other')['frame_id'] == 'other'
+    assert load_parameter_file(path, 'third')['frame_id'] == 'base'
+
+
+@pytest.mark.parametrize('text, problem', [
+    ('monitor:\n  ros__parameters:\n    a: 1.0\n', "no section for node 'wire_interference'"),
+    ('[1, 2]\n', 'not a mapping of node names'),
+    ('/**:\n  parameters: {}\n', 'no ros__parameters mapping'),
+    ('/**: {ros__parameters: [1\n', 'not valid YAML'),
+])
+def test_unusable_parameter_files_are_reported(tmp_path, text, problem):
+    path = tmp_path / 'robot.yaml'
+    path.write_text(text)
+    with pytest.raises(InputError) as raised:
+        load_parameter_file(path, 'wire_interference')
+    assert raised.value.parameter == '--params-file' and problem in raised.value.problem
+
+
+def test_a_missing_parameter_file_is_reported(tmp_path):
+    with pytest.raises(InputError, match='cannot read'):
+        load_parameter_file(tmp_path / 'absent.yaml', 'wire_interference')
