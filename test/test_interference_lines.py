@@ -3,11 +3,11 @@
 import math
 
 from brute_force import wedge_distance, wire_distance
-from hypothesis import given, strategies as st
+from hypothesis import assume, given, strategies as st
 import numpy as np
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 
-from wire_interference.interference_lines import pair_section
+from wire_interference.interference_lines import pair_section, ROUNDING
 from wire_interference.robot import WireRobot
 from wire_interference.tolerance import RELATIVE_TOLERANCE
 from wire_interference.wire_pair import PairKind, wire_pairs
@@ -26,13 +26,16 @@ def tolerance(robot, pair, scale):
     """
     Return the accuracy to expect of the interference lines of a pair.
 
-    The lines include the region's border grown by RELATIVE_TOLERANCE x the robot's scale (a
+    The lines include the region's border within RELATIVE_TOLERANCE x the robot's scale (a
     section running along a border keeps it); n = d x e loses accuracy for near-parallel d,
-    e, and the line P ∩ {Z = z} does for a nearly horizontal P.
+    e; and the crossing of Z = z with a nearly level wedge edge is ill-conditioned by the
+    inverse of the edge's slope.
     """
-    tilt = math.hypot(*pair.plane.normal[:2])
+    slopes = [abs(w[2]) / np.linalg.norm(w) for wedge in pair.region.wedges
+              for w in (wedge.first, wedge.second)]
+    slope = min([s for s in slopes if s > ROUNDING] or [1.0])
     return (RELATIVE_TOLERANCE * robot.scale + 1e-9 * scale
-            + 1e-14 * scale / np.sin(pair.angle) + 1e-14 * scale / tilt)
+            + 1e-14 * scale / np.sin(pair.angle) + 1e-15 * scale / slope)
 
 
 @given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0))
@@ -49,29 +52,42 @@ def test_every_point_of_an_interference_line_is_a_crossing(robot, rotation, z):
                 assert distance <= tolerance(robot, pair, scale)
 
 
-@given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0),
-       st.floats(-8.0, 8.0))
-def test_points_of_the_section_line_off_the_pieces_do_not_cross(robot, rotation, z, t):
-    """Along L = P ∩ {Z = z}, brute force finds a crossing exactly on the pieces."""
+def distance_to_section(section, point):
+    """Return the 2-D distance from a point to the pieces and points of a PairSection."""
+    distances = [float(np.linalg.norm(point - p)) for p in section.points]
+    for piece in section.pieces:
+        t = float((point - piece.point) @ piece.direction)
+        distances.append(float(np.linalg.norm(point - piece.at(min(max(
+            t, piece.t_min), piece.t_max)))))
+    for wedge in section.regions:
+        distances.append(wedge_distance(np.array([*point, 0.0]), np.array([*wedge.apex, 0.0]),
+                                        np.array([*wedge.first, 0.0]),
+                                        np.array([*wedge.second, 0.0])))
+    return min(distances, default=math.inf)
+
+
+@given(random_robots(max_wires=10), rotations(), st.floats(0.0, 1.0), st.floats(0.0, 1.0))
+def test_positions_where_the_wires_meet_lie_on_the_lines_of_their_height(robot, rotation, s,
+                                                                         t):
+    """C built from eq. (1) with l_j = s, l_i = t in [0, 1] is on the section at its height."""
+    assume(abs(t - s) > 0.05)
+    rotated = robot.attachments @ rotation.T
     for pair in wire_pairs(robot, rotation):
-        if pair.kind is not PairKind.GENERAL or pair.plane.height is not None:
+        if pair.kind is not PairKind.GENERAL:
             continue
-        normal = pair.plane.normal
-        direction = np.array([normal[1], -normal[0]]) / math.hypot(normal[0], normal[1])
-        section = pair_section(pair, z, robot.scale)
-        origin = (section.pieces[0].point if section.pieces else
-                  (pair.plane.offset - normal[2] * z) * normal[:2]
-                  / (normal[0] ** 2 + normal[1] ** 2))
-        point = origin + t * direction
-        position = np.array([*point, z])
+        position = (robot.anchors[pair.i] - rotated[pair.i]
+                    + ((1 - s) * pair.d + s * pair.e) / (t - s))
         scale = max(1.0, float(np.linalg.norm(position)))
-        distance = wire_distance(robot, rotation, position, pair.i, pair.j)
-        on_piece = any(piece.t_min - 1e-7 <= float((point - piece.point) @ piece.direction)
-                       <= piece.t_max + 1e-7 for piece in section.pieces)
-        if distance > 1e-6 * scale:
-            assert not on_piece
-        if distance <= 1e-12 * scale and not section.points:
-            assert on_piece
+        height = position[2]
+        if pair.plane.height is not None:
+            # P within RELATIVE_TOLERANCE of horizontal is taken as horizontal: the region
+            # then lies at P's height, within that tolerance times the distance.
+            assert abs(height - pair.plane.height) <= 2 * RELATIVE_TOLERANCE * (
+                robot.scale + scale)
+            height = pair.plane.height
+        section = pair_section(pair, height, robot.scale)
+        allowed = 1e3 * tolerance(robot, pair, scale)
+        assert distance_to_section(section, position[:2]) <= allowed
 
 
 def test_the_papers_eq2_case_gives_a_two_dimensional_section():

@@ -1,11 +1,14 @@
 """
 Interference lines (§3.2): the interference region of a pair cut by a horizontal plane Z = z.
 
-For a GENERAL pair the line L = P ∩ {Z = z} is cut by the separating planes into intervals,
-and an interval belongs to the region when an interior point satisfies 0 <= l_i, l_j <= 1:
-the one-dimensional form of the §3.2 algorithm ("a similar algorithm may be derived"). The
-result is exact: segments, rays or whole lines, never truncated. In the paper's eq. (2) case
-where P is the plane Z = z itself, the section is the two-dimensional region.
+The region (two wedges, or two rays for a parallel pair, from ``wire_pair``) is cut in the
+coordinates of each wedge, ``C = apex + a u + b v`` with a, b >= 0: the plane is the line
+``a u_z + b v_z = z - apex_z`` of the (a, b) quadrant, whose part in the quadrant is a
+segment, a ray, a point or nothing. The result is exact (segments and rays, never truncated)
+and stays well conditioned for near-parallel pairs, whose wedges are thin. A region lying in
+a horizontal plane (the paper's eq. (2) case) is a two-dimensional section at that height; a
+plane along a border of the region (at the anchors' height, say) keeps that border; a plane
+through an apex only gives an isolated point.
 """
 
 from dataclasses import dataclass
@@ -14,7 +17,10 @@ import math
 import numpy as np
 
 from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import inside_values, PairKind
+from wire_interference.wire_pair import PairKind
+
+#: Relative size below which the vertical component of a wedge edge is rounding noise.
+ROUNDING = 1e-13
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,93 +74,66 @@ def pair_section(pair, z, scale):
     """Return the PairSection of a WirePair at height z (``scale``: the robot's size)."""
     if pair.kind is PairKind.ANTIPARALLEL:
         return PairSection(pair.i, pair.j, pair.kind, everywhere=True)
-    if pair.kind is PairKind.PARALLEL:
-        return _parallel_section(pair, z, scale)
-    plane = pair.plane
-    if plane.height is not None:
-        if abs(plane.height - z) > RELATIVE_TOLERANCE * scale:
-            return PairSection(pair.i, pair.j, pair.kind)
-        regions = tuple(PlanarWedge(w.apex[:2], w.first[:2], w.second[:2])
-                        for w in pair.region.wedges)
-        return PairSection(pair.i, pair.j, pair.kind, regions=regions)
-    pieces, points = _cut_line(pair, z, RELATIVE_TOLERANCE * scale)
-    return PairSection(pair.i, pair.j, pair.kind, pieces=pieces, points=points)
+    if pair.kind is PairKind.GENERAL:
+        level = pair.plane.height is not None
+    else:
+        level = abs(pair.d[2]) <= RELATIVE_TOLERANCE * np.linalg.norm(pair.d)
+    pieces, points, regions = [], [], []
+    for wedge in pair.region.wedges:
+        kind, value = wedge_section(wedge, z, RELATIVE_TOLERANCE * scale, level)
+        {'piece': pieces, 'point': points, 'region': regions}.get(kind, []).append(value)
+    return PairSection(pair.i, pair.j, pair.kind, tuple(pieces), tuple(points), tuple(regions))
 
 
-def _cut_line(pair, z, tolerance):
+def wedge_section(wedge, z, tolerance, level):
     """
-    Cut L = P ∩ {Z = z} by the constraint planes and keep the intervals inside the region.
+    Return the section of a closed wedge by Z = z as (kind, value).
 
-    Each of the five functions of ``ConstraintPlanes.inside`` is affine along L. One that
-    vanishes on the whole of L within ``tolerance`` (the section runs along a border of the
-    region, as at the anchors' height) is set to zero, so the closed region keeps that border.
-    Roots closer than ``tolerance`` are one cut point, where all their functions are zero. A
-    cut point inside the region between two intervals outside it (L touches a wedge at its
-    apex only) is an isolated point.
+    kind is 'piece' (a LinePiece), 'point' (x, y), 'region' (a PlanarWedge) or None.
+    ``level`` tells that the wedge lies in a horizontal plane (eq. (2)); it is then the
+    section if within ``tolerance`` of Z = z. Otherwise the cut is exact; an edge whose slope
+    is below ROUNDING is level (its slope is rounding noise, as from a rotation matrix), and a
+    plane within ``tolerance`` of touching the wedge (at its apex, or along an edge) counts as
+    touching it, so that a border is never lost to rounding.
     """
-    normal, offset = pair.plane.normal, pair.plane.offset
-    horizontal = math.hypot(normal[0], normal[1])
-    direction = np.array([normal[1], -normal[0], 0.0]) / horizontal
-    point = np.array([*((offset - normal[2] * z) * normal[:2] / horizontal ** 2), z])
-    functions = pair.constraint_planes.functions()
-    values = np.array([float(f(point)) for f in functions])
-    slopes = np.array([float(f.gradient @ direction) for f in functions])
-    sizes = np.array([float(np.linalg.norm(f.gradient)) for f in functions])
-    along = np.abs(slopes) <= RELATIVE_TOLERANCE * sizes
-    values[along & (np.abs(values) <= tolerance * sizes)] = 0.0
-    slopes[along] = 0.0
-    cuts = _cuts(values, slopes, tolerance)
-
-    def inside(t, zero=()):
-        at = values + t * slopes
-        at[list(zero)] = 0.0
-        return bool(inside_values(*at))
-
-    stops = [(-math.inf, ())] + cuts + [(math.inf, ())]
-    member = [inside(_interior(t0, t1)) for (t0, _), (t1, _) in zip(stops, stops[1:])]
-    pieces, points = [], []
-    for k, ((t0, zero), (t1, _)) in enumerate(zip(stops, stops[1:])):
-        if member[k] and pieces and pieces[-1][1] == t0:
-            pieces[-1][1] = t1
-        elif member[k]:
-            pieces.append([t0, t1])
-        elif k > 0 and not member[k - 1] and inside(t0, zero):
-            points.append((point + t0 * direction)[:2])
-    return (tuple(LinePiece(point[:2], direction[:2], t0, t1) for t0, t1 in pieces),
-            tuple(points))
-
-
-def _cuts(values, slopes, tolerance):
-    """Return the sorted cut points (t, indices of the functions vanishing there)."""
-    roots = sorted((-values[k] / slopes[k], k) for k in range(len(values)) if slopes[k])
-    cuts = []
-    for t, k in roots:
-        if cuts and t - cuts[-1][0] <= tolerance:
-            cuts[-1][1].append(k)
-        else:
-            cuts.append((t, [k]))
-    return [(t, tuple(indices)) for t, indices in cuts]
+    u, v = wedge.first, wedge.second
+    height = z - wedge.apex[2]
+    if level:
+        if abs(height) > tolerance:
+            return None, None
+        if np.linalg.norm(np.cross(u, v)) <= RELATIVE_TOLERANCE * np.linalg.norm(
+                u) * np.linalg.norm(v):
+            return 'piece', _ray(wedge.apex, u)
+        return 'region', PlanarWedge(wedge.apex[:2], u[:2], v[:2])
+    p, q = (0.0 if abs(w[2]) <= ROUNDING * np.linalg.norm(w) else w[2] for w in (u, v))
+    if q == 0.0:
+        p, q, u, v = q, p, v, u
+    # Now q != 0: on the section b = (height - a p) / q, with a, b >= 0.
+    if p == 0.0:
+        b = height / q
+        if b < 0.0 and -b * np.linalg.norm(v) > tolerance:
+            return None, None
+        return 'piece', _ray(wedge.apex + max(b, 0.0) * v, u)
+    if p * q > 0.0:
+        if height / q < 0.0:
+            return ('point', wedge.apex[:2].copy()) if abs(height) <= tolerance else (None, None)
+        start, end = wedge.apex + (height / q) * v, wedge.apex + (height / p) * u
+        if np.linalg.norm(end[:2] - start[:2]) <= tolerance:
+            return 'point', start[:2].copy()
+        return 'piece', _segment(start, end)
+    # Opposite slopes: a ray from the edge the plane crosses, along u - (p / q) v.
+    origin = wedge.apex + (height / q) * v if height / q >= 0.0 else wedge.apex + (
+        height / p) * u
+    return 'piece', _ray(origin, u - (p / q) * v)
 
 
-def _interior(t0, t1):
-    if math.isinf(t0) and math.isinf(t1):
-        return 0.0
-    if math.isinf(t0):
-        return t1 - 1.0
-    if math.isinf(t1):
-        return t0 + 1.0
-    return 0.5 * (t0 + t1)
+def _ray(origin, direction):
+    planar = np.asarray(direction[:2], dtype=float)
+    length = float(np.linalg.norm(planar))
+    return LinePiece(np.asarray(origin[:2], dtype=float), planar / length, 0.0, math.inf)
 
 
-def _parallel_section(pair, z, scale):
-    points, pieces = [], []
-    for ray in pair.region.wedges:
-        direction = ray.first
-        if abs(direction[2]) > RELATIVE_TOLERANCE * np.linalg.norm(direction):
-            t = (z - ray.apex[2]) / direction[2]
-            if t >= 0.0:
-                points.append((ray.apex + t * direction)[:2])
-        elif abs(ray.apex[2] - z) <= RELATIVE_TOLERANCE * scale:
-            planar = direction[:2] / np.linalg.norm(direction[:2])
-            pieces.append(LinePiece(ray.apex[:2], planar, 0.0, math.inf))
-    return PairSection(pair.i, pair.j, pair.kind, tuple(pieces), tuple(points))
+def _segment(start, end):
+    planar = end[:2] - start[:2]
+    length = float(np.linalg.norm(planar))
+    return LinePiece(start[:2].copy(), planar / length, 0.0, length)
