@@ -10,9 +10,11 @@ accepted by the other. Types follow ROS 2: a double parameter does not accept an
 
 from dataclasses import dataclass
 import math
+import re
 
 from wire_interference.errors import InputError
-from wire_interference.robot import WireRobot
+from wire_interference.polyhedron import box_polyhedron, make_polyhedron
+from wire_interference.robot import Obstacle, WireRobot
 import yaml
 
 #: Kinds of parameter values, named after their ROS 2 types. ``double_or_double_array`` is a
@@ -47,9 +49,35 @@ GEOMETRY_PARAMETERS = (
                   'Largest wire length: one value, or one per wire.'),
     ParameterSpec('wire_diameter', 'double',
                   "Wire diameter; 0 is the paper's line model.", 0.0, minimum=0.0),
+    ParameterSpec('platform_vertices', 'double_array',
+                  'End-effector vertices in the platform frame, 3m values; with '
+                  'platform_facets, optional.'),
+    ParameterSpec('platform_facets', 'integer_array',
+                  'End-effector facets: vertex indices counter-clockwise seen from outside, '
+                  'each facet ended by -1.'),
+    ParameterSpec('obstacle_names', 'string_array',
+                  'Names of fixed obstacles; each is described by obstacles.<name>.box or by '
+                  'obstacles.<name>.vertices and obstacles.<name>.facets.'),
 )
 
 GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
+
+#: Pattern of an obstacle name: it becomes part of parameter names.
+OBSTACLE_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*')
+
+
+def obstacle_parameters(name):
+    """Return the ParameterSpecs that describe obstacle ``name``."""
+    prefix = f'obstacles.{name}'
+    return (
+        ParameterSpec(f'{prefix}.box', 'double_array',
+                      f'Obstacle {name!r} as an axis-aligned box in frame_id: '
+                      'xmin, ymin, zmin, xmax, ymax, zmax.'),
+        ParameterSpec(f'{prefix}.vertices', 'double_array',
+                      f'Obstacle {name!r} vertices in frame_id, 3m values.'),
+        ParameterSpec(f'{prefix}.facets', 'integer_array',
+                      f'Obstacle {name!r} facets, as for platform_facets.'),
+    )
 
 
 def check_kind(spec, value):
@@ -90,19 +118,10 @@ def robot_from_parameters(values):
     ``min_wire_length`` and ``max_wire_length`` are required. Raises InputError naming the
     parameter and the problem.
     """
-    checked = {}
-    for spec in GEOMETRY_PARAMETERS:
-        value = values.get(spec.name)
-        if value is None:
-            value = spec.default
-        if value is None:
-            if spec.name in ('anchors', 'attachments', 'min_wire_length', 'max_wire_length'):
-                raise InputError(spec.name, 'required parameter is not set')
-            checked[spec.name] = None
-            continue
-        checked[spec.name] = check_kind(spec, value)
-        if spec.minimum is not None and checked[spec.name] < spec.minimum:
-            raise InputError(spec.name, f'{checked[spec.name]:g} is below {spec.minimum:g}')
+    checked = {spec.name: _checked(spec, values) for spec in GEOMETRY_PARAMETERS}
+    for name in ('anchors', 'attachments', 'min_wire_length', 'max_wire_length'):
+        if checked[name] is None:
+            raise InputError(name, 'required parameter is not set')
     return WireRobot(
         anchors=checked['anchors'],
         attachments=checked['attachments'],
@@ -111,7 +130,57 @@ def robot_from_parameters(values):
         wire_names=checked['wire_names'],
         wire_diameter=checked['wire_diameter'],
         frame_id=checked['frame_id'],
+        platform=_platform(checked['platform_vertices'], checked['platform_facets']),
+        obstacles=_obstacles(checked['obstacle_names'] or [], values),
     )
+
+
+def _checked(spec, values):
+    """Return a parameter's value checked against its spec, its default when unset."""
+    value = values.get(spec.name)
+    if value is None:
+        value = spec.default
+    if value is None:
+        return None
+    value = check_kind(spec, value)
+    if spec.minimum is not None and value < spec.minimum:
+        raise InputError(spec.name, f'{value:g} is below {spec.minimum:g}')
+    return value
+
+
+def _platform(vertices, facets):
+    if vertices is None and facets is None:
+        return None
+    if vertices is None or facets is None:
+        missing = 'platform_vertices' if vertices is None else 'platform_facets'
+        raise InputError(missing, 'platform_vertices and platform_facets go together')
+    return make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
+
+
+def _obstacles(names, values):
+    obstacles = []
+    for name in names:
+        if not OBSTACLE_NAME.fullmatch(name):
+            raise InputError('obstacle_names', f'{name!r} is not a letter followed by letters, '
+                                               'digits or _')
+        if names.count(name) > 1:
+            raise InputError('obstacle_names', f'{name!r} is used twice')
+        box, vertices, facets = (_checked(spec, values) for spec in obstacle_parameters(name))
+        prefix = f'obstacles.{name}'
+        if box is not None and (vertices is not None or facets is not None):
+            raise InputError(f'{prefix}.box', 'give a box or vertices and facets, not both')
+        if box is not None:
+            if len(box) != 6:
+                raise InputError(f'{prefix}.box', f'{len(box)} values, expected 6 '
+                                                  '(xmin, ymin, zmin, xmax, ymax, zmax)')
+            body = box_polyhedron(box[:3], box[3:], f'{prefix}.box')
+        elif vertices is None or facets is None:
+            raise InputError(f'{prefix}.box', f'obstacle {name!r} has neither a box nor '
+                                              'vertices and facets')
+        else:
+            body = make_polyhedron(vertices, facets, f'{prefix}.vertices', f'{prefix}.facets')
+        obstacles.append(Obstacle(name, body))
+    return tuple(obstacles)
 
 
 def load_parameter_file(path, node_name):

@@ -3,7 +3,8 @@ The robot model of the paper (§2): anchors A_i on the base, attachments B_i on 
 
 Lengths are in the units of the frame (metres for ROS). Wire i runs from A_i (base frame) to
 ``B_i = C + R b_i``, where C is the reference point of the platform and ``b_i`` the
-attachment point in the platform frame.
+attachment point in the platform frame. Optionally the end-effector is a closed polyhedron
+(§4, platform frame) and fixed obstacles are polyhedra in the base frame.
 """
 
 from dataclasses import dataclass, field
@@ -11,8 +12,17 @@ import itertools
 
 import numpy as np
 
+from wire_interference.body_interference import surface_distances
 from wire_interference.errors import InputError
 from wire_interference.tolerance import RELATIVE_TOLERANCE
+
+
+@dataclass(frozen=True, eq=False)
+class Obstacle:
+    """A fixed obstacle: a name and a closed Polyhedron in the base frame."""
+
+    name: str
+    body: object
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,6 +41,8 @@ class WireRobot:
     wire_names: tuple = None
     wire_diameter: float = 0.0
     frame_id: str = 'world'
+    platform: object = None
+    obstacles: tuple = ()
     pairs: tuple = field(init=False)
 
     def __post_init__(self):
@@ -61,6 +73,13 @@ class WireRobot:
             raise InputError('wire_diameter', f'{diameter:g} is not a finite value >= 0')
         if not isinstance(self.frame_id, str) or not self.frame_id:
             raise InputError('frame_id', 'must be a non-empty string')
+        if self.platform is not None:
+            _reject_inside(self.platform, attachments, 'attachments', 'B', 'the end-effector',
+                           'attach the wire where it leaves the body')
+        for obstacle in self.obstacles:
+            _reject_inside(obstacle.body, anchors, 'anchors', 'A', f'obstacle {obstacle.name!r}',
+                           'an anchor may lie on an obstacle, not in it')
+        object.__setattr__(self, 'obstacles', tuple(self.obstacles))
         for name, value in (('anchors', anchors), ('attachments', attachments),
                             ('min_lengths', min_lengths), ('max_lengths', max_lengths)):
             value.setflags(write=False)
@@ -113,6 +132,14 @@ def _reject_coincident(points, parameter, letter, scale):
     for i, j in itertools.combinations(range(len(points)), 2):
         if np.linalg.norm(points[i] - points[j]) <= tolerance:
             raise InputError(parameter, f'{letter}_{i + 1} and {letter}_{j + 1} coincide')
+
+
+def _reject_inside(body, points, parameter, letter, what, advice):
+    inside = body.winding_numbers(points) > 0.5
+    depth = surface_distances(body, points)
+    for k in np.flatnonzero(inside & (depth > body.tolerance)):
+        raise InputError(parameter, f'{letter}_{k + 1} lies inside {what} ({depth[k]:.3g} from '
+                                    f'its surface): {advice}')
 
 
 def _wire_names(names, n):

@@ -1,0 +1,77 @@
+"""Test bodies: prisms over convex and non-convex polygons, and a brute-force contact test."""
+
+import numpy as np
+
+from wire_interference.polyhedron import make_polyhedron
+
+#: Polygons (counter-clockwise) and their decomposition into axis-aligned rectangles.
+SHAPES = {
+    'square': ([(0, 0), (2, 0), (2, 2), (0, 2)], [((0, 0), (2, 2))]),
+    'ell': ([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)],
+            [((0, 0), (2, 1)), ((0, 0), (1, 2))]),
+    'you': ([(0, 0), (3, 0), (3, 2), (2, 2), (2, 1), (1, 1), (1, 2), (0, 2)],
+            [((0, 0), (3, 1)), ((0, 0), (1, 2)), ((2, 0), (3, 2))]),
+}
+
+
+def prism_parameters(polygon, low=0.0, high=1.0):
+    """Return flat vertices and -1 separated facets of the prism over a polygon."""
+    m = len(polygon)
+    vertices = [float(v) for x, y in polygon for v in (x, y, high)]
+    vertices += [float(v) for x, y in polygon for v in (x, y, low)]
+    facets = list(range(m)) + [-1] + list(range(2 * m - 1, m - 1, -1)) + [-1]
+    for k in range(m):
+        following = (k + 1) % m
+        facets += [m + k, m + following, following, k, -1]
+    return vertices, facets
+
+
+def prism(shape, low=0.0, high=1.0):
+    """Return the Polyhedron of a named prism and its convex parts (boxes as corner pairs)."""
+    polygon, rectangles = SHAPES[shape]
+    vertices, facets = prism_parameters(polygon, low, high)
+    body = make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
+    parts = [(np.array([*a, low], dtype=float), np.array([*b, high], dtype=float))
+             for a, b in rectangles]
+    return body, parts
+
+
+def segment_box_interval(start, end, low, high):
+    """Return the parameter interval [t0, t1] of the segment inside a box, or None (Cyrus–Beck)."""
+    t0, t1 = 0.0, 1.0
+    direction = end - start
+    for axis in range(3):
+        if direction[axis] == 0.0:
+            if not low[axis] <= start[axis] <= high[axis]:
+                return None
+            continue
+        a = (low[axis] - start[axis]) / direction[axis]
+        b = (high[axis] - start[axis]) / direction[axis]
+        t0, t1 = max(t0, min(a, b)), min(t1, max(a, b))
+        if t0 > t1:
+            return None
+    return t0, t1
+
+
+def brute_contact(apex, query, parts, slack, exclusion):
+    """
+    Classify the wire [apex, query] against a union of boxes.
+
+    A ball of radius ``exclusion`` around the apex, where an attached wire always touches, is
+    left out.
+    Returns 'hit' when the rest of the wire passes through a box shrunk by ``slack``,
+    'miss' when it does not touch any box grown by ``slack``, and None in between.
+    """
+    length = float(np.linalg.norm(query - apex))
+    if length <= exclusion:
+        return None
+    start = apex + (query - apex) * (exclusion / length)
+    grown = [segment_box_interval(start, query, low - slack, high + slack)
+             for low, high in parts]
+    if all(interval is None for interval in grown):
+        return 'miss'
+    shrunk = [segment_box_interval(start, query, low + slack, high - slack)
+              for low, high in parts]
+    if any(interval is not None and interval[1] - interval[0] > 0.0 for interval in shrunk):
+        return 'hit'
+    return None
