@@ -1,5 +1,7 @@
 """Robots used by the tests: the paper's, a box-frame robot, and random ones (hypothesis)."""
 
+import dataclasses
+
 from conftest import CONFIG
 from hypothesis import assume, strategies as st
 import numpy as np
@@ -12,9 +14,10 @@ from wire_interference.rotation import quaternion_to_matrix
 PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'
 
 
-def paper_robot():
-    """Return the example robot of the paper's §3.2 (metres)."""
-    return robot_from_parameters(load_parameter_file(PAPER_FILE, 'wire_interference'))
+def paper_robot(bodies=True):
+    """Return the example robot of the paper's §3.2 (metres), with its plate unless not."""
+    robot = robot_from_parameters(load_parameter_file(PAPER_FILE, 'wire_interference'))
+    return robot if bodies else dataclasses.replace(robot, platform=None)
 
 
 def box_frame_robot(crossed=False):

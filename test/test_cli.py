@@ -11,7 +11,8 @@ from robots import PAPER_FILE
 from wire_interference.cli import main
 
 VENV_BIN = pathlib.Path(sys.executable).parent
-FIG1 = ['section', '--params-file', str(PAPER_FILE), '--z', '0', '--euler', '70', '30', '0']
+FIG1 = ['section', '--params-file', str(PAPER_FILE), '--z', '0', '--euler', '70', '30', '0',
+        '--no-bodies']
 
 
 def run_json(capsys, *extra):
@@ -58,9 +59,57 @@ def test_section_writes_json_and_figure_files(tmp_path, capsys):
     assert b'<svg' in svg.read_bytes()[:500]
 
 
+def test_section_with_the_end_effector_plate(capsys):
+    assert main(FIG1[:-1] + ['--json', '-']) == 0
+    document = json.loads(capsys.readouterr().out)
+    regions = document['platform_regions']
+    assert [entry['wire'] for entry in regions] == list(range(6))
+    for entry in regions:
+        assert entry['name'] == str(entry['wire'] + 1) and entry['area'] > 0.0
+        assert len(entry['polygons']) == len(entry['holes'])
+    assert document['obstacle_regions'] == []
+    assert document['cells'] == [], 'at psi = 70 degrees every wire crosses the plate'
+    assert main(FIG1[:-1] + ['--euler', '20', '30', '0', '--json', '-']) == 0
+    assert json.loads(capsys.readouterr().out)['cells'], 'at psi = 20 there is room'
+
+
+def test_check_reports_every_wire_and_pair(capsys):
+    argv = ['check', '--params-file', str(PAPER_FILE), '--pose', '0.2', '0', '0', '--euler',
+            '0', '30', '0', '--warning-distance', '0.25', '--json']
+    assert main(argv) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document['position'] == [0.2, 0.0, 0.0] and document['warning_distance'] == 0.25
+    assert document['interference'] is False and document['within_limits'] is True
+    assert len(document['wires']) == 6 and len(document['pairs']) == 15
+    for wire in document['wires']:
+        assert wire['min_length'] < wire['length'] < wire['max_length']
+        assert wire['length_margin'] == pytest.approx(min(
+            wire['length'] - wire['min_length'], wire['max_length'] - wire['length']))
+        assert wire['platform']['state'] in ('clear', 'warning')
+        assert wire['obstacles'] == []
+    states = {pair['state'] for pair in document['pairs']}
+    assert states == {'clear', 'warning'}
+    for pair in document['pairs']:
+        assert pair['margin'] >= pair['distance'] - 1e-12
+        assert (pair['state'] == 'warning') == (min(pair['distance'], pair['margin']) < 0.25)
+    assert document['min_margin'] == pytest.approx(min(
+        [w['length_margin'] for w in document['wires']]
+        + [w['platform']['margin'] for w in document['wires']]
+        + [p['distance'] for p in document['pairs']]))
+
+
+def test_check_prints_a_table(capsys):
+    argv = ['check', '--params-file', str(PAPER_FILE), '--pose', '0', '0', '0', '--euler',
+            '70', '30', '0']
+    assert main(argv) == 0
+    table = capsys.readouterr().out
+    assert table.startswith("pose [0.0, 0.0, 0.0] in 'world': INTERFERENCE")
+    assert 'interfering 0' in table and '1-2   general' in table
+
+
 def test_quaternion_and_extent_options(capsys):
     argv = ['section', '--params-file', str(PAPER_FILE), '--z', '1.5', '--quaternion', '0',
-            '0', '0', '1', '--extent', '-1', '1', '-2', '2', '--json', '-']
+            '0', '0', '1', '--extent', '-1', '1', '-2', '2', '--json', '-', '--no-bodies']
     assert main(argv) == 0
     document = json.loads(capsys.readouterr().out)
     assert document['extent'] == [-1.0, 1.0, -2.0, 2.0]

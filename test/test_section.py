@@ -42,7 +42,7 @@ def test_an_unreachable_height_has_an_empty_workspace_and_no_cells():
 
 
 def test_fig1_cells_cover_the_workspace_and_keep_dangling_lines_as_barriers():
-    analysis = analyse_section(paper_robot(), FIG1, 0.0)
+    analysis = analyse_section(paper_robot(bodies=False), FIG1, 0.0)
     assert len(analysis.cells) == 1
     cell = analysis.cells[0]
     assert cell.polygon.area == pytest.approx(analysis.workspace.area)
@@ -66,7 +66,7 @@ def crossing_between(robot, rotation, z, start, end, steps=400):
 
 def test_points_in_different_cells_are_separated_by_a_crossing():
     """ψ = 70°, θ = 45°, Z = 1: an interference line cuts the workspace in two."""
-    robot, rotation = paper_robot(), euler_zxz_to_matrix(70, 45, 0)
+    robot, rotation = paper_robot(bodies=False), euler_zxz_to_matrix(70, 45, 0)
     analysis = analyse_section(robot, rotation, 1.0)
     big = [cell for cell in analysis.cells if cell.polygon.area > 1.0]
     assert len(big) == 2
@@ -86,7 +86,7 @@ def test_a_pair_crossing_everywhere_leaves_no_interference_free_cell():
 
 
 def test_in_plane_regions_are_removed_from_the_cells():
-    robot = paper_robot()
+    robot = paper_robot(bodies=False)
     analysis = analyse_section(robot, np.eye(3), 1.5)
     regions = [w for s in analysis.pair_sections for w in s.regions]
     assert len(regions) == 6

@@ -4,20 +4,23 @@
 Commands:
 
 - ``section``: the workspace section and the interference lines at one height and
-  orientation (the paper's Fig. 1), as JSON and as a figure.
+  orientation (the paper's Fig. 1), as JSON and as a figure;
+- ``check``: one pose: is it safe, and how close is it to the limits and to interference?
 
 Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
 """
 
 import argparse
+import dataclasses
 import json
 import math
 import pathlib
 import sys
 
 from wire_interference.errors import InputError
+from wire_interference.evaluation import PoseEvaluator
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.report import section_document
+from wire_interference.report import check_document, section_document
 from wire_interference.rotation import euler_zxz_to_matrix, quaternion_to_matrix
 from wire_interference.section import analyse_section, ARC_SEGMENTS
 
@@ -37,6 +40,8 @@ def main(argv=None):
 def run_section(arguments):
     """Analyse one section and write the requested outputs."""
     robot = _robot(arguments)
+    if arguments.no_bodies:
+        robot = dataclasses.replace(robot, platform=None, obstacles=())
     rotation, euler = _rotation(arguments)
     z = _finite(arguments.z, '--z')
     extent = _extent(arguments.extent)
@@ -51,9 +56,26 @@ def run_section(arguments):
     _write_json(document, arguments.json)
     if figure is not None:
         from wire_interference.figure import draw_section
-        draw_section(robot, analysis, figure)
+        draw_section(robot, analysis, figure, _orientation_text(euler, document['quaternion']))
     if arguments.json != '-':
         print(_section_summary(robot, analysis, document, figure))
+    return 0
+
+
+def run_check(arguments):
+    """Evaluate one pose and print the report (a table, or JSON)."""
+    robot = _robot(arguments)
+    rotation, _ = _rotation(arguments)
+    position = [_finite(v, '--pose') for v in arguments.pose]
+    warning = _finite(arguments.warning_distance, '--warning-distance')
+    if warning < 0.0:
+        raise InputError('--warning-distance', f'{warning:g} is negative')
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    document = check_document(robot, report, position, rotation, warning)
+    if arguments.json:
+        _write_json(document, '-')
+    else:
+        print(_check_table(document))
     return 0
 
 
@@ -79,7 +101,23 @@ def _parser():
                          help='report the cell containing this point (repeatable)')
     section.add_argument('--arc-segments', type=int, default=ARC_SEGMENTS,
                          help=f'polygon vertices per circle (default {ARC_SEGMENTS})')
+    section.add_argument('--no-bodies', action='store_true',
+                         help="wires only, as in the paper's Fig. 1: leave out the "
+                              'end-effector and the obstacles')
     section.set_defaults(command=run_section)
+    check = commands.add_parser(
+        'check', help='lengths, distances, margins and states at one pose',
+        description='Is this pose safe, and how close is it? Wire lengths against their '
+                    "limits, every pair's wire distance and translational margin, every "
+                    'wire against the end-effector and the obstacles.')
+    _robot_arguments(check)
+    check.add_argument('--pose', type=float, nargs=3, required=True, metavar=('X', 'Y', 'Z'),
+                       help='position of C in frame_id')
+    _orientation_arguments(check)
+    check.add_argument('--warning-distance', type=float, default=0.0, metavar='W',
+                       help='report "warning" for margins below W (default 0)')
+    check.add_argument('--json', action='store_true', help='print the report as JSON')
+    check.set_defaults(command=run_check)
     return parser
 
 
@@ -146,6 +184,12 @@ def _write_json(document, destination):
         raise InputError('--json', f'cannot write {destination}: {error.strerror}') from None
 
 
+def _orientation_text(euler, quaternion):
+    if euler is not None:
+        return 'ψ = {:g}°, θ = {:g}°, φ = {:g}°'.format(*euler)
+    return 'q = ({:.4g}, {:.4g}, {:.4g}, {:.4g})'.format(*quaternion)
+
+
 def _section_summary(robot, analysis, document, figure):
     crossing = [entry['name'] for entry in document['interference_lines']
                 if entry['segments'] or entry['points'] or entry['regions']]
@@ -157,8 +201,34 @@ def _section_summary(robot, analysis, document, figure):
              f'pairs with interference lines in the extent: {", ".join(crossing) or "none"}']
     if everywhere:
         lines.append(f'pairs crossing at every position: {", ".join(everywhere)}')
+    for key, what in (('platform_regions', 'the end-effector'), ('obstacle_regions', None)):
+        for entry in document[key]:
+            if entry['area'] > 0.0:
+                body = what or f'obstacle {entry["obstacle"]!r}'
+                lines.append(f'wire {entry["name"]} meets {body} on an area of '
+                             f'{entry["area"]:.4g} of the extent')
     if figure is not None:
         lines.append(f'figure written to {figure}')
+    return '\n'.join(lines)
+
+
+def _check_table(document):
+    lines = [f'pose {document["position"]} in {document["frame_id"]!r}: '
+             f'{"INTERFERENCE" if document["interference"] else "no interference"}, '
+             f'{"lengths within limits" if document["within_limits"] else "LENGTH LIMIT"}'
+             f', smallest margin {document["min_margin"]:.6g}',
+             'wire  length      margin      state           end-effector        obstacles']
+    for wire in document['wires']:
+        platform = wire.get('platform')
+        body = f'{platform["state"]} {platform["margin"]:.4g}' if platform else '-'
+        obstacles = ', '.join(f'{o["obstacle"]}: {o["state"]} {o["margin"]:.4g}'
+                              for o in wire['obstacles']) or '-'
+        lines.append(f'{wire["name"]:<5} {wire["length"]:<11.6g} {wire["length_margin"]:<11.4g} '
+                     f'{wire["length_state"]:<15} {body:<19} {obstacles}')
+    lines.append('pair  kind          distance    margin      state')
+    for pair in document['pairs']:
+        lines.append(f'{pair["name"]:<5} {pair["kind"]:<13} {pair["distance"]:<11.4g} '
+                     f'{pair["margin"]:<11.4g} {pair["state"]}')
     return '\n'.join(lines)
 
 

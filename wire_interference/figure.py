@@ -2,19 +2,23 @@
 
 from matplotlib import colormaps
 from matplotlib.figure import Figure
+from matplotlib.patches import PathPatch
+from matplotlib.path import Path
+import numpy as np
 
 from wire_interference.section import interference_geometry
 
 FIGURE_SUFFIXES = ('.png', '.svg')
 
 
-def draw_section(robot, analysis, path, title=None):
+def draw_section(robot, analysis, path, orientation=''):
     """Write the figure of a SectionAnalysis to ``path`` (.png or .svg)."""
     figure = Figure(figsize=(8.0, 8.0))
     axes = figure.subplots()
     _draw_workspace(axes, analysis)
+    _draw_body_regions(axes, analysis)
     _draw_interference(axes, robot, analysis)
-    _decorate(axes, robot, analysis, title)
+    _decorate(axes, robot, analysis, orientation)
     figure.savefig(path, dpi=120, bbox_inches='tight')
 
 
@@ -25,6 +29,28 @@ def _draw_workspace(axes, analysis):
             axes.plot(x, y, color='black', linewidth=1.5,
                       label='workspace (wire lengths)' if k == 0 and ring is polygon.exterior
                       else None)
+
+
+def _draw_body_regions(axes, analysis):
+    """Shade the positions where a wire touches the end-effector (grey) or an obstacle."""
+    shades = [(polygons, 'tab:grey', 'wire through the end-effector')
+              for _, polygons in analysis.platform_regions]
+    shades += [(polygons, 'tab:brown', 'wire through an obstacle')
+               for _, _, polygons in analysis.obstacle_regions]
+    labelled = set()
+    for polygons, colour, label in shades:
+        for polygon in polygons.geoms:
+            axes.add_patch(_patch(polygon, facecolor=colour, alpha=0.15, edgecolor='none',
+                                  label=None if label in labelled else label))
+            labelled.add(label)
+
+
+def _patch(polygon, **style):
+    """Return a matplotlib patch of a shapely polygon, holes included."""
+    rings = [polygon.exterior, *polygon.interiors]
+    path = Path.make_compound_path(*(Path(np.asarray(ring.coords), closed=True)
+                                     for ring in rings))
+    return PathPatch(path, **style)
 
 
 def _draw_interference(axes, robot, analysis):
@@ -56,7 +82,7 @@ def _label(axes, point, text, colour):
                                      'edgecolor': 'none', 'alpha': 0.7})
 
 
-def _decorate(axes, robot, analysis, title):
+def _decorate(axes, robot, analysis, orientation):
     xmin, xmax, ymin, ymax = analysis.extent
     axes.set_xlim(xmin, xmax)
     axes.set_ylim(ymin, ymax)
@@ -73,8 +99,8 @@ def _decorate(axes, robot, analysis, title):
                   ha='center', fontsize=12)
     axes.plot([], [], linestyle='--', color='grey', label='interference lines (pair i-j)')
     axes.legend(loc='upper right', fontsize=9)
-    axes.set_title(title or f'Cross-section Z = {analysis.z:g}: workspace and interference '
-                            f'lines ({_cell_count(analysis)})')
+    axes.set_title(f'Section Z = {analysis.z:g}{", " + orientation if orientation else ""}: '
+                   f'{_cell_count(analysis)}', fontsize=11)
 
 
 def _cell_count(analysis):

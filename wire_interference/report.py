@@ -2,8 +2,66 @@
 
 import math
 
+import numpy as np
+
+from wire_interference.evaluation import PAIR_KINDS
 from wire_interference.rotation import matrix_to_quaternion
 from wire_interference.section import clip_piece, wedge_polygon
+from wire_interference.states import (interference_states, LENGTH_STATE_NAMES, length_states,
+                                      STATE_NAMES)
+
+
+def check_document(robot, report, position, rotation, warning_distance):
+    """Return the JSON-ready dict of one pose (``wire-interference check``)."""
+    pair_states = interference_states(report.pair_interfering,
+                                      np.minimum(report.pair_distances, report.pair_margins),
+                                      warning_distance)
+    lengths = length_states(report.length_margins, warning_distance)
+    wires = []
+    for k, name in enumerate(robot.wire_names):
+        wire = {'wire': k, 'name': name, 'length': float(report.lengths[k]),
+                'min_length': float(robot.min_lengths[k]),
+                'max_length': float(robot.max_lengths[k]),
+                'length_margin': float(report.length_margins[k]),
+                'length_state': LENGTH_STATE_NAMES[lengths[k]]}
+        if report.platform_interfering is not None:
+            wire['platform'] = _body_entry(report.platform_interfering[k],
+                                           report.platform_margins[k], warning_distance)
+        wire['obstacles'] = [
+            dict(_body_entry(report.obstacle_interfering[o, k], report.obstacle_margins[o, k],
+                             warning_distance), obstacle=obstacle.name)
+            for o, obstacle in enumerate(robot.obstacles)]
+        wires.append(wire)
+    pairs = [{'wires': [i, j], 'name': robot.pair_name(i, j),
+              'kind': PAIR_KINDS[report.pair_kinds[p]],
+              'distance': float(report.pair_distances[p]),
+              'margin': float(report.pair_margins[p]), 'state': STATE_NAMES[pair_states[p]]}
+             for p, (i, j) in enumerate(robot.pairs)]
+    return {
+        'frame_id': robot.frame_id,
+        'position': _floats(position),
+        'quaternion': _floats(matrix_to_quaternion(rotation)),
+        'warning_distance': warning_distance,
+        'interference': report.interfering,
+        'within_limits': bool(report.within_limits.all()),
+        'min_margin': min_margin(report),
+        'wires': wires,
+        'pairs': pairs,
+    }
+
+
+def min_margin(report):
+    """Return the smallest margin of a pose: lengths, pairs, end-effector and obstacles."""
+    margins = [report.length_margins, report.pair_distances, report.pair_margins,
+               report.obstacle_margins.ravel()]
+    if report.platform_margins is not None:
+        margins.append(report.platform_margins)
+    return float(min(np.min(m) for m in margins if np.size(m)))
+
+
+def _body_entry(interfering, margin, warning_distance):
+    state = interference_states(interfering, margin, warning_distance)
+    return {'state': STATE_NAMES[int(state)], 'margin': float(margin)}
 
 
 def section_document(robot, analysis, euler=None):
@@ -19,6 +77,10 @@ def section_document(robot, analysis, euler=None):
         'workspace_arc_error': analysis.arc_error,
         'interference_lines': [_pair_entry(robot, s, analysis.extent)
                                for s in analysis.pair_sections],
+        'platform_regions': [_region_entry(robot, wire, polygons)
+                             for wire, polygons in analysis.platform_regions],
+        'obstacle_regions': [dict(_region_entry(robot, wire, polygons), obstacle=name)
+                             for wire, name, polygons in analysis.obstacle_regions],
         'cells': [_cell_entry(cell) for cell in analysis.cells],
     }
     if euler is not None:
@@ -49,6 +111,16 @@ def _pair_entry(robot, section, extent):
                      'second': _floats(w.second),
                      'polygon': _polygon_ring(wedge_polygon(w, extent))}
                     for w in section.regions],
+    }
+
+
+def _region_entry(robot, wire, polygons):
+    return {
+        'wire': wire,
+        'name': robot.wire_names[wire],
+        'polygons': [_ring(p.exterior) for p in polygons.geoms],
+        'holes': [[_ring(h) for h in p.interiors] for p in polygons.geoms],
+        'area': polygons.area,
     }
 
 

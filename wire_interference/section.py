@@ -7,8 +7,11 @@ The section Z = z of the workspace at a fixed orientation, as drawn in the paper
   vertices: the outer circles inscribed, the inner circles circumscribed, so the polygon lies
   inside the exact section and its border is within ``arc_error`` of it.
 - The interference lines of every pair (``interference_lines``).
-- The interference-free cells: the workspace section cut by the interference lines. A planner
-  that keeps C in one cell never carries two wires through each other at this orientation.
+- The sections of the end-effector and obstacle interference regions of every wire
+  (``body_sections``, §4).
+- The interference-free cells: the workspace section minus those regions, cut by the
+  interference lines. A planner that keeps C in one cell never carries two wires through each
+  other, nor a wire through the end-effector or an obstacle, at this orientation.
   Interference lines that end inside a cell do not split it; they are the cell's
   ``barriers``, which a path inside the cell must still go around.
 """
@@ -20,7 +23,9 @@ import numpy as np
 from shapely.geometry import box, LineString, MultiPolygon, Point, Polygon
 from shapely.ops import polygonize, unary_union
 
+from wire_interference.body_sections import obstacle_section, platform_section
 from wire_interference.interference_lines import pair_section
+from wire_interference.shapes import as_multipolygon
 from wire_interference.tolerance import RELATIVE_TOLERANCE
 from wire_interference.wire_pair import wire_pairs
 
@@ -49,7 +54,8 @@ class SectionAnalysis:
     arc_error: float
     pair_sections: tuple
     cells: tuple
-    excluded: MultiPolygon = None
+    platform_regions: tuple = ()
+    obstacle_regions: tuple = ()
 
     def locate(self, point):
         """
@@ -75,8 +81,10 @@ def analyse_section(robot, rotation, z, extent=None, arc_segments=ARC_SEGMENTS):
     """
     Return the SectionAnalysis of ``robot`` at orientation ``rotation`` and height z.
 
-    ``extent`` (xmin, xmax, ymin, ymax) is the window of the output: interference lines,
-    regions and cells are exact and clipped to it. By default it is the workspace section's
+    ``platform_regions`` holds (wire, polygons) per wire when the robot has an end-effector
+    model, ``obstacle_regions`` (wire, obstacle name, polygons). ``extent`` (xmin, xmax,
+    ymin, ymax) is the window of the output: interference lines, regions and cells are exact
+    and clipped to it. By default it is the workspace section's
     bounding box grown by EXTENT_MARGIN of its span on each side.
     """
     rotation = np.asarray(rotation, dtype=float)
@@ -84,8 +92,15 @@ def analyse_section(robot, rotation, z, extent=None, arc_segments=ARC_SEGMENTS):
     if extent is None:
         extent = default_extent(robot, rotation, workspace)
     sections = tuple(pair_section(pair, z, robot.scale) for pair in wire_pairs(robot, rotation))
-    cells = interference_free_cells(workspace, sections, extent)
-    return SectionAnalysis(z, rotation, tuple(extent), workspace, arc_error, sections, cells)
+    platform = tuple((wire, platform_section(robot, rotation, z, extent, wire))
+                     for wire in range(robot.wire_count) if robot.platform is not None)
+    obstacles = tuple((wire, obstacle.name,
+                       obstacle_section(robot, rotation, z, extent, wire, obstacle))
+                      for obstacle in robot.obstacles for wire in range(robot.wire_count))
+    excluded = unary_union([r for _, r in platform] + [r for _, _, r in obstacles])
+    cells = interference_free_cells(workspace, sections, extent, excluded)
+    return SectionAnalysis(z, rotation, tuple(extent), workspace, arc_error, sections, cells,
+                           platform, obstacles)
 
 
 def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS):
@@ -112,7 +127,7 @@ def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS):
         region = annulus if region is None else region.intersection(annulus)
         if region.is_empty:
             return MultiPolygon(), arc_error
-    return _as_multipolygon(region), arc_error
+    return as_multipolygon(region), arc_error
 
 
 def default_extent(robot, rotation, workspace):
@@ -226,9 +241,3 @@ def _regular_polygon(centre, radius, segments):
     ring = np.column_stack([centre[0] + radius * np.cos(angles),
                             centre[1] + radius * np.sin(angles)])
     return Polygon(ring)
-
-
-def _as_multipolygon(geometry):
-    polygons = [g for g in getattr(geometry, 'geoms', [geometry])
-                if isinstance(g, Polygon) and not g.is_empty]
-    return MultiPolygon(polygons) if polygons else MultiPolygon()

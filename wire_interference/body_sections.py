@@ -1,0 +1,57 @@
+"""
+Cross-sections Z = z of the end-effector and obstacle interference regions (§4), exact.
+
+At a fixed orientation every constraint plane of §4 (``body_interference.constraint_planes``)
+is a plane of positions of C, so its trace on Z = z is a line, and the border of the region's
+section lies on those lines. The lines cut the extent into the faces of their arrangement
+(shapely noding and polygonize); each face is wholly inside or outside the region, which an
+exact test at one interior point decides (the same test as the per-pose check). The union of
+the inside faces is the section, exact within the extent. Parts of a region without area in
+the section (a wire sliding exactly within the plane of a facet that does not carry its
+attachment) are not drawn; the per-pose check reports them.
+"""
+
+import numpy as np
+from shapely.geometry import box, MultiPolygon
+from shapely.ops import polygonize, unary_union
+
+from wire_interference.body_interference import body_interference, constraint_planes
+from wire_interference.shapes import as_multipolygon, clipped_line
+
+
+def platform_section(robot, rotation, z, extent, wire):
+    """Return the section of the end-effector interference region of one wire (polygons)."""
+    rotation = np.asarray(rotation, dtype=float)
+    # In the platform frame the anchor is seen at q = R^T (A_j - C) = -R^T C + R^T A_j.
+    return _section(robot.platform, robot.attachments[wire], -rotation.T,
+                    rotation.T @ robot.anchors[wire], z, extent)
+
+
+def obstacle_section(robot, rotation, z, extent, wire, obstacle):
+    """Return the section of the interference region of one wire with one obstacle."""
+    rotation = np.asarray(rotation, dtype=float)
+    # The wire's free end is B_j = C + R b_j, in the base frame of the obstacle.
+    return _section(obstacle.body, robot.anchors[wire], np.eye(3),
+                    rotation @ robot.attachments[wire], z, extent)
+
+
+def _section(body, apex, linear, offset, z, extent):
+    """Section at height z of {C : linear C + offset in the region of (apex, body)}."""
+    xmin, xmax, ymin, ymax = extent
+    window = box(xmin, ymin, xmax, ymax)
+    normals, offsets = constraint_planes(apex, body)
+    # normal . (linear C + offset) = offset_q  ->  g . C + c = 0 with g = linear^T normal.
+    gradients = normals @ linear
+    constants = normals @ offset - offsets + gradients[:, 2] * z
+    segments = [clipped_line(g[0], g[1], c, window)
+                for g, c in zip(gradients, constants)]
+    linework = unary_union([window.boundary] + [s for s in segments if s is not None])
+    faces = [face for face in polygonize(linework) if face.area > 0.0]
+    if not faces:
+        return MultiPolygon()
+    points = np.array([face.representative_point().coords[0] for face in faces])
+    positions = np.column_stack([points, np.full(len(points), z)])
+    queries = positions @ linear.T + offset
+    interfering, _ = body_interference(body, apex[None, :]).evaluate(queries[:, None, :])
+    inside = [face for face, flag in zip(faces, interfering[:, 0]) if flag]
+    return as_multipolygon(unary_union(inside)) if inside else MultiPolygon()
