@@ -30,8 +30,15 @@ $(VENV)/.package: $(VENV)/.requirements $(SOURCES)
 
 demo: venv
 	mkdir -p docs out
-	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml \
+	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml --no-bodies \
 	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004.png --json out/fig1_merlet2004.json
+	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml \
+	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004_plate.png \
+	    --json out/fig1_merlet2004_plate.json
+	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml \
+	    --z 0 --euler 20 30 0 --figure docs/section_psi20_plate.png
+	$(BIN)/wire-interference check --params-file config/merlet2004_6wire.yaml \
+	    --pose 0 0 0 --euler 20 30 0 --warning-distance 0.05
 
 test: venv
 	$(BIN)/python -m pytest test
