@@ -132,8 +132,9 @@ def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
     """
     Return the distances between segments ``s + t v`` (t in [0, 1]) of two arrays, row-wise.
 
-    Closest points after Ericson (Real-Time Collision Detection, 5.1.9), with the clamping
-    that handles parallel and degenerate segments.
+    Closest points after Ericson (Real-Time Collision Detection, 5.1.9): the lines' closest
+    point, then the clamping that handles the segments' ends, parallel segments and segments
+    of zero length.
     """
     r = starts_a - starts_b
     a = np.einsum('ij,ij->i', vectors_a, vectors_a)
@@ -141,15 +142,22 @@ def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
     b = np.einsum('ij,ij->i', vectors_a, vectors_b)
     c = np.einsum('ij,ij->i', vectors_a, r)
     f = np.einsum('ij,ij->i', vectors_b, r)
-    a_safe, e_safe = np.maximum(a, 1e-300), np.maximum(e, 1e-300)
-    denominator = a * e - b * b
-    general = denominator > 1e-14 * a * e
-    s = np.where(general, np.clip((b * f - c * e) / np.where(general, denominator, 1.0),
-                                  0.0, 1.0), 0.0)
+    point_a, point_b = a <= 1e-300, e <= 1e-300
+    a_safe, e_safe = np.where(point_a, 1.0, a), np.where(point_b, 1.0, e)
+    # The closest point of the two lines, from cross products: accurate to eps / angle even
+    # for nearly parallel segments, where a e - b^2 would lose everything to cancellation.
+    normal = np.cross(vectors_a, vectors_b)
+    area = np.einsum('ij,ij->i', normal, normal)
+    general = area > 0.0
+    s = np.where(general, np.clip(np.einsum('ij,ij->i', np.cross(-r, vectors_b), normal)
+                                  / np.where(general, area, 1.0), 0.0, 1.0), 0.0)
     t = (b * s + f) / e_safe
     s = np.where(t < 0.0, np.clip(-c / a_safe, 0.0, 1.0),
                  np.where(t > 1.0, np.clip((b - c) / a_safe, 0.0, 1.0), s))
     t = np.clip(t, 0.0, 1.0)
+    # Zero-length segments: a point against a segment, or two points.
+    s = np.where(point_a, 0.0, np.where(point_b, np.clip(-c / a_safe, 0.0, 1.0), s))
+    t = np.where(point_b, 0.0, np.where(point_a, np.clip(f / e_safe, 0.0, 1.0), t))
     gap = r + s[:, None] * vectors_a - t[:, None] * vectors_b
     return np.sqrt(np.einsum('ij,ij->i', gap, gap))
 

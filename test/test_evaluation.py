@@ -1,0 +1,68 @@
+"""The per-pose figures: segment distances, translational margins, lengths."""
+
+from brute_force import ray_distance, segment_distance, wedge_distance, wire_distance
+from hypothesis import given, strategies as st
+import numpy as np
+import pytest
+from robots import box_frame_robot, random_robots, rotations
+
+from wire_interference.evaluation import PAIR_KINDS, PoseEvaluator, segment_distances
+from wire_interference.wire_pair import PairKind, wire_pairs
+
+points = st.tuples(*[st.floats(-3.0, 3.0)] * 3).map(np.array)
+
+
+@given(st.lists(st.tuples(points, points, points, points), min_size=1, max_size=8),
+       st.sampled_from(['free', 'parallel', 'degenerate']))
+def test_segment_distances_agree_with_brute_force(segments, shape):
+    rows = []
+    for p0, p1, q0, q1 in segments:
+        if shape == 'parallel':
+            q1 = q0 + 0.7 * (p1 - p0)
+        elif shape == 'degenerate':
+            p1 = p0.copy()
+        rows.append((p0, p1, q0, q1))
+    p0, p1, q0, q1 = (np.array(column) for column in zip(*rows))
+    computed = segment_distances(p0, p1 - p0, q0, q1 - q0)
+    expected = [segment_distance(*row) for row in rows]
+    np.testing.assert_allclose(computed, expected, atol=1e-9)
+
+
+@given(random_robots(max_wires=10), rotations(), points)
+def test_translational_margins_are_the_distances_to_the_regions(robot, rotation, position):
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    for k, pair in enumerate(wire_pairs(robot, rotation)):
+        if pair.kind is PairKind.ANTIPARALLEL:
+            assert report.pair_margins[k] == 0.0
+            continue
+        expected = min(wedge_distance(position, w.apex, w.first, w.second)
+                       for w in pair.region.wedges)
+        assert report.pair_margins[k] == pytest.approx(expected, rel=1e-6, abs=1e-9)
+        assert report.pair_margins[k] >= report.pair_distances[k] - 1e-9
+        distance = wire_distance(robot, rotation, position, pair.i, pair.j)
+        assert report.pair_distances[k] == pytest.approx(distance, abs=1e-9)
+        assert PAIR_KINDS[report.pair_kinds[k]] == pair.kind.value
+
+
+def test_margins_of_parallel_and_antiparallel_pairs():
+    for crossed in (False, True):
+        robot = box_frame_robot(crossed=crossed)
+        position = np.array([0.1, -0.2, 0.3])
+        report = PoseEvaluator(robot).evaluate(position, np.eye(3))
+        for k, pair in enumerate(wire_pairs(robot, np.eye(3))):
+            if pair.kind is PairKind.PARALLEL:
+                expected = min(ray_distance(position, w.apex, w.first) for w in pair.region.wedges)
+                assert report.pair_margins[k] == pytest.approx(expected)
+            if pair.kind is PairKind.ANTIPARALLEL:
+                assert report.pair_margins[k] == 0.0 and report.pair_interfering[k]
+
+
+@given(random_robots(max_wires=8), rotations(), points)
+def test_lengths_and_their_margins(robot, rotation, position):
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    lengths = np.linalg.norm(robot.attachment_points(position, rotation) - robot.anchors, axis=1)
+    np.testing.assert_allclose(report.lengths, lengths)
+    np.testing.assert_allclose(report.length_margins, np.minimum(
+        lengths - robot.min_lengths, robot.max_lengths - lengths))
+    assert report.within_limits.tolist() == ((lengths >= robot.min_lengths)
+                                             & (lengths <= robot.max_lengths)).tolist()
