@@ -1,0 +1,152 @@
+"""Crossings between two poses: exact at constant orientation, chord model when it turns."""
+
+from brute_force import wedge_distance
+from hypothesis import assume, given, strategies as st
+import numpy as np
+from robots import box_frame_robot, random_robots, rotations
+
+from wire_interference.crossing import crossed_pairs
+from wire_interference.evaluation import segment_distances
+from wire_interference.rotation import quaternion_to_matrix
+from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.wire_pair import PairKind, wire_pairs
+
+positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
+
+
+def crossings(robot, start, end, rotation_start, rotation_end=None):
+    rotation_end = rotation_start if rotation_end is None else rotation_end
+    pairs = np.array(robot.pairs)
+    first = robot.attachment_points(start, rotation_start)
+    second = robot.attachment_points(end, rotation_end)
+    motion = ((start, first), (end, second))
+    return crossed_pairs(robot.anchors, pairs[:, 0], pairs[:, 1], motion, second - end,
+                         RELATIVE_TOLERANCE * robot.scale, robot.scale)
+
+
+def motion_meets_region(pair, plane_offset, start, end):
+    """
+    Return where the segment start-end crosses P and how far that is from the region.
+
+    Returns (crosses P, distance of the crossing point to the region), or (None, None) when
+    an end lies within rounding of P (then the answer depends on rounding).
+    """
+    normal = pair.plane.normal
+    s0, s1 = normal @ start - plane_offset, normal @ end - plane_offset
+    if min(abs(s0), abs(s1)) <= 1e-9:
+        return None, None
+    if s0 * s1 > 0.0:
+        return False, np.inf
+    t = s0 / (s0 - s1)
+    point = start + t * (end - start)
+    return True, min(wedge_distance(point, w.apex, w.first, w.second)
+                     for w in pair.region.wedges)
+
+
+@given(random_robots(max_wires=10), rotations(), positions, positions)
+def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot, rotation,
+                                                                           start, end):
+    found = crossings(robot, start, end, rotation)
+    for k, pair in enumerate(wire_pairs(robot, rotation)):
+        if pair.kind is not PairKind.GENERAL:
+            continue
+        side_change, distance = motion_meets_region(pair, pair.plane.offset, start, end)
+        if side_change is None:
+            continue
+        if side_change and distance <= 1e-12:
+            assert found[k]
+        elif not side_change or distance > 1e-6:
+            assert not found[k]
+
+
+def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
+    """Both poses on P: no sign change, yet the motion crosses a wedge."""
+    robot = box_frame_robot()
+    rotation = quaternion_to_matrix([0.1, 0.2, 0.3, 0.9])
+    pair = next(p for p in wire_pairs(robot, rotation) if p.kind is PairKind.GENERAL)
+    wedge = pair.region.wedges[0]
+    inside = wedge.apex + 0.5 * wedge.first + 0.5 * wedge.second
+    across = np.cross(pair.plane.normal, wedge.first)
+    start, end = inside - 2.0 * across, inside + 2.0 * across
+    k = robot.pairs.index((pair.i, pair.j))
+    assert crossings(robot, start, end, rotation)[k]
+    beside = wedge.apex - 0.5 * wedge.first - 0.5 * wedge.second - 5.0 * across
+    assert not crossings(robot, beside, beside + 0.1 * across, rotation)[k]
+
+
+def test_a_parallel_pair_crosses_only_through_its_collinear_rays():
+    robot = box_frame_robot()
+    pair = next(p for p in wire_pairs(robot, np.eye(3)) if p.kind is PairKind.PARALLEL)
+    k = robot.pairs.index((pair.i, pair.j))
+    ray = pair.region.wedges[0]
+    on_ray = ray.apex + 0.5 * ray.first
+    side = np.cross(ray.first, [0.3, 0.1, 0.7])
+    side /= np.linalg.norm(side)
+    assert crossings(robot, on_ray - 0.2 * side, on_ray + 0.2 * side, np.eye(3))[k]
+    assert not crossings(robot, on_ray + 0.1 * side, on_ray + 0.3 * side, np.eye(3))[k]
+
+
+def clear_true_crossing(determinants, configurations, k):
+    """
+    Tell whether the true motion carries the wires of pair k clearly through each other.
+
+    That is: between two samples the coplanarity determinant changes sign while the wires
+    meet well inside both segments (parameters in [0.1, 0.9]).
+    """
+    for step in range(len(determinants) - 1):
+        if determinants[step][k] * determinants[step + 1][k] > 0.0:
+            continue
+        u, v, offset = (a[k] for a in configurations[step])
+        # Closest points of A_i + s u and A_j + t v: offset = A_j - A_i.
+        gram = np.array([[u @ u, -(u @ v)], [u @ v, -(v @ v)]])
+        if abs(np.linalg.det(gram)) < 1e-6 * (u @ u) * (v @ v):
+            continue
+        s, t = np.linalg.solve(gram, [u @ offset, v @ offset])
+        if 0.1 <= s <= 0.9 and 0.1 <= t <= 0.9:
+            return True
+    return False
+
+
+def slerp_positions(robot, start, end, rotation_start, rotation_end, steps):
+    """Yield the true motion: C linear, R turning at constant rate (axis-angle)."""
+    relative = rotation_start.T @ rotation_end
+    angle = np.arccos(np.clip((np.trace(relative) - 1.0) / 2.0, -1.0, 1.0))
+    axis = np.array([relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
+                     relative[1, 0] - relative[0, 1]])
+    axis = axis / np.linalg.norm(axis) if np.linalg.norm(axis) > 0 else np.array([0, 0, 1.0])
+    skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    for t in np.linspace(0.0, 1.0, steps):
+        turn = np.eye(3) + np.sin(t * angle) * skew + (1 - np.cos(t * angle)) * skew @ skew
+        yield start + t * (end - start), rotation_start @ turn
+
+
+@given(random_robots(max_wires=8), rotations(), positions, positions,
+       st.tuples(*[st.floats(-1.0, 1.0)] * 3), st.floats(0.0, 0.05))
+def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
+        robot, rotation, start, end, axis, angle):
+    """The chord model finds the crossings of the true (turning) motion, bar borderline ones."""
+    axis = np.array(axis)
+    assume(np.linalg.norm(axis) > 0.1)
+    axis /= np.linalg.norm(axis)
+    quaternion = [*(np.sin(angle / 2) * axis), np.cos(angle / 2)]
+    rotation_end = rotation @ quaternion_to_matrix(quaternion)
+    found = crossings(robot, start, end, rotation, rotation_end)
+    chord_error = float(np.linalg.norm(robot.attachments, axis=1).max()) * angle ** 2 / 8.0
+    steps = 400
+    step = float(np.linalg.norm(end - start)) / steps + 0.6 * angle / steps
+    pairs = np.array(robot.pairs)
+    closest = np.full(len(pairs), np.inf)
+    determinants, configurations = [], []
+    for c, r in slerp_positions(robot, start, end, rotation, rotation_end, steps):
+        wires = robot.attachment_points(c, r) - robot.anchors
+        u, v = wires[pairs[:, 0]], wires[pairs[:, 1]]
+        offset = robot.anchors[pairs[:, 1]] - robot.anchors[pairs[:, 0]]
+        closest = np.minimum(closest, segment_distances(
+            robot.anchors[pairs[:, 0]], u, robot.anchors[pairs[:, 1]], v))
+        determinants.append(np.einsum('ij,ij->i', offset, np.cross(u, v + offset)))
+        configurations.append((u, v, offset))
+    for k in range(len(pairs)):
+        if closest[k] > 10.0 * (chord_error + step) + 1e-9:
+            assert not found[k], 'the true motion keeps the wires apart'
+        if clear_true_crossing(determinants, configurations, k):
+            assert found[k], 'the true motion carries the wires through each other'
