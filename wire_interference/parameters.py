@@ -13,6 +13,7 @@ import math
 import re
 
 from wire_interference.errors import InputError
+from wire_interference.monitor import MonitorSettings
 from wire_interference.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.robot import Obstacle, WireRobot
 import yaml
@@ -25,7 +26,11 @@ KINDS = ('bool', 'double', 'double_array', 'double_or_double_array', 'integer',
 
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One parameter: its name, kind, default (None: no default) and description."""
+    """
+    One parameter: name, kind, default (None: none), description and constraints.
+
+    ``required`` parameters have no default; ``read_only`` ones are fixed at start-up.
+    """
 
     name: str
     kind: str
@@ -33,20 +38,23 @@ class ParameterSpec:
     default: object = None
     minimum: float = None
     maximum: float = None
+    required: bool = False
+    read_only: bool = False
 
 
 GEOMETRY_PARAMETERS = (
     ParameterSpec('frame_id', 'string', 'Base frame of the anchors and of the poses.', 'world'),
     ParameterSpec('anchors', 'double_array',
-                  'Anchor points A_1..A_n in frame_id, 3n values x, y, z.'),
+                  'Anchor points A_1..A_n in frame_id, 3n values x, y, z.', required=True),
     ParameterSpec('attachments', 'double_array',
-                  'Attachment points B_1..B_n in the platform frame relative to C, 3n values.'),
+                  'Attachment points B_1..B_n in the platform frame relative to C, 3n values.',
+                  required=True),
     ParameterSpec('wire_names', 'string_array',
                   'Names of the wires, n values; default "1".."n" as in the paper.'),
     ParameterSpec('min_wire_length', 'double_or_double_array',
-                  'Smallest wire length: one value, or one per wire.'),
+                  'Smallest wire length: one value, or one per wire.', required=True),
     ParameterSpec('max_wire_length', 'double_or_double_array',
-                  'Largest wire length: one value, or one per wire.'),
+                  'Largest wire length: one value, or one per wire.', required=True),
     ParameterSpec('wire_diameter', 'double',
                   "Wire diameter; 0 is the paper's line model.", 0.0, minimum=0.0),
     ParameterSpec('platform_vertices', 'double_array',
@@ -58,6 +66,34 @@ GEOMETRY_PARAMETERS = (
     ParameterSpec('obstacle_names', 'string_array',
                   'Names of fixed obstacles; each is described by obstacles.<name>.box or by '
                   'obstacles.<name>.vertices and obstacles.<name>.facets.'),
+)
+
+MONITOR_PARAMETERS = (
+    ParameterSpec('warning_distance', 'double',
+                  'A pair or wire with a margin below this is in warning (WARN).', 0.05,
+                  minimum=0.0),
+    ParameterSpec('pose_timeout', 'double',
+                  'Without an accepted pose for this long (s) every status is STALE.', 0.5,
+                  minimum=1e-3),
+    ParameterSpec('max_stamp_skew', 'double',
+                  'Poses stamped further than this (s) from the node clock are rejected; '
+                  '0 disables the check.', 1.0, minimum=0.0),
+    ParameterSpec('diagnostic_period', 'double',
+                  'Period of /diagnostics (s); a level change publishes at once.', 1.0,
+                  minimum=1e-2),
+    ParameterSpec('marker_period', 'double', 'Period of the marker topics (s).', 0.1,
+                  minimum=1e-3),
+    ParameterSpec('section_heights', 'double_array',
+                  'Heights at which the interference lines and the workspace outline are '
+                  'drawn, besides the current Z.', []),
+    ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
+                  'wire_robot'),
+    ParameterSpec('lock_geometry', 'bool',
+                  'When true the geometry parameters are read-only at runtime.', False,
+                  read_only=True),
+    ParameterSpec('reliable_pose', 'bool',
+                  'Subscribe to pose with RELIABLE instead of BEST_EFFORT QoS (then only '
+                  'reliable publishers are received).', False, read_only=True),
 )
 
 GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
@@ -119,9 +155,6 @@ def robot_from_parameters(values):
     parameter and the problem.
     """
     checked = {spec.name: _checked(spec, values) for spec in GEOMETRY_PARAMETERS}
-    for name in ('anchors', 'attachments', 'min_wire_length', 'max_wire_length'):
-        if checked[name] is None:
-            raise InputError(name, 'required parameter is not set')
     return WireRobot(
         anchors=checked['anchors'],
         attachments=checked['attachments'],
@@ -135,12 +168,23 @@ def robot_from_parameters(values):
     )
 
 
+def monitor_settings_from_parameters(values):
+    """Return the MonitorSettings of a mapping of parameter values (InputError if invalid)."""
+    checked = {spec.name: _checked(spec, values) for spec in MONITOR_PARAMETERS}
+    heights = tuple(checked['section_heights'])
+    if not all(math.isfinite(z) for z in heights):
+        raise InputError('section_heights', f'{list(heights)} has a non-finite height')
+    return MonitorSettings(**dict(checked, section_heights=heights))
+
+
 def _checked(spec, values):
     """Return a parameter's value checked against its spec, its default when unset."""
     value = values.get(spec.name)
     if value is None:
         value = spec.default
     if value is None:
+        if spec.required:
+            raise InputError(spec.name, 'required parameter is not set')
         return None
     value = check_kind(spec, value)
     if spec.minimum is not None and value < spec.minimum:
@@ -149,7 +193,7 @@ def _checked(spec, values):
 
 
 def _platform(vertices, facets):
-    if vertices is None and facets is None:
+    if not vertices and not facets:
         return None
     if vertices is None or facets is None:
         missing = 'platform_vertices' if vertices is None else 'platform_facets'
@@ -167,6 +211,7 @@ def _obstacles(names, values):
             raise InputError('obstacle_names', f'{name!r} is used twice')
         box, vertices, facets = (_checked(spec, values) for spec in obstacle_parameters(name))
         prefix = f'obstacles.{name}'
+        vertices, facets = vertices or None, facets or None
         if box is not None and (vertices is not None or facets is not None):
             raise InputError(f'{prefix}.box', 'give a box or vertices and facets, not both')
         if box is not None:

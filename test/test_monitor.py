@@ -1,0 +1,170 @@
+"""The monitor's logic without ROS: pose checks, states, latching, staleness, statuses."""
+
+import math
+
+import numpy as np
+import pytest
+from robots import paper_robot
+
+from wire_interference.monitor import ERROR, Monitor, MonitorSettings, OK, STALE, WARN
+from wire_interference.pose_source import crossing_path
+from wire_interference.robot import WireRobot
+from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+
+ROBOT = paper_robot()
+TILTED = euler_zxz_to_matrix(0, 45, 0)
+PAIR = ROBOT.pairs.index((2, 3))
+NAME, START, END = crossing_path(ROBOT, TILTED, 1.0)
+ON_LINE = 0.5 * (START + END)
+CLEAR_POSE = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
+
+
+def feed(monitor, position, rotation=TILTED, now=10.0, frame='world', stamp=None):
+    quaternion = matrix_to_quaternion(rotation) if np.shape(rotation) == (3, 3) else rotation
+    return monitor.pose(frame, now if stamp is None else stamp, now, position, quaternion)
+
+
+def levels_by_name(monitor, now):
+    return {s.name: s.level for s in monitor.statuses(now)}
+
+
+@pytest.fixture
+def monitor():
+    return Monitor(ROBOT, MonitorSettings(warning_distance=0.05, pose_timeout=0.5))
+
+
+def test_the_demo_line_is_the_interference_line_of_wires_3_4():
+    assert NAME == '3-4'
+
+
+def test_a_clear_pose_is_ok_everywhere(monitor):
+    update = feed(monitor, *CLEAR_POSE)
+    assert not update.interference and update.min_margin > 0.05
+    assert set(levels_by_name(monitor, 10.0).values()) == {OK}
+
+
+def test_a_pose_on_an_interference_line_is_an_error_for_exactly_that_pair(monitor):
+    update = feed(monitor, ON_LINE)
+    assert update.interference
+    levels = levels_by_name(monitor, 10.0)
+    errors = {name for name, level in levels.items() if level == ERROR}
+    assert errors == {'wire_interference: wires 3-4', 'wire_interference: summary'}
+    status = next(s for s in monitor.statuses(10.0) if s.name.endswith('wires 3-4'))
+    assert status.message == 'interfering' and dict(status.values)['state'] == 'interfering'
+
+
+def test_a_pose_near_a_line_warns_with_its_margin(monitor):
+    near = START + 0.3 * (END - START)
+    update = feed(monitor, near)
+    distance = update.report.pair_distances[PAIR]
+    assert 0.0 < distance < 0.05 and not update.interference
+    status = next(s for s in monitor.statuses(10.0) if s.name.endswith('wires 3-4'))
+    assert status.level == WARN and status.message == f'warning: {distance:.4g} from interference'
+    assert float(dict(status.values)['distance']) == pytest.approx(distance)
+
+
+def test_a_jump_across_a_line_latches_crossed_until_reset(monitor):
+    feed(monitor, START + 0.45 * (END - START), now=10.0)
+    update = feed(monitor, START + 0.55 * (END - START), now=10.01)
+    assert update.newly_crossed == (PAIR,) and update.interference
+    assert update.report.pair_distances[PAIR] > 0.0, 'no sample shows the contact'
+    later = feed(monitor, END, now=10.02)
+    assert later.interference and later.newly_crossed == ()
+    status = next(s for s in monitor.statuses(10.02) if s.name.endswith('wires 3-4'))
+    assert status.level == ERROR and status.message.startswith('crossed')
+    assert monitor.reset() == 1
+    assert not monitor.last.interference
+    assert levels_by_name(monitor, 10.02)['wire_interference: wires 3-4'] != ERROR
+
+
+def test_a_jump_after_a_gap_longer_than_the_timeout_is_not_a_crossing(monitor):
+    feed(monitor, START + 0.45 * (END - START), now=10.0)
+    update = feed(monitor, START + 0.55 * (END - START), now=11.0)
+    assert update.newly_crossed == () and not monitor.crossed.any()
+
+
+@pytest.mark.parametrize('kwargs, reason', [
+    ({'frame': 'map'}, "frame: pose in 'map', expected 'world'"),
+    ({'position': [math.nan, 0.0, 0.0]}, 'position: non-finite coordinate'),
+    ({'rotation': [0.0, 0.0, 0.0, 0.0]}, 'orientation: zero quaternion'),
+    ({'rotation': [0.0, 0.0, 0.0, 2.0]}, 'orientation: norm 2 differs from 1'),
+    ({'rotation': [0.0, math.inf, 0.0, 1.0]}, 'orientation: non-finite component'),
+    ({'stamp': 0.0}, 'stamp: zero stamp'),
+    ({'stamp': 5.0}, 'stamp: +5 s from the clock (more than max_stamp_skew 1 s)'),
+    ({'stamp': 12.0}, 'stamp: -2 s from the clock'),
+])
+def test_bad_poses_are_counted_with_their_reason_and_never_used(monitor, kwargs, reason):
+    feed(monitor, *CLEAR_POSE)
+    before = monitor.last
+    arguments = {'position': np.zeros(3), 'rotation': TILTED, **kwargs}
+    assert feed(monitor, **arguments) is None
+    assert monitor.last is before
+    assert monitor.counters.rejected == 1 and monitor.counters.last_rejection.startswith(reason)
+    summary = dict(monitor.statuses(10.0)[-1].values)
+    assert summary['poses_rejected'] == '1' and summary['last_rejection'].startswith(reason)
+
+
+def test_a_nearly_unit_quaternion_is_normalised(monitor):
+    quaternion = np.array(matrix_to_quaternion(TILTED)) * 1.005
+    assert feed(monitor, np.zeros(3), quaternion) is not None
+
+
+def test_statuses_go_stale_without_poses_and_come_back(monitor):
+    assert set(levels_by_name(monitor, 0.0).values()) == {STALE}
+    feed(monitor, *CLEAR_POSE, now=10.0)
+    assert set(levels_by_name(monitor, 10.4).values()) == {OK}
+    stale = monitor.statuses(10.6)
+    assert {s.level for s in stale} == {STALE} and monitor.levels(10.6) == (STALE,)
+    assert stale[0].message.startswith('stale: no pose accepted for 0.6')
+    feed(monitor, *CLEAR_POSE, now=11.0)
+    assert set(levels_by_name(monitor, 11.0).values()) == {OK}
+
+
+@pytest.mark.parametrize('position', [CLEAR_POSE[0], ON_LINE, START + 0.3 * (END - START)])
+def test_levels_are_the_levels_of_the_statuses(monitor, position):
+    feed(monitor, position, CLEAR_POSE[1] if position is CLEAR_POSE[0] else TILTED)
+    assert monitor.levels(10.0) == tuple(s.level for s in monitor.statuses(10.0))
+
+
+def test_status_names_and_values():
+    monitor = Monitor(ROBOT, MonitorSettings())
+    feed(monitor, *CLEAR_POSE)
+    statuses = monitor.statuses(10.0)
+    names = [s.name for s in statuses]
+    assert names[:15] == [f'wire_interference: wires {ROBOT.pair_name(i, j)}'
+                          for i, j in ROBOT.pairs]
+    assert names[15:21] == [f'wire_interference: wire {w} bodies' for w in ROBOT.wire_names]
+    assert names[21:] == ['wire_interference: wire lengths', 'wire_interference: summary']
+    assert [k for k, _ in statuses[0].values] == ['state', 'distance', 'translational_margin',
+                                                  'kind', 'crossed']
+    assert [k for k, _ in statuses[15].values] == ['end_effector.state', 'end_effector.margin']
+    assert [k for k, _ in statuses[21].values][:3] == ['1.length', '1.margin', '1.state']
+    assert dict(statuses[-1].values)['poses_accepted'] == '1'
+
+
+def test_a_robot_without_bodies_has_no_body_statuses():
+    bare = WireRobot(ROBOT.anchors, ROBOT.attachments, 1.0, 5.0)
+    monitor = Monitor(bare, MonitorSettings())
+    feed(monitor, *CLEAR_POSE)
+    assert len(monitor.statuses(10.0)) == 15 + 2
+
+
+def test_replace_keeps_latched_crossings_and_counters(monitor):
+    feed(monitor, START + 0.45 * (END - START), now=10.0)
+    feed(monitor, START + 0.55 * (END - START), now=10.01)
+    monitor.reject('frame: test')
+    successor = monitor.replace(ROBOT, MonitorSettings(warning_distance=0.01))
+    assert successor.crossed[PAIR] and successor.counters.rejected == 1
+    fewer = WireRobot(ROBOT.anchors[:5], ROBOT.attachments[:5], 1.0, 5.0)
+    assert not monitor.replace(fewer, MonitorSettings()).crossed.any()
+
+
+def test_callback_errors_keep_the_summary_at_error_until_reset(monitor):
+    feed(monitor, *CLEAR_POSE)
+    assert monitor.record_error('pose', ValueError('boom'))
+    assert not monitor.record_error('pose', ValueError('boom')), 'same cause, logged once'
+    summary = monitor.statuses(10.0)[-1]
+    assert summary.level == ERROR and summary.message == 'internal error: pose: ValueError: boom'
+    assert dict(summary.values)['callback_errors'] == '2'
+    monitor.reset()
+    assert monitor.statuses(10.0)[-1].level == OK

@@ -1,0 +1,343 @@
+"""
+The live monitor's logic, without ROS: pose checks, states, latching, staleness, diagnostics.
+
+The node (``wire_interference.node``) converts messages to calls of ``Monitor`` and its
+results to messages; everything that decides something is here and tested without rclpy.
+
+- A pose is *rejected* (counted, with the reason kept) when its frame is not the robot's
+  ``frame_id``, a value is not finite, its quaternion's norm differs from 1 by more than
+  ``QUATERNION_NORM_TOLERANCE`` (it is normalised otherwise), its stamp is zero, or its stamp
+  differs from the monitor's clock by more than ``max_stamp_skew`` (0 disables that check).
+  A rejected pose is never used for a state.
+- An accepted pose is evaluated (``evaluation.PoseEvaluator``); the motion from the previous
+  accepted pose, if it came within ``pose_timeout``, is checked for crossings
+  (``crossing.crossed_pairs``), which stay latched until ``reset``.
+- Without an accepted pose for ``pose_timeout`` every status is STALE.
+- An exception caught by the node in a callback is counted and keeps the summary at ERROR
+  until ``reset``, like a crossing.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from wire_interference.crossing import crossed_pairs
+from wire_interference.errors import InputError
+from wire_interference.evaluation import PAIR_KINDS, PoseEvaluator
+from wire_interference.report import min_margin
+from wire_interference.rotation import quaternion_to_matrix
+from wire_interference.states import (CROSSED, interference_states, INTERFERING,
+                                      LENGTH_STATE_NAMES, length_states, OUTSIDE,
+                                      STATE_NAMES, WARNING)
+from wire_interference.tolerance import RELATIVE_TOLERANCE
+
+#: Levels of diagnostic_msgs/DiagnosticStatus, as integers.
+OK, WARN, ERROR, STALE = 0, 1, 2, 3
+#: A pose quaternion whose norm differs from 1 by more than this is rejected.
+QUATERNION_NORM_TOLERANCE = 0.01
+#: Prefix of every diagnostic status name.
+PREFIX = 'wire_interference: '
+
+#: Level of each state code (``states``), and of each length state code.
+_STATE_LEVEL_TABLE = np.array([OK, WARN, ERROR, ERROR])
+_LENGTH_LEVEL_TABLE = np.array([OK, WARN, ERROR])
+
+
+@dataclass(frozen=True)
+class MonitorSettings:
+    """The monitor's settings that are not geometry (``parameters.MONITOR_PARAMETERS``)."""
+
+    warning_distance: float = 0.05
+    pose_timeout: float = 0.5
+    max_stamp_skew: float = 1.0
+    diagnostic_period: float = 1.0
+    marker_period: float = 0.1
+    section_heights: tuple = ()
+    hardware_id: str = 'wire_robot'
+    lock_geometry: bool = False
+    reliable_pose: bool = False
+
+
+@dataclass(frozen=True)
+class Status:
+    """One diagnostic status, as plain data: level, name, message and key-value pairs."""
+
+    level: int
+    name: str
+    message: str
+    values: tuple = ()
+
+
+@dataclass(frozen=True, eq=False)
+class PoseUpdate:
+    """The outcome of an accepted pose."""
+
+    position: np.ndarray
+    rotation: np.ndarray
+    report: object
+    pair_states: np.ndarray
+    interference: bool
+    min_margin: float
+    newly_crossed: tuple = ()
+
+
+@dataclass
+class _Counters:
+    accepted: int = 0
+    rejected: int = 0
+    last_rejection: str = ''
+    errors: int = 0
+    errors_since_reset: int = 0
+    last_error: str = ''
+
+
+class Monitor:
+    """State of one monitored robot (see the module documentation)."""
+
+    def __init__(self, robot, settings):
+        self.robot = robot
+        self.settings = settings
+        self._evaluator = PoseEvaluator(robot)
+        pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
+        self._first, self._second = pairs[:, 0], pairs[:, 1]
+        self._contact = RELATIVE_TOLERANCE * robot.scale + robot.wire_diameter
+        self.crossed = np.zeros(len(pairs), dtype=bool)
+        self.counters = _Counters()
+        self.last = None
+        self._last_time = None
+
+    def replace(self, robot, settings):
+        """
+        Return a monitor for new geometry or settings that keeps this one's history.
+
+        Latched crossings and the previous pose carry over when the wires are the same;
+        counters always do.
+        """
+        successor = Monitor(robot, settings)
+        successor.counters = self.counters
+        if robot.pairs == self.robot.pairs:
+            successor.crossed = self.crossed.copy()
+        return successor
+
+    def reject(self, reason):
+        """Count a pose that could not be used, keeping the reason."""
+        self.counters.rejected += 1
+        self.counters.last_rejection = reason
+
+    def record_error(self, where, error):
+        """Count an unexpected exception caught by the node; return True for a new cause."""
+        self.counters.errors += 1
+        self.counters.errors_since_reset += 1
+        text = f'{where}: {type(error).__name__}: {error}'
+        first = text != self.counters.last_error
+        self.counters.last_error = text
+        return first
+
+    def pose(self, frame_id, stamp, now, position, quaternion):
+        """
+        Check and evaluate one pose; return a PoseUpdate, or None when it was rejected.
+
+        ``stamp`` and ``now`` are in seconds (the pose's header stamp, the monitor's clock).
+        """
+        try:
+            position, rotation = self._checked_pose(frame_id, stamp, now, position, quaternion)
+        except InputError as error:
+            self.reject(str(error))
+            return None
+        report = self._evaluator.evaluate(position, rotation)
+        newly = self._crossings(now, position, rotation, report)
+        pair_states = np.where(self.crossed, CROSSED, interference_states(
+            report.pair_interfering, np.minimum(report.pair_distances, report.pair_margins),
+            self.settings.warning_distance))
+        interference = bool(report.interfering or self.crossed.any())
+        self.counters.accepted += 1
+        self.last = PoseUpdate(position, rotation, report, pair_states, interference,
+                               min_margin(report), newly)
+        self._last_time = now
+        return self.last
+
+    def reset(self):
+        """Clear latched crossings and the error latch; return how many crossings there were."""
+        count = int(self.crossed.sum())
+        self.crossed[:] = False
+        self.counters.errors_since_reset = 0
+        if self.last is not None:
+            report = self.last.report
+            states = interference_states(
+                report.pair_interfering, np.minimum(report.pair_distances, report.pair_margins),
+                self.settings.warning_distance)
+            self.last = PoseUpdate(self.last.position, self.last.rotation, report, states,
+                                   report.interfering, self.last.min_margin)
+        return count
+
+    def stale(self, now):
+        """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
+        return self._last_time is None or now - self._last_time > self.settings.pose_timeout
+
+    def levels(self, now):
+        """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
+        if self.stale(now):
+            return (STALE,)
+        pairs, bodies, lengths = self._levels()
+        summary = max(pairs.max(initial=OK), bodies.max(initial=OK), lengths)
+        if self.counters.errors_since_reset:
+            summary = max(summary, ERROR)
+        return (*pairs.tolist(), *bodies.tolist(), lengths, summary)
+
+    def statuses(self, now):
+        """Return the diagnostic statuses: see the README for names, levels and values."""
+        pairs, bodies, lengths = self._levels()
+        statuses = (self._pair_statuses(pairs) + self._body_statuses(bodies)
+                    + [self._length_status(lengths)])
+        if self.stale(now):
+            age = ('no pose accepted yet' if self._last_time is None
+                   else f'no pose accepted for {now - self._last_time:.3g} s')
+            statuses = [Status(STALE, s.name, f'stale: {age}', s.values) for s in statuses]
+        statuses.append(self._summary_status(statuses))
+        return statuses
+
+    def _levels(self):
+        """Return the levels of the pair statuses, the body statuses and the length status."""
+        last = self.last
+        has_bodies = self.robot.platform is not None or bool(self.robot.obstacles)
+        if last is None:
+            return (np.zeros(len(self.robot.pairs), dtype=int),
+                    np.zeros(self.robot.wire_count if has_bodies else 0, dtype=int), OK)
+        pairs = _STATE_LEVEL_TABLE[last.pair_states]
+        bodies = (_STATE_LEVEL_TABLE[self._body_states(last.report).max(axis=0)]
+                  if has_bodies else np.zeros(0, dtype=int))
+        lengths = int(_LENGTH_LEVEL_TABLE[length_states(
+            last.report.length_margins, self.settings.warning_distance).max()])
+        return pairs, bodies, lengths
+
+    def _body_states(self, report):
+        """Return the states (bodies, n) of every wire against every body."""
+        rows = [(report.platform_interfering, report.platform_margins)] if \
+            report.platform_interfering is not None else []
+        rows += list(zip(report.obstacle_interfering, report.obstacle_margins))
+        return np.array([interference_states(interfering, margins,
+                                             self.settings.warning_distance)
+                         for interfering, margins in rows]).reshape(len(rows), -1)
+
+    def _checked_pose(self, frame_id, stamp, now, position, quaternion):
+        if frame_id != self.robot.frame_id:
+            raise InputError('frame', f'pose in {frame_id!r}, expected {self.robot.frame_id!r}')
+        position = np.asarray(position, dtype=float)
+        if not np.all(np.isfinite(position)):
+            raise InputError('position', f'non-finite coordinate in {position.tolist()}')
+        rotation = quaternion_to_matrix(quaternion, 'orientation', QUATERNION_NORM_TOLERANCE)
+        if stamp == 0.0:
+            raise InputError('stamp', 'zero stamp')
+        skew = self.settings.max_stamp_skew
+        if skew > 0.0 and abs(now - stamp) > skew:
+            raise InputError('stamp', f'{now - stamp:+.3g} s from the clock (more than '
+                                      f'max_stamp_skew {skew:g} s)')
+        return position, rotation
+
+    def _crossings(self, now, position, rotation, report):
+        previous = self.last
+        if previous is None or self._last_time is None or \
+                now - self._last_time > self.settings.pose_timeout:
+            return ()
+        rotated = report.attachment_points - position
+        motion = ((previous.position, previous.report.attachment_points),
+                  (position, report.attachment_points))
+        crossed = crossed_pairs(self.robot.anchors, self._first, self._second, motion,
+                                rotated, self._contact, self.robot.scale)
+        newly = tuple(int(k) for k in np.flatnonzero(crossed & ~self.crossed))
+        self.crossed |= crossed
+        return newly
+
+    def _pair_statuses(self, levels):
+        statuses = []
+        for k, (i, j) in enumerate(self.robot.pairs):
+            name = f'{PREFIX}wires {self.robot.pair_name(i, j)}'
+            if self.last is None:
+                statuses.append(Status(OK, name, 'no pose yet'))
+                continue
+            report, state = self.last.report, int(self.last.pair_states[k])
+            distance, margin = report.pair_distances[k], report.pair_margins[k]
+            message = {CROSSED: 'crossed (latched until ~/reset)',
+                       INTERFERING: 'interfering',
+                       WARNING: f'warning: {min(distance, margin):.4g} from interference'}.get(
+                           state, 'clear')
+            statuses.append(Status(int(levels[k]), name, message, (
+                ('state', STATE_NAMES[state]), ('distance', _number(distance)),
+                ('translational_margin', _number(margin)),
+                ('kind', PAIR_KINDS[report.pair_kinds[k]]),
+                ('crossed', str(bool(self.crossed[k])).lower()))))
+        return statuses
+
+    def _body_statuses(self, levels):
+        if not len(levels):
+            return []
+        labels = (['end_effector'] if self.robot.platform is not None else []) + [
+            f'obstacle.{o.name}' for o in self.robot.obstacles]
+        statuses = []
+        for k, wire in enumerate(self.robot.wire_names):
+            name = f'{PREFIX}wire {wire} bodies'
+            if self.last is None:
+                statuses.append(Status(OK, name, 'no pose yet'))
+                continue
+            report = self.last.report
+            states = self._body_states(report)[:, k]
+            margins = ([report.platform_margins[k]] if report.platform_margins is not None
+                       else []) + list(report.obstacle_margins[:, k])
+            values = []
+            for label, state, margin in zip(labels, states, margins):
+                values += [(f'{label}.state', STATE_NAMES[state]),
+                           (f'{label}.margin', _number(margin))]
+            touching = [label.replace('.', ' ') for label, state in zip(labels, states)
+                        if state == INTERFERING]
+            message = ('touching ' + ', '.join(touching) if touching else
+                       'warning: near a body' if WARNING in states else 'clear')
+            statuses.append(Status(int(levels[k]), name, message, tuple(values)))
+        return statuses
+
+    def _length_status(self, level):
+        name = f'{PREFIX}wire lengths'
+        if self.last is None:
+            return Status(OK, name, 'no pose yet')
+        margins = self.last.report.length_margins
+        states = length_states(margins, self.settings.warning_distance)
+        values = []
+        for k, wire in enumerate(self.robot.wire_names):
+            values += [(f'{wire}.length', _number(self.last.report.lengths[k])),
+                       (f'{wire}.margin', _number(margins[k])),
+                       (f'{wire}.state', LENGTH_STATE_NAMES[states[k]])]
+        outside = [w for w, s in zip(self.robot.wire_names, states) if s == OUTSIDE]
+        message = (f'outside limits: {", ".join(outside)}' if outside else
+                   'near a limit' if level == WARN else 'within limits')
+        return Status(level, name, message, tuple(values))
+
+    def _summary_status(self, statuses):
+        counters = self.counters
+        level = max((s.level for s in statuses), default=OK)
+        if counters.errors_since_reset:
+            level = max(level, ERROR)
+        last = self.last
+        values = (
+            ('interference', str(bool(last and last.interference)).lower()),
+            ('min_margin', _number(last.min_margin if last else math.nan)),
+            ('crossed_pairs', ', '.join(self.robot.pair_name(i, j) for k, (i, j)
+                                        in enumerate(self.robot.pairs) if self.crossed[k])),
+            ('poses_accepted', str(counters.accepted)),
+            ('poses_rejected', str(counters.rejected)),
+            ('last_rejection', counters.last_rejection),
+            ('callback_errors', str(counters.errors)),
+            ('last_error', counters.last_error),
+        )
+        if level == STALE:
+            message = 'stale: no valid pose'
+        elif last and last.interference:
+            message = 'INTERFERENCE'
+        elif counters.errors_since_reset:
+            message = f'internal error: {counters.last_error}'
+        else:
+            message = {WARN: 'warning', OK: 'ok'}.get(level, 'error')
+        return Status(level, f'{PREFIX}summary', message, values)
+
+
+def _number(value):
+    return f'{float(value):.9g}'
