@@ -14,6 +14,7 @@ setup(
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config', sorted(glob.glob('config/*.yaml'))),
+        (f'share/{PACKAGE}/launch', sorted(glob.glob('launch/*.py'))),
     ],
     install_requires=['setuptools'],
     extras_require={'test': ['pytest', 'hypothesis']},
@@ -25,6 +26,8 @@ setup(
     entry_points={
         'console_scripts': [
             'wire-interference = wire_interference.cli:main',
+            'interference_monitor = wire_interference.node:main',
+            'demo_pose_source = wire_interference.pose_source:main',
         ],
     },
 )

@@ -1,11 +1,18 @@
-"""Shared test settings: hypothesis profiles and the package's config directory."""
+"""Shared test settings: hypothesis profiles, the config directory, DDS isolation."""
 
 import os
 import pathlib
 
 from hypothesis import HealthCheck, Phase, settings
+import numpy
 
 CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
+
+# DDS stays on loopback, and each test run takes a domain of its own so that two runs on one
+# machine never see each other (../shared/ros-jazzy-from-pip.md). Subprocesses inherit both.
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+ROS_DOMAIN_ID = 1 + os.getpid() % 100
+os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN_ID)
 
 settings.register_profile(
     'default', deadline=None, max_examples=60,
@@ -16,3 +23,6 @@ settings.register_profile(
 settings.register_profile(
     'debug', deadline=None, max_examples=300, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'default'))
+
+# Failing hypothesis examples print their arrays in full, so that they can be replayed.
+numpy.set_printoptions(precision=17, floatmode='unique')

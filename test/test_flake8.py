@@ -24,5 +24,5 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 @pytest.mark.linter
 def test_flake8():
     rc, errors = main_with_errors(argv=[str(ROOT / name) for name in (
-        'wire_interference', 'test', 'bench', 'setup.py')])
+        'wire_interference', 'test', 'bench', 'launch', 'setup.py')])
     assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)

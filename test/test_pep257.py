@@ -23,5 +23,5 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 @pytest.mark.linter
 @pytest.mark.pep257
 def test_pep257():
-    rc = main(argv=[str(ROOT / name) for name in ('wire_interference', 'test', 'bench')])
+    rc = main(argv=[str(ROOT / name) for name in ('wire_interference', 'test', 'bench', 'launch')])
     assert rc == 0, 'Found code style errors / warnings'

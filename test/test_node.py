@@ -1,0 +1,227 @@
+"""The node with the real rclpy: topics, service, parameters, QoS, markers, start-up errors."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from robots import PAPER_FILE, paper_robot
+from ros_harness import Harness
+
+from wire_interference.pose_source import crossing_path
+from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+
+ROBOT = paper_robot()
+TILTED = matrix_to_quaternion(euler_zxz_to_matrix(0, 45, 0))
+_, START, END = crossing_path(ROBOT, euler_zxz_to_matrix(0, 45, 0), 1.0)
+ON_LINE = 0.5 * (START + END)
+CLEAR = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
+PAIR = 'wires 3-4'
+
+
+@pytest.fixture
+def ros():
+    harness = Harness(PAPER_FILE)
+    yield harness
+    harness.close()
+
+
+def all_ok(levels):
+    return bool(levels) and set(levels.values()) == {'OK'}
+
+
+def test_a_clear_pose_gives_ok_everywhere(ros):
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.wait_levels(all_ok)
+    assert len(ros.latest_levels()) == 15 + 6 + 2
+    assert ros.spin_until(lambda: ros.interference and not ros.interference[-1].data)
+    assert ros.margins[-1].data > 0.05
+    assert ros.diagnostics[-1].status[0].hardware_id == 'wire_robot'
+
+
+def test_a_pose_on_a_line_is_an_error_for_exactly_that_pair(ros):
+    assert ros.send_until_accepted(ON_LINE, TILTED)
+    assert ros.wait_levels(lambda levels: levels.get(f'wire_interference: {PAIR}') == 'ERROR')
+    errors = {name for name, level in ros.latest_levels().items() if level == 'ERROR'}
+    assert errors == {f'wire_interference: {PAIR}', 'wire_interference: summary'}
+    assert ros.spin_until(lambda: ros.interference and ros.interference[-1].data)
+
+
+def test_a_jump_across_a_line_latches_crossed_until_reset(ros):
+    assert ros.send_until_accepted(START + 0.45 * (END - START), TILTED)
+    assert ros.send_until_accepted(START + 0.55 * (END - START), TILTED)
+    assert ros.wait_levels(lambda levels: levels.get(f'wire_interference: {PAIR}') == 'ERROR')
+    assert ros.status(PAIR).message.startswith('crossed')
+    assert ros.send_until_accepted(END + 0.5 * (END - START), TILTED, count=3)
+    ros.spin_for(0.2)
+    assert ros.latest_levels()[f'wire_interference: {PAIR}'] == 'ERROR', 'still latched'
+    assert ros.spin_until(ros.reset.service_is_ready)
+    response = ros.call(ros.reset.call_async(ros.reset.srv_type.Request()))
+    assert response.success and response.message.startswith('cleared 1 latched crossing')
+    assert ros.wait_levels(lambda levels: levels.get(f'wire_interference: {PAIR}') != 'ERROR')
+
+
+def test_a_pose_near_a_line_warns_with_the_right_margin(ros):
+    near = START + 0.3 * (END - START)
+    assert ros.send_until_accepted(near, TILTED)
+    assert ros.wait_levels(lambda levels: levels.get(f'wire_interference: {PAIR}') == 'WARN')
+    expected = ros.monitor.monitor.last.report.pair_distances[ROBOT.pairs.index((2, 3))]
+    values = {kv.key: kv.value for kv in ros.status(PAIR).values}
+    assert float(values['distance']) == pytest.approx(expected, rel=1e-6)
+    assert 0.0 < expected < 0.05
+
+
+def test_a_reliable_publisher_is_received():
+    harness = Harness(PAPER_FILE, reliable_publisher=True)
+    try:
+        assert harness.send_until_accepted(*CLEAR)
+    finally:
+        harness.close()
+
+
+def test_stale_input_gives_stale_and_resumed_input_comes_back(ros):
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.wait_levels(all_ok)
+    assert ros.wait_levels(lambda levels: set(levels.values()) == {'STALE'}, timeout=3.0)
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.wait_levels(all_ok, timeout=3.0)
+
+
+@pytest.mark.parametrize('position, quaternion, frame, reason', [
+    (np.zeros(3), CLEAR[1], 'map', "frame: pose in 'map', expected 'world'"),
+    ([float('nan'), 0.0, 0.0], CLEAR[1], 'world', 'position: non-finite coordinate'),
+    (np.zeros(3), [0.0, 0.0, 0.0, 0.0], 'world', 'orientation: zero quaternion'),
+])
+def test_bad_poses_are_rejected_counted_and_reported(ros, position, quaternion, frame, reason):
+    assert ros.send_until_accepted(*CLEAR)
+    for _ in range(3):
+        ros.send(position, quaternion, frame=frame)
+        ros.spin_for(0.05)
+    assert ros.spin_until(lambda: ros.monitor.monitor.counters.rejected >= 1)
+    assert ros.spin_until(lambda: ros.diagnostics and {
+        kv.key: kv.value for kv in ros.status('summary').values}['last_rejection'].startswith(
+            reason), timeout=3.0)
+    assert ros.send_until_accepted(*CLEAR), 'the node still works'
+
+
+def set_parameters(ros, parameters, atomically=False):
+    assert ros.parameters.wait_for_services(timeout_sec=10.0)
+    if atomically:
+        return [ros.call(ros.parameters.set_parameters_atomically(parameters)).result]
+    return ros.call(ros.parameters.set_parameters(parameters)).results
+
+
+def test_a_valid_remote_update_is_applied(ros):
+    [result] = set_parameters(ros, [Parameter('warning_distance', value=0.2)])
+    assert result.successful
+    assert ros.monitor.monitor.settings.warning_distance == 0.2
+
+
+@pytest.mark.parametrize('parameter, reason', [
+    (Parameter('anchors', value=[0.0] * 15), 'attachments: 6 attachment points for 5 anchors'),
+    (Parameter('warning_distance', value=1), 'warning_distance: expected a double, got the '
+                                             'integer 1 (write 1.0)'),
+    (Parameter('warning_distance', value=-1.0), 'warning_distance'),
+    (Parameter('max_wire_length', value=0.5), "min_wire_length: 1 for wire '1' exceeds"),
+    (Parameter('platform_facets', value=[0, 1, 2, -1]), 'platform_facets: 1 facets cannot'),
+    (Parameter('lock_geometry', value=True), 'read-only parameter: lock_geometry'),
+    (Parameter('no_such_parameter', value=1.0), 'no_such_parameter: not a parameter'),
+    (Parameter('anchors', Parameter.Type.NOT_SET), 'anchors: parameters of this node cannot'),
+])
+def test_an_invalid_update_is_refused_with_its_reason_and_changes_nothing(ros, parameter,
+                                                                          reason):
+    robot, settings = ros.monitor.monitor.robot, ros.monitor.monitor.settings
+    [result] = set_parameters(ros, [parameter])
+    assert not result.successful and reason in result.reason
+    assert ros.monitor.monitor.robot is robot and ros.monitor.monitor.settings is settings
+    assert ros.send_until_accepted(*CLEAR)
+
+
+def test_anchors_and_attachments_change_together_atomically(ros):
+    anchors = list(np.ravel(ROBOT.anchors)) + [0.0, 0.0, 2.5]
+    attachments = list(np.ravel(ROBOT.attachments)) + [0.0, 0.0, 0.0]
+    [alone] = set_parameters(ros, [Parameter('anchors', value=anchors)])
+    assert not alone.successful and ros.monitor.monitor.robot.wire_count == 6
+    names = Parameter('wire_names', value=[*ROBOT.wire_names, '7'])
+    [together] = set_parameters(ros, [Parameter('anchors', value=anchors),
+                                      Parameter('attachments', value=attachments), names],
+                                atomically=True)
+    assert not together.successful, 'B_7 at C lies inside the plate'
+    assert 'attachments: B_7 lies inside the end-effector' in together.reason
+    attachments[-1] = 0.01
+    names = Parameter('wire_names', value=[*ROBOT.wire_names, '7'])
+    [together] = set_parameters(ros, [Parameter('anchors', value=anchors),
+                                      Parameter('attachments', value=attachments), names],
+                                atomically=True)
+    assert together.successful and ros.monitor.monitor.robot.wire_count == 7
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.wait_levels(lambda levels: len(levels) == 21 + 7 + 2)
+
+
+def test_an_obstacle_can_be_added_at_runtime(ros):
+    [result] = set_parameters(ros, [
+        Parameter('obstacle_names', value=['screen']),
+        Parameter('obstacles.screen.box', value=[-1.0, 1.2, -0.5, 1.0, 1.3, 1.4])],
+        atomically=True)
+    assert result.successful and ros.monitor.monitor.robot.obstacles[0].name == 'screen'
+    [result] = set_parameters(ros, [Parameter('obstacles.screen.box', value=[1.0] * 6)])
+    assert not result.successful and 'obstacles.screen.box: minimum' in result.reason
+
+
+def test_lock_geometry_makes_the_geometry_read_only():
+    harness = Harness(PAPER_FILE, overrides=[('lock_geometry', 'true')])
+    try:
+        for parameter in (Parameter('wire_diameter', value=0.01),
+                          Parameter('obstacles.new.box', value=[0.0, 0.0, 0.0, 1.0, 1.0, 1.0])):
+            [result] = set_parameters(harness, [parameter])
+            assert not result.successful
+            assert 'read-only' in result.reason
+        [result] = set_parameters(harness, [Parameter('warning_distance', value=0.1)])
+        assert result.successful
+    finally:
+        harness.close()
+
+
+def test_markers_have_the_documented_namespaces_and_ids(ros):
+    assert ros.send_until_accepted(ON_LINE, TILTED)
+    assert ros.spin_until(lambda: ros.markers and ros.section_markers)
+    pose = {(m.ns, m.id): m for m in ros.markers[-1].markers}
+    assert set(pose) == {('wires', 0), ('end_effector', 0), ('end_effector', 1)}
+    assert all(m.header.frame_id == 'world' and m.color.a > 0 for m in pose.values())
+    assert len(pose['wires', 0].points) == 12 and len(pose['wires', 0].colors) == 12
+    section = {(m.ns, m.id) for m in ros.section_markers[-1].markers}
+    assert section == {('workspace', 0), ('interference_lines', 0), ('interference_points', 0),
+                       ('anchors', 0)}
+    lines = next(m for m in ros.section_markers[-1].markers if m.ns == 'interference_lines')
+    assert lines.points and all(abs(p.z - 1.0) < 1e-12 for p in lines.points)
+
+
+def test_a_late_subscriber_gets_the_latched_section_markers(ros):
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.spin_until(lambda: ros.section_markers)
+    ros.section_markers.clear()
+    ros.subscribe_section_markers()
+    assert ros.spin_until(lambda: ros.section_markers)
+
+
+def test_section_heights_add_markers_and_a_deleteall(ros):
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.spin_until(lambda: ros.section_markers)
+    [result] = set_parameters(ros, [Parameter('section_heights', value=[0.5, -0.5])])
+    assert result.successful
+    assert ros.send_until_accepted(*CLEAR)
+    assert ros.spin_until(lambda: any(m.ns == 'workspace' and m.id == 2
+                                      for m in ros.section_markers[-1].markers))
+    assert ros.section_markers[-1].markers[0].action == 3, 'DELETEALL first'
+
+
+def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(PAPER_FILE.read_text().replace('wire_diameter: 0.0', 'wire_diameter: 1'))
+    result = subprocess.run(
+        [sys.executable, '-m', 'wire_interference.node', '--ros-args', '--params-file',
+         str(path)], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert 'wire_diameter: expected a double, got the integer 1 (write 1.0)' in result.stderr
+    assert 'Traceback' not in result.stderr

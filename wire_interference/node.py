@@ -1,0 +1,259 @@
+"""
+``interference_monitor``: the live rclpy node beside a wire robot's controller.
+
+Thin by design: it turns ROS parameters into a ``WireRobot`` and ``MonitorSettings``, pose
+messages into ``Monitor.pose`` calls, and the results into messages. Interface (README):
+subscribes ``pose``; publishes ``/diagnostics``, ``~/interference``, ``~/min_margin``,
+``~/markers`` and ``~/section_markers``; serves ``~/reset``.
+"""
+
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Bool, Float64
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+
+from wire_interference import ros_messages, ros_parameters
+from wire_interference.errors import InputError
+from wire_interference.monitor import Monitor
+from wire_interference.parameters import (GEOMETRY_PARAMETER_NAMES,
+                                          monitor_settings_from_parameters, OBSTACLE_NAME,
+                                          robot_from_parameters)
+from wire_interference.rotation import rotation_angle_between
+from wire_interference.scene import (pose_scene, SECTION_REFRESH_ANGLE, SECTION_REFRESH_HEIGHT,
+                                     section_scene)
+
+NODE_NAME = 'wire_interference'
+#: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
+WATCHDOG_PERIOD = 0.05
+
+
+class InterferenceMonitor(Node):
+    """The monitor node; construction raises InputError for an invalid robot description."""
+
+    def __init__(self, **node_options):
+        super().__init__(NODE_NAME, allow_undeclared_parameters=True, **node_options)
+        ros_parameters.declare(self)
+        values = ros_parameters.values(self)
+        settings = monitor_settings_from_parameters(values)
+        self.monitor = Monitor(robot_from_parameters(values), settings)
+        self._pending = None
+        self._published_levels = None
+        self._section_key = None
+        self._pose_dirty = False
+        self._create_interfaces(settings)
+        self.add_on_set_parameters_callback(self._guarded_check_parameters)
+        self.add_post_set_parameters_callback(self._guarded('parameters', self._apply_parameters))
+        self.get_logger().info(
+            f'monitoring {self.monitor.robot.wire_count} wires in '
+            f'{self.monitor.robot.frame_id!r}, poses on {self._pose.topic_name}')
+
+    def _create_interfaces(self, settings):
+        reliability = (ReliabilityPolicy.RELIABLE if settings.reliable_pose
+                       else ReliabilityPolicy.BEST_EFFORT)
+        self._pose = self.create_subscription(
+            PoseStamped, 'pose', self._guarded('pose', self._on_pose),
+            QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._interference = self.create_publisher(Bool, '~/interference', 10)
+        self._min_margin = self.create_publisher(Float64, '~/min_margin', 10)
+        self._markers = self.create_publisher(MarkerArray, '~/markers', 1)
+        latched = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                             reliability=ReliabilityPolicy.RELIABLE)
+        self._section_markers = self.create_publisher(MarkerArray, '~/section_markers', latched)
+        self.create_service(Trigger, '~/reset', self._guarded('reset', self._on_reset))
+        self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
+        self._periodic = {}
+        self._start_timers(settings)
+        robot = self.monitor.robot
+        self._pose_builder = ros_messages.MarkerBuilder(robot.frame_id, 0.004 * robot.scale)
+        self._section_builder = ros_messages.MarkerBuilder(robot.frame_id, 0.004 * robot.scale)
+
+    def _start_timers(self, settings):
+        for timer in self._periodic.values():
+            self.destroy_timer(timer)
+        self._periodic = {
+            'diagnostics': self.create_timer(settings.diagnostic_period,
+                                             self._guarded('diagnostics', self._publish_status)),
+            'markers': self.create_timer(settings.marker_period,
+                                         self._guarded('markers', self._publish_markers)),
+        }
+
+    def _configure_builders(self):
+        robot = self.monitor.robot
+        for builder in (self._pose_builder, self._section_builder):
+            builder.configure(robot.frame_id, 0.004 * robot.scale)
+        self._section_key = None
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _guarded(self, where, callback):
+        """Wrap a callback: an exception is counted, logged once per cause, never raised."""
+
+        def guarded(*args):
+            try:
+                return callback(*args)
+            except Exception as error:  # noqa: B902 (a monitor must not die in a callback)
+                if self.monitor.record_error(where, error):
+                    self.get_logger().error(f'{where} callback failed: '
+                                            f'{type(error).__name__}: {error}')
+                self._publish_status()
+                return None
+
+        return guarded
+
+    def _on_pose(self, message):
+        header, pose = message.header, message.pose
+        stamp = header.stamp.sec + header.stamp.nanosec * 1e-9
+        update = self.monitor.pose(
+            header.frame_id, stamp, self._now(),
+            (pose.position.x, pose.position.y, pose.position.z),
+            (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
+        if update is None:
+            return
+        self._interference.publish(Bool(data=update.interference))
+        self._min_margin.publish(Float64(data=update.min_margin))
+        self._pose_dirty = True
+        self._publish_if_levels_changed()
+
+    def _on_reset(self, request, response):
+        cleared = self.monitor.reset()
+        response.success = True
+        response.message = f'cleared {cleared} latched crossing(s) and the error latch'
+        self.get_logger().info(response.message)
+        self._publish_status()
+        return response
+
+    def _on_watchdog(self):
+        self._publish_if_levels_changed()
+
+    def _publish_if_levels_changed(self):
+        if self.monitor.levels(self._now()) != self._published_levels:
+            self._publish_status()
+
+    def _publish_status(self):
+        now = self._now()
+        statuses = self.monitor.statuses(now)
+        self._published_levels = self.monitor.levels(now)
+        self._diagnostics.publish(ros_messages.diagnostic_array(
+            statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
+
+    def _publish_markers(self):
+        last = self.monitor.last
+        if last is None:
+            return
+        stamp = self.get_clock().now().to_msg()
+        if self._pose_dirty:
+            scene = pose_scene(self.monitor.robot, last, self.monitor.settings.warning_distance)
+            self._markers.publish(self._pose_builder.array(
+                ros_messages.pose_markers(self._pose_builder, scene), stamp))
+            self._pose_dirty = False
+        if self._section_outdated(last):
+            heights = (float(last.position[2]),) + self.monitor.settings.section_heights
+            self._section_key = (last.rotation, heights[0])
+            scene = section_scene(self.monitor.robot, last.rotation, heights)
+            self._section_markers.publish(self._section_builder.array(
+                ros_messages.section_markers(self._section_builder, scene, self.monitor.robot),
+                stamp))
+
+    def _section_outdated(self, last):
+        if self._section_key is None:
+            return True
+        rotation, z = self._section_key
+        return (rotation_angle_between(rotation, last.rotation) > SECTION_REFRESH_ANGLE
+                or abs(float(last.position[2]) - z) > SECTION_REFRESH_HEIGHT)
+
+    def _guarded_check_parameters(self, parameters):
+        try:
+            return self._check_parameters(parameters)
+        except Exception as error:  # noqa: B902 (a rejected update must not kill the node)
+            self.monitor.record_error('parameters', error)
+            return SetParametersResult(successful=False,
+                                       reason=f'internal error: {type(error).__name__}: {error}')
+
+    def _check_parameters(self, parameters):
+        """Validate a whole update; keep the result for ``_apply_parameters``."""
+        self._pending = None
+        candidate = ros_parameters.values(self)
+        geometry = False
+        for parameter in parameters:
+            name = parameter.name
+            is_obstacle = name.startswith('obstacles.')
+            if not self.has_parameter(name) and not _obstacle_parameter(name):
+                return _rejected(f'{name}: not a parameter of this node')
+            if parameter.type_ == parameter.Type.NOT_SET:
+                return _rejected(f'{name}: parameters of this node cannot be deleted')
+            if name in GEOMETRY_PARAMETER_NAMES or is_obstacle:
+                if self.monitor.settings.lock_geometry:
+                    return _rejected(f'{name}: lock_geometry is true, the geometry is '
+                                     'read-only')
+                geometry = True
+            candidate[name] = ros_parameters.plain(parameter)
+        try:
+            settings = monitor_settings_from_parameters(candidate)
+            robot = robot_from_parameters(candidate) if geometry else self.monitor.robot
+        except InputError as error:
+            return _rejected(str(error))
+        self._pending = (robot, settings, geometry)
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters):
+        if self._pending is None:
+            return
+        robot, settings, geometry = self._pending
+        self._pending = None
+        periods_changed = (
+            settings.diagnostic_period != self.monitor.settings.diagnostic_period
+            or settings.marker_period != self.monitor.settings.marker_period)
+        self.monitor = self.monitor.replace(robot, settings)
+        if periods_changed:
+            self._start_timers(settings)
+        self._configure_builders()
+        self._pose_dirty = True
+        names = ', '.join(p.name for p in parameters)
+        self.get_logger().info(f'parameters accepted: {names}' + (
+            f' (geometry: {robot.wire_count} wires)' if geometry else ''))
+        self._publish_markers()
+        self._publish_status()
+
+
+def _obstacle_parameter(name):
+    parts = name.split('.')
+    return (len(parts) == 3 and parts[0] == 'obstacles' and OBSTACLE_NAME.fullmatch(parts[1])
+            is not None and parts[2] in ('box', 'vertices', 'facets'))
+
+
+def _rejected(reason):
+    return SetParametersResult(successful=False, reason=reason)
+
+
+def main(args=None):
+    """Run the node until shut down; return 2 when the robot description is invalid."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = InterferenceMonitor()
+        rclpy.spin(node)
+    except InputError as error:
+        print(f'interference_monitor: error: {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,142 @@
+"""
+Results of the core as ROS messages: diagnostics and RViz markers.
+
+Markers (namespaces and ids are stable, documented in the README):
+
+- ``~/markers``, per pose: ``wires`` 0 (LINE_LIST, coloured by state), ``end_effector`` 0
+  (edges) and 1 (faces) when the robot has an end-effector model;
+- ``~/section_markers`` (TRANSIENT_LOCAL), per orientation and height: ``workspace`` k,
+  ``interference_lines`` k and ``interference_points`` k for height k (0 is the current Z,
+  then ``section_heights`` in order), ``anchors`` 0, ``obstacles`` m.
+
+An array whose number of markers differs from the previous one on its topic starts with a
+DELETEALL marker, so that RViz drops markers that no longer exist.
+"""
+
+from builtin_interfaces.msg import Duration
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from wire_interference import monitor
+from wire_interference.states import CLEAR, CROSSED, INTERFERING, WARNING
+
+_LEVELS = {monitor.OK: DiagnosticStatus.OK, monitor.WARN: DiagnosticStatus.WARN,
+           monitor.ERROR: DiagnosticStatus.ERROR, monitor.STALE: DiagnosticStatus.STALE}
+_STATE_COLOURS = {CLEAR: (0.1, 0.75, 0.2, 1.0), WARNING: (1.0, 0.6, 0.0, 1.0),
+                  INTERFERING: (0.9, 0.1, 0.1, 1.0), CROSSED: (0.8, 0.0, 0.8, 1.0)}
+
+
+def diagnostic_array(statuses, stamp, hardware_id):
+    """Return a DiagnosticArray of ``monitor.Status`` values."""
+    array = DiagnosticArray()
+    array.header.stamp = stamp
+    for status in statuses:
+        message = DiagnosticStatus(name=status.name, message=status.message,
+                                   hardware_id=hardware_id)
+        message.level = _LEVELS[status.level]
+        message.values = [KeyValue(key=key, value=value) for key, value in status.values]
+        array.status.append(message)
+    return array
+
+
+class MarkerBuilder:
+    """Builds the marker arrays of one topic, remembering its marker count for DELETEALL."""
+
+    def __init__(self, frame_id, width):
+        self.frame_id = frame_id
+        self.width = width
+        self._count = None
+
+    def configure(self, frame_id, width):
+        """Adopt a new frame and line width; a new frame deletes the old markers first."""
+        if frame_id != self.frame_id and self._count is not None:
+            self._count = -1
+        self.frame_id, self.width = frame_id, width
+
+    def array(self, markers, stamp):
+        """Return a MarkerArray of ``markers`` (a DELETEALL first if the count changed)."""
+        array = MarkerArray()
+        if self._count is not None and self._count != len(markers):
+            delete = Marker(action=Marker.DELETEALL, ns='')
+            delete.header.frame_id = self.frame_id
+            delete.header.stamp = stamp
+            array.markers.append(delete)
+        self._count = len(markers)
+        for marker in markers:
+            marker.header.frame_id = self.frame_id
+            marker.header.stamp = stamp
+            array.markers.append(marker)
+        return array
+
+    def segments(self, ns, marker_id, segments, colours):
+        """Return a LINE_LIST of (k, 2, 3) segments, one RGBA tuple per segment."""
+        marker = self._marker(ns, marker_id, Marker.LINE_LIST, self.width)
+        for (start, end), colour in zip(segments, colours):
+            marker.points += [_point(start), _point(end)]
+            marker.colors += [_colour(colour), _colour(colour)]
+        return marker
+
+    def triangles(self, ns, marker_id, triangles, colour):
+        """Return a TRIANGLE_LIST of (t, 3, 3) triangles in one colour."""
+        marker = self._marker(ns, marker_id, Marker.TRIANGLE_LIST, 1.0)
+        marker.scale.y = marker.scale.z = 1.0
+        marker.color = _colour(colour)
+        marker.points = [_point(p) for triangle in triangles for p in triangle]
+        return marker
+
+    def spheres(self, ns, marker_id, points, colour, size):
+        """Return a SPHERE_LIST of (p, 3) points."""
+        marker = self._marker(ns, marker_id, Marker.SPHERE_LIST, size)
+        marker.scale.y = marker.scale.z = size
+        marker.color = _colour(colour)
+        marker.points = [_point(p) for p in points]
+        return marker
+
+    def _marker(self, ns, marker_id, kind, width):
+        marker = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD,
+                        lifetime=Duration(sec=0, nanosec=0), frame_locked=False)
+        marker.pose.orientation.w = 1.0
+        marker.scale.x = width
+        marker.color = _colour((1.0, 1.0, 1.0, 1.0))
+        return marker
+
+
+def pose_markers(builder, scene):
+    """Return the markers of a ``scene.PoseScene``."""
+    markers = [builder.segments('wires', 0, scene.wires,
+                                [_STATE_COLOURS[int(s)] for s in scene.wire_states])]
+    if scene.platform_edges is not None:
+        colour = _STATE_COLOURS[scene.platform_state]
+        markers.append(builder.segments('end_effector', 0, scene.platform_edges,
+                                        [colour] * len(scene.platform_edges)))
+        markers.append(builder.triangles('end_effector', 1, scene.platform_triangles,
+                                         (0.6, 0.6, 0.65, 0.35)))
+    return markers
+
+
+def section_markers(builder, section, robot):
+    """Return the markers of a ``scene.SectionScene`` plus the anchors and obstacles."""
+    markers = []
+    for k in range(len(section.heights)):
+        markers.append(builder.segments('workspace', k, section.outlines[k],
+                                        [(0.2, 0.2, 0.2, 0.8)] * len(section.outlines[k])))
+        markers.append(builder.segments('interference_lines', k, section.lines[k],
+                                        [(0.85, 0.1, 0.6, 0.9)] * len(section.lines[k])))
+        markers.append(builder.spheres('interference_points', k, section.points[k],
+                                       (0.85, 0.1, 0.6, 0.9), 3.0 * builder.width))
+    markers.append(builder.spheres('anchors', 0, robot.anchors, (0.1, 0.3, 0.9, 1.0),
+                                   5.0 * builder.width))
+    for m, obstacle in enumerate(robot.obstacles):
+        markers.append(builder.triangles('obstacles', m, obstacle.body.triangles,
+                                         (0.55, 0.35, 0.2, 0.5)))
+    return markers
+
+
+def _point(xyz):
+    return Point(x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
+
+
+def _colour(rgba):
+    return ColorRGBA(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]), a=float(rgba[3]))

@@ -1,0 +1,67 @@
+"""
+The parameter contract on an rclpy node: declaration with descriptors, and reading back.
+
+Every parameter is declared with ``dynamic_typing`` and checked by the core
+(``parameters.check_kind``), so that a wrong type is refused with a reason that names the
+parameter, as the CLI does (rclpy's own type check does not name it). Descriptors carry the
+description, the type (in ``additional_constraints``), ranges for scalars, and
+``read_only`` for ``lock_geometry``, ``reliable_pose`` and, when ``lock_geometry`` is true,
+every geometry parameter.
+"""
+
+import sys
+
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rclpy.parameter import Parameter
+
+from wire_interference.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
+                                          OBSTACLE_NAME, obstacle_parameters)
+
+_TYPE_TEXT = {'bool': 'bool', 'double': 'double', 'double_array': 'double[]',
+              'double_or_double_array': 'double or double[]', 'integer': 'integer',
+              'integer_array': 'integer[]', 'string': 'string', 'string_array': 'string[]'}
+
+
+def descriptor(spec, read_only):
+    """Return the ParameterDescriptor of a ParameterSpec."""
+    result = ParameterDescriptor(name=spec.name, description=spec.description,
+                                 additional_constraints=f'type: {_TYPE_TEXT[spec.kind]}',
+                                 read_only=read_only, dynamic_typing=True)
+    if spec.kind == 'double' and spec.minimum is not None:
+        maximum = spec.maximum if spec.maximum is not None else sys.float_info.max
+        result.floating_point_range = [FloatingPointRange(from_value=spec.minimum,
+                                                          to_value=maximum, step=0.0)]
+    return result
+
+
+def declare(node):
+    """Declare every parameter of the contract on ``node`` (values from its overrides)."""
+    for spec in MONITOR_PARAMETERS:
+        node.declare_parameter(spec.name, spec.default, descriptor(spec, spec.read_only))
+    locked = node.get_parameter('lock_geometry').value is True
+    for spec in GEOMETRY_PARAMETERS:
+        node.declare_parameter(spec.name, spec.default, descriptor(spec, locked))
+    names = plain(node.get_parameter('obstacle_names'))
+    for name in names if isinstance(names, list) else []:
+        if isinstance(name, str) and OBSTACLE_NAME.fullmatch(name):
+            for spec in obstacle_parameters(name):
+                if not node.has_parameter(spec.name):
+                    node.declare_parameter(spec.name, None, descriptor(spec, locked))
+
+
+def values(node):
+    """Return every declared parameter of ``node`` as plain Python (None when unset)."""
+    return {name: plain(parameter)
+            for name, parameter in node.get_parameters_by_prefix('').items()}
+
+
+def plain(parameter):
+    """Return a parameter's value as plain Python: lists for arrays, None when not set."""
+    if parameter.type_ == Parameter.Type.NOT_SET:
+        return None
+    value = parameter.value
+    if parameter.type_ in (Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY,
+                           Parameter.Type.INTEGER_ARRAY, Parameter.Type.DOUBLE_ARRAY,
+                           Parameter.Type.STRING_ARRAY):
+        return list(value)
+    return value

@@ -1,0 +1,103 @@
+"""
+What the monitor draws, as plain geometry (the node turns it into RViz markers).
+
+- ``pose_scene``: per pose, the wires coloured by state and the end-effector at its pose;
+- ``section_scene``: per orientation and height, the interference lines and the length-limit
+  workspace outline at the current Z and at each requested height. It is recomputed only when
+  the orientation turns by more than SECTION_REFRESH_ANGLE or Z moves by more than
+  SECTION_REFRESH_HEIGHT (a display tolerance: margins and states are exact at every pose).
+  End-effector and obstacle regions are left out of it (``wire-interference section`` draws
+  them); the obstacles themselves are drawn.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wire_interference.interference_lines import pair_section
+from wire_interference.section import default_extent, interference_geometry, workspace_section
+from wire_interference.states import CLEAR, interference_states, INTERFERING
+from wire_interference.wire_pair import wire_pairs
+
+#: The section markers are recomputed when the orientation turns by more than this (rad).
+SECTION_REFRESH_ANGLE = 1e-3
+#: ... or the current Z moves by more than this (frame units).
+SECTION_REFRESH_HEIGHT = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
+class PoseScene:
+    """Wires (n, 2, 3) with a state code each; the end-effector's edges and triangles."""
+
+    wires: np.ndarray
+    wire_states: np.ndarray
+    platform_edges: np.ndarray = None
+    platform_triangles: np.ndarray = None
+    platform_state: int = CLEAR
+
+
+@dataclass(frozen=True, eq=False)
+class SectionScene:
+    """Per height: z, interference segments (k, 2, 3), points (p, 3), outline (m, 2, 3)."""
+
+    heights: tuple
+    lines: tuple
+    points: tuple
+    outlines: tuple
+
+
+def pose_scene(robot, update, warning_distance):
+    """Return the PoseScene of a PoseUpdate."""
+    report = update.report
+    states = np.full(robot.wire_count, CLEAR)
+    for k, (i, j) in enumerate(robot.pairs):
+        states[i] = max(states[i], update.pair_states[k])
+        states[j] = max(states[j], update.pair_states[k])
+    bodies = list(report.obstacle_interfering), list(report.obstacle_margins)
+    if report.platform_interfering is not None:
+        bodies[0].append(report.platform_interfering)
+        bodies[1].append(report.platform_margins)
+    for interfering, margins in zip(*bodies):
+        states = np.maximum(states, interference_states(interfering, margins, warning_distance))
+    outside = report.length_margins < 0.0
+    states = np.where(outside & (states < INTERFERING), INTERFERING, states)
+    wires = np.stack([robot.anchors, report.attachment_points], axis=1)
+    if robot.platform is None:
+        return PoseScene(wires, states)
+    move = update.rotation, update.position
+    edges = robot.platform.edges @ move[0].T + move[1]
+    triangles = robot.platform.triangles @ move[0].T + move[1]
+    platform_state = int(interference_states(report.platform_interfering,
+                                             report.platform_margins,
+                                             warning_distance).max())
+    return PoseScene(wires, states, edges, triangles, platform_state)
+
+
+def section_scene(robot, rotation, heights):
+    """Return the SectionScene of an orientation at the given heights."""
+    pairs = wire_pairs(robot, rotation)
+    lines, points, outlines = [], [], []
+    for z in heights:
+        workspace, _ = workspace_section(robot, rotation, z)
+        extent = default_extent(robot, rotation, workspace)
+        sections = [pair_section(pair, z, robot.scale) for pair in pairs]
+        segments, isolated, _ = interference_geometry(sections, extent)
+        lines.append(_lifted([np.asarray(s.coords) for s in segments], z))
+        points.append(np.array([[p.x, p.y, z] for p in isolated]).reshape(-1, 3))
+        rings = [ring for polygon in workspace.geoms
+                 for ring in (polygon.exterior, *polygon.interiors)]
+        outlines.append(_lifted([_ring_segments(np.asarray(r.coords)) for r in rings], z))
+    return SectionScene(tuple(heights), tuple(lines), tuple(points), tuple(outlines))
+
+
+def _ring_segments(coords):
+    return np.stack([coords[:-1], coords[1:]], axis=1).reshape(-1, 2)
+
+
+def _lifted(polylines, z):
+    """Stack 2-D segment endpoints (pairs of rows) and lift them to height z: (k, 2, 3)."""
+    if not polylines:
+        return np.zeros((0, 2, 3))
+    flat = np.concatenate([p.reshape(-1, 2) for p in polylines])
+    flat = np.column_stack([flat, np.full(len(flat), z)])
+    return flat.reshape(-1, 2, 3)
