@@ -11,7 +11,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py) \
-           $(wildcard config/*.yaml) resource/wire_interference
+           $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
 .PHONY: venv demo test clean
 
@@ -39,6 +39,11 @@ demo: venv
 	    --z 0 --euler 20 30 0 --figure docs/section_psi20_plate.png
 	$(BIN)/wire-interference check --params-file config/merlet2004_6wire.yaml \
 	    --pose 0 0 0 --euler 20 30 0 --warning-distance 0.05
+	@echo '--- the live monitor, driven across an interference line by the demo pose source'
+	$(BIN)/interference_monitor --ros-args --params-file config/merlet2004_6wire.yaml \
+	    > out/monitor.log 2>&1 & monitor=$$!; \
+	trap 'kill $$monitor 2>/dev/null' EXIT; \
+	$(BIN)/demo_pose_source --params-file config/merlet2004_6wire.yaml
 
 test: venv
 	$(BIN)/python -m pytest test
