@@ -39,7 +39,9 @@ def prism(shape, low=0.0, high=1.0):
 def segment_box_interval(start, end, low, high):
     """Return the parameter interval [t0, t1] of the segment inside a box, or None (Cyrus–Beck)."""
     t0, t1 = 0.0, 1.0
-    direction = end - start
+    start, end, low, high = (np.asarray(v, dtype=float).tolist()
+                             for v in (start, end, low, high))
+    direction = [b - a for a, b in zip(start, end)]
     for axis in range(3):
         if direction[axis] == 0.0:
             if not low[axis] <= start[axis] <= high[axis]:

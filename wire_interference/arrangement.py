@@ -5,7 +5,8 @@ Given lines and an exact membership test, find the pieces of the lines that bord
 (segments and rays, never truncated) and connect them into chains. A piece borders the region
 when a point just to one side of it is inside and a point just to the other side is not. "Just"
 is exact here: the two test points are closer to the piece than any other line, so they lie in
-the two faces of the arrangement that share the piece.
+the two faces of the arrangement that share the piece. The handful of lines of a wire pair
+makes plain Python floats faster than numpy here.
 """
 
 from dataclasses import dataclass
@@ -17,19 +18,29 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Line:
-    """The line ``point + t * direction`` of the plane; ``normal`` is its unit normal."""
+    """The line ``point + t * direction`` of the plane, with a unit ``direction``."""
 
-    point: np.ndarray
-    direction: np.ndarray
+    point: tuple
+    direction: tuple
 
     @property
     def normal(self):
         """Return the unit normal: the direction turned by +90 degrees."""
-        return np.array([-self.direction[1], self.direction[0]])
+        return (-self.direction[1], self.direction[0])
 
-    def signed_distance(self, points):
-        """Return the signed distance of points to the line, positive on the normal's side."""
-        return (np.asarray(points) - self.point) @ self.normal
+    def signed_distance(self, point):
+        """Return the signed distance of a point to the line, positive on the normal's side."""
+        return ((point[1] - self.point[1]) * self.direction[0]
+                - (point[0] - self.point[0]) * self.direction[1])
+
+    def at(self, t):
+        """Return the point at parameter t."""
+        return (self.point[0] + t * self.direction[0], self.point[1] + t * self.direction[1])
+
+    def parameter(self, point):
+        """Return the parameter of the projection of a point on the line."""
+        return ((point[0] - self.point[0]) * self.direction[0]
+                + (point[1] - self.point[1]) * self.direction[1])
 
 
 def line_from_coefficients(a, b, c):
@@ -37,8 +48,8 @@ def line_from_coefficients(a, b, c):
     norm = math.hypot(a, b)
     if norm == 0.0:
         return None
-    normal = np.array([a, b]) / norm
-    return Line(point=-c / norm * normal, direction=np.array([normal[1], -normal[0]]))
+    nx, ny = a / norm, b / norm
+    return Line(point=(-c / norm * nx, -c / norm * ny), direction=(ny, -nx))
 
 
 @dataclass(frozen=True)
@@ -52,28 +63,31 @@ class Chain:
     """
 
     vertices: tuple
-    start_direction: np.ndarray = None
-    end_direction: np.ndarray = None
+    start_direction: tuple = None
+    end_direction: tuple = None
 
 
 def region_border(lines, inside, tolerance):
     """
     Return the border of a region bounded by ``lines`` as a list of Chain.
 
-    ``inside(points)`` is the exact membership test of the region for an (k, 2) array.
+    ``inside(points)`` is the exact membership test of the region for an (k, 2) array; it is
+    called once, with the two test points of every piece of every line (step 3 (b)).
     ``tolerance`` is the distance below which two intersection points are one vertex
     (several lines through one point) and two lines coincide.
     """
     lines = _distinct(lines, tolerance)
     vertices, on_line = _vertices(lines, tolerance)
-    pieces = []
+    candidates, tests = [], []
     for k, line in enumerate(lines):
-        params = sorted({float((vertices[v] - line.point) @ line.direction): v
-                         for v in on_line[k]}.items())
-        stops = [(-math.inf, None)] + [(t, v) for t, v in params] + [(math.inf, None)]
+        params = sorted({line.parameter(vertices[v]): v for v in on_line[k]}.items())
+        stops = [(-math.inf, None)] + params + [(math.inf, None)]
         for (t0, v0), (t1, v1) in zip(stops, stops[1:]):
-            if _borders(lines, k, t0, t1, inside):
-                pieces.append((k, t0, v0, t1, v1))
+            candidates.append((k, t0, v0, t1, v1))
+            tests.extend(_test_points(lines, k, t0, t1))
+    sides = np.asarray(inside(np.array(tests, dtype=float).reshape(-1, 2)),
+                       dtype=bool).reshape(-1, 2)
+    pieces = [piece for piece, (one, other) in zip(candidates, sides) if one != other]
     return _connect(lines, vertices, pieces)
 
 
@@ -99,7 +113,8 @@ def _vertices(lines, tolerance):
         if point is None:
             continue
         index = next((v for v, vertex in enumerate(vertices)
-                      if np.linalg.norm(vertex - point) <= tolerance), None)
+                      if math.hypot(vertex[0] - point[0], vertex[1] - point[1]) <= tolerance),
+                     None)
         if index is None:
             index = len(vertices)
             vertices.append(point)
@@ -109,15 +124,16 @@ def _vertices(lines, tolerance):
 
 
 def _intersection(first, second):
-    cross = first.direction[0] * second.direction[1] - first.direction[1] * second.direction[0]
+    (dx, dy), (ex, ey) = first.direction, second.direction
+    cross = dx * ey - dy * ex
     if cross == 0.0:
         return None
-    offset = second.point - first.point
-    t = (offset[0] * second.direction[1] - offset[1] * second.direction[0]) / cross
-    return first.point + t * first.direction
+    ox, oy = second.point[0] - first.point[0], second.point[1] - first.point[1]
+    return first.at((ox * ey - oy * ex) / cross)
 
 
-def _borders(lines, k, t0, t1, inside):
+def _test_points(lines, k, t0, t1):
+    """Return the two points beside the middle of piece (t0, t1) of line k, one per side."""
     line = lines[k]
     if math.isinf(t0) and math.isinf(t1):
         t = 0.0
@@ -127,13 +143,13 @@ def _borders(lines, k, t0, t1, inside):
         t = t0 + 1.0
     else:
         t = 0.5 * (t0 + t1)
-    middle = line.point + t * line.direction
-    others = [abs(float(other.signed_distance(middle))) for m, other in enumerate(lines)
-              if m != k]
+    middle = line.at(t)
+    others = [abs(other.signed_distance(middle)) for m, other in enumerate(lines) if m != k]
     others = [distance for distance in others if distance > 0.0]
     offset = 0.5 * min(others) if others else 1.0
-    sides = inside(np.array([middle + offset * line.normal, middle - offset * line.normal]))
-    return bool(sides[0]) != bool(sides[1])
+    nx, ny = line.normal
+    return [(middle[0] + offset * nx, middle[1] + offset * ny),
+            (middle[0] - offset * nx, middle[1] - offset * ny)]
 
 
 def _connect(lines, vertices, pieces):
@@ -145,7 +161,7 @@ def _connect(lines, vertices, pieces):
             if v is not None:
                 at_vertex.setdefault(v, []).append(index)
 
-    def walk(index, vertex):
+    def walk(vertex):
         path = [vertex]
         while True:
             following = [p for p in at_vertex.get(vertex, []) if p in unused]
@@ -153,11 +169,12 @@ def _connect(lines, vertices, pieces):
                 return path, None
             index = following[0]
             unused.discard(index)
-            _, t0, v0, t1, v1 = pieces[index]
+            k, _, v0, _, v1 = pieces[index]
+            direction = lines[k].direction
             if vertex == v0:
-                vertex, ray = v1, (lines[pieces[index][0]].direction if v1 is None else None)
+                vertex, ray = v1, (direction if v1 is None else None)
             else:
-                vertex, ray = v0, (-lines[pieces[index][0]].direction if v0 is None else None)
+                vertex, ray = v0, (_reversed(direction) if v0 is None else None)
             if vertex is None:
                 return path, ray
             path.append(vertex)
@@ -168,22 +185,25 @@ def _connect(lines, vertices, pieces):
         if index not in unused:
             continue
         unused.discard(index)
-        k, t0, v0, t1, v1 = pieces[index]
+        k, _, v0, _, v1 = pieces[index]
         direction = lines[k].direction
         if v0 is None and v1 is None:
-            chains.append(Chain((tuple(lines[k].point),), -direction, direction))
-            continue
-        if v0 is None:
-            path, end = walk(index, v1)
-            chains.append(_chain(vertices, path, -direction, end))
+            chains.append(Chain((lines[k].point,), _reversed(direction), direction))
+        elif v0 is None:
+            path, end = walk(v1)
+            chains.append(_chain(vertices, path, _reversed(direction), end))
         elif v1 is None:
-            path, end = walk(index, v0)
+            path, end = walk(v0)
             chains.append(_chain(vertices, path, direction, end))
         else:
-            path, _ = walk(index, v1)
+            path, _ = walk(v1)
             chains.append(_chain(vertices, [v0] + path, None, None))
     return chains
 
 
+def _reversed(direction):
+    return (-direction[0], -direction[1])
+
+
 def _chain(vertices, path, start, end):
-    return Chain(tuple(tuple(vertices[v]) for v in path), start, end)
+    return Chain(tuple(vertices[v] for v in path), start, end)

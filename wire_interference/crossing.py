@@ -23,6 +23,7 @@ P", which also counts motions that pass P beside the region.
 import numpy as np
 
 from wire_interference.evaluation import segment_distances
+from wire_interference.vectors import cross, dot
 
 #: Relative size below which the coefficients of the determinant count as zero.
 FLAT = 1e-12
@@ -42,18 +43,22 @@ def crossed_pairs(anchors, first, second, motion, rotated, threshold, scale):
     u0, w0 = previous_points[first] - a_i, previous_points[second] - a_i
     moves = points - previous_points
     du, dw = moves[first], moves[second]
-    c0 = np.einsum('ij,ij->i', d, np.cross(u0, w0))
-    c1 = np.einsum('ij,ij->i', d, np.cross(u0, dw) + np.cross(du, w0))
-    c2 = np.einsum('ij,ij->i', d, np.cross(du, dw))
+    c0 = dot(d, cross(u0, w0))
+    c1 = dot(d, cross(u0, dw) + cross(du, w0))
+    c2 = dot(d, cross(du, dw))
     size = np.linalg.norm(d, axis=1) * scale * scale
     flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT * size
+    roots = _roots_in_unit_interval(c0, c1, c2, size)
+    valid = np.isfinite(roots) & ~flat[:, None]
     crossed = np.zeros(len(first), dtype=bool)
-    for t in _roots_in_unit_interval(c0, c1, c2, size).T:
-        valid = np.isfinite(t) & ~flat
-        if valid.any():
-            t = np.where(valid, t, 0.0)[:, None]
-            tip_i, tip_j = u0 + t * du, previous_points[second] - a_j + t * dw
-            crossed |= valid & (segment_distances(a_i, tip_i, a_j, tip_j) <= threshold)
+    if valid.any():
+        # Both candidate instants of every pair in one call: rows are (pair, root).
+        t = np.where(valid, roots, 0.0).reshape(-1, 1)
+        tip_i = np.repeat(u0, 2, axis=0) + t * np.repeat(du, 2, axis=0)
+        tip_j = np.repeat(w0 - d, 2, axis=0) + t * np.repeat(dw, 2, axis=0)
+        meet = segment_distances(np.repeat(a_i, 2, axis=0), tip_i, np.repeat(a_j, 2, axis=0),
+                                 tip_j).reshape(-1, 2) <= threshold
+        crossed = (valid & meet).any(axis=1)
     for k in np.flatnonzero(flat):
         i, j = first[k], second[k]
         crossed[k] = _motion_meets_region(start, end, anchors[i], anchors[j], rotated[i],

@@ -12,46 +12,58 @@ Figures, all in the frame's units:
   ``wire_diameter``; the pair is *interfering* when it is at most RELATIVE_TOLERANCE x the
   robot's scale (contact);
 - translational margin of a pair: the distance from C to the pair's interference region at
-  the current orientation (§3): how far the platform can translate before the wires meet. It
-  is never below the wire distance with ``wire_diameter`` 0, and 0 for a pair crossing
-  everywhere;
+  the current orientation (§3): how far the platform can translate before the wires meet; 0
+  for a pair crossing everywhere. It is never below the wire distance (the wires' points
+  move by at most the translation), so it decides no state and no minimum margin, and it is
+  computed when first read (diagnostics, ``check``) rather than at every pose;
 - end-effector and obstacle margins of a wire: the distance the platform can translate before
   the wire touches the body (``body_interference``), 0 when it does.
 """
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from wire_interference.body_interference import body_interference
 from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.vectors import clip, cross, dot
 from wire_interference.wire_pair import PairKind
 
 #: Names of the pair kinds of ``PoseReport.pair_kinds``, as in ``wire_pair.PairKind``.
 PAIR_KINDS = tuple(kind.value for kind in PairKind)
 
 
-@dataclass(frozen=True, eq=False)
 class PoseReport:
     """
     The figures of one pose; pair arrays follow ``robot.pairs``.
 
-    ``pair_kinds`` index ``PAIR_KINDS`` (general, parallel, antiparallel at this
-    orientation). ``platform_*`` are None without an end-effector model; ``obstacle_*`` have
-    one row per obstacle.
+    ``pair_margins`` and ``pair_kinds`` (indices of PAIR_KINDS: general, parallel,
+    antiparallel at this orientation) are computed when first read. ``platform_*`` are None
+    without an end-effector model; ``obstacle_*`` have one row per obstacle.
     """
 
-    attachment_points: np.ndarray
-    lengths: np.ndarray
-    length_margins: np.ndarray
-    pair_distances: np.ndarray
-    pair_margins: np.ndarray
-    pair_interfering: np.ndarray
-    pair_kinds: np.ndarray
-    platform_interfering: np.ndarray
-    platform_margins: np.ndarray
-    obstacle_interfering: np.ndarray
-    obstacle_margins: np.ndarray
+    def __init__(self, evaluator, position, rotated, points, lengths, length_margins,
+                 pair_distances, bodies):
+        self._evaluator, self._position, self._rotated = evaluator, position, rotated
+        self._margins = None
+        self.attachment_points = points
+        self.lengths = lengths
+        self.length_margins = length_margins
+        self.pair_distances = pair_distances
+        self.pair_interfering = pair_distances <= evaluator.contact
+        (self.platform_interfering, self.platform_margins, self.obstacle_interfering,
+         self.obstacle_margins) = bodies
+
+    @property
+    def pair_margins(self):
+        """Return the translational margins of the pairs."""
+        if self._margins is None:
+            self._margins = self._evaluator.pair_margins(self._position, self._rotated)
+        return self._margins[0]
+
+    @property
+    def pair_kinds(self):
+        """Return the kinds of the pairs at this orientation (indices of PAIR_KINDS)."""
+        self.pair_margins
+        return self._margins[1]
 
     @property
     def within_limits(self):
@@ -72,58 +84,62 @@ class PoseEvaluator:
     def __init__(self, robot):
         self.robot = robot
         pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
-        self._first, self._second = pairs[:, 0], pairs[:, 1]
+        self.first, self.second = pairs[:, 0], pairs[:, 1]
+        self.contact = RELATIVE_TOLERANCE * robot.scale
         self._anchors = robot.anchors
-        self._d = robot.anchors[self._second] - robot.anchors[self._first]
+        self._pair_starts = (robot.anchors[self.first], robot.anchors[self.second])
+        self._d = robot.anchors[self.second] - robot.anchors[self.first]
         self._d_norm = np.linalg.norm(self._d, axis=1)
-        self._contact = RELATIVE_TOLERANCE * robot.scale
         self._platform = (None if robot.platform is None
                           else body_interference(robot.platform, robot.attachments))
         self._obstacles = [body_interference(o.body, robot.anchors) for o in robot.obstacles]
+        self._no_obstacles = np.zeros((0, robot.wire_count))
 
     def evaluate(self, position, rotation):
         """Return the PoseReport of C = ``position`` (3,) at orientation ``rotation`` (3, 3)."""
         position = np.asarray(position, dtype=float)
-        rotation = np.asarray(rotation, dtype=float)
-        rotated = self.robot.attachments @ rotation.T
+        rotated = self.robot.attachments @ np.asarray(rotation, dtype=float).T
         points = position + rotated
         wires = points - self._anchors
-        lengths = np.sqrt(np.einsum('ij,ij->i', wires, wires))
+        lengths = np.sqrt(dot(wires, wires))
         length_margins = np.minimum(lengths - self.robot.min_lengths,
                                     self.robot.max_lengths - lengths)
-        first, second = self._first, self._second
-        distances = segment_distances(self._anchors[first], wires[first],
-                                      self._anchors[second], wires[second])
-        distances = distances - self.robot.wire_diameter
-        margins, kinds = self._pair_margins(position, rotated)
-        obstacle_interfering, obstacle_margins = _bodies(self._obstacles, points,
-                                                         len(lengths))
+        distances = segment_distances(self._pair_starts[0], wires[self.first],
+                                      self._pair_starts[1], wires[self.second])
+        bodies = self._bodies(position, rotation, points)
+        return PoseReport(self, position, rotated, points, lengths, length_margins,
+                          distances - self.robot.wire_diameter, bodies)
+
+    def _bodies(self, position, rotation, points):
         platform_interfering = platform_margins = None
         if self._platform is not None:
             seen = (self._anchors - position) @ rotation
             platform_interfering, platform_margins = self._platform.evaluate(seen)
-        return PoseReport(points, lengths, length_margins, distances, margins,
-                          distances <= self._contact, kinds, platform_interfering,
-                          platform_margins, obstacle_interfering, obstacle_margins)
+        if not self._obstacles:
+            return (platform_interfering, platform_margins, self._no_obstacles.astype(bool),
+                    self._no_obstacles)
+        results = [region.evaluate(points) for region in self._obstacles]
+        return (platform_interfering, platform_margins, np.array([r[0] for r in results]),
+                np.array([r[1] for r in results]))
 
-    def _pair_margins(self, position, rotated):
+    def pair_margins(self, position, rotated):
         """
         Return the distance from C to every pair's region, and the pairs' kinds.
 
         The region is two wedges, or two rays for a parallel pair; kinds index PAIR_KINDS.
         """
-        first, second, d = self._first, self._second, self._d
+        first, second, d = self.first, self.second, self._d
         e = rotated[second] - rotated[first]
-        normal = np.cross(d, e)
-        area = np.einsum('ij,ij->i', normal, normal)
-        e_norm = np.sqrt(np.einsum('ij,ij->i', e, e))
+        normal = cross(d, e)
+        area = dot(normal, normal)
+        e_norm = np.sqrt(dot(e, e))
         degenerate = area <= (RELATIVE_TOLERANCE * self._d_norm * e_norm) ** 2
-        antiparallel = degenerate & (np.einsum('ij,ij->i', d, e) < 0.0)
+        antiparallel = degenerate & (dot(d, e) < 0.0)
         safe_area = np.where(degenerate, 1.0, area)
-        near = self._anchors[second] - rotated[first] - position
-        far = self._anchors[first] - rotated[second] - position
-        wedges = np.minimum(_wedge_distances(-near, d, e, normal, safe_area, degenerate),
-                            _wedge_distances(-far, -d, -e, normal, safe_area, degenerate))
+        near = position - (self._anchors[second] - rotated[first])
+        far = position - (self._anchors[first] - rotated[second])
+        wedges = np.minimum(_wedge_distances(near, d, e, normal, safe_area, degenerate),
+                            _wedge_distances(far, -d, -e, normal, safe_area, degenerate))
         kinds = np.where(antiparallel, 2, np.where(degenerate, 1, 0))
         return np.where(antiparallel, 0.0, wedges), kinds
 
@@ -137,51 +153,42 @@ def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
     of zero length.
     """
     r = starts_a - starts_b
-    a = np.einsum('ij,ij->i', vectors_a, vectors_a)
-    e = np.einsum('ij,ij->i', vectors_b, vectors_b)
-    b = np.einsum('ij,ij->i', vectors_a, vectors_b)
-    c = np.einsum('ij,ij->i', vectors_a, r)
-    f = np.einsum('ij,ij->i', vectors_b, r)
+    a = dot(vectors_a, vectors_a)
+    e = dot(vectors_b, vectors_b)
+    b = dot(vectors_a, vectors_b)
+    c = dot(vectors_a, r)
+    f = dot(vectors_b, r)
     point_a, point_b = a <= 1e-300, e <= 1e-300
     a_safe, e_safe = np.where(point_a, 1.0, a), np.where(point_b, 1.0, e)
     # The closest point of the two lines, from cross products: accurate to eps / angle even
     # for nearly parallel segments, where a e - b^2 would lose everything to cancellation.
-    normal = np.cross(vectors_a, vectors_b)
-    area = np.einsum('ij,ij->i', normal, normal)
+    normal = cross(vectors_a, vectors_b)
+    area = dot(normal, normal)
     general = area > 0.0
-    s = np.where(general, np.clip(np.einsum('ij,ij->i', np.cross(-r, vectors_b), normal)
-                                  / np.where(general, area, 1.0), 0.0, 1.0), 0.0)
+    s = np.where(general, clip(dot(cross(vectors_b, r), normal) / np.where(general, area, 1.0),
+                               0.0, 1.0), 0.0)
     t = (b * s + f) / e_safe
-    s = np.where(t < 0.0, np.clip(-c / a_safe, 0.0, 1.0),
-                 np.where(t > 1.0, np.clip((b - c) / a_safe, 0.0, 1.0), s))
-    t = np.clip(t, 0.0, 1.0)
+    s = np.where(t < 0.0, clip(-c / a_safe, 0.0, 1.0),
+                 np.where(t > 1.0, clip((b - c) / a_safe, 0.0, 1.0), s))
+    t = clip(t, 0.0, 1.0)
     # Zero-length segments: a point against a segment, or two points.
-    s = np.where(point_a, 0.0, np.where(point_b, np.clip(-c / a_safe, 0.0, 1.0), s))
-    t = np.where(point_b, 0.0, np.where(point_a, np.clip(f / e_safe, 0.0, 1.0), t))
+    s = np.where(point_a, 0.0, np.where(point_b, clip(-c / a_safe, 0.0, 1.0), s))
+    t = np.where(point_b, 0.0, np.where(point_a, clip(f / e_safe, 0.0, 1.0), t))
     gap = r + s[:, None] * vectors_a - t[:, None] * vectors_b
-    return np.sqrt(np.einsum('ij,ij->i', gap, gap))
+    return np.sqrt(dot(gap, gap))
 
 
 def _wedge_distances(offset, u, v, normal, area, degenerate):
     """Distance of points at ``offset`` from the apex to the wedges apex + cone(u, v)."""
-    a = np.einsum('ij,ij->i', np.cross(offset, v), normal) / area
-    b = np.einsum('ij,ij->i', np.cross(u, offset), normal) / area
+    a = dot(cross(offset, v), normal) / area
+    b = dot(cross(u, offset), normal) / area
     inside = (a >= 0.0) & (b >= 0.0) & ~degenerate
-    height = np.abs(np.einsum('ij,ij->i', offset, normal)) / np.sqrt(area)
+    height = np.abs(dot(offset, normal)) / np.sqrt(area)
     return np.where(inside, height, np.minimum(_ray_distances(offset, u),
                                                _ray_distances(offset, v)))
 
 
 def _ray_distances(offset, direction):
-    t = np.maximum(np.einsum('ij,ij->i', offset, direction)
-                   / np.einsum('ij,ij->i', direction, direction), 0.0)
+    t = np.maximum(dot(offset, direction) / dot(direction, direction), 0.0)
     gap = offset - t[:, None] * direction
-    return np.sqrt(np.einsum('ij,ij->i', gap, gap))
-
-
-def _bodies(regions, queries, wires):
-    if not regions:
-        empty = np.zeros((0, wires))
-        return empty.astype(bool), empty
-    results = [region.evaluate(queries) for region in regions]
-    return (np.array([r[0] for r in results]), np.array([r[1] for r in results]))
+    return np.sqrt(dot(gap, gap))

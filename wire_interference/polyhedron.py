@@ -19,6 +19,7 @@ from shapely.geometry import Polygon
 
 from wire_interference.errors import InputError
 from wire_interference.tolerance import MESH_TOLERANCE
+from wire_interference.vectors import cross, dot
 
 #: Largest accepted number of facets: the per-pose work grows with it.
 MAX_FACETS = 1024
@@ -155,11 +156,9 @@ def winding_numbers(points, triangles):
     the triangles (van Oosterom and Strackee) are summed over the last triangle axis.
     """
     a, b, c = (triangles[..., k, :] - points[..., None, :] for k in range(3))
-    la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
-    numerator = np.einsum('...i,...i->...', a, np.cross(b, c))
-    denominator = (la * lb * lc + np.einsum('...i,...i->...', a, b) * lc
-                   + np.einsum('...i,...i->...', a, c) * lb
-                   + np.einsum('...i,...i->...', b, c) * la)
+    la, lb, lc = (np.sqrt(dot(v, v)) for v in (a, b, c))
+    numerator = dot(a, cross(b, c))
+    denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la
     return np.arctan2(numerator, denominator).sum(axis=-1) / (2.0 * math.pi)
 
 

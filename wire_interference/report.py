@@ -2,8 +2,6 @@
 
 import math
 
-import numpy as np
-
 from wire_interference.evaluation import PAIR_KINDS
 from wire_interference.rotation import matrix_to_quaternion
 from wire_interference.section import clip_piece, wedge_polygon
@@ -13,8 +11,8 @@ from wire_interference.states import (interference_states, LENGTH_STATE_NAMES, l
 
 def check_document(robot, report, position, rotation, warning_distance):
     """Return the JSON-ready dict of one pose (``wire-interference check``)."""
-    pair_states = interference_states(report.pair_interfering,
-                                      np.minimum(report.pair_distances, report.pair_margins),
+    # The translational margin is never below the distance: the distance decides warnings.
+    pair_states = interference_states(report.pair_interfering, report.pair_distances,
                                       warning_distance)
     lengths = length_states(report.length_margins, warning_distance)
     wires = []
@@ -51,12 +49,17 @@ def check_document(robot, report, position, rotation, warning_distance):
 
 
 def min_margin(report):
-    """Return the smallest margin of a pose: lengths, pairs, end-effector and obstacles."""
-    margins = [report.length_margins, report.pair_distances, report.pair_margins,
-               report.obstacle_margins.ravel()]
+    """
+    Return the smallest margin of a pose: lengths, pairs, end-effector and obstacles.
+
+    Translational margins of pairs are never below their wire distances and are left out.
+    """
+    value = min(report.length_margins.min(), report.pair_distances.min())
+    if report.obstacle_margins.size:
+        value = min(value, report.obstacle_margins.min())
     if report.platform_margins is not None:
-        margins.append(report.platform_margins)
-    return float(min(np.min(m) for m in margins if np.size(m)))
+        value = min(value, report.platform_margins.min())
+    return float(value)
 
 
 def _body_entry(interfering, margin, warning_distance):

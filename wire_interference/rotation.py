@@ -24,18 +24,19 @@ def quaternion_to_matrix(quaternion, parameter='quaternion', max_norm_error=None
     ``max_norm_error`` is given: then a quaternion whose norm differs from 1 by more than that
     is rejected too (the monitor uses this to refuse garbage poses).
     """
-    q = np.asarray(quaternion, dtype=float)
-    if q.shape != (4,):
-        raise InputError(parameter, f'expected 4 values (x, y, z, w), got {q.size}')
-    if not np.all(np.isfinite(q)):
-        raise InputError(parameter, f'non-finite component in {q.tolist()}')
-    norm = float(np.linalg.norm(q))
+    try:
+        x, y, z, w = (float(v) for v in quaternion)
+    except (TypeError, ValueError):
+        raise InputError(parameter, 'expected 4 numbers (x, y, z, w)') from None
+    if not all(math.isfinite(v) for v in (x, y, z, w)):
+        raise InputError(parameter, f'non-finite component in {[x, y, z, w]}')
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
     if norm == 0.0:
         raise InputError(parameter, 'zero quaternion is not a rotation')
     if max_norm_error is not None and abs(norm - 1.0) > max_norm_error:
         raise InputError(
             parameter, f'norm {norm:.6g} differs from 1 by more than {max_norm_error:g}')
-    x, y, z, w = q / norm
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
     return np.array([
         [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],

@@ -25,6 +25,7 @@ import numpy as np
 
 from wire_interference.arrangement import line_from_coefficients, region_border
 from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.vectors import cross
 
 
 class PairKind(enum.Enum):
@@ -189,7 +190,7 @@ class WirePair:
     @property
     def angle(self):
         """Return the angle in radians between d = A_iA_j and e = R(b_j - b_i)."""
-        return math.atan2(np.linalg.norm(np.cross(self.d, self.e)), float(self.d @ self.e))
+        return math.atan2(np.linalg.norm(cross(self.d, self.e)), float(self.d @ self.e))
 
 
 def wire_pairs(robot, rotation):
@@ -203,7 +204,7 @@ def wire_pair(anchors, rotated_attachments, i, j):
     a_i, a_j = anchors[i], anchors[j]
     p_i, p_j = rotated_attachments[i], rotated_attachments[j]
     d, e = a_j - a_i, p_j - p_i
-    normal = np.cross(d, e)
+    normal = cross(d, e)
     norm = float(np.linalg.norm(normal))
     if norm <= RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e):
         return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e)
@@ -225,12 +226,12 @@ def interference_plane(a_i, p_i, normal):
 def constraint_planes(a_i, a_j, p_i, p_j):
     """Return the five constraint planes of §3.1 for a GENERAL pair."""
     d, e = a_j - a_i, p_j - p_i
-    n = np.cross(d, e)
+    n = cross(d, e)
     # u = C + (p_i - A_i) and v = C + (p_j - A_j); n . (x x y) = y . (n x x).
-    n_cross_d = np.cross(n, d)
+    n_cross_d = cross(n, d)
     numerator_i = AffineFunction(n_cross_d, float((p_j - a_j) @ n_cross_d))
     numerator_j = AffineFunction(n_cross_d, float((p_i - a_i) @ n_cross_d))
-    k_cross_n = np.cross(e - d, n)
+    k_cross_n = cross(e - d, n)
     denominator = AffineFunction(k_cross_n, float((p_i - a_i) @ k_cross_n))
     return ConstraintPlanes(numerator_i, numerator_j, denominator,
                             numerator_i - denominator, numerator_j - denominator)
@@ -281,7 +282,8 @@ def interference_region(separating, constraint, origin, d, e):
                 or chain.end_direction is None:
             raise ArithmeticError(f'§3.2 border is not a wedge: {chain}')
         apex = to_space(chain.vertices[0])[0]
-        first, second = chain.start_direction @ basis, chain.end_direction @ basis
+        first = np.asarray(chain.start_direction) @ basis
+        second = np.asarray(chain.end_direction) @ basis
         if not constraint.inside(apex + first + second):
             raise ArithmeticError('§3.2 region is not the convex side of its border')
         wedges.append(Wedge(apex, first, second))
