@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wire_interference.body_interference import (body_interference, constraint_planes,
-                                                 surface_distances)
+                                                 segment_hits, surface_distances)
 from wire_interference.errors import InputError
 from wire_interference.polyhedron import box_polyhedron
 from wire_interference.robot import Obstacle, WireRobot
@@ -147,3 +147,12 @@ def test_the_papers_plane_count_per_wire():
     assert len(normals) == 6 * (4 * 4 + 1) + 6 and len(offsets) == len(normals)
     on_edge, _ = constraint_planes(np.array([1.0, 0.0, 0.1]), body)
     assert len(on_edge) == len(normals) - 2 * 4, 'the edge through the apex gives no plane'
+
+
+def test_a_segment_too_short_to_measure_meets_nothing_and_raises_no_warning():
+    body = box_polyhedron([0.0, 0.0, 0.0], [1.0, 1.0, 0.2], 'platform_vertices')
+    apex, end = np.zeros(3), np.array([5e-324, 1e-320, 0.0])
+    with np.errstate(over='raise', divide='raise', invalid='raise'):
+        hits = segment_hits(apex[None], end[None], body.triangles,
+                            np.zeros((1, len(body.triangles)), dtype=bool))
+    assert not hits.any()

@@ -17,12 +17,15 @@ apex and a body edge (eq. (4)), and the facet planes (the anchor reaching the bo
 does not list); ``constraint_planes`` returns all of them.
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from wire_interference.planar_pieces import edge_shadow_pieces, triangle_pieces
+from wire_interference.planar_pieces import (concatenated, edge_shadow_pieces,
+                                             edge_shadow_pieces_per_apex, triangle_pieces)
 from wire_interference.polyhedron import winding_numbers
+from wire_interference.vectors import cross, dot
 
 #: Barycentric slack of the segment–triangle test, so that a wire through a mesh edge or
 #: vertex hits at least one of the triangles that share it.
@@ -35,15 +38,19 @@ class BodyInterference:
     The interference regions of n wires with one body, in the body's frame.
 
     ``incident[k, t]`` tells that apex k lies on triangle t (within the body's tolerance);
-    the border of region k is covered by the triangles and by ``shadows[k]``, the edge
-    shadows seen from apex k (``planar_pieces.edge_shadow_pieces``).
+    the border of region k is covered by ``pieces[k]``: the body's triangles and the edge
+    shadows seen from apex k (``planar_pieces.edge_shadow_pieces``). When the body is convex
+    and every apex lies on its surface, T is exactly the apex plus the tangent cone of the
+    body there, the intersection of the half-spaces of the facets through the apex, and
+    ``cone_normals`` (n, f) holds their normals (zero rows pad): membership is then one
+    comparison per facet instead of the segment and winding tests.
     """
 
     body: object
     apexes: np.ndarray
     incident: np.ndarray
-    triangles: object
-    shadows: object
+    pieces: object
+    cone_normals: np.ndarray = None
 
     @property
     def tolerance(self):
@@ -59,23 +66,87 @@ class BodyInterference:
         body. ``interfering`` is q in T, contact within the tolerance included.
         """
         queries = np.asarray(queries, dtype=float)
-        near = np.minimum(
-            self.triangles.distances(queries[..., None, :]).min(axis=-1),
-            self.shadows.distances(queries[..., None, :]).min(axis=-1))
-        crossing = segment_hits(self.apexes, queries, self.body.triangles,
-                                self.incident).any(axis=-1)
-        middle = winding_numbers(0.5 * (self.apexes + queries), self.body.triangles) > 0.5
-        interfering = crossing | middle | (near <= self.tolerance)
+        near = self.pieces.distances(queries[..., None, :]).min(axis=-1)
+        if self.cone_normals is not None:
+            inside = dot(self.cone_normals, (queries - self.apexes)[..., None, :]).max(
+                axis=-1) <= 0.0
+        else:
+            inside = segment_hits(self.apexes, queries, self.body.triangles,
+                                  self.incident).any(axis=-1)
+            inside |= winding_numbers(0.5 * (self.apexes + queries), self.body.triangles) > 0.5
+        interfering = inside | (near <= self.tolerance)
         return interfering, np.where(interfering, 0.0, near)
 
 
 def body_interference(body, apexes):
-    """Return the BodyInterference of a body with wires fixed at ``apexes`` (n, 3)."""
+    """
+    Return the BodyInterference of a body with wires fixed at ``apexes`` (n, 3).
+
+    For a tangent cone (see BodyInterference) only the pieces in the planes of the facets
+    through the apex border T, the facets' triangles and the shadows of their edges; the
+    others are dropped.
+    """
     apexes = np.asarray(apexes, dtype=float)
-    triangles = triangle_pieces(body.triangles)
-    incident = triangles.distances(apexes[:, None, :]) <= body.tolerance
-    shadows = edge_shadow_pieces(apexes, body.edges, body.tolerance)
-    return BodyInterference(body, apexes, incident, triangles, shadows)
+    incident = triangle_pieces(body.triangles).distances(apexes[:, None, :]) <= body.tolerance
+    triangles = np.broadcast_to(body.triangles, (len(apexes),) + body.triangles.shape)
+    edges = np.broadcast_to(body.edges, (len(apexes),) + body.edges.shape)
+    through = _facets_through(body, incident)
+    if through is None:
+        pieces = concatenated([triangle_pieces(triangles),
+                               edge_shadow_pieces(apexes, body.edges, body.tolerance)])
+        return BodyInterference(body, apexes, incident, pieces)
+    kept_triangles = through[:, body.triangle_facets]
+    kept_edges = (_edge_facets(body)[None, :, :] & through[:, None, :]).any(axis=-1)
+    width = int(max(kept_triangles.sum(axis=1).max(), 1)), int(max(kept_edges.sum(axis=1).max(),
+                                                                   1))
+    triangle_rows = _padded_rows(kept_triangles, width[0])
+    edge_rows = _padded_rows(kept_edges, width[1])
+    rows = np.arange(len(apexes))[:, None]
+    kept = concatenated([
+        _masked(triangle_pieces(triangles[rows, triangle_rows]), triangle_rows >= 0),
+        _masked(edge_shadow_pieces_per_apex(apexes, edges[rows, edge_rows], body.tolerance),
+                edge_rows >= 0)])
+    normals = np.zeros((len(apexes), int(through.sum(axis=1).max()), 3))
+    for k, row in enumerate(through):
+        facets = np.flatnonzero(row)
+        normals[k, :len(facets)] = body.facet_normals[facets]
+    return BodyInterference(body, apexes, incident, kept, normals)
+
+
+def _facets_through(body, incident):
+    """Return (n, facets) facets through each apex when T is a tangent cone, else None."""
+    if not body.convex or not incident.any(axis=1).all():
+        return None
+    through = np.zeros((len(incident), len(body.facets)), dtype=bool)
+    apex, triangle = np.nonzero(incident)
+    through[apex, body.triangle_facets[triangle]] = True
+    return through
+
+
+def _edge_facets(body):
+    """Return (edges, facets): whether each distinct edge belongs to each facet."""
+    index = {tuple(sorted(map(tuple, edge))): k for k, edge in enumerate(body.edges)}
+    table = np.zeros((len(body.edges), len(body.facets)), dtype=bool)
+    for f, facet in enumerate(body.facets):
+        corners = body.vertices[list(facet)]
+        for k in range(len(facet)):
+            key = tuple(sorted((tuple(corners[k]), tuple(corners[(k + 1) % len(facet)]))))
+            table[index[key], f] = True
+    return table
+
+
+def _padded_rows(mask, width):
+    """Return, per row of a boolean mask, the indices of its true entries padded with -1."""
+    rows = np.full((len(mask), width), -1)
+    for k, row in enumerate(mask):
+        kept = np.flatnonzero(row)
+        rows[k, :len(kept)] = kept
+    return rows
+
+
+def _masked(pieces, present):
+    """Return pieces with those not ``present`` marked invalid."""
+    return dataclasses.replace(pieces, valid=pieces.valid & present)
 
 
 def surface_distances(body, points):
@@ -96,17 +167,18 @@ def segment_hits(starts, ends, triangles, excluded):
     direction = (ends - starts)[..., None, :]
     v0 = triangles[:, 0, :]
     edge1, edge2 = triangles[:, 1, :] - v0, triangles[:, 2, :] - v0
-    p = np.cross(direction, edge2)
-    determinant = np.einsum('...j,...j->...', p, edge1)
-    scale = (np.linalg.norm(direction, axis=-1) * np.linalg.norm(edge1, axis=-1)
-             * np.linalg.norm(edge2, axis=-1))
-    usable = np.abs(determinant) > 1e-12 * scale
+    p = cross(np.broadcast_to(direction, direction.shape[:-2] + edge2.shape), edge2)
+    determinant = dot(p, edge1)
+    scale = (np.sqrt(dot(direction, direction)) * np.sqrt(dot(edge1, edge1))
+             * np.sqrt(dot(edge2, edge2)))
+    # A segment so short that the scale underflows cannot reach past its start.
+    usable = (np.abs(determinant) > 1e-12 * scale) & (scale > np.finfo(float).tiny)
     inverse = np.where(usable, 1.0 / np.where(usable, determinant, 1.0), 0.0)
     offset = origin - v0
-    u = np.einsum('...j,...j->...', offset, p) * inverse
-    q = np.cross(offset, edge1)
-    v = np.einsum('...j,...j->...', direction, q) * inverse
-    t = np.einsum('...j,...j->...', q, edge2) * inverse
+    u = dot(offset, p) * inverse
+    q = cross(offset, np.broadcast_to(edge1, offset.shape))
+    v = dot(direction, q) * inverse
+    t = dot(q, edge2) * inverse
     slack = BARYCENTRIC_SLACK
     return (usable & ~excluded & (u >= -slack) & (v >= -slack) & (u + v <= 1.0 + slack)
             & (t >= 0.0) & (t <= 1.0))

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wire_interference.vectors import clip, dot
+
 
 @dataclass(frozen=True, eq=False)
 class PlanarPieces:
@@ -20,9 +22,9 @@ class PlanarPieces:
 
     ``normal`` (*S, 3) is a unit normal and ``origin`` (*S, 3) a point of the plane. Element k
     of a piece is ``starts + t directions`` for t in [0, limits] (1 for a segment, inf for a
-    ray); ``inward`` is its in-plane normal pointing into the piece. ``valid`` masks pieces
-    that exist (a degenerate edge shadow is kept as an invalid slot so that shapes stay
-    rectangular).
+    ray); ``inward`` is its in-plane normal pointing into the piece; ``lengths`` are the
+    squared lengths of the directions. ``valid`` masks pieces that exist (a degenerate edge
+    shadow is kept as an invalid slot so that shapes stay rectangular).
     """
 
     normal: np.ndarray
@@ -32,18 +34,31 @@ class PlanarPieces:
     limits: np.ndarray
     inward: np.ndarray
     valid: np.ndarray
+    lengths: np.ndarray
 
     def distances(self, points):
         """Return the distance of points (broadcasting to (*S, 3)) to each piece (*S)."""
         offset = points[..., None, :] - self.starts
-        along = np.einsum('...kj,...kj->...k', offset, self.directions)
-        length = np.einsum('...kj,...kj->...k', self.directions, self.directions)
-        t = np.clip(along / length, 0.0, self.limits)
+        t = clip(dot(offset, self.directions) / self.lengths, 0.0, self.limits)
         nearest = offset - t[..., None] * self.directions
-        element = np.sqrt(np.einsum('...kj,...kj->...k', nearest, nearest)).min(axis=-1)
-        inside = np.all(np.einsum('...kj,...kj->...k', offset, self.inward) >= 0.0, axis=-1)
-        height = np.abs(np.einsum('...j,...j->...', points - self.origin, self.normal))
+        element = np.sqrt(dot(nearest, nearest).min(axis=-1))
+        inside = (dot(offset, self.inward) >= 0.0).all(axis=-1)
+        height = np.abs(dot(points - self.origin, self.normal))
         return np.where(self.valid, np.where(inside, height, element), np.inf)
+
+
+def concatenated(pieces, axis=-1):
+    """Return the pieces of several batches joined along a batch axis (shapes broadcast)."""
+    shape = np.broadcast_shapes(*(p.valid.shape[:-1] for p in pieces))
+
+    def join(name):
+        arrays = [getattr(p, name) for p in pieces]
+        extra = arrays[0].ndim - pieces[0].valid.ndim
+        return np.concatenate([np.broadcast_to(a, shape + a.shape[a.ndim - extra - 1:])
+                               for a in arrays], axis=axis - extra)
+
+    return PlanarPieces(*(join(name) for name in (
+        'normal', 'origin', 'starts', 'directions', 'limits', 'inward', 'valid', 'lengths')))
 
 
 def triangle_pieces(triangles):
@@ -65,8 +80,14 @@ def edge_shadow_pieces(apexes, edges, tolerance):
     A shadow is degenerate (invalid) when the apex lies within ``tolerance`` of the edge's
     line; the neighbouring facets' pieces then cover what it would.
     """
+    return edge_shadow_pieces_per_apex(apexes, np.broadcast_to(
+        edges, (len(apexes),) + edges.shape), tolerance)
+
+
+def edge_shadow_pieces_per_apex(apexes, edges, tolerance):
+    """Return the edge shadows of edges (n, E, 2, 3), row k seen from apex k: shape (n, E)."""
     apex = apexes[:, None, :]
-    start, end = edges[None, :, 0, :], edges[None, :, 1, :]
+    start, end = edges[:, :, 0, :], edges[:, :, 1, :]
     to_start, to_end = start - apex, end - apex
     cross = np.cross(to_start, to_end)
     edge_length = np.linalg.norm(end - start, axis=-1)
@@ -86,7 +107,8 @@ def _with_inward(normal, origin, starts, directions, limits, inside_point, valid
     side = np.einsum('...kj,...kj->...k', inside_point[..., None, :] - starts, inward)
     inward = np.where((side < 0.0)[..., None], -inward, inward)
     directions = np.where(valid[..., None, None], directions, 1.0)
-    return PlanarPieces(normal, origin, starts, directions, limits, inward, valid)
+    return PlanarPieces(normal, origin, starts, directions, limits, inward, valid,
+                        dot(directions, directions))
 
 
 def _unit(vectors):
