@@ -31,6 +31,7 @@ from wire_interference.states import (CROSSED, interference_states, INTERFERING,
                                       LENGTH_STATE_NAMES, length_states, OUTSIDE,
                                       STATE_NAMES, WARNING)
 from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.vectors import dot
 
 #: Levels of diagnostic_msgs/DiagnosticStatus, as integers.
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
@@ -53,6 +54,7 @@ class MonitorSettings:
     max_stamp_skew: float = 1.0
     diagnostic_period: float = 1.0
     marker_period: float = 0.1
+    section_period: float = 1.0
     section_heights: tuple = ()
     hardware_id: str = 'wire_robot'
     lock_geometry: bool = False
@@ -101,7 +103,8 @@ class Monitor:
         self._evaluator = PoseEvaluator(robot)
         pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
         self._first, self._second = pairs[:, 0], pairs[:, 1]
-        self._contact = RELATIVE_TOLERANCE * robot.scale + robot.wire_diameter
+        self._touch = RELATIVE_TOLERANCE * robot.scale
+        self._contact = self._touch + robot.wire_diameter
         self.crossed = np.zeros(len(pairs), dtype=bool)
         self.counters = _Counters()
         self.last = None
@@ -147,9 +150,7 @@ class Monitor:
             return None
         report = self._evaluator.evaluate(position, rotation)
         newly = self._crossings(now, position, rotation, report)
-        pair_states = np.where(self.crossed, CROSSED, interference_states(
-            report.pair_interfering, np.minimum(report.pair_distances, report.pair_margins),
-            self.settings.warning_distance))
+        pair_states = np.where(self.crossed, CROSSED, self._pair_states(report))
         interference = bool(report.interfering or self.crossed.any())
         self.counters.accepted += 1
         self.last = PoseUpdate(position, rotation, report, pair_states, interference,
@@ -164,12 +165,20 @@ class Monitor:
         self.counters.errors_since_reset = 0
         if self.last is not None:
             report = self.last.report
-            states = interference_states(
-                report.pair_interfering, np.minimum(report.pair_distances, report.pair_margins),
-                self.settings.warning_distance)
-            self.last = PoseUpdate(self.last.position, self.last.rotation, report, states,
-                                   report.interfering, self.last.min_margin)
+            self.last = PoseUpdate(self.last.position, self.last.rotation, report,
+                                   self._pair_states(report), report.interfering,
+                                   self.last.min_margin)
         return count
+
+    def _pair_states(self, report):
+        """
+        Return the states of the pairs from their wire distances.
+
+        The translational margin is never below the wire distance, so the smaller of the two,
+        which the warning is about, is the distance.
+        """
+        return interference_states(report.pair_interfering, report.pair_distances,
+                                   self.settings.warning_distance)
 
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
@@ -223,9 +232,10 @@ class Monitor:
     def _checked_pose(self, frame_id, stamp, now, position, quaternion):
         if frame_id != self.robot.frame_id:
             raise InputError('frame', f'pose in {frame_id!r}, expected {self.robot.frame_id!r}')
-        position = np.asarray(position, dtype=float)
-        if not np.all(np.isfinite(position)):
-            raise InputError('position', f'non-finite coordinate in {position.tolist()}')
+        position = [float(v) for v in position]
+        if not all(math.isfinite(v) for v in position):
+            raise InputError('position', f'non-finite coordinate in {position}')
+        position = np.array(position)
         rotation = quaternion_to_matrix(quaternion, 'orientation', QUATERNION_NORM_TOLERANCE)
         if stamp == 0.0:
             raise InputError('stamp', 'zero stamp')
@@ -240,11 +250,21 @@ class Monitor:
         if previous is None or self._last_time is None or \
                 now - self._last_time > self.settings.pose_timeout:
             return ()
+        # Each wire point moves by at most its attachment point's displacement, so a pair
+        # whose distance exceeds the two displacements and the contact cannot meet on the way.
+        moves = report.attachment_points - previous.report.attachment_points
+        moved = np.sqrt(dot(moves, moves))
+        candidates = np.flatnonzero(previous.report.pair_distances - moved[self._first]
+                                    - moved[self._second] <= self._touch)
+        if not len(candidates):
+            return ()
         rotated = report.attachment_points - position
         motion = ((previous.position, previous.report.attachment_points),
                   (position, report.attachment_points))
-        crossed = crossed_pairs(self.robot.anchors, self._first, self._second, motion,
-                                rotated, self._contact, self.robot.scale)
+        crossed = np.zeros(len(self._first), dtype=bool)
+        crossed[candidates] = crossed_pairs(
+            self.robot.anchors, self._first[candidates], self._second[candidates], motion,
+            rotated, self._contact, self.robot.scale)
         newly = tuple(int(k) for k in np.flatnonzero(crossed & ~self.crossed))
         self.crossed |= crossed
         return newly

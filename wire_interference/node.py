@@ -159,7 +159,7 @@ class InterferenceMonitor(Node):
             self._pose_dirty = False
         if self._section_outdated(last):
             heights = (float(last.position[2]),) + self.monitor.settings.section_heights
-            self._section_key = (last.rotation, heights[0])
+            self._section_key = (last.rotation, heights[0], self._now())
             scene = section_scene(self.monitor.robot, last.rotation, heights)
             self._section_markers.publish(self._section_builder.array(
                 ros_messages.section_markers(self._section_builder, scene, self.monitor.robot),
@@ -168,7 +168,9 @@ class InterferenceMonitor(Node):
     def _section_outdated(self, last):
         if self._section_key is None:
             return True
-        rotation, z = self._section_key
+        rotation, z, when = self._section_key
+        if self._now() - when < self.monitor.settings.section_period:
+            return False
         return (rotation_angle_between(rotation, last.rotation) > SECTION_REFRESH_ANGLE
                 or abs(float(last.position[2]) - z) > SECTION_REFRESH_HEIGHT)
 

@@ -81,7 +81,11 @@ MONITOR_PARAMETERS = (
     ParameterSpec('diagnostic_period', 'double',
                   'Period of /diagnostics (s); a level change publishes at once.', 1.0,
                   minimum=1e-2),
-    ParameterSpec('marker_period', 'double', 'Period of the marker topics (s).', 0.1,
+    ParameterSpec('marker_period', 'double', 'Period of the pose markers (s).', 0.1,
+                  minimum=1e-3),
+    ParameterSpec('section_period', 'double',
+                  'Shortest interval (s) between two recomputations of the section markers, '
+                  'which take milliseconds and hold up the poses meanwhile.', 1.0,
                   minimum=1e-3),
     ParameterSpec('section_heights', 'double_array',
                   'Heights at which the interference lines and the workspace outline are '
