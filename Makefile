@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py) \
            $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test clean
+.PHONY: venv demo test bench bench-smoke clean
 
 venv: $(VENV)/.package
 
@@ -47,6 +47,13 @@ demo: venv
 
 test: venv
 	$(BIN)/python -m pytest test
+
+bench: venv
+	cd bench && ../$(BIN)/python run.py
+
+bench-smoke: venv
+	mkdir -p out
+	cd bench && ../$(BIN)/python run.py --smoke --output ../out/bench-smoke.json
 
 clean:
 	rm -rf $(VENV) build install log out *.egg-info .pytest_cache .hypothesis

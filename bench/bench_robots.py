@@ -1,0 +1,100 @@
+"""The robots of the benchmark: fixed, so that every run measures the same work."""
+
+import math
+import pathlib
+
+import numpy as np
+from wire_interference.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.polyhedron import make_polyhedron
+from wire_interference.robot import WireRobot
+
+CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
+#: Half sizes of the box end-effector of the per-pose benchmark.
+PLATFORM = np.array([0.25, 0.15, 0.1])
+
+
+def twelve_facet_box():
+    """Return the box end-effector as 12 triangular facets (the 12-facet end-effector)."""
+    corners = [[(-1) ** (1 + (k >> axis & 1)) * PLATFORM[axis] for axis in range(3)]
+               for k in range(8)]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    facets = [v for a, b, c, d in quads for v in (a, b, c, -1, a, c, d, -1)]
+    return make_polyhedron(np.ravel(corners), facets, 'platform_vertices', 'platform_facets')
+
+
+def uv_sphere(segments=20, rings=10, radius=0.2):
+    """
+    Return a polyhedral sphere with ``segments * rings`` facets (200 by default).
+
+    Quadrilaterals between parallels (planar: two parallels, two meridians), triangles at the
+    poles, counter-clockwise seen from outside.
+    """
+    longitudes = np.linspace(0.0, 2.0 * math.pi, segments, endpoint=False)
+    latitudes = np.linspace(-0.5 * math.pi, 0.5 * math.pi, rings + 1)[1:-1]
+    vertices = [[0.0, 0.0, -radius]] + [
+        [radius * math.cos(b) * math.cos(a), radius * math.cos(b) * math.sin(a),
+         radius * math.sin(b)] for b in latitudes for a in longitudes] + [[0.0, 0.0, radius]]
+    top = len(vertices) - 1
+
+    def ring(r, k):
+        return 1 + r * segments + k % segments
+
+    facets = []
+    for k in range(segments):
+        facets += [0, ring(0, k + 1), ring(0, k), -1]
+        for r in range(rings - 2):
+            facets += [ring(r, k), ring(r, k + 1), ring(r + 1, k + 1), ring(r + 1, k), -1]
+        facets += [ring(rings - 2, k), ring(rings - 2, k + 1), top, -1]
+    return make_polyhedron(np.ravel(vertices), facets, 'platform_vertices', 'platform_facets')
+
+
+def sphere_robot(n):
+    """Return the ring robot with the 200-facet sphere, attached at its nearest vertices."""
+    ring = ring_robot(n)
+    sphere = uv_sphere()
+    directions = ring.attachments / np.linalg.norm(ring.attachments, axis=1, keepdims=True)
+    nearest = np.argmax(directions @ sphere.vertices.T, axis=1)
+    return WireRobot(ring.anchors, sphere.vertices[nearest], 0.5, 6.0, platform=sphere)
+
+
+def paper_robot():
+    """Return the paper's robot (§3.2) without its plate: wires only."""
+    robot = robot_from_parameters(load_parameter_file(CONFIG / 'merlet2004_6wire.yaml',
+                                                      'wire_interference'))
+    return WireRobot(robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths)
+
+
+def box_frame_robot(platform=None):
+    """Return an 8-wire box-frame robot like IPAnema: frame 4 x 3 x 2.5 m, box platform."""
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
+                     dtype=float)
+    return WireRobot(signs * [2.0, 1.5, 1.25], signs * PLATFORM, 0.1, 6.0, platform=platform)
+
+
+def ring_robot(n, platform=None):
+    """
+    Return an n-wire robot with anchors on two rings (radius 3 m, Z = +-1.5 m).
+
+    The attachments are where rays from C towards the anchors, turned by 40 degrees, leave
+    the box end-effector.
+    """
+    angles = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    heights = np.where(np.arange(n) % 2, 1.5, -1.5)
+    anchors = np.column_stack([3.0 * np.cos(angles), 3.0 * np.sin(angles), heights])
+    directions = np.column_stack([np.cos(angles + 0.7), np.sin(angles + 0.7),
+                                  np.sign(heights) * 0.4])
+    attachments = directions / np.max(np.abs(directions) / PLATFORM, axis=1, keepdims=True)
+    return WireRobot(anchors, attachments, 0.5, 6.0, platform=platform)
+
+
+def section_robots():
+    """Return the robots of the section benchmark, by wire count."""
+    return {6: paper_robot(), 8: box_frame_robot(), 12: ring_robot(12), 16: ring_robot(16)}
+
+
+def pose_robots():
+    """Return the robots of the per-pose benchmark (12-facet box end-effector), by count."""
+    box = twelve_facet_box()
+    robots = {n: ring_robot(n, box) for n in (6, 12, 16, 32)}
+    robots[8] = box_frame_robot(box)
+    return dict(sorted(robots.items()))

@@ -1,0 +1,130 @@
+"""The benchmark's side of the node runs: publish poses at a rate, time ~/min_margin."""
+
+import os
+import sys
+import threading
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from std_msgs.msg import Float64
+
+from wire_interference.monitor import Monitor, MonitorSettings
+from wire_interference.rotation import matrix_to_quaternion
+
+
+class NodeClient:
+    """A publisher of poses and a subscriber of ~/min_margin, spinning in a thread."""
+
+    def __init__(self, domain_id):
+        # Hand the interpreter over between threads every 50 us (not 5 ms), so that the
+        # receiving thread times answers while the main thread publishes.
+        sys.setswitchinterval(5e-5)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = Node('bench_client', context=self.context)
+        self.publisher = self.node.create_publisher(PoseStamped, '/pose', 10)
+        self.received = []
+        self.node.create_subscription(Float64, '/wire_interference/min_margin',
+                                      self._on_margin, QoSProfile(depth=1000))
+        self.accepted = 0
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+                                      10)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and (
+                self.publisher.get_subscription_count() == 0
+                or self.node.count_publishers('/wire_interference/min_margin') == 0):
+            time.sleep(0.05)
+
+    def _on_margin(self, message):
+        self.received.append((message.data, time.perf_counter()))
+
+    def _on_diagnostics(self, array):
+        for status in array.status:
+            if status.name.endswith('summary'):
+                values = {kv.key: kv.value for kv in status.values}
+                self.accepted = int(values['poses_accepted'])
+
+    def close(self):
+        """Stop spinning and shut the context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+    def run(self, robot, start, rotation, rate, duration, pid):
+        """
+        Publish poses at ``rate`` for ``duration`` seconds; return the run's figures.
+
+        Each pose moves C by 1 um from ``start``, so that the ~/min_margin answer identifies
+        its pose: the values the node must publish are computed here with the same core
+        beforehand (poses whose value repeats are not timed).
+        """
+        count = int(rate * duration)
+        quaternion = matrix_to_quaternion(rotation)
+        positions = start + np.outer(np.arange(count) * 1e-6, [1.0, 0.7, 0.4])
+        monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+        expected = {}
+        for k, position in enumerate(positions):
+            margin = monitor.pose('world', 1.0, 1.0, position, quaternion).min_margin
+            expected[margin] = None if margin in expected else k
+        self.received.clear()
+        accepted_before = self._accepted_now()
+        sent = np.zeros(count)
+        cpu_before, start = _cpu_seconds(pid), time.perf_counter()
+        for k, position in enumerate(positions):
+            # Sleep, never spin: the receiving thread needs the interpreter meanwhile.
+            remaining = start + k / rate - time.perf_counter()
+            if remaining > 0.0:
+                time.sleep(remaining)
+            message = PoseStamped()
+            message.header.stamp = self.node.get_clock().now().to_msg()
+            message.header.frame_id = robot.frame_id
+            message.pose.position.x, message.pose.position.y, message.pose.position.z = (
+                float(v) for v in position)
+            (message.pose.orientation.x, message.pose.orientation.y,
+             message.pose.orientation.z, message.pose.orientation.w) = quaternion
+            sent[k] = time.perf_counter()
+            self.publisher.publish(message)
+        elapsed = time.perf_counter() - start
+        cpu = (_cpu_seconds(pid) - cpu_before) / (time.perf_counter() - start)
+        time.sleep(0.5)  # the last poses reach the node, its counters its diagnostics
+        processed = self._accepted_now() - accepted_before
+        latencies = [received - sent[expected[value]] for value, received in self.received
+                     if expected.get(value) is not None]
+        latencies = np.array(latencies) * 1e3
+        identifiable = sum(1 for k in expected.values() if k is not None)
+        return {
+            'sent': count, 'processed_by_node': processed, 'dropped': count - processed,
+            'answers_timed': len(latencies), 'answers_lost': identifiable - len(latencies),
+            'achieved_rate_hz': count / elapsed,
+            'latency_p50_ms': float(np.median(latencies)) if len(latencies) else float('nan'),
+            'latency_p99_ms': (float(np.percentile(latencies, 99)) if len(latencies)
+                               else float('nan')),
+            'latency_max_ms': float(latencies.max()) if len(latencies) else float('nan'),
+            'node_cpu': cpu,
+        }
+
+    def _accepted_now(self):
+        """Return the node's count of accepted poses, from its next diagnostics."""
+        self.accepted = -1
+        deadline = time.monotonic() + 5.0
+        while self.accepted < 0 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        return self.accepted
+
+
+def _cpu_seconds(pid):
+    """Return the CPU time (user + system, s) a process has used, from /proc."""
+    with open(f'/proc/{pid}/stat') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    ticks = int(fields[11]) + int(fields[12])
+    return ticks / os.sysconf('SC_CLK_TCK')
