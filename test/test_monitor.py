@@ -2,6 +2,7 @@
 
 import math
 
+from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 from robots import paper_robot
@@ -86,6 +87,9 @@ def test_a_jump_after_a_gap_longer_than_the_timeout_is_not_a_crossing(monitor):
 @pytest.mark.parametrize('kwargs, reason', [
     ({'frame': 'map'}, "frame: pose in 'map', expected 'world'"),
     ({'position': [math.nan, 0.0, 0.0]}, 'position: non-finite coordinate'),
+    ({'position': [0.0, 0.0, 1e200]},
+     "position: [0.0, 0.0, 1e+200] is 1e+200 from the anchors' centre: no wire reaches"),
+    ({'stamp': math.nan}, 'stamp: nan is not finite'),
     ({'rotation': [0.0, 0.0, 0.0, 0.0]}, 'orientation: zero quaternion'),
     ({'rotation': [0.0, 0.0, 0.0, 2.0]}, 'orientation: norm 2 differs from 1'),
     ({'rotation': [0.0, math.inf, 0.0, 1.0]}, 'orientation: non-finite component'),
@@ -102,6 +106,60 @@ def test_bad_poses_are_counted_with_their_reason_and_never_used(monitor, kwargs,
     assert monitor.counters.rejected == 1 and monitor.counters.last_rejection.startswith(reason)
     summary = dict(monitor.statuses(10.0)[-1].values)
     assert summary['poses_rejected'] == '1' and summary['last_rejection'].startswith(reason)
+
+
+GARBAGE = st.sampled_from([0.0, -0.0, 1e-300, 1e300, -1e300, math.nan, math.inf, -math.inf]) \
+    | st.floats(allow_nan=True, allow_infinity=True)
+
+
+@st.composite
+def poses(draw):
+    """Draw a valid pose, then spoil none, one or two of its fields."""
+    pose = {'frame': 'world', 'stamp': draw(st.floats(9.5, 10.5)),
+            'position': draw(st.lists(st.floats(-2.0, 2.0), min_size=3, max_size=3))}
+    q = draw(st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(
+        lambda q: sum(x * x for x in q) > 0.1))
+    scale = draw(st.sampled_from([st.floats(0.995, 1.005)] * 3 + [st.floats(0.9, 1.1),
+                                                                  st.just(0.0)]).flatmap(
+        lambda strategy: strategy))
+    pose['quaternion'] = [scale * v / math.sqrt(sum(x * x for x in q)) for v in q]
+    for field in draw(st.lists(st.sampled_from(['frame', 'stamp', 'position', 'quaternion']),
+                               max_size=2)):
+        if field == 'frame':
+            pose['frame'] = draw(st.sampled_from(['map', '', 'world ', 'World']))
+        elif field == 'stamp':
+            pose['stamp'] = draw(GARBAGE | st.floats(0.0, 20.0) | st.just(math.nan))
+        else:
+            values = list(pose[field])
+            values[draw(st.integers(0, len(values) - 1))] = draw(GARBAGE)
+            pose[field] = values
+    return pose
+
+
+@settings(max_examples=300)
+@given(poses())
+def test_any_pose_is_either_used_whole_or_counted_as_rejected(pose):
+    frame, stamp, position, quaternion = (pose[k] for k in ('frame', 'stamp', 'position',
+                                                            'quaternion'))
+    monitor = Monitor(ROBOT, MonitorSettings(warning_distance=0.05, pose_timeout=0.5))
+    feed(monitor, *CLEAR_POSE)
+    before = monitor.last
+    update = monitor.pose(frame, stamp, 10.0, position, quaternion)
+    norm = math.sqrt(sum(v * v for v in quaternion)) if all(map(math.isfinite, quaternion)) \
+        else math.nan
+    reach = 100.0 * (ROBOT.max_lengths.max() + ROBOT.scale)
+    valid = (frame == 'world' and all(map(math.isfinite, position + [stamp])) and stamp != 0.0
+             and abs(stamp - 10.0) <= 1.0 and abs(norm - 1.0) <= 0.01
+             and math.dist(position, ROBOT.anchors.mean(axis=0)) <= reach)
+    if valid:
+        assert update is monitor.last and monitor.counters.rejected == 0
+        assert np.all(np.isfinite(update.report.pair_distances))
+        assert math.isfinite(update.min_margin)
+    else:
+        assert update is None and monitor.last is before
+        assert monitor.counters.rejected == 1
+        assert monitor.counters.last_rejection.split(':')[0] in (
+            'frame', 'position', 'orientation', 'stamp')
 
 
 def test_a_nearly_unit_quaternion_is_normalised(monitor):
@@ -161,10 +219,14 @@ def test_replace_keeps_latched_crossings_and_counters(monitor):
 
 def test_callback_errors_keep_the_summary_at_error_until_reset(monitor):
     feed(monitor, *CLEAR_POSE)
-    assert monitor.record_error('pose', ValueError('boom'))
-    assert not monitor.record_error('pose', ValueError('boom')), 'same cause, logged once'
+    assert monitor.record_error('pose', ValueError('boom 1'))
+    assert not monitor.record_error('pose', ValueError('boom 2')), 'same cause, logged once'
+    assert monitor.record_error('pose', KeyError('k')), 'another exception type'
+    assert monitor.record_error('markers', ValueError('boom')), 'another callback'
+    assert not monitor.record_error('pose', ValueError('boom 3')), 'after other causes too'
     summary = monitor.statuses(10.0)[-1]
-    assert summary.level == ERROR and summary.message == 'internal error: pose: ValueError: boom'
-    assert dict(summary.values)['callback_errors'] == '2'
+    assert summary.level == ERROR
+    assert summary.message == 'internal error: pose: ValueError: boom 3'
+    assert dict(summary.values)['callback_errors'] == '5'
     monitor.reset()
     assert monitor.statuses(10.0)[-1].level == OK

@@ -8,6 +8,7 @@ from robots import PAPER_FILE
 
 from wire_interference.errors import InputError
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.robot import WireRobot
 
 
 def paper_parameters():
@@ -61,6 +62,13 @@ B = paper_parameters()['attachments']
     ({'anchors': 'everywhere'}, 'anchors', 'expected a list of doubles'),
     ({'wire_diameter': True}, 'wire_diameter', 'expected a double, got a bool'),
     ({'wire_names': [1, 2, 3, 4, 5, 6]}, 'wire_names', 'list of strings'),
+    ({'anchors': [float(k) for k in range(3 * 65)]}, 'anchors', '195 values, more than the 192'),
+    ({'platform_facets': [0, 1, 2, -1] * 1_000_000}, 'platform_facets',
+     '4000000 values, more than the 8192 accepted'),
+    ({'platform_vertices': [0.5] * 3_000_000}, 'platform_vertices', 'more than the 12288'),
+    ({'obstacle_names': [f'o{k}' for k in range(65)]}, 'obstacle_names', 'more than the 64'),
+    ({'frame_id': 'w' * 257}, 'frame_id', '257 characters, more than the 256 accepted'),
+    ({'wire_names': ['1', '2', '3', '4', '5', 'x' * 1000]}, 'wire_names', '1000 characters'),
 ])
 def test_invalid_descriptions_name_the_parameter_and_the_problem(changes, parameter, problem):
     with pytest.raises(InputError) as raised:
@@ -104,3 +112,10 @@ def test_unusable_parameter_files_are_reported(tmp_path, text, problem):
 def test_a_missing_parameter_file_is_reported(tmp_path):
     with pytest.raises(InputError, match='cannot read'):
         load_parameter_file(tmp_path / 'absent.yaml', 'wire_interference')
+
+
+def test_the_core_model_refuses_more_wires_than_it_can_monitor():
+    anchors = [[float(k), 0.0, 1.0] for k in range(65)]
+    attachments = [[0.001 * k, 0.0, 0.0] for k in range(65)]
+    with pytest.raises(InputError, match='anchors: 65 wires, more than the 64 accepted'):
+        WireRobot(anchors, attachments, 0.1, 100.0)

@@ -121,6 +121,14 @@ def test_too_many_facets_are_refused():
         build(SQUARE_VERTICES, [0, 1, 2, -1] * (MAX_FACETS + 1))
 
 
+def test_a_mesh_of_millions_is_refused_by_its_size_before_its_items_are_read():
+    with pytest.raises(InputError, match='platform_facets: 4000000 indices, more than the 8192'):
+        build(SQUARE_VERTICES, [0, 1, 2, -1] * 1_000_000)
+    with pytest.raises(InputError, match='platform_vertices: 3000000 values, more than the '
+                                         '12288 of 4096 vertices'):
+        build([0.5] * 3_000_000, [0, 1, 2, -1])
+
+
 def test_box_corners_must_be_ordered():
     with pytest.raises(InputError, match='not below maximum'):
         box_polyhedron([0, 0, 0], [1, -1, 1], 'obstacles.b.box')

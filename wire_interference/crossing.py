@@ -69,7 +69,8 @@ def crossed_pairs(anchors, first, second, motion, rotated, threshold, scale):
 def _roots_in_unit_interval(c0, c1, c2, size):
     """Return the real roots in [0, 1] of c0 + c1 t + c2 t^2 as an (m, 2) array (nan: none)."""
     roots = np.full((len(c0), 2), np.nan)
-    with np.errstate(divide='ignore', invalid='ignore'):
+    # A root that overflows lies far outside [0, 1] and is dropped below like any other.
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
         linear = np.abs(c2) <= FLAT * size
         discriminant = c1 * c1 - 4.0 * c2 * c0
         root = np.sqrt(np.maximum(discriminant, 0.0))

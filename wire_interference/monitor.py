@@ -5,9 +5,11 @@ The node (``wire_interference.node``) converts messages to calls of ``Monitor`` 
 results to messages; everything that decides something is here and tested without rclpy.
 
 - A pose is *rejected* (counted, with the reason kept) when its frame is not the robot's
-  ``frame_id``, a value is not finite, its quaternion's norm differs from 1 by more than
-  ``QUATERNION_NORM_TOLERANCE`` (it is normalised otherwise), its stamp is zero, or its stamp
-  differs from the monitor's clock by more than ``max_stamp_skew`` (0 disables that check).
+  ``frame_id``, a value is not finite, C lies more than ``MAX_REACH`` times the longest wire
+  from the anchors (a pose no wire could reach: garbage, not a robot outside its limits), its
+  quaternion's norm differs from 1 by more than ``QUATERNION_NORM_TOLERANCE`` (it is
+  normalised otherwise), its stamp is zero or not finite, or its stamp differs from the
+  monitor's clock by more than ``max_stamp_skew`` (0 disables that check).
   A rejected pose is never used for a state.
 - An accepted pose is evaluated (``evaluation.PoseEvaluator``); the motion from the previous
   accepted pose, if it came within ``pose_timeout``, is checked for crossings
@@ -17,7 +19,7 @@ results to messages; everything that decides something is here and tested withou
   until ``reset``, like a crossing.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 
 import numpy as np
@@ -37,6 +39,9 @@ from wire_interference.vectors import dot
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
 #: A pose quaternion whose norm differs from 1 by more than this is rejected.
 QUATERNION_NORM_TOLERANCE = 0.01
+#: A pose whose C lies further than this many longest wires (plus the robot's size) from the
+#: anchors' centre is rejected: no wire could reach it.
+MAX_REACH = 100.0
 #: Prefix of every diagnostic status name.
 PREFIX = 'wire_interference: '
 
@@ -92,6 +97,10 @@ class _Counters:
     errors: int = 0
     errors_since_reset: int = 0
     last_error: str = ''
+    updates_accepted: int = 0
+    updates_rejected: int = 0
+    last_update_rejection: str = ''
+    error_causes: set = field(default_factory=set)
 
 
 class Monitor:
@@ -104,6 +113,8 @@ class Monitor:
         pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
         self._first, self._second = pairs[:, 0], pairs[:, 1]
         self._touch = RELATIVE_TOLERANCE * robot.scale
+        self._centre = robot.anchors.mean(axis=0).tolist()
+        self._reach = MAX_REACH * (float(robot.max_lengths.max()) + robot.scale)
         self._contact = self._touch + robot.wire_diameter
         self.crossed = np.zeros(len(pairs), dtype=bool)
         self.counters = _Counters()
@@ -128,13 +139,27 @@ class Monitor:
         self.counters.rejected += 1
         self.counters.last_rejection = reason
 
+    def record_update(self, rejection=None):
+        """Count a parameter update: accepted, or refused for the reason ``rejection``."""
+        if rejection is None:
+            self.counters.updates_accepted += 1
+        else:
+            self.counters.updates_rejected += 1
+            self.counters.last_update_rejection = rejection
+
     def record_error(self, where, error):
-        """Count an unexpected exception caught by the node; return True for a new cause."""
+        """
+        Count an unexpected exception caught by the node; return True for a new cause.
+
+        A cause is the callback and the exception type, so that an error repeating at the
+        pose rate with a varying message is logged once, not at the pose rate.
+        """
         self.counters.errors += 1
         self.counters.errors_since_reset += 1
-        text = f'{where}: {type(error).__name__}: {error}'
-        first = text != self.counters.last_error
-        self.counters.last_error = text
+        self.counters.last_error = f'{where}: {type(error).__name__}: {error}'
+        cause = (where, type(error).__name__)
+        first = cause not in self.counters.error_causes
+        self.counters.error_causes.add(cause)
         return first
 
     def pose(self, frame_id, stamp, now, position, quaternion):
@@ -235,8 +260,14 @@ class Monitor:
         position = [float(v) for v in position]
         if not all(math.isfinite(v) for v in position):
             raise InputError('position', f'non-finite coordinate in {position}')
+        distance = math.dist(position, self._centre)
+        if distance > self._reach:
+            raise InputError('position', f"{position} is {distance:.3g} from the anchors' "
+                                         f'centre: no wire reaches beyond {self._reach:.4g}')
         position = np.array(position)
         rotation = quaternion_to_matrix(quaternion, 'orientation', QUATERNION_NORM_TOLERANCE)
+        if not math.isfinite(stamp):
+            raise InputError('stamp', f'{stamp} is not finite')
         if stamp == 0.0:
             raise InputError('stamp', 'zero stamp')
         skew = self.settings.max_stamp_skew
@@ -347,6 +378,9 @@ class Monitor:
             ('last_rejection', counters.last_rejection),
             ('callback_errors', str(counters.errors)),
             ('last_error', counters.last_error),
+            ('updates_accepted', str(counters.updates_accepted)),
+            ('updates_rejected', str(counters.updates_rejected)),
+            ('last_update_rejection', counters.last_update_rejection),
         )
         if level == STALE:
             message = 'stale: no valid pose'

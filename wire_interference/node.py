@@ -176,11 +176,14 @@ class InterferenceMonitor(Node):
 
     def _guarded_check_parameters(self, parameters):
         try:
-            return self._check_parameters(parameters)
+            result = self._check_parameters(parameters)
         except Exception as error:  # noqa: B902 (a rejected update must not kill the node)
             self.monitor.record_error('parameters', error)
-            return SetParametersResult(successful=False,
-                                       reason=f'internal error: {type(error).__name__}: {error}')
+            result = _rejected(f'internal error: {type(error).__name__}: {error}')
+        if not result.successful:
+            self.monitor.record_update(result.reason)
+            self.get_logger().warning(f'parameter update refused: {result.reason}')
+        return result
 
     def _check_parameters(self, parameters):
         """Validate a whole update; keep the result for ``_apply_parameters``."""
@@ -217,6 +220,7 @@ class InterferenceMonitor(Node):
             settings.diagnostic_period != self.monitor.settings.diagnostic_period
             or settings.marker_period != self.monitor.settings.marker_period)
         self.monitor = self.monitor.replace(robot, settings)
+        self.monitor.record_update()
         if periods_changed:
             self._start_timers(settings)
         self._configure_builders()

@@ -14,8 +14,9 @@ import re
 
 from wire_interference.errors import InputError
 from wire_interference.monitor import MonitorSettings
-from wire_interference.polyhedron import box_polyhedron, make_polyhedron
-from wire_interference.robot import Obstacle, WireRobot
+from wire_interference.polyhedron import (box_polyhedron, make_polyhedron, MAX_FACET_INDICES,
+                                          MAX_VERTICES)
+from wire_interference.robot import MAX_WIRES, Obstacle, WireRobot
 import yaml
 
 #: Kinds of parameter values, named after their ROS 2 types. ``double_or_double_array`` is a
@@ -29,7 +30,8 @@ class ParameterSpec:
     """
     One parameter: name, kind, default (None: none), description and constraints.
 
-    ``required`` parameters have no default; ``read_only`` ones are fixed at start-up.
+    ``required`` parameters have no default; ``read_only`` ones are fixed at start-up;
+    ``max_items`` bounds the length of a list, checked before its items.
     """
 
     name: str
@@ -40,32 +42,44 @@ class ParameterSpec:
     maximum: float = None
     required: bool = False
     read_only: bool = False
+    max_items: int = None
+
+
+#: Largest accepted numbers of obstacles and of section heights, and longest string.
+MAX_OBSTACLES = 64
+MAX_SECTION_HEIGHTS = 16
+MAX_STRING_LENGTH = 256
 
 
 GEOMETRY_PARAMETERS = (
     ParameterSpec('frame_id', 'string', 'Base frame of the anchors and of the poses.', 'world'),
     ParameterSpec('anchors', 'double_array',
-                  'Anchor points A_1..A_n in frame_id, 3n values x, y, z.', required=True),
+                  'Anchor points A_1..A_n in frame_id, 3n values x, y, z.', required=True,
+                  max_items=3 * MAX_WIRES),
     ParameterSpec('attachments', 'double_array',
                   'Attachment points B_1..B_n in the platform frame relative to C, 3n values.',
-                  required=True),
+                  required=True, max_items=3 * MAX_WIRES),
     ParameterSpec('wire_names', 'string_array',
-                  'Names of the wires, n values; default "1".."n" as in the paper.'),
+                  'Names of the wires, n values; default "1".."n" as in the paper.',
+                  max_items=MAX_WIRES),
     ParameterSpec('min_wire_length', 'double_or_double_array',
-                  'Smallest wire length: one value, or one per wire.', required=True),
+                  'Smallest wire length: one value, or one per wire.', required=True,
+                  max_items=MAX_WIRES),
     ParameterSpec('max_wire_length', 'double_or_double_array',
-                  'Largest wire length: one value, or one per wire.', required=True),
+                  'Largest wire length: one value, or one per wire.', required=True,
+                  max_items=MAX_WIRES),
     ParameterSpec('wire_diameter', 'double',
                   "Wire diameter; 0 is the paper's line model.", 0.0, minimum=0.0),
     ParameterSpec('platform_vertices', 'double_array',
                   'End-effector vertices in the platform frame, 3m values; with '
-                  'platform_facets, optional.'),
+                  'platform_facets, optional.', max_items=3 * MAX_VERTICES),
     ParameterSpec('platform_facets', 'integer_array',
                   'End-effector facets: vertex indices counter-clockwise seen from outside, '
-                  'each facet ended by -1.'),
+                  'each facet ended by -1.', max_items=MAX_FACET_INDICES),
     ParameterSpec('obstacle_names', 'string_array',
                   'Names of fixed obstacles; each is described by obstacles.<name>.box or by '
-                  'obstacles.<name>.vertices and obstacles.<name>.facets.'),
+                  'obstacles.<name>.vertices and obstacles.<name>.facets.',
+                  max_items=MAX_OBSTACLES),
 )
 
 MONITOR_PARAMETERS = (
@@ -89,7 +103,7 @@ MONITOR_PARAMETERS = (
                   minimum=1e-3),
     ParameterSpec('section_heights', 'double_array',
                   'Heights at which the interference lines and the workspace outline are '
-                  'drawn, besides the current Z.', []),
+                  'drawn, besides the current Z.', [], max_items=MAX_SECTION_HEIGHTS),
     ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
                   'wire_robot'),
     ParameterSpec('lock_geometry', 'bool',
@@ -114,15 +128,19 @@ def obstacle_parameters(name):
                       f'Obstacle {name!r} as an axis-aligned box in frame_id: '
                       'xmin, ymin, zmin, xmax, ymax, zmax.'),
         ParameterSpec(f'{prefix}.vertices', 'double_array',
-                      f'Obstacle {name!r} vertices in frame_id, 3m values.'),
+                      f'Obstacle {name!r} vertices in frame_id, 3m values.',
+                      max_items=3 * MAX_VERTICES),
         ParameterSpec(f'{prefix}.facets', 'integer_array',
-                      f'Obstacle {name!r} facets, as for platform_facets.'),
+                      f'Obstacle {name!r} facets, as for platform_facets.',
+                      max_items=MAX_FACET_INDICES),
     )
 
 
 def check_kind(spec, value):
     """Return ``value`` converted to plain Python if it fits ``spec.kind``, else raise."""
     name, kind = spec.name, spec.kind
+    if spec.max_items is not None and _is_sequence(value) and len(value) > spec.max_items:
+        raise InputError(name, f'{len(value)} values, more than the {spec.max_items} accepted')
     if kind == 'double_or_double_array':
         return _as_double_array(name, value) if _is_sequence(value) else _as_double(name, value)
     if kind == 'double':
@@ -138,11 +156,11 @@ def check_kind(spec, value):
     if kind == 'string':
         if not isinstance(value, str):
             raise InputError(name, f'expected a string, got {_type_name(value)}')
-        return value
+        return _short(name, value)
     if kind == 'string_array':
         if not _is_sequence(value) or not all(isinstance(item, str) for item in value):
             raise InputError(name, f'expected a list of strings, got {_type_name(value)}')
-        return list(value)
+        return [_short(name, item) for item in value]
     if kind == 'bool':
         if not isinstance(value, bool):
             raise InputError(name, f'expected true or false, got {_type_name(value)}')
@@ -315,6 +333,13 @@ def _as_double_array(name, value):
             raise InputError(
                 name, f'item {index} is {_type_name(item)}, expected a double (write 1.0, not 1)')
     return [float(item) for item in value]
+
+
+def _short(name, text):
+    if len(text) > MAX_STRING_LENGTH:
+        raise InputError(name, f'a string of {len(text)} characters, more than the '
+                               f'{MAX_STRING_LENGTH} accepted')
+    return text
 
 
 def _as_integer(name, value):

@@ -23,6 +23,9 @@ from wire_interference.vectors import cross, dot
 
 #: Largest accepted number of facets: the per-pose work grows with it.
 MAX_FACETS = 1024
+#: Largest accepted numbers of vertices and of facet index entries (-1 separators included).
+MAX_VERTICES = 4096
+MAX_FACET_INDICES = 8 * MAX_FACETS
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,6 +79,12 @@ def make_polyhedron(vertices, facets, vertices_parameter, facets_parameter):
     ``vertices`` is a flat list of 3m doubles, ``facets`` a flat list of vertex indices with
     -1 ending each facet (a trailing -1 is optional).
     """
+    if len(vertices) > 3 * MAX_VERTICES:
+        raise InputError(vertices_parameter, f'{len(vertices)} values, more than the '
+                                             f'{3 * MAX_VERTICES} of {MAX_VERTICES} vertices')
+    if len(facets) > MAX_FACET_INDICES:
+        raise InputError(facets_parameter, f'{len(facets)} indices, more than the '
+                                           f'{MAX_FACET_INDICES} accepted')
     points = np.asarray(vertices, dtype=float).ravel()
     if points.size % 3 or points.size < 12:
         raise InputError(vertices_parameter,

@@ -16,6 +16,9 @@ from wire_interference.body_interference import surface_distances
 from wire_interference.errors import InputError
 from wire_interference.tolerance import RELATIVE_TOLERANCE
 
+#: Largest accepted number of wires: the per-pose work grows with the n(n-1)/2 pairs.
+MAX_WIRES = 64
+
 
 @dataclass(frozen=True, eq=False)
 class Obstacle:
@@ -51,6 +54,8 @@ class WireRobot:
         n = len(anchors)
         if n < 2:
             raise InputError('anchors', f'{n} wire given, at least 2 are needed')
+        if n > MAX_WIRES:
+            raise InputError('anchors', f'{n} wires, more than the {MAX_WIRES} accepted')
         if len(attachments) != n:
             raise InputError(
                 'attachments', f'{len(attachments)} attachment points for {n} anchors')
