@@ -7,6 +7,7 @@ import pytest
 from robots import PAPER_FILE
 
 from wire_interference.errors import InputError
+from wire_interference.parameter_files import check_params_files, list_lengths
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
 from wire_interference.robot import WireRobot
 
@@ -119,3 +120,23 @@ def test_the_core_model_refuses_more_wires_than_it_can_monitor():
     attachments = [[0.001 * k, 0.0, 0.0] for k in range(65)]
     with pytest.raises(InputError, match='anchors: 65 wires, more than the 64 accepted'):
         WireRobot(anchors, attachments, 0.1, 100.0)
+
+
+def test_list_lengths_of_a_parameter_file_are_counted_with_their_parameter_names():
+    text = '\n'.join([
+        '/**:', '  ros__parameters:', '    obstacle_names: [screen]', '    obstacles:',
+        '      screen:', '        box:', '          - 0.0', '          - 1.0',
+        '        vertices: []', '    anchors: [', '      1.0, 2.0,', '      3.0]',
+        '    frame_id: world'])
+    assert list(list_lengths(text)) == [('obstacle_names', 1), ('obstacles.screen.box', 2),
+                                        ('obstacles.screen.vertices', 0), ('anchors', 3)]
+
+
+def test_a_params_file_with_a_list_longer_than_any_accepted_is_refused_by_name(tmp_path):
+    path = tmp_path / 'robot.yaml'
+    path.write_text(PAPER_FILE.read_text().replace(
+        'platform_facets: [', 'platform_facets: [' + '0, 1, 2, -1, ' * 5000, 1))
+    with pytest.raises(InputError, match='platform_facets: 20044 values in .*robot.yaml, more '
+                                         'than the 12288 any parameter accepts'):
+        check_params_files(['node', '--ros-args', '--params-file', str(path)])
+    check_params_files(['node', '--ros-args', '--params-file', str(PAPER_FILE)])

@@ -23,6 +23,7 @@ from visualization_msgs.msg import MarkerArray
 from wire_interference import ros_messages, ros_parameters
 from wire_interference.errors import InputError
 from wire_interference.monitor import Monitor
+from wire_interference.parameter_files import check_params_files
 from wire_interference.parameters import (GEOMETRY_PARAMETER_NAMES,
                                           monitor_settings_from_parameters, OBSTACLE_NAME,
                                           robot_from_parameters)
@@ -174,16 +175,30 @@ class InterferenceMonitor(Node):
         return (rotation_angle_between(rotation, last.rotation) > SECTION_REFRESH_ANGLE
                 or abs(float(last.position[2]) - z) > SECTION_REFRESH_HEIGHT)
 
-    def _guarded_check_parameters(self, parameters):
-        try:
-            result = self._check_parameters(parameters)
-        except Exception as error:  # noqa: B902 (a rejected update must not kill the node)
-            self.monitor.record_error('parameters', error)
-            result = _rejected(f'internal error: {type(error).__name__}: {error}')
+    def set_parameters_atomically(self, parameter_list):
+        """
+        Set parameters as rclpy does, and count the update and log a refusal.
+
+        The parameter services call this for every remote update, so each refusal is
+        counted whatever refused it: rclpy's read-only and range checks, or the validation
+        of ``_check_parameters``.
+        """
+        result = super().set_parameters_atomically(parameter_list)
+        self.monitor.record_update(None if result.successful else result.reason)
         if not result.successful:
-            self.monitor.record_update(result.reason)
             self.get_logger().warning(f'parameter update refused: {result.reason}')
         return result
+
+    def set_parameters(self, parameter_list):
+        """Set parameters one by one, each as its own update (rclpy's semantics)."""
+        return [self.set_parameters_atomically([parameter]) for parameter in parameter_list]
+
+    def _guarded_check_parameters(self, parameters):
+        try:
+            return self._check_parameters(parameters)
+        except Exception as error:  # noqa: B902 (a rejected update must not kill the node)
+            self.monitor.record_error('parameters', error)
+            return _rejected(f'internal error: {type(error).__name__}: {error}')
 
     def _check_parameters(self, parameters):
         """Validate a whole update; keep the result for ``_apply_parameters``."""
@@ -220,7 +235,6 @@ class InterferenceMonitor(Node):
             settings.diagnostic_period != self.monitor.settings.diagnostic_period
             or settings.marker_period != self.monitor.settings.marker_period)
         self.monitor = self.monitor.replace(robot, settings)
-        self.monitor.record_update()
         if periods_changed:
             self._start_timers(settings)
         self._configure_builders()
@@ -244,9 +258,10 @@ def _rejected(reason):
 
 def main(args=None):
     """Run the node until shut down; return 2 when the robot description is invalid."""
-    rclpy.init(args=args)
     node = None
     try:
+        check_params_files(sys.argv if args is None else args)
+        rclpy.init(args=args)
         node = InterferenceMonitor()
         rclpy.spin(node)
     except InputError as error:

@@ -12,8 +12,10 @@ every geometry parameter.
 import sys
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
 
+from wire_interference.errors import InputError
 from wire_interference.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
                                           OBSTACLE_NAME, obstacle_parameters)
 
@@ -35,18 +37,34 @@ def descriptor(spec, read_only):
 
 
 def declare(node):
-    """Declare every parameter of the contract on ``node`` (values from its overrides)."""
+    """
+    Declare every parameter of the contract on ``node`` (values from its overrides).
+
+    Raises InputError when rclpy refuses an override against its descriptor's range.
+    """
     for spec in MONITOR_PARAMETERS:
-        node.declare_parameter(spec.name, spec.default, descriptor(spec, spec.read_only))
+        _declare(node, spec, spec.default, spec.read_only)
     locked = node.get_parameter('lock_geometry').value is True
     for spec in GEOMETRY_PARAMETERS:
-        node.declare_parameter(spec.name, spec.default, descriptor(spec, locked))
+        _declare(node, spec, spec.default, locked)
     names = plain(node.get_parameter('obstacle_names'))
     for name in names if isinstance(names, list) else []:
         if isinstance(name, str) and OBSTACLE_NAME.fullmatch(name):
             for spec in obstacle_parameters(name):
                 if not node.has_parameter(spec.name):
-                    node.declare_parameter(spec.name, None, descriptor(spec, locked))
+                    _declare(node, spec, None, locked)
+
+
+def _declare(node, spec, default, read_only):
+    parameter_descriptor = descriptor(spec, read_only)
+    try:
+        node.declare_parameter(spec.name, default, parameter_descriptor)
+    except InvalidParameterValueException as error:
+        if not parameter_descriptor.floating_point_range:
+            raise InputError(spec.name, f'refused by rclpy: {error}') from None
+        limits = parameter_descriptor.floating_point_range[0]
+        raise InputError(spec.name, f'out of the range [{limits.from_value:g}, '
+                                    f'{limits.to_value:g}] of its descriptor') from None
 
 
 def values(node):
