@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py) \
            $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test bench bench-smoke clean
+.PHONY: venv demo test bench bench-smoke soak clean
 
 venv: $(VENV)/.package
 
@@ -47,6 +47,11 @@ demo: venv
 
 test: venv
 	$(BIN)/python -m pytest test
+
+# The node under random poses and parameter updates for SOAK_MINUTES; stops by itself.
+SOAK_MINUTES ?= 3
+soak: venv
+	cd test && ../$(BIN)/python soak.py --minutes $(SOAK_MINUTES)
 
 bench: venv
 	cd bench && ../$(BIN)/python run.py

@@ -6,6 +6,7 @@ import time
 from conftest import ROS_DOMAIN_ID
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
+from pose_messages import pose_message
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -52,6 +53,8 @@ class Harness:
             depth=10, reliability=reliability))
         self.reset = self.probe.create_client(Trigger, f'/{NODE_NAME}/reset')
         self.parameters = AsyncParameterClient(self.probe, NODE_NAME)
+        #: Callback errors a test provokes on purpose; any other fails it at close().
+        self.expected_errors = 0
         assert self.spin_until(lambda: self.poses.get_subscription_count() > 0)
 
     def subscribe_section_markers(self):
@@ -64,7 +67,7 @@ class Harness:
     def close(self):
         """Destroy the nodes and shut the context down; no callback may have failed."""
         errors = self.monitor.monitor.counters
-        assert errors.errors == 0, f'a callback failed: {errors.last_error}'
+        assert errors.errors == self.expected_errors, f'a callback failed: {errors.last_error}'
         self.executor.shutdown()
         self.monitor.destroy_node()
         self.probe.destroy_node()
@@ -85,17 +88,10 @@ class Harness:
 
     def send(self, position, quaternion, frame='world', stamp=None):
         """Publish one PoseStamped (stamped now unless ``stamp`` (sec, nanosec) is given)."""
-        message = PoseStamped()
-        if stamp is None:
-            message.header.stamp = self.probe.get_clock().now().to_msg()
-        else:
-            message.header.stamp.sec, message.header.stamp.nanosec = stamp
-        message.header.frame_id = frame
-        message.pose.position.x, message.pose.position.y, message.pose.position.z = (
-            float(v) for v in position)
-        (message.pose.orientation.x, message.pose.orientation.y, message.pose.orientation.z,
-         message.pose.orientation.w) = (float(v) for v in quaternion)
-        self.poses.publish(message)
+        header_stamp = self.probe.get_clock().now().to_msg()
+        if stamp is not None:
+            header_stamp.sec, header_stamp.nanosec = stamp
+        self.poses.publish(pose_message(header_stamp, frame, position, quaternion))
 
     def send_until_accepted(self, position, quaternion, count=1):
         """Publish a pose until the monitor has accepted ``count`` more poses."""

@@ -14,15 +14,21 @@
 
 import pathlib
 
+import ament_flake8
 from ament_flake8.main import main_with_errors
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+AMENT_CONFIG = pathlib.Path(ament_flake8.__file__).parent / 'configuration' / 'ament_flake8.ini'
 
 
 @pytest.mark.flake8
 @pytest.mark.linter
-def test_flake8():
-    rc, errors = main_with_errors(argv=[str(ROOT / name) for name in (
+def test_flake8(tmp_path):
+    # ament's configuration in one process: flake8's worker processes are forked, and a
+    # fork of a process that ran DDS threads (the node tests) can deadlock.
+    config = tmp_path / 'flake8.ini'
+    config.write_text(AMENT_CONFIG.read_text() + 'jobs = 1\n')
+    rc, errors = main_with_errors(argv=['--config', str(config)] + [str(ROOT / name) for name in (
         'wire_interference', 'test', 'bench', 'launch', 'setup.py')])
     assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)

@@ -15,10 +15,10 @@ import subprocess
 import sys
 
 from conftest import ROS_DOMAIN_ID
-from geometry_msgs.msg import PoseStamped
 from hypothesis import settings, strategies as st
 from hypothesis.stateful import invariant, rule, RuleBasedStateMachine
 import numpy as np
+from pose_messages import pose_message
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
@@ -57,14 +57,9 @@ def stop_node(context, node):
     rclpy.try_shutdown(context=context)
 
 
-def pose_message(frame, position=(0.0, 0.0, 0.0)):
+def pose_now(frame, position=(0.0, 0.0, 0.0)):
     """Return a PoseStamped at ``position``, identity orientation, stamped with the wall clock."""
-    message = PoseStamped()
-    now = rclpy.clock.Clock().now().to_msg()
-    message.header.stamp, message.header.frame_id = now, frame
-    message.pose.position.x, message.pose.position.y, message.pose.position.z = position
-    message.pose.orientation.w = 1.0
-    return message
+    return pose_message(rclpy.clock.Clock().now().to_msg(), frame, position)
 
 
 def same_body(a, b):
@@ -154,10 +149,15 @@ class RandomUpdates(RuleBasedStateMachine):
 
     @rule(x=st.floats(-0.5, 0.5), y=st.floats(-0.5, 0.5), z=st.floats(-0.5, 0.5))
     def pose(self, x, y, z):
-        accepted = self.node.monitor.counters.accepted
-        self.node._pose.callback(pose_message(self.node.monitor.robot.frame_id, (x, y, z)))
-        assert self.node.monitor.counters.accepted == accepted + 1, \
-            self.node.monitor.counters.last_rejection
+        counters = self.node.monitor.counters
+        accepted = counters.accepted
+        self.node._pose.callback(pose_now(self.node.monitor.robot.frame_id, (x, y, z)))
+        skew = self.node.monitor.settings.max_stamp_skew
+        if skew == 0.0 or skew >= 0.01:
+            assert counters.accepted == accepted + 1, counters.last_rejection
+        else:  # a skew shorter than the call: the pose may come too late
+            assert counters.accepted == accepted + 1 or counters.last_rejection.startswith(
+                'stamp: '), counters.last_rejection
 
     @invariant()
     def nothing_failed_and_every_refusal_is_counted(self):
@@ -220,7 +220,7 @@ def test_no_parameter_makes_the_node_read_or_write_a_file(monkeypatch, tmp_path)
                             ('hardware_id', '/etc/passwd'), ('frame_id', '../../x'),
                             ('obstacle_names', ['etc'])):
             node.set_parameters_atomically([Parameter(name, value=value)])
-        node._pose.callback(pose_message(node.monitor.robot.frame_id))
+        node._pose.callback(pose_now(node.monitor.robot.frame_id))
         node._publish_markers()
         node._publish_status()
     finally:

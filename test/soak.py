@@ -1,0 +1,120 @@
+"""
+``make soak``: the node under random poses and parameter updates for a bounded time.
+
+The node runs as its own process; this one publishes poses at about 200 Hz (a few of them
+broken) and, between them, sends a random parameter update every 0.1 s (``updates.py``:
+valid and invalid). At the end the node must be alive, its memory within ``RSS_BOUND`` of
+what it used after the warm-up, no callback may have failed, and its diagnostics must
+count every refused update. ``test_soak.py`` runs the short form in ``make test``.
+"""
+
+import argparse
+import json
+import math
+import random
+import sys
+import time
+
+from node_process import Client, resident_memory, start_node
+from rclpy.parameter import Parameter
+from robots import PAPER_FILE
+from updates import random_update
+
+from wire_interference.parameters import (GEOMETRY_PARAMETERS, load_parameter_file,
+                                          MONITOR_PARAMETERS)
+from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+
+#: Growth of the node's resident memory after the warm-up that counts as a leak.
+RSS_BOUND = 30 * 2 ** 20
+
+
+def initial_values():
+    """Return the node's parameter values at start: the paper's file over the defaults."""
+    values = {spec.name: spec.default for spec in GEOMETRY_PARAMETERS + MONITOR_PARAMETERS}
+    values.update(load_parameter_file(PAPER_FILE, 'wire_interference'))
+    return values
+
+
+def random_pose(rng, frame):
+    """Return (frame, position, quaternion): mostly valid, one in 30 broken."""
+    position = [rng.uniform(-0.5, 0.5) for _ in range(3)]
+    quaternion = matrix_to_quaternion(euler_zxz_to_matrix(
+        *(rng.uniform(-20.0, 20.0) for _ in range(3))))
+    fault = rng.randrange(30)
+    if fault == 0:
+        position[rng.randrange(3)] = math.nan
+    elif fault == 1:
+        quaternion = [0.0, 0.0, 0.0, 0.0]
+    elif fault == 2:
+        frame = 'elsewhere'
+    return frame, position, quaternion
+
+
+def soak(seconds, seed=1):
+    """Run the soak for ``seconds``; return its report (raises AssertionError on a failure)."""
+    rng = random.Random(seed)
+    node = start_node(PAPER_FILE, [('diagnostic_period', 0.2)])
+    client = Client()
+    try:
+        assert client.wait_for(client.connected), 'the node did not come up'
+        assert client.parameters.wait_for_services(timeout_sec=10.0)
+        values, report = initial_values(), {'poses': 0, 'updates': 0, 'refused': 0}
+        start = time.monotonic()
+        warm, next_update, memory_after_warm_up = start + 0.2 * seconds, start, None
+        while time.monotonic() - start < seconds:
+            frame, position, quaternion = random_pose(rng, values['frame_id'])
+            client.send(frame, position, quaternion)
+            report['poses'] += 1
+            if time.monotonic() >= next_update:
+                _update(client, rng, values, report)
+                next_update = time.monotonic() + 0.1
+            if memory_after_warm_up is None and time.monotonic() >= warm:
+                memory_after_warm_up = resident_memory(node.pid)
+            time.sleep(0.005)
+        assert node.poll() is None, f'the node died: {node.stderr.read()}'
+        report['rss_growth_mib'] = (resident_memory(node.pid) - memory_after_warm_up) / 2 ** 20
+        # An accepted update publishes the diagnostics at once: they then count the refusals.
+        _set(client, [Parameter('diagnostic_period', value=0.2)], values, report)
+        assert client.wait_for(lambda: client.summary().get('updates_rejected') == str(
+            report['refused']), 5.0), f"{client.summary()} != {report['refused']} refusals"
+        summary = client.summary()
+        assert summary['callback_errors'] == '0', summary['last_error']
+        report.update(seconds=seconds, poses_accepted=int(summary['poses_accepted']),
+                      poses_rejected=int(summary['poses_rejected']))
+        assert report['rss_growth_mib'] * 2 ** 20 < RSS_BOUND, report
+        return report
+    finally:
+        client.close()
+        node.terminate()
+        node.wait(timeout=10)
+
+
+def _update(client, rng, values, report):
+    update = random_update(rng, values)
+    _set(client, [Parameter(name, value=value) for name, value in update], values, report)
+
+
+def _set(client, parameters, values, report):
+    result = client.call(client.parameters.set_parameters_atomically(parameters)).result
+    report['updates'] += 1
+    if result.successful:
+        values.update((p.name, p.value if not isinstance(p.value, (list, tuple)) else
+                       list(p.value)) for p in parameters)
+    else:
+        report['refused'] += 1
+        assert result.reason, f'refused without a reason: {parameters}'
+
+
+def main():
+    """Run the soak from the command line and print its report."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--minutes', type=float, default=3.0)
+    parser.add_argument('--seed', type=int, default=1)
+    arguments = parser.parse_args()
+    report = soak(60.0 * arguments.minutes, arguments.seed)
+    print(json.dumps(report, indent=1))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""Load: a pose flood against the node running as its own process."""
+
+import time
+
+from node_process import Client, resident_memory, start_node
+import numpy as np
+import pytest
+from robots import PAPER_FILE, paper_robot
+
+from wire_interference.monitor import Monitor, MonitorSettings
+from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+
+QUATERNION = matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0))
+DIAGNOSTIC_PERIOD = 0.25
+#: Growth of the node's resident memory over a flood that counts as a leak.
+RSS_BOUND = 20 * 2 ** 20
+
+
+@pytest.fixture
+def node_and_client():
+    node = start_node(PAPER_FILE, [('diagnostic_period', DIAGNOSTIC_PERIOD)])
+    client = Client()
+    try:
+        assert client.wait_for(client.connected), node.stderr.read() if node.poll() else ''
+        yield node, client
+    finally:
+        client.close()
+        node.terminate()
+        node.wait(timeout=10)
+
+
+def flood(client, rate, duration):
+    """Publish poses along a small circle at ``rate`` for ``duration``; return the count sent."""
+    count, start = 0, time.perf_counter()
+    while time.perf_counter() - start < duration:
+        if count > rate * (time.perf_counter() - start):
+            time.sleep(1e-4)
+            continue
+        angle = 1e-3 * count
+        client.send('world', (0.1 * np.cos(angle), 0.1 * np.sin(angle), 0.0), QUATERNION)
+        count += 1
+    return count
+
+
+def test_a_10_khz_flood_keeps_the_newest_pose_on_time_and_in_bounded_memory(node_and_client):
+    node, client = node_and_client
+    flood(client, 10_000, 1.0)  # warm-up: allocations of the first poses
+    assert client.wait_for(lambda: client.summary().get('poses_accepted', '0') != '0')
+    time.sleep(2 * DIAGNOSTIC_PERIOD)
+    memory_before = resident_memory(node.pid)
+    accepted_before = int(client.summary()['poses_accepted'])
+    flood_start = len(client.diagnostics)
+    sent = flood(client, 10_000, 3.0)
+    memory_after = resident_memory(node.pid)
+
+    # Back to normal at once: the next pose is answered, and nothing older comes after it.
+    last = (0.2, -0.1, 0.05)
+    expected = Monitor(paper_robot(), MonitorSettings()).pose(
+        'world', 1.0, 1.0, last, QUATERNION).min_margin
+    answered = time.perf_counter()
+    for _ in range(5):
+        client.send('world', last, QUATERNION)
+        if client.wait_for(lambda: client.margins and client.margins[-1] == expected, 0.2):
+            break
+    answered = time.perf_counter() - answered
+    time.sleep(2 * DIAGNOSTIC_PERIOD)
+    assert client.margins[-1] == pytest.approx(expected, abs=1e-12), 'the newest pose is used'
+
+    stamps = [a.header.stamp.sec + 1e-9 * a.header.stamp.nanosec
+              for a in client.diagnostics[flood_start:]]
+    gaps = np.diff(stamps)
+    accepted = int(client.summary()['poses_accepted']) - accepted_before
+    print(f'flood: sent {sent} in 3 s, node accepted {accepted}; diagnostics every '
+          f'{np.median(gaps):.3f} s (max gap {gaps.max():.3f} s); RSS '
+          f'{memory_before / 2 ** 20:.1f} -> {memory_after / 2 ** 20:.1f} MiB; '
+          f'answer after the flood in {1e3 * answered:.0f} ms')
+    assert sent > 20_000, 'the flood reached most of its rate'
+    assert node.poll() is None, 'the node survived'
+    assert accepted < sent, 'depth 1: the node skips to the newest pose'
+    assert len(stamps) >= 3 / DIAGNOSTIC_PERIOD, 'diagnostics kept coming'
+    assert gaps.max() <= 2 * DIAGNOSTIC_PERIOD, 'no diagnostics period was skipped'
+    assert memory_after - memory_before < RSS_BOUND
+    assert client.summary()['callback_errors'] == '0'
