@@ -28,6 +28,17 @@ def start_node(params_file, overrides=()):
     return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
+def stop_node(process):
+    """Stop the node with SIGTERM, as ros2 launch would; kill it if it ignores that for 10 s."""
+    process.terminate()
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+        raise AssertionError('the node ignored SIGTERM for 10 s') from None
+
+
 def resident_memory(pid):
     """Return the resident set size of a process in bytes (VmRSS of /proc)."""
     with open(f'/proc/{pid}/status') as stream:
@@ -47,8 +58,8 @@ class Client:
         rclpy.init(context=self.context, domain_id=ROS_DOMAIN_ID)
         self.node = Node('client', context=self.context)
         self.publisher = self.node.create_publisher(PoseStamped, '/pose', 10)
-        self.diagnostics, self.margins = [], []
-        self.node.create_subscription(DiagnosticArray, '/diagnostics', self.diagnostics.append,
+        self.diagnostics, self.margins, self.last_diagnostics = [], [], None
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       100)
         self.node.create_subscription(Float64, f'/{NODE_NAME}/min_margin',
                                       lambda m: self.margins.append(m.data), 100)
@@ -57,6 +68,10 @@ class Client:
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()
+
+    def _on_diagnostics(self, array):
+        self.diagnostics.append(array)
+        self.last_diagnostics = time.monotonic()
 
     def wait_for(self, condition, timeout=30.0):
         """Return whether ``condition()`` became true within the timeout."""

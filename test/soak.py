@@ -15,7 +15,7 @@ import random
 import sys
 import time
 
-from node_process import Client, resident_memory, start_node
+from node_process import Client, resident_memory, start_node, stop_node
 from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
@@ -52,7 +52,9 @@ def random_pose(rng, frame):
 
 def soak(seconds, seed=1):
     """Run the soak for ``seconds``; return its report (raises AssertionError on a failure)."""
-    rng = random.Random(seed)
+    # The updates have a generator of their own: their sequence does not depend on how many
+    # poses the timing let through between two of them.
+    pose_rng, update_rng = random.Random(seed), random.Random(seed + 1)
     node = start_node(PAPER_FILE, [('diagnostic_period', 0.2)])
     client = Client()
     try:
@@ -62,11 +64,11 @@ def soak(seconds, seed=1):
         start = time.monotonic()
         warm, next_update, memory_after_warm_up = start + 0.2 * seconds, start, None
         while time.monotonic() - start < seconds:
-            frame, position, quaternion = random_pose(rng, values['frame_id'])
+            frame, position, quaternion = random_pose(pose_rng, values['frame_id'])
             client.send(frame, position, quaternion)
             report['poses'] += 1
             if time.monotonic() >= next_update:
-                _update(client, rng, values, report)
+                _update(client, update_rng, values, report)
                 next_update = time.monotonic() + 0.1
             if memory_after_warm_up is None and time.monotonic() >= warm:
                 memory_after_warm_up = resident_memory(node.pid)
@@ -85,8 +87,7 @@ def soak(seconds, seed=1):
         return report
     finally:
         client.close()
-        node.terminate()
-        node.wait(timeout=10)
+        stop_node(node)
 
 
 def _update(client, rng, values, report):
@@ -95,7 +96,12 @@ def _update(client, rng, values, report):
 
 
 def _set(client, parameters, values, report):
-    result = client.call(client.parameters.set_parameters_atomically(parameters)).result
+    future = client.parameters.set_parameters_atomically(parameters)
+    if not client.wait_for(future.done, 10.0):
+        age = time.monotonic() - client.last_diagnostics
+        raise AssertionError(f'no answer in 10 s to {[p.name for p in parameters]}; last '
+                             f'diagnostics from the node {age:.1f} s ago')
+    result = future.result().result
     report['updates'] += 1
     if result.successful:
         values.update((p.name, p.value if not isinstance(p.value, (list, tuple)) else

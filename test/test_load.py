@@ -2,7 +2,7 @@
 
 import time
 
-from node_process import Client, resident_memory, start_node
+from node_process import Client, resident_memory, start_node, stop_node
 import numpy as np
 import pytest
 from robots import PAPER_FILE, paper_robot
@@ -25,8 +25,7 @@ def node_and_client():
         yield node, client
     finally:
         client.close()
-        node.terminate()
-        node.wait(timeout=10)
+        stop_node(node)
 
 
 def flood(client, rate, duration):
