@@ -75,7 +75,13 @@ class NodeClient:
         expected = {}
         for k, position in enumerate(positions):
             margin = monitor.pose('world', 1.0, 1.0, position, quaternion).min_margin
-            expected[margin] = None if margin in expected else k
+            # The start pose is also the warm-up's: its answers cannot be timed.
+            expected[margin] = None if margin in expected or k == 0 else k
+        # Warm-up at the start pose for longer than section_period: the node recomputes its
+        # section markers for this height (8 ms of work) before the timed run, not during it.
+        for _ in range(120):
+            self._publish(robot.frame_id, positions[0], quaternion)
+            time.sleep(0.01)
         self.received.clear()
         accepted_before = self._accepted_now()
         sent = np.zeros(count)
@@ -85,15 +91,8 @@ class NodeClient:
             remaining = start + k / rate - time.perf_counter()
             if remaining > 0.0:
                 time.sleep(remaining)
-            message = PoseStamped()
-            message.header.stamp = self.node.get_clock().now().to_msg()
-            message.header.frame_id = robot.frame_id
-            message.pose.position.x, message.pose.position.y, message.pose.position.z = (
-                float(v) for v in position)
-            (message.pose.orientation.x, message.pose.orientation.y,
-             message.pose.orientation.z, message.pose.orientation.w) = quaternion
             sent[k] = time.perf_counter()
-            self.publisher.publish(message)
+            self._publish(robot.frame_id, position, quaternion)
         elapsed = time.perf_counter() - start
         cpu = (_cpu_seconds(pid) - cpu_before) / (time.perf_counter() - start)
         time.sleep(0.5)  # the last poses reach the node, its counters its diagnostics
@@ -112,6 +111,16 @@ class NodeClient:
             'latency_max_ms': float(latencies.max()) if len(latencies) else float('nan'),
             'node_cpu': cpu,
         }
+
+    def _publish(self, frame, position, quaternion):
+        message = PoseStamped()
+        message.header.stamp = self.node.get_clock().now().to_msg()
+        message.header.frame_id = frame
+        message.pose.position.x, message.pose.position.y, message.pose.position.z = (
+            float(v) for v in position)
+        (message.pose.orientation.x, message.pose.orientation.y,
+         message.pose.orientation.z, message.pose.orientation.w) = quaternion
+        self.publisher.publish(message)
 
     def _accepted_now(self):
         """Return the node's count of accepted poses, from its next diagnostics."""
