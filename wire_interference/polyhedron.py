@@ -14,11 +14,11 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-import shapely
 from shapely.geometry import Polygon
 
 from wire_interference.errors import InputError
 from wire_interference.tolerance import MESH_TOLERANCE
+from wire_interference.triangulation import polygon_triangles
 from wire_interference.vectors import cross, dot
 
 #: Largest accepted number of facets: the per-pose work grows with it.
@@ -33,10 +33,10 @@ class Polyhedron:
     """
     A validated closed body.
 
-    ``triangles`` (t, 3, 3) decompose the facets (non-convex facets by a constrained
-    Delaunay triangulation) with ``triangle_facets`` the facet of each; ``edges`` (k, 2, 3)
-    are the distinct facet edges; ``facet_normals`` are unit and outward, and facet i lies on
-    the plane ``facet_normals[i] . x = facet_offsets[i]``.
+    ``triangles`` (t, 3, 3) decompose the facets (non-convex ones by
+    ``triangulation.polygon_triangles``) with ``triangle_facets`` the facet of each; ``edges``
+    (k, 2, 3) are the distinct facet edges; ``facet_normals`` are unit and outward, and facet
+    i lies on the plane ``facet_normals[i] . x = facet_offsets[i]``.
     """
 
     vertices: np.ndarray
@@ -206,10 +206,9 @@ def _triangulate(points, polygon, normal, index, parameter):
         triangles = [(polygon[0], polygon[k], polygon[k + 1])
                      for k in range(1, len(polygon) - 1)]
     else:
-        lookup = dict(zip(flat, polygon))
         triangles = []
-        for piece in shapely.constrained_delaunay_triangles(shape).geoms:
-            corner = [lookup[xy] for xy in piece.exterior.coords[:3]]
+        for triple in polygon_triangles(flat, parameter, index):
+            corner = [polygon[k] for k in triple]
             a, b, c = points[corner]
             triangles.append(tuple(corner if np.cross(b - a, c - a) @ normal > 0.0
                                    else corner[::-1]))
