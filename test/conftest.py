@@ -14,11 +14,14 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 ROS_DOMAIN_ID = 1 + os.getpid() % 100
 os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN_ID)
 
+# No explain phase: it re-runs a failing example under sys.settrace, which for the tests that
+# loop over hundreds of poses takes many minutes and gigabytes before the failure is shown.
+PHASES = [Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink]
 settings.register_profile(
-    'default', deadline=None, max_examples=60,
+    'default', deadline=None, max_examples=60, phases=PHASES,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile(
-    'thorough', deadline=None, max_examples=1000,
+    'thorough', deadline=None, max_examples=1000, phases=PHASES,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile(
     'debug', deadline=None, max_examples=300, phases=[Phase.explicit, Phase.reuse, Phase.generate])

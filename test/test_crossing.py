@@ -56,7 +56,21 @@ def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot
         if side_change and distance <= 1e-12:
             assert found[k]
         elif not side_change or distance > 1e-6:
-            assert not found[k]
+            # A pose where the wires touch is in the region, whatever the side of P a nearly
+            # antiparallel pair's ill-conditioned plane puts it on: a contact is reported.
+            assert not found[k] or touching_at_an_end(robot, k, (start, end), rotation)
+
+
+def touching_at_an_end(robot, k, ends, rotation):
+    """Whether the wires of pair k touch at one end of the motion (brute-force distance)."""
+    i, j = robot.pairs[k]
+    for c in ends:
+        points = robot.attachment_points(c, rotation)
+        distance = segment_distances(robot.anchors[i][None], (points[i] - robot.anchors[i])[None],
+                                     robot.anchors[j][None], (points[j] - robot.anchors[j])[None])
+        if distance[0] <= RELATIVE_TOLERANCE * robot.scale:
+            return True
+    return False
 
 
 def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
@@ -91,15 +105,22 @@ def clear_true_crossing(determinants, configurations, k):
     Tell whether the true motion carries the wires of pair k clearly through each other.
 
     That is: between two samples the coplanarity determinant changes sign while the wires
-    meet well inside both segments (parameters in [0.1, 0.9]).
+    meet well inside both segments (parameters in [0.1, 0.9]). A zero-length wire, or wires
+    that stay coplanar, never cross clearly.
     """
-    for step in range(len(determinants) - 1):
-        if determinants[step][k] * determinants[step + 1][k] > 0.0:
+    previous = 0.0  # the last non-zero determinant: a zero is no side (wires that stay
+    # coplanar, collinear ones, never change side)
+    for step in range(len(determinants)):
+        current = determinants[step][k]
+        if current == 0.0:
+            continue
+        changed, previous = previous * current < 0.0, current
+        if not changed:
             continue
         u, v, offset = (a[k] for a in configurations[step])
         # Closest points of A_i + s u and A_j + t v: offset = A_j - A_i.
         gram = np.array([[u @ u, -(u @ v)], [u @ v, -(v @ v)]])
-        if abs(np.linalg.det(gram)) < 1e-6 * (u @ u) * (v @ v):
+        if abs(np.linalg.det(gram)) <= 1e-6 * (u @ u) * (v @ v):
             continue
         s, t = np.linalg.solve(gram, [u @ offset, v @ offset])
         if 0.1 <= s <= 0.9 and 0.1 <= t <= 0.9:
@@ -145,8 +166,11 @@ def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
             robot.anchors[pairs[:, 0]], u, robot.anchors[pairs[:, 1]], v))
         determinants.append(np.einsum('ij,ij->i', offset, np.cross(u, v + offset)))
         configurations.append((u, v, offset))
+    # Antiparallel pairs cross at every pose and are reported as interfering, not crossed.
+    general = [all(pair.kind is PairKind.GENERAL for pair in pairs_at)
+               for pairs_at in zip(wire_pairs(robot, rotation), wire_pairs(robot, rotation_end))]
     for k in range(len(pairs)):
         if closest[k] > 10.0 * (chord_error + step) + 1e-9:
             assert not found[k], 'the true motion keeps the wires apart'
-        if clear_true_crossing(determinants, configurations, k):
+        if general[k] and clear_true_crossing(determinants, configurations, k):
             assert found[k], 'the true motion carries the wires through each other'
