@@ -5,6 +5,7 @@ import pathlib
 
 from hypothesis import HealthCheck, Phase, settings
 import numpy
+import pytest
 
 CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
 
@@ -29,3 +30,14 @@ settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'default'))
 
 # Failing hypothesis examples print their arrays in full, so that they can be replayed.
 numpy.set_printoptions(precision=17, floatmode='unique')
+
+
+@pytest.fixture
+def ros():
+    """Yield the monitor node on the paper's robot and a probe in one executor (ros_harness)."""
+    # Imported here, so that the tests of the pure core never load rclpy.
+    from robots import PAPER_FILE
+    from ros_harness import Harness
+    harness = Harness(PAPER_FILE)
+    yield harness
+    harness.close()

@@ -9,9 +9,12 @@ import numpy as np
 from wire_interference.errors import InputError
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
 from wire_interference.robot import WireRobot
-from wire_interference.rotation import quaternion_to_matrix
+from wire_interference.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
+                                        quaternion_to_matrix)
 
 PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'
+#: A pose (C, quaternion) of the paper's robot where every pair, wire and length is clear.
+CLEAR_POSE = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
 
 
 def paper_robot(bodies=True):

@@ -21,6 +21,11 @@ from wire_interference.node import InterferenceMonitor, NODE_NAME
 LEVELS = {b'\x00': 'OK', b'\x01': 'WARN', b'\x02': 'ERROR', b'\x03': 'STALE'}
 
 
+def every_level(level):
+    """Return a predicate on levels: statuses received, and all at ``level``."""
+    return lambda levels: bool(levels) and set(levels.values()) == {level}
+
+
 class Harness:
     """The monitor node under test, a probe node and helpers to drive them."""
 
@@ -117,6 +122,10 @@ class Harness:
             if status.name.endswith(suffix):
                 return status
         raise KeyError(suffix)
+
+    def values(self, suffix):
+        """Return the key-values of the last received status whose name ends with ``suffix``."""
+        return {kv.key: kv.value for kv in self.status(suffix).values}
 
     def wait_levels(self, predicate, timeout=10.0):
         """Spin until the latest diagnostics satisfy ``predicate(levels)``."""

@@ -3,31 +3,12 @@
 import re
 import time
 
-import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from robots import PAPER_FILE
-from ros_harness import Harness
+from robots import CLEAR_POSE as CLEAR, PAPER_FILE
+from ros_harness import every_level, Harness
 
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-
-CLEAR = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
 SUMMARY = 'wire_interference: summary'
-
-
-@pytest.fixture
-def ros():
-    harness = Harness(PAPER_FILE)
-    yield harness
-    harness.close()
-
-
-def summary_values(ros):
-    return {kv.key: kv.value for kv in ros.status('summary').values}
-
-
-def levels_are(level):
-    return lambda levels: bool(levels) and set(levels.values()) == {level}
 
 
 @pytest.mark.parametrize('stamp, quaternion, reason', [
@@ -48,19 +29,19 @@ def test_a_bad_pose_is_counted_reported_and_never_used(ros, stamp, quaternion, r
     assert ros.spin_until(lambda: ros.monitor.monitor.counters.rejected >= rejected + 1)
     assert ros.monitor.monitor.last is last, 'a rejected pose was used'
     assert ros.spin_until(lambda: ros.diagnostics and re.match(
-        reason, summary_values(ros)['last_rejection']), timeout=3.0)
-    assert int(summary_values(ros)['poses_rejected']) >= 1
+        reason, ros.values('summary')['last_rejection']), timeout=3.0)
+    assert int(ros.values('summary')['poses_rejected']) >= 1
 
 
 def test_a_restarted_publisher_brings_the_statuses_back_from_stale(ros):
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(levels_are('OK'))
+    assert ros.wait_levels(every_level('OK'))
     ros.probe.destroy_publisher(ros.poses)
-    assert ros.wait_levels(levels_are('STALE'), timeout=3.0), 'stale within pose_timeout'
+    assert ros.wait_levels(every_level('STALE'), timeout=3.0), 'stale within pose_timeout'
     ros.poses = ros.probe.create_publisher(ros.poses.msg_type, '/pose', 10)
     assert ros.spin_until(lambda: ros.poses.get_subscription_count() > 0)
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(levels_are('OK'), timeout=3.0)
+    assert ros.wait_levels(every_level('OK'), timeout=3.0)
 
 
 class RecordingLogger:
@@ -96,7 +77,7 @@ def test_an_exception_in_a_callback_is_caught_logged_once_and_an_error(ros, monk
     assert ros.spin_until(lambda: failing_pose.calls >= 3)
     assert ros.wait_levels(lambda levels: levels.get(SUMMARY) in ('ERROR', 'STALE'))
     assert logger.errors == ['pose callback failed: RuntimeError: injected fault 1']
-    values = summary_values(ros)
+    values = ros.values('summary')
     assert values['last_error'].startswith('pose: RuntimeError: injected fault')
     ros.expected_errors = failing_pose.calls
     monkeypatch.undo()
@@ -104,7 +85,7 @@ def test_an_exception_in_a_callback_is_caught_logged_once_and_an_error(ros, monk
     assert ros.wait_levels(lambda levels: levels.get(SUMMARY) == 'ERROR'), 'until ~/reset'
     assert ros.spin_until(ros.reset.service_is_ready)
     ros.call(ros.reset.call_async(ros.reset.srv_type.Request()))
-    assert ros.wait_levels(levels_are('OK'))
+    assert ros.wait_levels(every_level('OK'))
     ros.expected_errors = ros.monitor.monitor.counters.errors
 
 
@@ -118,9 +99,9 @@ def test_refused_remote_updates_are_counted_in_the_diagnostics():
             result = harness.call(harness.parameters.set_parameters_atomically([parameter]))
             assert not result.result.successful
         assert harness.send_until_accepted(*CLEAR)
-        assert harness.spin_until(lambda: harness.diagnostics and summary_values(harness)[
+        assert harness.spin_until(lambda: harness.diagnostics and harness.values('summary')[
             'updates_rejected'] == '3', timeout=3.0)
-        assert summary_values(harness)['last_update_rejection'] == (
+        assert harness.values('summary')['last_update_rejection'] == (
             'warning_distance: expected a double, got the integer 1 (write 1.0)')
         assert harness.monitor.monitor.robot.anchors[0].tolist() == [0.0, 2.0, 1.5]
     finally:

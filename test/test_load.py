@@ -5,12 +5,11 @@ import time
 from node_process import Client, resident_memory, start_node, stop_node
 import numpy as np
 import pytest
-from robots import PAPER_FILE, paper_robot
+from robots import CLEAR_POSE, PAPER_FILE, paper_robot
 
 from wire_interference.monitor import Monitor, MonitorSettings
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
-QUATERNION = matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0))
+QUATERNION = CLEAR_POSE[1]
 DIAGNOSTIC_PERIOD = 0.25
 #: Growth of the node's resident memory over a flood that counts as a leak.
 RSS_BOUND = 20 * 2 ** 20

@@ -5,7 +5,7 @@ import math
 from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
-from robots import paper_robot
+from robots import CLEAR_POSE, paper_robot
 
 from wire_interference.monitor import ERROR, Monitor, MonitorSettings, OK, STALE, WARN
 from wire_interference.pose_source import crossing_path
@@ -17,7 +17,6 @@ TILTED = euler_zxz_to_matrix(0, 45, 0)
 PAIR = ROBOT.pairs.index((2, 3))
 NAME, START, END = crossing_path(ROBOT, TILTED, 1.0)
 ON_LINE = 0.5 * (START + END)
-CLEAR_POSE = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
 
 
 def feed(monitor, position, rotation=TILTED, now=10.0, frame='world', stamp=None):

@@ -6,8 +6,8 @@ import sys
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from robots import PAPER_FILE, paper_robot
-from ros_harness import Harness
+from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
+from ros_harness import every_level, Harness
 
 from wire_interference.pose_source import crossing_path
 from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -16,19 +16,10 @@ ROBOT = paper_robot()
 TILTED = matrix_to_quaternion(euler_zxz_to_matrix(0, 45, 0))
 _, START, END = crossing_path(ROBOT, euler_zxz_to_matrix(0, 45, 0), 1.0)
 ON_LINE = 0.5 * (START + END)
-CLEAR = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
 PAIR = 'wires 3-4'
 
 
-@pytest.fixture
-def ros():
-    harness = Harness(PAPER_FILE)
-    yield harness
-    harness.close()
-
-
-def all_ok(levels):
-    return bool(levels) and set(levels.values()) == {'OK'}
+all_ok = every_level('OK')
 
 
 def test_a_clear_pose_gives_ok_everywhere(ros):
@@ -67,7 +58,7 @@ def test_a_pose_near_a_line_warns_with_the_right_margin(ros):
     assert ros.send_until_accepted(near, TILTED)
     assert ros.wait_levels(lambda levels: levels.get(f'wire_interference: {PAIR}') == 'WARN')
     expected = ros.monitor.monitor.last.report.pair_distances[ROBOT.pairs.index((2, 3))]
-    values = {kv.key: kv.value for kv in ros.status(PAIR).values}
+    values = ros.values(PAIR)
     assert float(values['distance']) == pytest.approx(expected, rel=1e-6)
     assert 0.0 < expected < 0.05
 
@@ -99,9 +90,8 @@ def test_bad_poses_are_rejected_counted_and_reported(ros, position, quaternion, 
         ros.send(position, quaternion, frame=frame)
         ros.spin_for(0.05)
     assert ros.spin_until(lambda: ros.monitor.monitor.counters.rejected >= 1)
-    assert ros.spin_until(lambda: ros.diagnostics and {
-        kv.key: kv.value for kv in ros.status('summary').values}['last_rejection'].startswith(
-            reason), timeout=3.0)
+    assert ros.spin_until(lambda: ros.diagnostics and ros.values('summary')[
+        'last_rejection'].startswith(reason), timeout=3.0)
     assert ros.send_until_accepted(*CLEAR), 'the node still works'
 
 

@@ -93,7 +93,11 @@ class PoseEvaluator:
         self._platform = (None if robot.platform is None
                           else body_interference(robot.platform, robot.attachments))
         self._obstacles = [body_interference(o.body, robot.anchors) for o in robot.obstacles]
-        self._no_obstacles = np.zeros((0, robot.wire_count))
+        # Shared by every report of a robot without obstacles, hence read-only.
+        self._no_obstacles = (np.zeros((0, robot.wire_count), dtype=bool),
+                              np.zeros((0, robot.wire_count)))
+        for empty in self._no_obstacles:
+            empty.flags.writeable = False
 
     def evaluate(self, position, rotation):
         """Return the PoseReport of C = ``position`` (3,) at orientation ``rotation`` (3, 3)."""
@@ -116,8 +120,7 @@ class PoseEvaluator:
             seen = (self._anchors - position) @ rotation
             platform_interfering, platform_margins = self._platform.evaluate(seen)
         if not self._obstacles:
-            return (platform_interfering, platform_margins, self._no_obstacles.astype(bool),
-                    self._no_obstacles)
+            return (platform_interfering, platform_margins, *self._no_obstacles)
         results = [region.evaluate(points) for region in self._obstacles]
         return (platform_interfering, platform_margins, np.array([r[0] for r in results]),
                 np.array([r[1] for r in results]))
