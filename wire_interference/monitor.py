@@ -19,7 +19,7 @@ results to messages; everything that decides something is here and tested withou
   until ``reset``, like a crossing.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 
 import numpy as np
@@ -27,6 +27,7 @@ import numpy as np
 from wire_interference.crossing import crossed_pairs
 from wire_interference.errors import InputError
 from wire_interference.evaluation import PAIR_KINDS, PoseEvaluator
+from wire_interference.log_throttle import shortened
 from wire_interference.report import min_margin
 from wire_interference.rotation import quaternion_to_matrix
 from wire_interference.states import (CROSSED, interference_states, INTERFERING,
@@ -100,7 +101,6 @@ class _Counters:
     updates_accepted: int = 0
     updates_rejected: int = 0
     last_update_rejection: str = ''
-    error_causes: set = field(default_factory=set)
 
 
 class Monitor:
@@ -135,9 +135,9 @@ class Monitor:
         return successor
 
     def reject(self, reason):
-        """Count a pose that could not be used, keeping the reason."""
+        """Count a pose that could not be used, keeping the reason (shortened)."""
         self.counters.rejected += 1
-        self.counters.last_rejection = reason
+        self.counters.last_rejection = shortened(reason)
 
     def record_update(self, rejection=None):
         """Count a parameter update: accepted, or refused for the reason ``rejection``."""
@@ -145,22 +145,13 @@ class Monitor:
             self.counters.updates_accepted += 1
         else:
             self.counters.updates_rejected += 1
-            self.counters.last_update_rejection = rejection
+            self.counters.last_update_rejection = shortened(rejection)
 
     def record_error(self, where, error):
-        """
-        Count an unexpected exception caught by the node; return True for a new cause.
-
-        A cause is the callback and the exception type, so that an error repeating at the
-        pose rate with a varying message is logged once, not at the pose rate.
-        """
+        """Count an unexpected exception caught by the node in callback ``where``."""
         self.counters.errors += 1
         self.counters.errors_since_reset += 1
-        self.counters.last_error = f'{where}: {type(error).__name__}: {error}'
-        cause = (where, type(error).__name__)
-        first = cause not in self.counters.error_causes
-        self.counters.error_causes.add(cause)
-        return first
+        self.counters.last_error = shortened(f'{where}: {type(error).__name__}: {error}')
 
     def pose(self, frame_id, stamp, now, position, quaternion):
         """
