@@ -7,7 +7,10 @@ subscribes ``pose``; publishes ``/diagnostics``, ``~/interference``, ``~/min_mar
 ``~/markers`` and ``~/section_markers``; serves ``~/reset``.
 """
 
+import faulthandler
+import signal
 import sys
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
@@ -21,7 +24,9 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from wire_interference import ros_messages, ros_parameters
+from wire_interference.console import ConsoleRelay
 from wire_interference.errors import InputError
+from wire_interference.log_throttle import LogThrottle
 from wire_interference.monitor import Monitor
 from wire_interference.parameter_files import check_params_files
 from wire_interference.parameters import (GEOMETRY_PARAMETER_NAMES,
@@ -34,6 +39,8 @@ from wire_interference.scene import (pose_scene, SECTION_REFRESH_ANGLE, SECTION_
 NODE_NAME = 'wire_interference'
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
+#: The signal on which the node writes the Python stack of every thread to its stderr.
+STACK_DUMP_SIGNAL = signal.SIGUSR1
 
 
 class InterferenceMonitor(Node):
@@ -41,6 +48,7 @@ class InterferenceMonitor(Node):
 
     def __init__(self, **node_options):
         super().__init__(NODE_NAME, allow_undeclared_parameters=True, **node_options)
+        self._log_throttle = LogThrottle()
         ros_parameters.declare(self)
         values = ros_parameters.values(self)
         settings = monitor_settings_from_parameters(values)
@@ -97,20 +105,48 @@ class InterferenceMonitor(Node):
     def _now(self):
         return self.get_clock().now().nanoseconds * 1e-9
 
+    def _log(self, severity, cause, message):
+        """Log a message of a repeatable event, at most once per period for its cause."""
+        line = self._log_throttle.line(cause, message, time.monotonic())
+        if line is None:
+            return
+        # One call site per severity: rclpy refuses two severities from one line of code.
+        logger = self.get_logger()
+        if severity == 'error':
+            logger.error(line)
+        elif severity == 'warning':
+            logger.warning(line)
+        else:
+            logger.info(line)
+
     def _guarded(self, where, callback):
-        """Wrap a callback: an exception is counted, logged once per cause, never raised."""
+        """
+        Wrap a callback: an exception is counted, logged (throttled), never raised.
+
+        An exception raised because the context was shut down meanwhile (a signal arrived
+        during the callback, and rclpy refuses to publish on the invalid context) is no
+        error: the callback ends quietly and the executor then returns.
+        """
 
         def guarded(*args):
             try:
                 return callback(*args)
             except Exception as error:  # noqa: B902 (a monitor must not die in a callback)
-                if self.monitor.record_error(where, error):
-                    self.get_logger().error(f'{where} callback failed: '
-                                            f'{type(error).__name__}: {error}')
-                self._publish_status()
+                if not self.context.ok():
+                    return None
+                self._record_error(where, error)
                 return None
 
         return guarded
+
+    def _record_error(self, where, error):
+        self.monitor.record_error(where, error)
+        try:
+            self._log('error', (where, type(error).__name__),
+                      f'{where} callback failed: {type(error).__name__}: {error}')
+            self._publish_status()
+        except Exception:  # noqa: B902 (counted already; the next period publishes)
+            pass
 
     def _on_pose(self, message):
         header, pose = message.header, message.pose
@@ -120,6 +156,8 @@ class InterferenceMonitor(Node):
             (pose.position.x, pose.position.y, pose.position.z),
             (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
         if update is None:
+            reason = self.monitor.counters.last_rejection
+            self._log('warning', ('pose', reason.split(':')[0]), f'pose refused: {reason}')
             return
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
@@ -130,7 +168,7 @@ class InterferenceMonitor(Node):
         cleared = self.monitor.reset()
         response.success = True
         response.message = f'cleared {cleared} latched crossing(s) and the error latch'
-        self.get_logger().info(response.message)
+        self._log('info', ('reset',), response.message)
         self._publish_status()
         return response
 
@@ -184,9 +222,12 @@ class InterferenceMonitor(Node):
         of ``_check_parameters``.
         """
         result = super().set_parameters_atomically(parameter_list)
+        if not self.context.ok():
+            return result
         self.monitor.record_update(None if result.successful else result.reason)
         if not result.successful:
-            self.get_logger().warning(f'parameter update refused: {result.reason}')
+            self._log('warning', ('update refused', result.reason.split(':')[0]),
+                      f'parameter update refused: {result.reason}')
         return result
 
     def set_parameters(self, parameter_list):
@@ -197,7 +238,8 @@ class InterferenceMonitor(Node):
         try:
             return self._check_parameters(parameters)
         except Exception as error:  # noqa: B902 (a rejected update must not kill the node)
-            self.monitor.record_error('parameters', error)
+            if self.context.ok():
+                self._record_error('parameters', error)
             return _rejected(f'internal error: {type(error).__name__}: {error}')
 
     def _check_parameters(self, parameters):
@@ -240,7 +282,7 @@ class InterferenceMonitor(Node):
         self._configure_builders()
         self._pose_dirty = True
         names = ', '.join(p.name for p in parameters)
-        self.get_logger().info(f'parameters accepted: {names}' + (
+        self._log('info', ('update accepted',), f'parameters accepted: {names}' + (
             f' (geometry: {robot.wire_count} wires)' if geometry else ''))
         self._publish_markers()
         self._publish_status()
@@ -256,23 +298,55 @@ def _rejected(reason):
     return SetParametersResult(successful=False, reason=reason)
 
 
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds whatever runs, as KeyboardInterrupt does for SIGINT."""
+
+
+def _terminate(signal_number, frame):
+    raise Terminated()
+
+
+def spin_until_shutdown(node):
+    """
+    Spin ``node`` until its context is shut down (SIGINT, SIGTERM).
+
+    A signal shuts the context down while a callback may still run; rclpy's own code after
+    it (the parameter event of an update, a service response) then raises on the invalid
+    context. That only says the node is stopping: it ends the spin quietly.
+    """
+    try:
+        rclpy.spin(node)
+    except Exception:  # noqa: B902 (re-raised unless the context was shut down)
+        if node.context.ok():
+            raise
+
+
 def main(args=None):
     """Run the node until shut down; return 2 when the robot description is invalid."""
+    relay = ConsoleRelay()
+    stacks = open(relay.original(2), 'w', closefd=False)
+    faulthandler.enable(stacks)
+    faulthandler.register(STACK_DUMP_SIGNAL, stacks, all_threads=True)
+    # rclpy's handler shuts the context down and then calls this one, which ends a long
+    # callback at its next Python instruction instead of after it.
+    signal.signal(signal.SIGTERM, _terminate)
     node = None
     try:
         check_params_files(sys.argv if args is None else args)
         rclpy.init(args=args)
         node = InterferenceMonitor()
-        rclpy.spin(node)
+        spin_until_shutdown(node)
     except InputError as error:
         print(f'interference_monitor: error: {error}', file=sys.stderr)
         return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except (KeyboardInterrupt, Terminated, ExternalShutdownException):
         pass
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        sys.stderr.flush()
+        relay.close()
     return 0
 
 
