@@ -48,10 +48,11 @@ demo: venv
 test: venv
 	$(BIN)/python -m pytest test
 
-# The node under random poses and parameter updates for SOAK_MINUTES; stops by itself.
+# The node under random poses and parameter updates, SOAK_SEEDS runs of SOAK_MINUTES each.
 SOAK_MINUTES ?= 3
+SOAK_SEEDS ?= 3
 soak: venv
-	cd test && ../$(BIN)/python soak.py --minutes $(SOAK_MINUTES)
+	cd test && ../$(BIN)/python soak.py --minutes $(SOAK_MINUTES) --seeds $(SOAK_SEEDS)
 
 bench: venv
 	cd bench && ../$(BIN)/python run.py

@@ -185,10 +185,15 @@ def _node_runs(robot, rates, ladder, smoke):
         # The node runs as in production: without the field checks of the test runs.
         env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                    ROS_DOMAIN_ID=str(1 + (os.getpid() + 50) % 100), ROS_PYTHON_CHECK_FIELDS='0')
-        node = subprocess.Popen([sys.executable, '-m', 'wire_interference.node', '--ros-args',
-                                 '--params-file', str(params), '-p', 'max_stamp_skew:=0.0',
-                                 '-p', 'pose_timeout:=10.0', '-p', 'diagnostic_period:=0.2'],
-                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        # Its output goes to a file: a pipe that nobody reads would stall it once full.
+        log_path = pathlib.Path(folder) / 'node.log'
+        with open(log_path, 'wb') as log:
+            node = subprocess.Popen(
+                [sys.executable, '-m', 'wire_interference.node', '--ros-args', '--params-file',
+                 str(params), '-p', 'max_stamp_skew:=0.0', '-p', 'pose_timeout:=10.0', '-p',
+                 'diagnostic_period:=0.2'],
+                env=dict(env, ROS_LOG_DIR=str(pathlib.Path(folder) / 'ros_log')),
+                stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
         try:
             from node_client import NodeClient
             client = NodeClient(int(env['ROS_DOMAIN_ID']))
@@ -204,6 +209,10 @@ def _node_runs(robot, rates, ladder, smoke):
                     sustained = rate
             finally:
                 client.close()
+        except BaseException:
+            print(f'the node, last lines:\n{log_path.read_text(errors="replace")[-4000:]}',
+                  file=sys.stderr)
+            raise
         finally:
             node.terminate()
             node.wait(timeout=10)

@@ -77,3 +77,29 @@ def brute_contact(apex, query, parts, slack, exclusion):
     if any(interval is not None and interval[1] - interval[0] > 0.0 for interval in shrunk):
         return 'hit'
     return None
+
+
+def sphere_parameters(segments, rings, radius):
+    """
+    Return flat vertices and -1 separated facets of a polyhedral sphere.
+
+    ``segments * rings`` facets: quadrilaterals between parallels (planar: two parallels and
+    two meridians) and triangles at the poles, counter-clockwise seen from outside.
+    """
+    longitudes = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
+    latitudes = np.linspace(-0.5 * np.pi, 0.5 * np.pi, rings + 1)[1:-1]
+    vertices = [[0.0, 0.0, -radius]] + [
+        [radius * np.cos(b) * np.cos(a), radius * np.cos(b) * np.sin(a), radius * np.sin(b)]
+        for b in latitudes for a in longitudes] + [[0.0, 0.0, radius]]
+    top = len(vertices) - 1
+
+    def ring(r, k):
+        return 1 + r * segments + k % segments
+
+    facets = []
+    for k in range(segments):
+        facets += [0, ring(0, k + 1), ring(0, k), -1]
+        for r in range(rings - 2):
+            facets += [ring(r, k), ring(r, k + 1), ring(r + 1, k + 1), ring(r + 1, k), -1]
+        facets += [ring(rings - 2, k), ring(rings - 2, k + 1), top, -1]
+    return [float(v) for v in np.ravel(vertices)], facets

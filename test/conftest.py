@@ -41,3 +41,35 @@ def ros():
     harness = Harness(PAPER_FILE)
     yield harness
     harness.close()
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Keep each phase's report on the test item, so that fixtures can see a failure."""
+    outcome = yield
+    report = outcome.get_result()
+    setattr(item, f'report_{report.when}', report)
+
+
+@pytest.fixture
+def node_process(request, tmp_path):
+    """
+    Yield a function that starts the node as its own process (``node_process.NodeProcess``).
+
+    Every node started is stopped at the end; when the test failed, the last lines of each
+    node's log are printed with the failure.
+    """
+    from node_process import NodeProcess
+    started = []
+
+    def start(params_file, overrides=(), **options):
+        node = NodeProcess(params_file, overrides, tmp_path / f'node{len(started)}', **options)
+        started.append(node)
+        return node
+
+    yield start
+    report = getattr(request.node, 'report_call', None)
+    for node in started:
+        if report is not None and report.failed:
+            print(node.report(stacks=node.alive()))
+        node.stop()

@@ -1,8 +1,11 @@
 """The node as a subprocess of the venv's python, and a client beside it in this process."""
 
 import os
+import pathlib
+import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -16,27 +19,73 @@ from rclpy.node import Node
 from rclpy.parameter_client import AsyncParameterClient
 from std_msgs.msg import Float64
 
-from wire_interference.node import NODE_NAME
+from wire_interference.node import NODE_NAME, STACK_DUMP_SIGNAL
 
 
-def start_node(params_file, overrides=()):
-    """Start ``python -m wire_interference.node`` on a params file; return the Popen."""
-    args = [sys.executable, '-m', 'wire_interference.node', '--ros-args',
-            '--params-file', str(params_file)]
-    for name, value in overrides:
-        args += ['-p', f'{name}:={value}']
-    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+class NodeProcess:
+    """
+    ``python -m wire_interference.node`` on a params file, its output in a log file.
 
+    Standard output and, unless ``stderr`` says otherwise, standard error go to
+    ``<folder>/node.log``, and ROS's own log files to ``<folder>/ros_log``: nothing of the
+    node is left in a pipe that nobody reads. ``report()`` gives the last lines for a failure.
+    """
 
-def stop_node(process):
-    """Stop the node with SIGTERM, as ros2 launch would; kill it if it ignores that for 10 s."""
-    process.terminate()
-    try:
-        process.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-        raise AssertionError('the node ignored SIGTERM for 10 s') from None
+    def __init__(self, params_file, overrides=(), folder=None, stderr=subprocess.STDOUT):
+        self.folder = pathlib.Path(folder or tempfile.mkdtemp(prefix='wire_interference_'))
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.log_path = self.folder / 'node.log'
+        self.ros_log = self.folder / 'ros_log'
+        args = [sys.executable, '-m', 'wire_interference.node', '--ros-args',
+                '--params-file', str(params_file)]
+        for name, value in overrides:
+            args += ['-p', f'{name}:={value}']
+        with open(self.log_path, 'wb') as log:
+            self.process = subprocess.Popen(
+                args, stdin=subprocess.DEVNULL, stdout=log, stderr=stderr,
+                env=dict(os.environ, ROS_LOG_DIR=str(self.ros_log)))
+        self.pid = self.process.pid
+
+    def alive(self):
+        """Return whether the node is still running."""
+        return self.process.poll() is None
+
+    def tail(self, lines=40):
+        """Return the last lines the node wrote."""
+        text = self.log_path.read_text(errors='replace').splitlines()
+        return '\n'.join(text[-lines:])
+
+    def dump_stacks(self, wait=1.0):
+        """Have a running node write the Python stack of each thread (SIGUSR1) to its log."""
+        if self.alive():
+            os.kill(self.pid, STACK_DUMP_SIGNAL)
+            time.sleep(wait)
+
+    def report(self, stacks=False):
+        """Return the node's last log lines for an assertion message, stacks first if asked."""
+        if stacks:
+            self.dump_stacks()
+        return f'\n--- the node ({self.log_path}), last lines:\n{self.tail(80)}'
+
+    def stop(self, timeout=10.0, signal_number=signal.SIGTERM):
+        """
+        Stop the node with SIGTERM, as ros2 launch would; return the seconds it took.
+
+        A node that ignores the signal for ``timeout`` seconds has its stacks dumped, is
+        killed, and fails the caller with its last log lines.
+        """
+        start = time.monotonic()
+        if self.alive():
+            self.process.send_signal(signal_number)
+        try:
+            self.process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            report = self.report(stacks=True)
+            self.process.kill()
+            self.process.wait()
+            raise AssertionError(f'the node ignored signal {signal_number} for {timeout:g} '
+                                 f's{report}') from None
+        return time.monotonic() - start
 
 
 def resident_memory(pid):
@@ -61,13 +110,17 @@ class Client:
         self.diagnostics, self.margins, self.last_diagnostics = [], [], None
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       100)
-        self.node.create_subscription(Float64, f'/{NODE_NAME}/min_margin',
-                                      lambda m: self.margins.append(m.data), 100)
+        self._answered = threading.Event()
+        self.node.create_subscription(Float64, f'/{NODE_NAME}/min_margin', self._on_margin, 100)
         self.parameters = AsyncParameterClient(self.node, NODE_NAME)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()
+
+    def _on_margin(self, message):
+        self.margins.append(message.data)
+        self._answered.set()
 
     def _on_diagnostics(self, array):
         self.diagnostics.append(array)
@@ -92,6 +145,20 @@ class Client:
         self.publisher.publish(pose_message(self.node.get_clock().now().to_msg(), frame,
                                             position, quaternion))
 
+    def answer_time(self, frame, position, quaternion, timeout=5.0):
+        """Return the seconds from sending a pose to the node's ``~/min_margin`` answer."""
+        self._answered.clear()
+        start = time.perf_counter()
+        self.send(frame, position, quaternion)
+        assert self._answered.wait(timeout), f'no answer to a pose in {timeout:g} s'
+        return time.perf_counter() - start
+
+    def call_time(self, future_of, timeout=10.0):
+        """Return (seconds, result) of a service call made by ``future_of()``."""
+        start = time.perf_counter()
+        result = self.call(future_of(), timeout)
+        return time.perf_counter() - start, result
+
     def summary(self):
         """Return the key-values of the last summary status received (empty before one)."""
         for array in reversed(self.diagnostics):
@@ -102,7 +169,9 @@ class Client:
 
     def call(self, future, timeout=10.0):
         """Wait for a future of the spinning executor and return its result."""
-        assert self.wait_for(future.done, timeout), 'no answer'
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        assert done.wait(timeout), f'no answer to a call in {timeout:g} s'
         return future.result()
 
     def close(self):

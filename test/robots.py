@@ -2,15 +2,18 @@
 
 import dataclasses
 
+from bodies import sphere_parameters
 from conftest import CONFIG
 from hypothesis import assume, strategies as st
 import numpy as np
 
 from wire_interference.errors import InputError
 from wire_interference.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.polyhedron import make_polyhedron
 from wire_interference.robot import WireRobot
 from wire_interference.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
                                         quaternion_to_matrix)
+import yaml
 
 PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'
 #: A pose (C, quaternion) of the paper's robot where every pair, wire and length is clear.
@@ -68,3 +71,38 @@ def rotations(draw):
     q = np.array(draw(st.tuples(component, component, component, component)))
     assume(np.linalg.norm(q) > 0.1)
     return quaternion_to_matrix(q)
+
+
+def sphere_robot(n, segments, rings):
+    """
+    Return an n-wire robot with a ``segments * rings`` facet sphere end-effector (0.2 m).
+
+    Anchors on two rings (radius 3 m, Z = +-1.5 m), each wire attached at the sphere's
+    vertex nearest the direction of its anchor turned by 40 degrees.
+    """
+    angles = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    heights = np.where(np.arange(n) % 2, 1.5, -1.5)
+    anchors = np.column_stack([3.0 * np.cos(angles), 3.0 * np.sin(angles), heights])
+    vertices, facets = sphere_parameters(segments, rings, 0.2)
+    sphere = make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
+    directions = np.column_stack([np.cos(angles + 0.7), np.sin(angles + 0.7),
+                                  0.4 * np.sign(heights)])
+    nearest = np.argmax(directions @ sphere.vertices.T, axis=1)
+    return WireRobot(anchors, sphere.vertices[nearest], 0.5, 6.0, platform=sphere)
+
+
+def write_parameter_file(path, robot, **parameters):
+    """Write ``robot`` (and further parameters) as a ROS 2 parameter file for every node."""
+    values = {
+        'frame_id': robot.frame_id, 'wire_names': list(robot.wire_names),
+        'anchors': robot.anchors.ravel().tolist(),
+        'attachments': robot.attachments.ravel().tolist(),
+        'min_wire_length': robot.min_lengths.tolist(),
+        'max_wire_length': robot.max_lengths.tolist(),
+        'wire_diameter': robot.wire_diameter}
+    if robot.platform is not None:
+        values['platform_vertices'] = robot.platform.vertices.ravel().tolist()
+        values['platform_facets'] = [v for facet in robot.platform.facets for v in (*facet, -1)]
+    values.update(parameters)
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': values}}))
+    return path

@@ -1,21 +1,24 @@
 """
 ``make soak``: the node under random poses and parameter updates for a bounded time.
 
-The node runs as its own process; this one publishes poses at about 200 Hz (a few of them
-broken) and, between them, sends a random parameter update every 0.1 s (``updates.py``:
-valid and invalid). At the end the node must be alive, its memory within ``RSS_BOUND`` of
-what it used after the warm-up, no callback may have failed, and its diagnostics must
-count every refused update. ``test_soak.py`` runs the short form in ``make test``.
+The node runs as its own process, its output in a log file; this one publishes poses at
+about 200 Hz (a few of them broken) and, between them, sends a random parameter update every
+0.1 s (``updates.py``: valid and invalid). At the end the node must be alive, its memory
+within ``RSS_BOUND`` of what it used after the warm-up, no callback may have failed, and its
+diagnostics must count every refused update. A failure shows the node's last log lines and,
+when it stopped answering, the stack of each of its threads. ``make soak`` runs several
+seeds in turn; ``test_soak.py`` runs the short form in ``make test``.
 """
 
 import argparse
 import json
 import math
 import random
+import shutil
 import sys
 import time
 
-from node_process import Client, resident_memory, start_node, stop_node
+from node_process import Client, NodeProcess, resident_memory
 from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
@@ -52,42 +55,54 @@ def random_pose(rng, frame):
 
 def soak(seconds, seed=1):
     """Run the soak for ``seconds``; return its report (raises AssertionError on a failure)."""
+    node = NodeProcess(PAPER_FILE, [('diagnostic_period', 0.2)])
+    try:
+        client = Client()
+        try:
+            report = _soak(node, client, seconds, seed)
+        finally:
+            client.close()
+    except AssertionError as failure:
+        # A node that stopped answering shows where it is stuck before it is stopped.
+        raise AssertionError(f'seed {seed}: {failure}{node.report(stacks=node.alive())}') \
+            from None
+    finally:
+        node.stop()
+    shutil.rmtree(node.folder)
+    return report
+
+
+def _soak(node, client, seconds, seed):
     # The updates have a generator of their own: their sequence does not depend on how many
     # poses the timing let through between two of them.
     pose_rng, update_rng = random.Random(seed), random.Random(seed + 1)
-    node = start_node(PAPER_FILE, [('diagnostic_period', 0.2)])
-    client = Client()
-    try:
-        assert client.wait_for(client.connected), 'the node did not come up'
-        assert client.parameters.wait_for_services(timeout_sec=10.0)
-        values, report = initial_values(), {'poses': 0, 'updates': 0, 'refused': 0}
-        start = time.monotonic()
-        warm, next_update, memory_after_warm_up = start + 0.2 * seconds, start, None
-        while time.monotonic() - start < seconds:
-            frame, position, quaternion = random_pose(pose_rng, values['frame_id'])
-            client.send(frame, position, quaternion)
-            report['poses'] += 1
-            if time.monotonic() >= next_update:
-                _update(client, update_rng, values, report)
-                next_update = time.monotonic() + 0.1
-            if memory_after_warm_up is None and time.monotonic() >= warm:
-                memory_after_warm_up = resident_memory(node.pid)
-            time.sleep(0.005)
-        assert node.poll() is None, f'the node died: {node.stderr.read()}'
-        report['rss_growth_mib'] = (resident_memory(node.pid) - memory_after_warm_up) / 2 ** 20
-        # An accepted update publishes the diagnostics at once: they then count the refusals.
-        _set(client, [Parameter('diagnostic_period', value=0.2)], values, report)
-        assert client.wait_for(lambda: client.summary().get('updates_rejected') == str(
-            report['refused']), 5.0), f"{client.summary()} != {report['refused']} refusals"
-        summary = client.summary()
-        assert summary['callback_errors'] == '0', summary['last_error']
-        report.update(seconds=seconds, poses_accepted=int(summary['poses_accepted']),
-                      poses_rejected=int(summary['poses_rejected']))
-        assert report['rss_growth_mib'] * 2 ** 20 < RSS_BOUND, report
-        return report
-    finally:
-        client.close()
-        stop_node(node)
+    assert client.wait_for(client.connected), 'the node did not come up'
+    assert client.parameters.wait_for_services(timeout_sec=10.0)
+    values, report = initial_values(), {'seed': seed, 'poses': 0, 'updates': 0, 'refused': 0}
+    start = time.monotonic()
+    warm, next_update, memory_after_warm_up = start + 0.2 * seconds, start, None
+    while time.monotonic() - start < seconds:
+        frame, position, quaternion = random_pose(pose_rng, values['frame_id'])
+        client.send(frame, position, quaternion)
+        report['poses'] += 1
+        if time.monotonic() >= next_update:
+            _update(client, update_rng, values, report)
+            next_update = time.monotonic() + 0.1
+        if memory_after_warm_up is None and time.monotonic() >= warm:
+            memory_after_warm_up = resident_memory(node.pid)
+        time.sleep(0.005)
+    assert node.alive(), 'the node died'
+    report['rss_growth_mib'] = (resident_memory(node.pid) - memory_after_warm_up) / 2 ** 20
+    # An accepted update publishes the diagnostics at once: they then count the refusals.
+    _set(client, [Parameter('diagnostic_period', value=0.2)], values, report)
+    assert client.wait_for(lambda: client.summary().get('updates_rejected') == str(
+        report['refused']), 5.0), f"{client.summary()} != {report['refused']} refusals"
+    summary = client.summary()
+    assert summary['callback_errors'] == '0', summary['last_error']
+    report.update(seconds=seconds, poses_accepted=int(summary['poses_accepted']),
+                  poses_rejected=int(summary['poses_rejected']))
+    assert report['rss_growth_mib'] * 2 ** 20 < RSS_BOUND, report
+    return report
 
 
 def _update(client, rng, values, report):
@@ -112,13 +127,14 @@ def _set(client, parameters, values, report):
 
 
 def main():
-    """Run the soak from the command line and print its report."""
+    """Run the soak from the command line, one run per seed, and print the reports."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--minutes', type=float, default=3.0)
-    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--minutes', type=float, default=3.0, help='length of each run')
+    parser.add_argument('--seeds', type=int, default=3, help='runs, with seeds 1, 2, ...')
+    parser.add_argument('--first-seed', type=int, default=1)
     arguments = parser.parse_args()
-    report = soak(60.0 * arguments.minutes, arguments.seed)
-    print(json.dumps(report, indent=1))
+    for seed in range(arguments.first_seed, arguments.first_seed + arguments.seeds):
+        print(json.dumps(soak(60.0 * arguments.minutes, seed)), flush=True)
     return 0
 
 

@@ -2,7 +2,7 @@
 
 import time
 
-from node_process import Client, resident_memory, start_node, stop_node
+from node_process import Client, resident_memory
 import numpy as np
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE, paper_robot
@@ -16,15 +16,14 @@ RSS_BOUND = 20 * 2 ** 20
 
 
 @pytest.fixture
-def node_and_client():
-    node = start_node(PAPER_FILE, [('diagnostic_period', DIAGNOSTIC_PERIOD)])
+def node_and_client(node_process):
+    node = node_process(PAPER_FILE, [('diagnostic_period', DIAGNOSTIC_PERIOD)])
     client = Client()
     try:
-        assert client.wait_for(client.connected), node.stderr.read() if node.poll() else ''
+        assert client.wait_for(client.connected), node.report()
         yield node, client
     finally:
         client.close()
-        stop_node(node)
 
 
 def flood(client, rate, duration):
@@ -73,7 +72,7 @@ def test_a_10_khz_flood_keeps_the_newest_pose_on_time_and_in_bounded_memory(node
           f'{memory_before / 2 ** 20:.1f} -> {memory_after / 2 ** 20:.1f} MiB; '
           f'answer after the flood in {1e3 * answered:.0f} ms')
     assert sent > 20_000, 'the flood reached most of its rate'
-    assert node.poll() is None, 'the node survived'
+    assert node.alive(), 'the node survived'
     assert accepted < sent, 'depth 1: the node skips to the newest pose'
     assert len(stamps) >= 3 / DIAGNOSTIC_PERIOD, 'diagnostics kept coming'
     assert gaps.max() <= 2 * DIAGNOSTIC_PERIOD, 'no diagnostics period was skipped'
