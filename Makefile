@@ -10,7 +10,7 @@ export ROS_PYTHON_CHECK_FIELDS := 1
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py) \
+SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
            $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
 .PHONY: venv demo test bench bench-smoke soak clean

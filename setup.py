@@ -25,9 +25,9 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'wire-interference = wire_interference.cli:main',
-            'interference_monitor = wire_interference.node:main',
-            'demo_pose_source = wire_interference.pose_source:main',
+            'wire-interference = wire_interference.cli.main:main',
+            'interference_monitor = wire_interference.ros.node:main',
+            'demo_pose_source = wire_interference.ros.pose_source:main',
         ],
     },
 )

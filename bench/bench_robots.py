@@ -4,9 +4,9 @@ import math
 import pathlib
 
 import numpy as np
-from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.polyhedron import make_polyhedron
-from wire_interference.robot import WireRobot
+from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.bodies.polyhedron import make_polyhedron
 
 CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
 #: Half sizes of the box end-effector of the per-pose benchmark.

@@ -14,8 +14,8 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64
 
-from wire_interference.monitor import Monitor, MonitorSettings
-from wire_interference.rotation import matrix_to_quaternion
+from wire_interference.geometry.rotation import matrix_to_quaternion
+from wire_interference.live.monitor import Monitor, MonitorSettings
 
 
 class NodeClient:

@@ -32,10 +32,10 @@ from bench_robots import (box_frame_robot, pose_robots, section_robots, sphere_r
 import numpy as np
 from sampling import sampled_crossings
 
-from wire_interference.evaluation import PoseEvaluator
-from wire_interference.monitor import Monitor, MonitorSettings
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.section import analyse_section, clip_piece
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.section import analyse_section, clip_piece
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.live.monitor import Monitor, MonitorSettings
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
 #: The paper's robot is cut at the orientation of its Fig. 1 (at ROTATION no line meets it).
@@ -189,7 +189,7 @@ def _node_runs(robot, rates, ladder, smoke):
         log_path = pathlib.Path(folder) / 'node.log'
         with open(log_path, 'wb') as log:
             node = subprocess.Popen(
-                [sys.executable, '-m', 'wire_interference.node', '--ros-args', '--params-file',
+                [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
                  str(params), '-p', 'max_stamp_skew:=0.0', '-p', 'pose_timeout:=10.0', '-p',
                  'diagnostic_period:=0.2'],
                 env=dict(env, ROS_LOG_DIR=str(pathlib.Path(folder) / 'ros_log')),

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from wire_interference.polyhedron import make_polyhedron
+from wire_interference.bodies.polyhedron import make_polyhedron
 
 #: Polygons (counter-clockwise) and their decomposition into axis-aligned rectangles.
 SHAPES = {

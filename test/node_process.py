@@ -19,12 +19,12 @@ from rclpy.node import Node
 from rclpy.parameter_client import AsyncParameterClient
 from std_msgs.msg import Float64
 
-from wire_interference.node import NODE_NAME, STACK_DUMP_SIGNAL
+from wire_interference.ros.node import NODE_NAME, STACK_DUMP_SIGNAL
 
 
 class NodeProcess:
     """
-    ``python -m wire_interference.node`` on a params file, its output in a log file.
+    ``python -m wire_interference.ros.node`` on a params file, its output in a log file.
 
     Standard output and, unless ``stderr`` says otherwise, standard error go to
     ``<folder>/node.log``, and ROS's own log files to ``<folder>/ros_log``: nothing of the
@@ -36,7 +36,7 @@ class NodeProcess:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.log_path = self.folder / 'node.log'
         self.ros_log = self.folder / 'ros_log'
-        args = [sys.executable, '-m', 'wire_interference.node', '--ros-args',
+        args = [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args',
                 '--params-file', str(params_file)]
         for name, value in overrides:
             args += ['-p', f'{name}:={value}']

@@ -7,12 +7,12 @@ from conftest import CONFIG
 from hypothesis import assume, strategies as st
 import numpy as np
 
+from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.bodies.polyhedron import make_polyhedron
 from wire_interference.errors import InputError
-from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.polyhedron import make_polyhedron
-from wire_interference.robot import WireRobot
-from wire_interference.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
-                                        quaternion_to_matrix)
+from wire_interference.geometry.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
+                                                 quaternion_to_matrix)
 import yaml
 
 PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'

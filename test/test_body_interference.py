@@ -5,11 +5,11 @@ from hypothesis import assume, given, strategies as st
 import numpy as np
 import pytest
 
-from wire_interference.body_interference import (body_interference, constraint_planes,
-                                                 segment_hits, surface_distances)
+from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.bodies.interference import (body_interference, constraint_planes,
+                                                   segment_hits, surface_distances)
+from wire_interference.bodies.polyhedron import box_polyhedron
 from wire_interference.errors import InputError
-from wire_interference.polyhedron import box_polyhedron
-from wire_interference.robot import Obstacle, WireRobot
 
 #: The brute force leaves out this ball around the apex (an attached wire touches there).
 EXCLUSION = 1e-3

@@ -5,11 +5,11 @@ import pytest
 from robots import paper_robot
 from shapely.geometry import Point
 
-from wire_interference.evaluation import PoseEvaluator
-from wire_interference.polyhedron import box_polyhedron
-from wire_interference.robot import Obstacle, WireRobot
-from wire_interference.rotation import euler_zxz_to_matrix
-from wire_interference.section import analyse_section
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.analysis.section import analyse_section
+from wire_interference.bodies.polyhedron import box_polyhedron
+from wire_interference.geometry.rotation import euler_zxz_to_matrix
 
 
 def grid(extent, count):

@@ -8,7 +8,7 @@ import sys
 import pytest
 from robots import PAPER_FILE
 
-from wire_interference.cli import main
+from wire_interference.cli.main import main
 
 VENV_BIN = pathlib.Path(sys.executable).parent
 FIG1 = ['section', '--params-file', str(PAPER_FILE), '--z', '0', '--euler', '70', '30', '0',

@@ -12,7 +12,7 @@ import pathlib
 import pytest
 from robots import PAPER_FILE
 
-from wire_interference.cli import main
+from wire_interference.cli.main import main
 
 FIXTURES = pathlib.Path(__file__).resolve().parent / 'fixtures'
 ROBOT = ['--params-file', str(PAPER_FILE)]

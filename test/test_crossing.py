@@ -5,11 +5,11 @@ from hypothesis import assume, given, strategies as st
 import numpy as np
 from robots import box_frame_robot, random_robots, rotations
 
-from wire_interference.crossing import crossed_pairs
-from wire_interference.evaluation import segment_distances
-from wire_interference.rotation import quaternion_to_matrix
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import PairKind, wire_pairs
+from wire_interference.analysis.evaluation import segment_distances
+from wire_interference.geometry.rotation import quaternion_to_matrix
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.wires.crossing import crossed_pairs
+from wire_interference.wires.pair import PairKind, wire_pairs
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
 

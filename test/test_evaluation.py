@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from robots import box_frame_robot, random_robots, rotations
 
-from wire_interference.evaluation import PAIR_KINDS, PoseEvaluator, segment_distances
-from wire_interference.wire_pair import PairKind, wire_pairs
+from wire_interference.analysis.evaluation import PAIR_KINDS, PoseEvaluator, segment_distances
+from wire_interference.wires.pair import PairKind, wire_pairs
 
 points = st.tuples(*[st.floats(-3.0, 3.0)] * 3).map(np.array)
 

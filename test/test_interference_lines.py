@@ -7,10 +7,10 @@ from hypothesis import assume, given, strategies as st
 import numpy as np
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 
-from wire_interference.interference_lines import pair_section, ROUNDING
-from wire_interference.robot import WireRobot
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import PairKind, wire_pairs
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.wires.interference_lines import pair_section, ROUNDING
+from wire_interference.wires.pair import PairKind, wire_pairs
 
 
 def sample_parameters(piece, count=5):

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE, paper_robot
 
-from wire_interference.monitor import Monitor, MonitorSettings
+from wire_interference.live.monitor import Monitor, MonitorSettings
 
 QUATERNION = CLEAR_POSE[1]
 DIAGNOSTIC_PERIOD = 0.25

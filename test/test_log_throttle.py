@@ -1,6 +1,6 @@
 """Log lines per cause: the first at once, then at most one per period with a count."""
 
-from wire_interference.log_throttle import LogThrottle, MAX_MESSAGE_LENGTH, shortened
+from wire_interference.live.log_throttle import LogThrottle, MAX_MESSAGE_LENGTH, shortened
 
 
 def test_a_cause_is_logged_first_then_once_per_period_with_what_was_left_out():

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from robots import CLEAR_POSE, paper_robot
 
-from wire_interference.monitor import ERROR, Monitor, MonitorSettings, OK, STALE, WARN
-from wire_interference.pose_source import crossing_path
-from wire_interference.robot import WireRobot
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.live.monitor import ERROR, Monitor, MonitorSettings, OK, STALE, WARN
+from wire_interference.ros.pose_source import crossing_path
 
 ROBOT = paper_robot()
 TILTED = euler_zxz_to_matrix(0, 45, 0)

@@ -9,8 +9,8 @@ from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
 from ros_harness import every_level, Harness
 
-from wire_interference.pose_source import crossing_path
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.ros.pose_source import crossing_path
 
 ROBOT = paper_robot()
 TILTED = matrix_to_quaternion(euler_zxz_to_matrix(0, 45, 0))
@@ -210,7 +210,7 @@ def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):
     path = tmp_path / 'bad.yaml'
     path.write_text(PAPER_FILE.read_text().replace('wire_diameter: 0.0', 'wire_diameter: 1'))
     result = subprocess.run(
-        [sys.executable, '-m', 'wire_interference.node', '--ros-args', '--params-file',
+        [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
          str(path)], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert 'wire_diameter: expected a double, got the integer 1 (write 1.0)' in result.stderr

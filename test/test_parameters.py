@@ -6,10 +6,10 @@ import math
 import pytest
 from robots import PAPER_FILE
 
+from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.robot import WireRobot
 from wire_interference.errors import InputError
-from wire_interference.parameter_files import check_params_files, list_lengths
-from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.robot import WireRobot
+from wire_interference.ros.startup import check_params_files, list_lengths
 
 
 def paper_parameters():

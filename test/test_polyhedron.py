@@ -4,8 +4,8 @@ from bodies import prism, prism_parameters, SHAPES
 import numpy as np
 import pytest
 
+from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron, MAX_FACETS
 from wire_interference.errors import InputError
-from wire_interference.polyhedron import box_polyhedron, make_polyhedron, MAX_FACETS
 
 
 def build(vertices, facets):

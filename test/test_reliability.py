@@ -25,12 +25,12 @@ from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
 
-from wire_interference import ros_parameters
+from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
+                                                   monitor_settings_from_parameters,
+                                                   robot_from_parameters)
 from wire_interference.errors import InputError
-from wire_interference.node import InterferenceMonitor
-from wire_interference.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
-                                          monitor_settings_from_parameters,
-                                          robot_from_parameters)
+from wire_interference.ros import parameters as ros_parameters
+from wire_interference.ros.node import InterferenceMonitor
 
 PARAMETER_NAMES = tuple(spec.name for spec in GEOMETRY_PARAMETERS + MONITOR_PARAMETERS)
 #: Reasons of the refusals that rclpy's descriptors make before the node's validation.
@@ -192,7 +192,7 @@ def test_a_start_up_mesh_of_a_million_facets_exits_with_the_reason(tmp_path):
     path.write_text(PAPER_FILE.read_text().replace(
         'platform_facets: [', f'platform_facets: [{facets}, ', 1))
     result = subprocess.run(
-        [sys.executable, '-m', 'wire_interference.node', '--ros-args', '--params-file',
+        [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
          str(path)], capture_output=True, text=True, timeout=120)
     assert result.returncode == 2
     assert ('platform_facets: 1000044 values in ' in result.stderr

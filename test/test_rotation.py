@@ -8,8 +8,8 @@ import pytest
 from robots import rotations
 
 from wire_interference.errors import InputError
-from wire_interference.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
-                                        quaternion_to_matrix, rotation_angle_between)
+from wire_interference.geometry.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
+                                                 quaternion_to_matrix, rotation_angle_between)
 
 
 def test_quaternion_of_a_quarter_turn_about_z():

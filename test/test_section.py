@@ -8,9 +8,9 @@ import pytest
 from robots import box_frame_robot, paper_robot
 from shapely.geometry import LineString, Point
 
-from wire_interference.interference_lines import LinePiece, PlanarWedge
-from wire_interference.rotation import euler_zxz_to_matrix
-from wire_interference.section import analyse_section, clip_piece, wedge_polygon
+from wire_interference.analysis.section import analyse_section, clip_piece, wedge_polygon
+from wire_interference.geometry.rotation import euler_zxz_to_matrix
+from wire_interference.wires.interference_lines import LinePiece, PlanarWedge
 
 FIG1 = euler_zxz_to_matrix(70, 30, 0)
 

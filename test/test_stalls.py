@@ -19,7 +19,7 @@ import rclpy
 from rclpy.parameter import Parameter
 from robots import CLEAR_POSE, PAPER_FILE, sphere_robot, write_parameter_file
 
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
 #: Bytes the node may write to its log and its stderr per refused update, amortised.
 LOG_BYTES_PER_REFUSAL = 1.0
@@ -155,7 +155,7 @@ def test_sigusr1_dumps_every_thread_and_the_node_goes_on(node_process, client):
 
 RELAYED = """
 import os, sys, time
-from wire_interference.console import ConsoleRelay
+from wire_interference.ros.console import ConsoleRelay
 relay = ConsoleRelay()
 start = time.monotonic()
 for _ in range(4000):

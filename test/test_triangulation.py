@@ -11,7 +11,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from wire_interference.errors import InputError
-from wire_interference.triangulation import ear_clipping, polygon_triangles
+from wire_interference.geometry.triangulation import ear_clipping, polygon_triangles
 
 
 @st.composite

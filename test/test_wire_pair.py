@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 
-from wire_interference.arrangement import line_from_coefficients, region_border
-from wire_interference.robot import WireRobot
-from wire_interference.rotation import euler_zxz_to_matrix
-from wire_interference.wire_pair import PairKind, wire_pair, wire_pairs
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.geometry.arrangement import line_from_coefficients, region_border
+from wire_interference.geometry.rotation import euler_zxz_to_matrix
+from wire_interference.wires.pair import PairKind, wire_pair, wire_pairs
 
 
 def general_pairs(robot, rotation):

@@ -22,10 +22,10 @@ Figures, all in the frame's units:
 
 import numpy as np
 
-from wire_interference.body_interference import body_interference
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.vectors import clip, cross, dot
-from wire_interference.wire_pair import PairKind
+from wire_interference.bodies.interference import body_interference
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.vectors import clip, cross, dot
+from wire_interference.wires.pair import PairKind
 
 #: Names of the pair kinds of ``PoseReport.pair_kinds``, as in ``wire_pair.PairKind``.
 PAIR_KINDS = tuple(kind.value for kind in PairKind)

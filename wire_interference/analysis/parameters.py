@@ -12,11 +12,11 @@ from dataclasses import dataclass
 import math
 import re
 
+from wire_interference.analysis.robot import MAX_WIRES, Obstacle, WireRobot
+from wire_interference.bodies.polyhedron import (box_polyhedron, make_polyhedron,
+                                                 MAX_FACET_INDICES, MAX_VERTICES)
 from wire_interference.errors import InputError
-from wire_interference.monitor import MonitorSettings
-from wire_interference.polyhedron import (box_polyhedron, make_polyhedron, MAX_FACET_INDICES,
-                                          MAX_VERTICES)
-from wire_interference.robot import MAX_WIRES, Obstacle, WireRobot
+from wire_interference.live.monitor import MonitorSettings
 import yaml
 
 #: Kinds of parameter values, named after their ROS 2 types. ``double_or_double_array`` is a

@@ -12,9 +12,9 @@ import itertools
 
 import numpy as np
 
-from wire_interference.body_interference import surface_distances
+from wire_interference.bodies.interference import surface_distances
 from wire_interference.errors import InputError
-from wire_interference.tolerance import RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 
 #: Largest accepted number of wires: the per-pose work grows with the n(n-1)/2 pairs.
 MAX_WIRES = 64

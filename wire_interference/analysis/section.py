@@ -23,11 +23,11 @@ import numpy as np
 from shapely.geometry import box, LineString, MultiPolygon, Point, Polygon
 from shapely.ops import polygonize, unary_union
 
-from wire_interference.body_sections import obstacle_section, platform_section
-from wire_interference.interference_lines import pair_section
-from wire_interference.shapes import as_multipolygon
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import wire_pairs
+from wire_interference.bodies.sections import obstacle_section, platform_section
+from wire_interference.geometry.shapes import as_multipolygon
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.wires.interference_lines import pair_section
+from wire_interference.wires.pair import wire_pairs
 
 #: Polygon vertices per full circle of an annulus (the arc resolution).
 ARC_SEGMENTS = 256

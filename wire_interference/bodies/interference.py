@@ -22,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wire_interference.planar_pieces import (concatenated, edge_shadow_pieces,
-                                             edge_shadow_pieces_per_apex, triangle_pieces)
-from wire_interference.polyhedron import winding_numbers
-from wire_interference.vectors import cross, dot
+from wire_interference.bodies.planar_pieces import (concatenated, edge_shadow_pieces,
+                                                    edge_shadow_pieces_per_apex, triangle_pieces)
+from wire_interference.bodies.polyhedron import winding_numbers
+from wire_interference.geometry.vectors import cross, dot
 
 #: Barycentric slack of the segment–triangle test, so that a wire through a mesh edge or
 #: vertex hits at least one of the triangles that share it.

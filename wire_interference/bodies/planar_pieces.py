@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wire_interference.vectors import clip, dot
+from wire_interference.geometry.vectors import clip, dot
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,9 +17,9 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from wire_interference.errors import InputError
-from wire_interference.tolerance import MESH_TOLERANCE
-from wire_interference.triangulation import polygon_triangles
-from wire_interference.vectors import cross, dot
+from wire_interference.geometry.tolerances import MESH_TOLERANCE
+from wire_interference.geometry.triangulation import polygon_triangles
+from wire_interference.geometry.vectors import cross, dot
 
 #: Largest accepted number of facets: the per-pose work grows with it.
 MAX_FACETS = 1024

@@ -15,8 +15,8 @@ import numpy as np
 from shapely.geometry import box, MultiPolygon
 from shapely.ops import polygonize, unary_union
 
-from wire_interference.body_interference import body_interference, constraint_planes
-from wire_interference.shapes import as_multipolygon, clipped_line
+from wire_interference.bodies.interference import body_interference, constraint_planes
+from wire_interference.geometry.shapes import as_multipolygon, clipped_line
 
 
 def platform_section(robot, rotation, z, extent, wire):

@@ -2,11 +2,11 @@
 
 import math
 
-from wire_interference.evaluation import PAIR_KINDS
-from wire_interference.rotation import matrix_to_quaternion
-from wire_interference.section import clip_piece, wedge_polygon
-from wire_interference.states import (interference_states, LENGTH_STATE_NAMES, length_states,
-                                      STATE_NAMES)
+from wire_interference.analysis.evaluation import PAIR_KINDS
+from wire_interference.analysis.section import clip_piece, wedge_polygon
+from wire_interference.analysis.states import (interference_states, LENGTH_STATE_NAMES,
+                                               length_states, STATE_NAMES)
+from wire_interference.geometry.rotation import matrix_to_quaternion
 
 
 def check_document(robot, report, position, rotation, warning_distance):

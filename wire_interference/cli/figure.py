@@ -6,7 +6,7 @@ from matplotlib.patches import PathPatch
 from matplotlib.path import Path
 import numpy as np
 
-from wire_interference.section import interference_geometry
+from wire_interference.analysis.section import interference_geometry
 
 FIGURE_SUFFIXES = ('.png', '.svg')
 

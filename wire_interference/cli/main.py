@@ -17,12 +17,12 @@ import math
 import pathlib
 import sys
 
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
+from wire_interference.cli.documents import check_document, section_document
 from wire_interference.errors import InputError
-from wire_interference.evaluation import PoseEvaluator
-from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.report import check_document, section_document
-from wire_interference.rotation import euler_zxz_to_matrix, quaternion_to_matrix
-from wire_interference.section import analyse_section, ARC_SEGMENTS
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
 
 DEFAULT_NODE_NAME = 'wire_interference'
 
@@ -55,7 +55,7 @@ def run_section(arguments):
                                for point in arguments.point]
     _write_json(document, arguments.json)
     if figure is not None:
-        from wire_interference.figure import draw_section
+        from wire_interference.cli.figure import draw_section
         draw_section(robot, analysis, figure, _orientation_text(euler, document['quaternion']))
     if arguments.json != '-':
         print(_section_summary(robot, analysis, document, figure))
@@ -165,7 +165,7 @@ def _extent(extent):
 def _figure_path(path):
     if path is None:
         return None
-    from wire_interference.figure import FIGURE_SUFFIXES
+    from wire_interference.cli.figure import FIGURE_SUFFIXES
     if pathlib.Path(path).suffix.lower() not in FIGURE_SUFFIXES:
         raise InputError('--figure', f'{path} does not end in {" or ".join(FIGURE_SUFFIXES)}')
     return path

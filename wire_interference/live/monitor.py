@@ -1,7 +1,7 @@
 """
 The live monitor's logic, without ROS: pose checks, states, latching, staleness, diagnostics.
 
-The node (``wire_interference.node``) converts messages to calls of ``Monitor`` and its
+The node (``wire_interference.ros.node``) converts messages to calls of ``Monitor`` and its
 results to messages; everything that decides something is here and tested without rclpy.
 
 - A pose is *rejected* (counted, with the reason kept) when its frame is not the robot's
@@ -24,17 +24,17 @@ import math
 
 import numpy as np
 
-from wire_interference.crossing import crossed_pairs
+from wire_interference.analysis.evaluation import PAIR_KINDS, PoseEvaluator
+from wire_interference.analysis.states import (CROSSED, interference_states, INTERFERING,
+                                               LENGTH_STATE_NAMES, length_states, OUTSIDE,
+                                               STATE_NAMES, WARNING)
+from wire_interference.cli.documents import min_margin
 from wire_interference.errors import InputError
-from wire_interference.evaluation import PAIR_KINDS, PoseEvaluator
-from wire_interference.log_throttle import shortened
-from wire_interference.report import min_margin
-from wire_interference.rotation import quaternion_to_matrix
-from wire_interference.states import (CROSSED, interference_states, INTERFERING,
-                                      LENGTH_STATE_NAMES, length_states, OUTSIDE,
-                                      STATE_NAMES, WARNING)
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.vectors import dot
+from wire_interference.geometry.rotation import quaternion_to_matrix
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.vectors import dot
+from wire_interference.live.log_throttle import shortened
+from wire_interference.wires.crossing import crossed_pairs
 
 #: Levels of diagnostic_msgs/DiagnosticStatus, as integers.
 OK, WARN, ERROR, STALE = 0, 1, 2, 3

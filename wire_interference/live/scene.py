@@ -14,10 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wire_interference.interference_lines import pair_section
-from wire_interference.section import default_extent, interference_geometry, workspace_section
-from wire_interference.states import CLEAR, interference_states, INTERFERING
-from wire_interference.wire_pair import wire_pairs
+from wire_interference.analysis.section import (default_extent, interference_geometry,
+                                                workspace_section)
+from wire_interference.analysis.states import CLEAR, interference_states, INTERFERING
+from wire_interference.wires.interference_lines import pair_section
+from wire_interference.wires.pair import wire_pairs
 
 #: The section markers are recomputed when the orientation turns by more than this (rad).
 SECTION_REFRESH_ANGLE = 1e-3

@@ -19,8 +19,8 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from wire_interference import monitor
-from wire_interference.states import CLEAR, CROSSED, INTERFERING, WARNING
+from wire_interference.analysis.states import CLEAR, CROSSED, INTERFERING, WARNING
+from wire_interference.live import monitor
 
 _LEVELS = {monitor.OK: DiagnosticStatus.OK, monitor.WARN: DiagnosticStatus.WARN,
            monitor.ERROR: DiagnosticStatus.ERROR, monitor.STALE: DiagnosticStatus.STALE}

@@ -23,18 +23,18 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from wire_interference import ros_messages, ros_parameters
-from wire_interference.console import ConsoleRelay
+from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES,
+                                                   monitor_settings_from_parameters, OBSTACLE_NAME,
+                                                   robot_from_parameters)
 from wire_interference.errors import InputError
-from wire_interference.log_throttle import LogThrottle
-from wire_interference.monitor import Monitor
-from wire_interference.parameter_files import check_params_files
-from wire_interference.parameters import (GEOMETRY_PARAMETER_NAMES,
-                                          monitor_settings_from_parameters, OBSTACLE_NAME,
-                                          robot_from_parameters)
-from wire_interference.rotation import rotation_angle_between
-from wire_interference.scene import (pose_scene, SECTION_REFRESH_ANGLE, SECTION_REFRESH_HEIGHT,
-                                     section_scene)
+from wire_interference.geometry.rotation import rotation_angle_between
+from wire_interference.live.log_throttle import LogThrottle
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.scene import (pose_scene, SECTION_REFRESH_ANGLE,
+                                          SECTION_REFRESH_HEIGHT, section_scene)
+from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
+from wire_interference.ros.console import ConsoleRelay
+from wire_interference.ros.startup import check_params_files
 
 NODE_NAME = 'wire_interference'
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.

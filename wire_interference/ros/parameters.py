@@ -15,9 +15,9 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
 
+from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
+                                                   OBSTACLE_NAME, obstacle_parameters)
 from wire_interference.errors import InputError
-from wire_interference.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
-                                          OBSTACLE_NAME, obstacle_parameters)
 
 _TYPE_TEXT = {'bool': 'bool', 'double': 'double', 'double_array': 'double[]',
               'double_or_double_array': 'double or double[]', 'integer': 'integer',

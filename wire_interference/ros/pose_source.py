@@ -23,12 +23,12 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_srvs.srv import Trigger
 
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.section import analyse_section, interference_geometry
 from wire_interference.errors import InputError
-from wire_interference.evaluation import PoseEvaluator
-from wire_interference.node import NODE_NAME
-from wire_interference.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.section import analyse_section, interference_geometry
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.ros.node import NODE_NAME
 
 LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
 

@@ -22,8 +22,8 @@ P", which also counts motions that pass P beside the region.
 
 import numpy as np
 
-from wire_interference.evaluation import segment_distances
-from wire_interference.vectors import cross, dot
+from wire_interference.analysis.evaluation import segment_distances
+from wire_interference.geometry.vectors import cross, dot
 
 #: Relative size below which the coefficients of the determinant count as zero.
 FLAT = 1e-12

@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.wire_pair import PairKind
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.wires.pair import PairKind
 
 #: Relative size below which the vertical component of a wedge edge is rounding noise.
 ROUNDING = 1e-13

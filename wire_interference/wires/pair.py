@@ -23,9 +23,9 @@ import math
 
 import numpy as np
 
-from wire_interference.arrangement import line_from_coefficients, region_border
-from wire_interference.tolerance import RELATIVE_TOLERANCE
-from wire_interference.vectors import cross
+from wire_interference.geometry.arrangement import line_from_coefficients, region_border
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.vectors import cross
 
 
 class PairKind(enum.Enum):

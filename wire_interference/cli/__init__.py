@@ -1,0 +1,1 @@
+"""The command-line tool ``wire-interference``: its commands, JSON documents and figures."""
