@@ -4,7 +4,7 @@ import math
 import pathlib
 
 import numpy as np
-from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.bodies.polyhedron import make_polyhedron
 
@@ -59,8 +59,7 @@ def sphere_robot(n):
 
 def paper_robot():
     """Return the paper's robot (§3.2) without its plate: wires only."""
-    robot = robot_from_parameters(load_parameter_file(CONFIG / 'merlet2004_6wire.yaml',
-                                                      'wire_interference'))
+    robot = load_robot(CONFIG / 'merlet2004_6wire.yaml')
     return WireRobot(robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths)
 
 

@@ -15,7 +15,8 @@ from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64
 
 from wire_interference.geometry.rotation import matrix_to_quaternion
-from wire_interference.live.monitor import Monitor, MonitorSettings
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.settings import MonitorSettings
 
 
 class NodeClient:

@@ -35,7 +35,8 @@ from sampling import sampled_crossings
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.section import analyse_section, clip_piece
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.live.monitor import Monitor, MonitorSettings
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.settings import MonitorSettings
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
 #: The paper's robot is cut at the orientation of its Fig. 1 (at ROTATION no line meets it).

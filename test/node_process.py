@@ -19,7 +19,8 @@ from rclpy.node import Node
 from rclpy.parameter_client import AsyncParameterClient
 from std_msgs.msg import Float64
 
-from wire_interference.ros.node import NODE_NAME, STACK_DUMP_SIGNAL
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
+from wire_interference.ros.node import STACK_DUMP_SIGNAL
 
 
 class NodeProcess:

@@ -7,7 +7,7 @@ from conftest import CONFIG
 from hypothesis import assume, strategies as st
 import numpy as np
 
-from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.bodies.polyhedron import make_polyhedron
 from wire_interference.errors import InputError
@@ -22,7 +22,7 @@ CLEAR_POSE = (np.zeros(3), matrix_to_quaternion(euler_zxz_to_matrix(0, 30, 0)))
 
 def paper_robot(bodies=True):
     """Return the example robot of the paper's §3.2 (metres), with its plate unless not."""
-    robot = robot_from_parameters(load_parameter_file(PAPER_FILE, 'wire_interference'))
+    robot = load_robot(PAPER_FILE)
     return robot if bodies else dataclasses.replace(robot, platform=None)
 
 

@@ -16,7 +16,8 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from wire_interference.ros.node import InterferenceMonitor, NODE_NAME
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
+from wire_interference.ros.node import InterferenceMonitor
 
 LEVELS = {b'\x00': 'OK', b'\x01': 'WARN', b'\x02': 'ERROR', b'\x03': 'STALE'}
 

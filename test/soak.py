@@ -23,9 +23,10 @@ from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
 
-from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, load_parameter_file,
-                                                   MONITOR_PARAMETERS)
+from wire_interference.analysis.parameter_file import load_parameter_file
+from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.live.settings import MONITOR_PARAMETERS
 
 #: Growth of the node's resident memory after the warm-up that counts as a leak.
 RSS_BOUND = 30 * 2 ** 20

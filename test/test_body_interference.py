@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wire_interference.analysis.robot import Obstacle, WireRobot
-from wire_interference.bodies.interference import (body_interference, constraint_planes,
+from wire_interference.bodies.interference import (body_constraint_planes, body_interference,
                                                    segment_hits, surface_distances)
 from wire_interference.bodies.polyhedron import box_polyhedron
 from wire_interference.errors import InputError
@@ -143,9 +143,9 @@ def test_an_anchor_may_lie_on_an_obstacle_but_not_inside():
 def test_the_papers_plane_count_per_wire():
     """Count Σ (4 m_k + 1) planes of §4 per wire, plus one facet plane per facet."""
     body = box_polyhedron([-1.0, -1.0, -0.1], [1.0, 1.0, 0.1], 'b')
-    normals, offsets = constraint_planes(np.array([3.0, 2.0, 1.0]), body)
+    normals, offsets = body_constraint_planes(np.array([3.0, 2.0, 1.0]), body)
     assert len(normals) == 6 * (4 * 4 + 1) + 6 and len(offsets) == len(normals)
-    on_edge, _ = constraint_planes(np.array([1.0, 0.0, 0.1]), body)
+    on_edge, _ = body_constraint_planes(np.array([1.0, 0.0, 0.1]), body)
     assert len(on_edge) == len(normals) - 2 * 4, 'the edge through the apex gives no plane'
 
 

@@ -43,7 +43,7 @@ def test_platform_regions_are_where_the_pose_check_finds_the_wire_in_the_plate(p
     analysis = analyse_section(robot, rotation, 0.0, EXTENT)
     assert len(analysis.platform_regions) == robot.wire_count
     assert_regions_match(robot, rotation, 0.0, analysis.platform_regions,
-                         lambda report, wire: report.platform_interfering[wire])
+                         lambda report, wire: report.body_interfering[0, wire])
     for cell in analysis.cells:
         for _, polygons in analysis.platform_regions:
             assert cell.polygon.intersection(polygons).area <= 1e-9
@@ -59,5 +59,5 @@ def test_obstacle_regions_are_where_the_pose_check_finds_the_wire_in_the_obstacl
     regions = [((wire, name), polygons) for wire, name, polygons in analysis.obstacle_regions]
     assert len(regions) == robot.wire_count and any(p.area > 0 for _, p in regions)
     assert_regions_match(robot, rotation, 0.5, regions,
-                         lambda report, key: report.obstacle_interfering[0, key[0]])
+                         lambda report, key: report.body_interfering[0, key[0]])
     assert analysis.platform_regions == ()

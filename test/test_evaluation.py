@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from robots import box_frame_robot, random_robots, rotations
 
-from wire_interference.analysis.evaluation import PAIR_KINDS, PoseEvaluator, segment_distances
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.geometry.segments import segment_distances
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 points = st.tuples(*[st.floats(-3.0, 3.0)] * 3).map(np.array)
@@ -41,7 +42,7 @@ def test_translational_margins_are_the_distances_to_the_regions(robot, rotation,
         assert report.pair_margins[k] >= report.pair_distances[k] - 1e-9
         distance = wire_distance(robot, rotation, position, pair.i, pair.j)
         assert report.pair_distances[k] == pytest.approx(distance, abs=1e-9)
-        assert PAIR_KINDS[report.pair_kinds[k]] == pair.kind.value
+        assert report.pair_kinds[k] == pair.kind.code
 
 
 def test_margins_of_parallel_and_antiparallel_pairs():

@@ -8,8 +8,8 @@ import numpy as np
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.robot import WireRobot
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.wires.interference_lines import pair_section, ROUNDING
+from wire_interference.geometry.tolerances import LEVEL_SLOPE, RELATIVE_TOLERANCE
+from wire_interference.wires.interference_lines import pair_section
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 
@@ -33,7 +33,7 @@ def tolerance(robot, pair, scale):
     """
     slopes = [abs(w[2]) / np.linalg.norm(w) for wedge in pair.region.wedges
               for w in (wedge.first, wedge.second)]
-    slope = min([s for s in slopes if s > ROUNDING] or [1.0])
+    slope = min([s for s in slopes if s > LEVEL_SLOPE] or [1.0])
     return (RELATIVE_TOLERANCE * robot.scale + 1e-9 * scale
             + 1e-14 * scale / np.sin(pair.angle) + 1e-15 * scale / slope)
 

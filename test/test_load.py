@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE, paper_robot
 
-from wire_interference.live.monitor import Monitor, MonitorSettings
+from wire_interference.live.monitor import Monitor
 
 QUATERNION = CLEAR_POSE[1]
 DIAGNOSTIC_PERIOD = 0.25
@@ -52,7 +52,7 @@ def test_a_10_khz_flood_keeps_the_newest_pose_on_time_and_in_bounded_memory(node
 
     # Back to normal at once: the next pose is answered, and nothing older comes after it.
     last = (0.2, -0.1, 0.05)
-    expected = Monitor(paper_robot(), MonitorSettings()).pose(
+    expected = Monitor(paper_robot()).pose(
         'world', 1.0, 1.0, last, QUATERNION).min_margin
     answered = time.perf_counter()
     for _ in range(5):

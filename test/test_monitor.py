@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 from robots import CLEAR_POSE, paper_robot
 
+from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.analysis.robot import WireRobot
+from wire_interference.analysis.states import Level
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.live.monitor import ERROR, Monitor, MonitorSettings, OK, STALE, WARN
-from wire_interference.ros.pose_source import crossing_path
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.settings import MonitorSettings
 
 ROBOT = paper_robot()
 TILTED = euler_zxz_to_matrix(0, 45, 0)
@@ -40,14 +42,14 @@ def test_the_demo_line_is_the_interference_line_of_wires_3_4():
 def test_a_clear_pose_is_ok_everywhere(monitor):
     update = feed(monitor, *CLEAR_POSE)
     assert not update.interference and update.min_margin > 0.05
-    assert set(levels_by_name(monitor, 10.0).values()) == {OK}
+    assert set(levels_by_name(monitor, 10.0).values()) == {Level.OK}
 
 
 def test_a_pose_on_an_interference_line_is_an_error_for_exactly_that_pair(monitor):
     update = feed(monitor, ON_LINE)
     assert update.interference
     levels = levels_by_name(monitor, 10.0)
-    errors = {name for name, level in levels.items() if level == ERROR}
+    errors = {name for name, level in levels.items() if level == Level.ERROR}
     assert errors == {'wire_interference: wires 3-4', 'wire_interference: summary'}
     status = next(s for s in monitor.statuses(10.0) if s.name.endswith('wires 3-4'))
     assert status.message == 'interfering' and dict(status.values)['state'] == 'interfering'
@@ -59,7 +61,8 @@ def test_a_pose_near_a_line_warns_with_its_margin(monitor):
     distance = update.report.pair_distances[PAIR]
     assert 0.0 < distance < 0.05 and not update.interference
     status = next(s for s in monitor.statuses(10.0) if s.name.endswith('wires 3-4'))
-    assert status.level == WARN and status.message == f'warning: {distance:.4g} from interference'
+    assert status.level == Level.WARN
+    assert status.message == f'warning: {distance:.4g} from interference'
     assert float(dict(status.values)['distance']) == pytest.approx(distance)
 
 
@@ -71,10 +74,10 @@ def test_a_jump_across_a_line_latches_crossed_until_reset(monitor):
     later = feed(monitor, END, now=10.02)
     assert later.interference and later.newly_crossed == ()
     status = next(s for s in monitor.statuses(10.02) if s.name.endswith('wires 3-4'))
-    assert status.level == ERROR and status.message.startswith('crossed')
+    assert status.level == Level.ERROR and status.message.startswith('crossed')
     assert monitor.reset() == 1
     assert not monitor.last.interference
-    assert levels_by_name(monitor, 10.02)['wire_interference: wires 3-4'] != ERROR
+    assert levels_by_name(monitor, 10.02)['wire_interference: wires 3-4'] != Level.ERROR
 
 
 def test_a_jump_after_a_gap_longer_than_the_timeout_is_not_a_crossing(monitor):
@@ -167,14 +170,14 @@ def test_a_nearly_unit_quaternion_is_normalised(monitor):
 
 
 def test_statuses_go_stale_without_poses_and_come_back(monitor):
-    assert set(levels_by_name(monitor, 0.0).values()) == {STALE}
+    assert set(levels_by_name(monitor, 0.0).values()) == {Level.STALE}
     feed(monitor, *CLEAR_POSE, now=10.0)
-    assert set(levels_by_name(monitor, 10.4).values()) == {OK}
+    assert set(levels_by_name(monitor, 10.4).values()) == {Level.OK}
     stale = monitor.statuses(10.6)
-    assert {s.level for s in stale} == {STALE} and monitor.levels(10.6) == (STALE,)
+    assert {s.level for s in stale} == {Level.STALE} and monitor.levels(10.6) == (Level.STALE,)
     assert stale[0].message.startswith('stale: no pose accepted for 0.6')
     feed(monitor, *CLEAR_POSE, now=11.0)
-    assert set(levels_by_name(monitor, 11.0).values()) == {OK}
+    assert set(levels_by_name(monitor, 11.0).values()) == {Level.OK}
 
 
 @pytest.mark.parametrize('position', [CLEAR_POSE[0], ON_LINE, START + 0.3 * (END - START)])
@@ -222,8 +225,8 @@ def test_callback_errors_keep_the_summary_at_error_until_reset(monitor):
                          ('markers', ValueError('boom')), ('pose', ValueError('boom 3'))):
         monitor.record_error(where, error)
     summary = monitor.statuses(10.0)[-1]
-    assert summary.level == ERROR
+    assert summary.level == Level.ERROR
     assert summary.message == 'internal error: pose: ValueError: boom 3'
     assert dict(summary.values)['callback_errors'] == '4'
     monitor.reset()
-    assert monitor.statuses(10.0)[-1].level == OK
+    assert monitor.statuses(10.0)[-1].level == Level.OK

@@ -9,8 +9,8 @@ from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
 from ros_harness import every_level, Harness
 
+from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.ros.pose_source import crossing_path
 
 ROBOT = paper_robot()
 TILTED = matrix_to_quaternion(euler_zxz_to_matrix(0, 45, 0))

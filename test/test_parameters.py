@@ -6,7 +6,8 @@ import math
 import pytest
 from robots import PAPER_FILE
 
-from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.parameter_file import load_parameter_file
+from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.errors import InputError
 from wire_interference.ros.startup import check_params_files, list_lengths

@@ -25,10 +25,9 @@ from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
 
-from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
-                                                   monitor_settings_from_parameters,
-                                                   robot_from_parameters)
+from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS, robot_from_parameters
 from wire_interference.errors import InputError
+from wire_interference.live.settings import MONITOR_PARAMETERS, monitor_settings_from_parameters
 from wire_interference.ros import parameters as ros_parameters
 from wire_interference.ros.node import InterferenceMonitor
 

@@ -10,7 +10,8 @@ from shapely.geometry import LineString, Point
 
 from wire_interference.analysis.section import analyse_section, clip_piece, wedge_polygon
 from wire_interference.geometry.rotation import euler_zxz_to_matrix
-from wire_interference.wires.interference_lines import LinePiece, PlanarWedge
+from wire_interference.wires.interference_lines import LinePiece
+from wire_interference.wires.pair import Wedge
 
 FIG1 = euler_zxz_to_matrix(70, 30, 0)
 
@@ -112,10 +113,10 @@ def test_clip_piece_keeps_rays_exact_within_the_box():
 
 def test_wedge_polygon_is_the_exact_intersection_with_the_box():
     extent = (-1.0, 1.0, -1.0, 1.0)
-    quadrant = PlanarWedge(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, 3.0]))
+    quadrant = Wedge(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, 3.0]))
     assert wedge_polygon(quadrant, extent).area == pytest.approx(1.0)
-    wide = PlanarWedge(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([-1.0, 1e-9]))
+    wide = Wedge(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([-1.0, 1e-9]))
     assert wedge_polygon(wide, extent).area == pytest.approx(2.0, rel=1e-6)
-    away = PlanarWedge(np.array([5.0, 5.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0]))
+    away = Wedge(np.array([5.0, 5.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0]))
     assert wedge_polygon(away, extent).is_empty
     assert LineString([(0, 0), (1, 1)]).within(wedge_polygon(quadrant, extent).buffer(1e-12))

@@ -9,7 +9,8 @@ flipped meshes, wrong types, oversized lists. Every value is one a ROS parameter
 
 import math
 
-from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS, MONITOR_PARAMETERS
+from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
+from wire_interference.live.settings import MONITOR_PARAMETERS
 
 SPECS = {spec.name: spec for spec in GEOMETRY_PARAMETERS + MONITOR_PARAMETERS}
 #: The obstacle the updates add, move and break.

@@ -17,53 +17,76 @@ Figures, all in the frame's units:
   move by at most the translation), so it decides no state and no minimum margin, and it is
   computed when first read (diagnostics, ``check``) rather than at every pose;
 - end-effector and obstacle margins of a wire: the distance the platform can translate before
-  the wire touches the body (``body_interference``), 0 when it does.
+  the wire touches the body (``bodies.interference``), 0 when it does.
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from wire_interference.bodies.interference import body_interference
+from wire_interference.geometry.segments import segment_distances
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import clip, cross, dot
+from wire_interference.geometry.vectors import cross, dot
 from wire_interference.wires.pair import PairKind
 
-#: Names of the pair kinds of ``PoseReport.pair_kinds``, as in ``wire_pair.PairKind``.
-PAIR_KINDS = tuple(kind.value for kind in PairKind)
+
+@dataclass(frozen=True)
+class BodyRow:
+    """
+    A body that every wire is checked against: the end-effector or one obstacle.
+
+    ``label`` names it in the statuses' keys (``end_effector``, ``obstacle.<name>``);
+    ``obstacle`` is the obstacle's name, None for the end-effector.
+    """
+
+    label: str
+    obstacle: str = None
 
 
 class PoseReport:
     """
-    The figures of one pose; pair arrays follow ``robot.pairs``.
+    The figures of one pose, for n wires, p pairs (in ``robot.pairs`` order) and b bodies.
 
-    ``pair_margins`` and ``pair_kinds`` (indices of PAIR_KINDS: general, parallel,
-    antiparallel at this orientation) are computed when first read. ``platform_*`` are None
-    without an end-effector model; ``obstacle_*`` have one row per obstacle.
+    ``attachment_points`` (n, 3); ``lengths`` and ``length_margins`` (n,); ``pair_distances``
+    and ``pair_interfering`` (p,); ``body_interfering`` and ``body_margins`` (b, n), row k
+    for ``body_rows[k]`` (the end-effector first, then the obstacles).
+    ``pair_margins`` and ``pair_kinds`` (p,; kinds as PairKind codes) are computed when first
+    read.
     """
 
     def __init__(self, evaluator, position, rotated, points, lengths, length_margins,
-                 pair_distances, bodies):
+                 pair_distances, body_interfering, body_margins):
         self._evaluator, self._position, self._rotated = evaluator, position, rotated
-        self._margins = None
+        self._translational = None
         self.attachment_points = points
         self.lengths = lengths
         self.length_margins = length_margins
         self.pair_distances = pair_distances
         self.pair_interfering = pair_distances <= evaluator.contact
-        (self.platform_interfering, self.platform_margins, self.obstacle_interfering,
-         self.obstacle_margins) = bodies
+        self.body_interfering = body_interfering
+        self.body_margins = body_margins
+
+    @property
+    def body_rows(self):
+        """Return the BodyRow of each row of ``body_interfering`` and ``body_margins``."""
+        return self._evaluator.body_rows
+
+    def _translational_margins(self):
+        """Return (margins, kinds) of the pairs, computed once."""
+        if self._translational is None:
+            self._translational = self._evaluator.pair_margins(self._position, self._rotated)
+        return self._translational
 
     @property
     def pair_margins(self):
         """Return the translational margins of the pairs."""
-        if self._margins is None:
-            self._margins = self._evaluator.pair_margins(self._position, self._rotated)
-        return self._margins[0]
+        return self._translational_margins()[0]
 
     @property
     def pair_kinds(self):
-        """Return the kinds of the pairs at this orientation (indices of PAIR_KINDS)."""
-        self.pair_margins
-        return self._margins[1]
+        """Return the kinds of the pairs at this orientation (PairKind codes)."""
+        return self._translational_margins()[1]
 
     @property
     def within_limits(self):
@@ -73,9 +96,19 @@ class PoseReport:
     @property
     def interfering(self):
         """Return True when any pair, or any wire with the end-effector or an obstacle, is."""
-        platform = self.platform_interfering
-        return bool(self.pair_interfering.any() or self.obstacle_interfering.any()
-                    or (platform is not None and platform.any()))
+        return bool(self.pair_interfering.any() or self.body_interfering.any())
+
+    @property
+    def min_margin(self):
+        """
+        Return the smallest margin of the pose: lengths, pairs, end-effector and obstacles.
+
+        Translational margins of pairs are never below their wire distances and are left out.
+        """
+        value = min(self.length_margins.min(), self.pair_distances.min())
+        if self.body_margins.size:
+            value = min(value, self.body_margins.min())
+        return float(value)
 
 
 class PoseEvaluator:
@@ -93,10 +126,14 @@ class PoseEvaluator:
         self._platform = (None if robot.platform is None
                           else body_interference(robot.platform, robot.attachments))
         self._obstacles = [body_interference(o.body, robot.anchors) for o in robot.obstacles]
-        # Shared by every report of a robot without obstacles, hence read-only.
-        self._no_obstacles = (np.zeros((0, robot.wire_count), dtype=bool),
-                              np.zeros((0, robot.wire_count)))
-        for empty in self._no_obstacles:
+        #: The bodies of ``PoseReport.body_interfering`` and ``body_margins``, by row.
+        self.body_rows = (((BodyRow('end_effector'),) if robot.platform is not None else ())
+                          + tuple(BodyRow(f'obstacle.{o.name}', o.name)
+                                  for o in robot.obstacles))
+        # Shared by every report of a robot without bodies, hence read-only.
+        self._no_bodies = (np.zeros((0, robot.wire_count), dtype=bool),
+                           np.zeros((0, robot.wire_count)))
+        for empty in self._no_bodies:
             empty.flags.writeable = False
 
     def evaluate(self, position, rotation):
@@ -110,26 +147,25 @@ class PoseEvaluator:
                                     self.robot.max_lengths - lengths)
         distances = segment_distances(self._pair_starts[0], wires[self.first],
                                       self._pair_starts[1], wires[self.second])
-        bodies = self._bodies(position, rotation, points)
         return PoseReport(self, position, rotated, points, lengths, length_margins,
-                          distances - self.robot.wire_diameter, bodies)
+                          distances - self.robot.wire_diameter,
+                          *self._bodies(position, rotation, points))
 
     def _bodies(self, position, rotation, points):
-        platform_interfering = platform_margins = None
+        """Return (interfering, margins), (b, n), of every wire against every body."""
+        if not self.body_rows:
+            return self._no_bodies
+        results = []
         if self._platform is not None:
-            seen = (self._anchors - position) @ rotation
-            platform_interfering, platform_margins = self._platform.evaluate(seen)
-        if not self._obstacles:
-            return (platform_interfering, platform_margins, *self._no_obstacles)
-        results = [region.evaluate(points) for region in self._obstacles]
-        return (platform_interfering, platform_margins, np.array([r[0] for r in results]),
-                np.array([r[1] for r in results]))
+            results.append(self._platform.evaluate((self._anchors - position) @ rotation))
+        results += [region.evaluate(points) for region in self._obstacles]
+        return np.array([r[0] for r in results]), np.array([r[1] for r in results])
 
     def pair_margins(self, position, rotated):
         """
-        Return the distance from C to every pair's region, and the pairs' kinds.
+        Return the distance from C to every pair's region, and the pairs' kinds (codes).
 
-        The region is two wedges, or two rays for a parallel pair; kinds index PAIR_KINDS.
+        The region is two wedges, or two rays for a parallel pair.
         """
         first, second, d = self.first, self.second, self._d
         e = rotated[second] - rotated[first]
@@ -143,52 +179,19 @@ class PoseEvaluator:
         far = position - (self._anchors[first] - rotated[second])
         wedges = np.minimum(_wedge_distances(near, d, e, normal, safe_area, degenerate),
                             _wedge_distances(far, -d, -e, normal, safe_area, degenerate))
-        kinds = np.where(antiparallel, 2, np.where(degenerate, 1, 0))
+        kinds = np.where(antiparallel, PairKind.ANTIPARALLEL.code,
+                         np.where(degenerate, PairKind.PARALLEL.code, PairKind.GENERAL.code))
         return np.where(antiparallel, 0.0, wedges), kinds
 
 
-def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
-    """
-    Return the distances between segments ``s + t v`` (t in [0, 1]) of two arrays, row-wise.
-
-    Closest points after Ericson (Real-Time Collision Detection, 5.1.9): the lines' closest
-    point, then the clamping that handles the segments' ends, parallel segments and segments
-    of zero length.
-    """
-    r = starts_a - starts_b
-    a = dot(vectors_a, vectors_a)
-    e = dot(vectors_b, vectors_b)
-    b = dot(vectors_a, vectors_b)
-    c = dot(vectors_a, r)
-    f = dot(vectors_b, r)
-    point_a, point_b = a <= 1e-300, e <= 1e-300
-    a_safe, e_safe = np.where(point_a, 1.0, a), np.where(point_b, 1.0, e)
-    # The closest point of the two lines, from cross products: accurate to eps / angle even
-    # for nearly parallel segments, where a e - b^2 would lose everything to cancellation.
-    normal = cross(vectors_a, vectors_b)
-    area = dot(normal, normal)
-    general = area > 0.0
-    s = np.where(general, clip(dot(cross(vectors_b, r), normal) / np.where(general, area, 1.0),
-                               0.0, 1.0), 0.0)
-    t = (b * s + f) / e_safe
-    s = np.where(t < 0.0, clip(-c / a_safe, 0.0, 1.0),
-                 np.where(t > 1.0, clip((b - c) / a_safe, 0.0, 1.0), s))
-    t = clip(t, 0.0, 1.0)
-    # Zero-length segments: a point against a segment, or two points.
-    s = np.where(point_a, 0.0, np.where(point_b, clip(-c / a_safe, 0.0, 1.0), s))
-    t = np.where(point_b, 0.0, np.where(point_a, clip(f / e_safe, 0.0, 1.0), t))
-    gap = r + s[:, None] * vectors_a - t[:, None] * vectors_b
-    return np.sqrt(dot(gap, gap))
-
-
-def _wedge_distances(offset, u, v, normal, area, degenerate):
-    """Distance of points at ``offset`` from the apex to the wedges apex + cone(u, v)."""
-    a = dot(cross(offset, v), normal) / area
-    b = dot(cross(u, offset), normal) / area
+def _wedge_distances(offset, first, second, normal, area, degenerate):
+    """Distance of points at ``offset`` from the apex to the wedges apex + cone(first, second)."""
+    a = dot(cross(offset, second), normal) / area
+    b = dot(cross(first, offset), normal) / area
     inside = (a >= 0.0) & (b >= 0.0) & ~degenerate
     height = np.abs(dot(offset, normal)) / np.sqrt(area)
-    return np.where(inside, height, np.minimum(_ray_distances(offset, u),
-                                               _ray_distances(offset, v)))
+    return np.where(inside, height, np.minimum(_ray_distances(offset, first),
+                                               _ray_distances(offset, second)))
 
 
 def _ray_distances(offset, direction):

@@ -1,8 +1,9 @@
 """
-The parameter contract shared by the node and the CLI: names, types, defaults, validation.
+The parameter contract of a robot description, shared by the node and the CLI.
 
-A robot is described by ROS 2 parameters. The node declares them from ``GEOMETRY_PARAMETERS``;
-the CLI reads the same ROS 2 parameter YAML file with ``load_parameter_file``. Both turn the
+A robot is described by ROS 2 parameters: names, kinds, defaults and limits are the
+``ParameterSpec`` values of ``GEOMETRY_PARAMETERS`` (and ``obstacle_parameters``). The node
+declares them; the CLI reads the same ROS 2 parameter file (``parameter_file``). Both turn the
 values into a ``WireRobot`` with ``robot_from_parameters``, so a file accepted by one is
 accepted by the other. Types follow ROS 2: a double parameter does not accept an integer
 (write ``1.0``, not ``1``), as the node would refuse it.
@@ -16,13 +17,6 @@ from wire_interference.analysis.robot import MAX_WIRES, Obstacle, WireRobot
 from wire_interference.bodies.polyhedron import (box_polyhedron, make_polyhedron,
                                                  MAX_FACET_INDICES, MAX_VERTICES)
 from wire_interference.errors import InputError
-from wire_interference.live.monitor import MonitorSettings
-import yaml
-
-#: Kinds of parameter values, named after their ROS 2 types. ``double_or_double_array`` is a
-#: dynamically typed parameter that takes either.
-KINDS = ('bool', 'double', 'double_array', 'double_or_double_array', 'integer',
-         'integer_array', 'string', 'string_array')
 
 
 @dataclass(frozen=True)
@@ -30,8 +24,11 @@ class ParameterSpec:
     """
     One parameter: name, kind, default (None: none), description and constraints.
 
-    ``required`` parameters have no default; ``read_only`` ones are fixed at start-up;
-    ``max_items`` bounds the length of a list, checked before its items.
+    ``kind`` is named after the ROS 2 type: bool, double, double_array, integer_array,
+    string, string_array, or double_or_double_array (a dynamically typed parameter that takes
+    either). ``required`` parameters have no default; ``read_only`` ones are fixed at
+    start-up; ``minimum`` bounds a double; ``max_items`` bounds the length of a list, checked
+    before its items.
     """
 
     name: str
@@ -39,15 +36,13 @@ class ParameterSpec:
     description: str
     default: object = None
     minimum: float = None
-    maximum: float = None
     required: bool = False
     read_only: bool = False
     max_items: int = None
 
 
-#: Largest accepted numbers of obstacles and of section heights, and longest string.
+#: Largest accepted number of obstacles, and longest string.
 MAX_OBSTACLES = 64
-MAX_SECTION_HEIGHTS = 16
 MAX_STRING_LENGTH = 256
 
 
@@ -80,38 +75,6 @@ GEOMETRY_PARAMETERS = (
                   'Names of fixed obstacles; each is described by obstacles.<name>.box or by '
                   'obstacles.<name>.vertices and obstacles.<name>.facets.',
                   max_items=MAX_OBSTACLES),
-)
-
-MONITOR_PARAMETERS = (
-    ParameterSpec('warning_distance', 'double',
-                  'A pair or wire with a margin below this is in warning (WARN).', 0.05,
-                  minimum=0.0),
-    ParameterSpec('pose_timeout', 'double',
-                  'Without an accepted pose for this long (s) every status is STALE.', 0.5,
-                  minimum=1e-3),
-    ParameterSpec('max_stamp_skew', 'double',
-                  'Poses stamped further than this (s) from the node clock are rejected; '
-                  '0 disables the check.', 1.0, minimum=0.0),
-    ParameterSpec('diagnostic_period', 'double',
-                  'Period of /diagnostics (s); a level change publishes at once.', 1.0,
-                  minimum=1e-2),
-    ParameterSpec('marker_period', 'double', 'Period of the pose markers (s).', 0.1,
-                  minimum=1e-3),
-    ParameterSpec('section_period', 'double',
-                  'Shortest interval (s) between two recomputations of the section markers, '
-                  'which take milliseconds and hold up the poses meanwhile.', 1.0,
-                  minimum=1e-3),
-    ParameterSpec('section_heights', 'double_array',
-                  'Heights at which the interference lines and the workspace outline are '
-                  'drawn, besides the current Z.', [], max_items=MAX_SECTION_HEIGHTS),
-    ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
-                  'wire_robot'),
-    ParameterSpec('lock_geometry', 'bool',
-                  'When true the geometry parameters are read-only at runtime.', False,
-                  read_only=True),
-    ParameterSpec('reliable_pose', 'bool',
-                  'Subscribe to pose with RELIABLE instead of BEST_EFFORT QoS (then only '
-                  'reliable publishers are received).', False, read_only=True),
 )
 
 GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
@@ -147,8 +110,6 @@ def check_kind(spec, value):
         return _as_double(name, value)
     if kind == 'double_array':
         return _as_double_array(name, value)
-    if kind == 'integer':
-        return _as_integer(name, value)
     if kind == 'integer_array':
         if not _is_sequence(value):
             raise InputError(name, f'expected a list of integers, got {_type_name(value)}')
@@ -176,7 +137,7 @@ def robot_from_parameters(values):
     ``min_wire_length`` and ``max_wire_length`` are required. Raises InputError naming the
     parameter and the problem.
     """
-    checked = {spec.name: _checked(spec, values) for spec in GEOMETRY_PARAMETERS}
+    checked = {spec.name: checked_value(spec, values) for spec in GEOMETRY_PARAMETERS}
     return WireRobot(
         anchors=checked['anchors'],
         attachments=checked['attachments'],
@@ -190,16 +151,7 @@ def robot_from_parameters(values):
     )
 
 
-def monitor_settings_from_parameters(values):
-    """Return the MonitorSettings of a mapping of parameter values (InputError if invalid)."""
-    checked = {spec.name: _checked(spec, values) for spec in MONITOR_PARAMETERS}
-    heights = tuple(checked['section_heights'])
-    if not all(math.isfinite(z) for z in heights):
-        raise InputError('section_heights', f'{list(heights)} has a non-finite height')
-    return MonitorSettings(**dict(checked, section_heights=heights))
-
-
-def _checked(spec, values):
+def checked_value(spec, values):
     """Return a parameter's value checked against its spec, its default when unset."""
     value = values.get(spec.name)
     if value is None:
@@ -231,7 +183,8 @@ def _obstacles(names, values):
                                                'digits or _')
         if names.count(name) > 1:
             raise InputError('obstacle_names', f'{name!r} is used twice')
-        box, vertices, facets = (_checked(spec, values) for spec in obstacle_parameters(name))
+        box, vertices, facets = (checked_value(spec, values)
+                                 for spec in obstacle_parameters(name))
         prefix = f'obstacles.{name}'
         vertices, facets = vertices or None, facets or None
         if box is not None and (vertices is not None or facets is not None):
@@ -248,53 +201,6 @@ def _obstacles(names, values):
             body = make_polyhedron(vertices, facets, f'{prefix}.vertices', f'{prefix}.facets')
         obstacles.append(Obstacle(name, body))
     return tuple(obstacles)
-
-
-def load_parameter_file(path, node_name):
-    """
-    Return the parameters a node called ``node_name`` would get from a ROS 2 parameter file.
-
-    Sections that apply, in increasing precedence: ``/**``, ``/**/<node>``, ``<node>`` and
-    ``/<node>`` (``node_name`` may carry a namespace, ``/ns/node``). Nested mappings under
-    ``ros__parameters`` become dotted names, as in ROS 2.
-    """
-    try:
-        with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
-    except OSError as error:
-        raise InputError('--params-file', f'cannot read {path}: {error.strerror}') from None
-    except yaml.YAMLError as error:
-        raise InputError('--params-file', f'{path} is not valid YAML: {error}') from None
-    if not isinstance(document, dict):
-        raise InputError('--params-file', f'{path} is not a mapping of node names')
-    base = node_name.rsplit('/', 1)[-1]
-    keys = ['/**', '**', f'/**/{base}', base, f'/{base}', node_name, '/' + node_name.lstrip('/')]
-    merged = {}
-    found = False
-    for key in dict.fromkeys(keys):
-        section = document.get(key)
-        if section is None:
-            continue
-        if not isinstance(section, dict) or not isinstance(
-                section.get('ros__parameters'), dict):
-            raise InputError('--params-file', f'section {key!r} has no ros__parameters mapping')
-        found = True
-        merged.update(_flatten(section['ros__parameters']))
-    if not found:
-        raise InputError('--params-file', f'{path} has no section for node {node_name!r} '
-                         f'(sections: {", ".join(map(str, document))})')
-    return merged
-
-
-def _flatten(mapping, prefix=''):
-    flat = {}
-    for key, value in mapping.items():
-        name = f'{prefix}{key}'
-        if isinstance(value, dict):
-            flat.update(_flatten(value, name + '.'))
-        else:
-            flat[name] = value
-    return flat
 
 
 def _is_sequence(value):

@@ -6,9 +6,9 @@ The section Z = z of the workspace at a fixed orientation, as drawn in the paper
   intersection of the annuli (shapely). Circles become polygons with ``arc_segments``
   vertices: the outer circles inscribed, the inner circles circumscribed, so the polygon lies
   inside the exact section and its border is within ``arc_error`` of it.
-- The interference lines of every pair (``interference_lines``).
+- The interference lines of every pair (``wires.interference_lines``).
 - The sections of the end-effector and obstacle interference regions of every wire
-  (``body_sections``, §4).
+  (``bodies.sections``, §4).
 - The interference-free cells: the workspace section minus those regions, cut by the
   interference lines. A planner that keeps C in one cell never carries two wires through each
   other, nor a wire through the end-effector or an obstacle, at this orientation.
@@ -25,7 +25,7 @@ from shapely.ops import polygonize, unary_union
 
 from wire_interference.bodies.sections import obstacle_section, platform_section
 from wire_interference.geometry.shapes import as_multipolygon
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import MIN_EXTENT_SPAN, RELATIVE_TOLERANCE
 from wire_interference.wires.interference_lines import pair_section
 from wire_interference.wires.pair import wire_pairs
 
@@ -139,7 +139,7 @@ def default_extent(robot, rotation, workspace):
         xmax, ymax = centres[:, :2].max(axis=0) + reach
     else:
         xmin, ymin, xmax, ymax = workspace.bounds
-    margin = EXTENT_MARGIN * max(xmax - xmin, ymax - ymin, robot.scale * 1e-3)
+    margin = EXTENT_MARGIN * max(xmax - xmin, ymax - ymin, MIN_EXTENT_SPAN * robot.scale)
     return (xmin - margin, xmax + margin, ymin - margin, ymax + margin)
 
 
@@ -160,7 +160,7 @@ def clip_piece(piece, extent):
 
 
 def wedge_polygon(wedge, extent):
-    """Return a PlanarWedge clipped to the extent as a shapely Polygon (exact in the box)."""
+    """Return a Wedge in x, y clipped to the extent as a shapely Polygon (exact in the box)."""
     xmin, xmax, ymin, ymax = extent
     corners = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
     turn = 1.0 if _cross(wedge.first, wedge.second) > 0.0 else -1.0

@@ -1,29 +1,68 @@
 """
-The states of pairs and wires, shared by ``wire-interference check`` and the monitor node.
+States of pairs, wires and lengths, and the levels of the monitor's statuses: the one place.
 
-Codes grow with severity so that the worst of several is their maximum.
+Codes grow with severity so that the worst of several is their maximum; per-pose arrays hold
+codes, ``label`` is the text of the CLI's documents and the statuses' key-values. The ROS
+shell maps a Level to a DiagnosticStatus byte (``ros.messages``), nothing else does.
 """
+
+import enum
 
 import numpy as np
 
-CLEAR, WARNING, INTERFERING, CROSSED = 0, 1, 2, 3
-#: Names of the states, indexed by code.
-STATE_NAMES = ('clear', 'warning', 'interfering', 'crossed')
 
-OK, NEAR_LIMIT, OUTSIDE = 0, 1, 2
-#: Names of the wire length states, indexed by code.
-LENGTH_STATE_NAMES = ('ok', 'near_limit', 'outside_limits')
+class State(enum.IntEnum):
+    """A pair of wires, or a wire against a body."""
+
+    CLEAR = 0
+    WARNING = 1
+    INTERFERING = 2
+    #: Pairs only: the wires passed through each other between two poses (latched).
+    CROSSED = 3
+
+    @property
+    def label(self):
+        """Return the state's name in documents and statuses."""
+        return self.name.lower()
+
+
+class LengthState(enum.IntEnum):
+    """A wire's length against its limits."""
+
+    WITHIN = 0
+    NEAR_LIMIT = 1
+    OUTSIDE = 2
+
+    @property
+    def label(self):
+        """Return the state's name in documents and statuses."""
+        return ('ok', 'near_limit', 'outside_limits')[self]
+
+
+class Level(enum.IntEnum):
+    """Level of a diagnostic status, as diagnostic_msgs/DiagnosticStatus orders them."""
+
+    OK = 0
+    WARN = 1
+    ERROR = 2
+    STALE = 3
+
+
+#: Level of each State (indexed by code), and of each LengthState.
+STATE_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR, Level.ERROR])
+LENGTH_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR])
 
 
 def interference_states(interfering, margins, warning_distance):
     """Return codes: INTERFERING, else WARNING when a margin is below ``warning_distance``."""
     margins = np.asarray(margins)
-    return np.where(interfering, INTERFERING,
-                    np.where(margins < warning_distance, WARNING, CLEAR))
+    return np.where(interfering, State.INTERFERING,
+                    np.where(margins < warning_distance, State.WARNING, State.CLEAR))
 
 
 def length_states(length_margins, warning_distance):
     """Return OUTSIDE for a length beyond its limits, NEAR_LIMIT within the warning distance."""
     length_margins = np.asarray(length_margins)
-    return np.where(length_margins < 0.0, OUTSIDE,
-                    np.where(length_margins < warning_distance, NEAR_LIMIT, OK))
+    return np.where(length_margins < 0.0, LengthState.OUTSIDE,
+                    np.where(length_margins < warning_distance, LengthState.NEAR_LIMIT,
+                             LengthState.WITHIN))

@@ -14,7 +14,7 @@ wire that runs along a facet, grazes an edge or enters the interior anywhere is.
 outside the body makes every contact count. An apex inside the body is refused by the robot's
 validation. The border of T lies on the paper's constraint planes: the planes through the
 apex and a body edge (eq. (4)), and the facet planes (the anchor reaching the body, which §4
-does not list); ``constraint_planes`` returns all of them.
+does not list); ``body_constraint_planes`` returns all of them.
 """
 
 import dataclasses
@@ -25,11 +25,8 @@ import numpy as np
 from wire_interference.bodies.planar_pieces import (concatenated, edge_shadow_pieces,
                                                     edge_shadow_pieces_per_apex, triangle_pieces)
 from wire_interference.bodies.polyhedron import winding_numbers
+from wire_interference.geometry.tolerances import BARYCENTRIC_SLACK, IN_PLANE, UNDERFLOW
 from wire_interference.geometry.vectors import cross, dot
-
-#: Barycentric slack of the segment–triangle test, so that a wire through a mesh edge or
-#: vertex hits at least one of the triangles that share it.
-BARYCENTRIC_SLACK = 1e-12
 
 
 @dataclass(frozen=True, eq=False)
@@ -172,7 +169,7 @@ def segment_hits(starts, ends, triangles, excluded):
     scale = (np.sqrt(dot(direction, direction)) * np.sqrt(dot(edge1, edge1))
              * np.sqrt(dot(edge2, edge2)))
     # A segment so short that the scale underflows cannot reach past its start.
-    usable = (np.abs(determinant) > 1e-12 * scale) & (scale > np.finfo(float).tiny)
+    usable = (np.abs(determinant) > IN_PLANE * scale) & (scale > UNDERFLOW)
     inverse = np.where(usable, 1.0 / np.where(usable, determinant, 1.0), 0.0)
     offset = origin - v0
     u = dot(offset, p) * inverse
@@ -184,7 +181,7 @@ def segment_hits(starts, ends, triangles, excluded):
             & (t >= 0.0) & (t <= 1.0))
 
 
-def constraint_planes(apex, body):
+def body_constraint_planes(apex, body):
     """
     Return the constraint planes of §4 for a wire fixed at ``apex``: (normals, offsets).
 

@@ -54,19 +54,6 @@ class Polyhedron:
         """Return the mesh tolerance as a length: MESH_TOLERANCE x the bounding diagonal."""
         return MESH_TOLERANCE * self.diagonal
 
-    def transformed(self, rotation, translation):
-        """Return the body moved by x -> rotation x + translation (no re-validation)."""
-        rotation = np.asarray(rotation, dtype=float)
-
-        def move(points):
-            return points @ rotation.T + translation
-
-        normals = self.facet_normals @ rotation.T
-        return Polyhedron(move(self.vertices), self.facets, move(self.triangles),
-                          self.triangle_facets, move(self.edges), normals,
-                          self.facet_offsets + normals @ translation, self.diagonal,
-                          self.convex)
-
     def winding_numbers(self, points):
         """Return the winding number of the surface around each point (1 inside, 0 outside)."""
         return winding_numbers(np.asarray(points, dtype=float), self.triangles)

@@ -1,7 +1,7 @@
 """
 Cross-sections Z = z of the end-effector and obstacle interference regions (§4), exact.
 
-At a fixed orientation every constraint plane of §4 (``body_interference.constraint_planes``)
+At a fixed orientation every constraint plane of §4 (``interference.body_constraint_planes``)
 is a plane of positions of C, so its trace on Z = z is a line, and the border of the region's
 section lies on those lines. The lines cut the extent into the faces of their arrangement
 (shapely noding and polygonize); each face is wholly inside or outside the region, which an
@@ -15,7 +15,7 @@ import numpy as np
 from shapely.geometry import box, MultiPolygon
 from shapely.ops import polygonize, unary_union
 
-from wire_interference.bodies.interference import body_interference, constraint_planes
+from wire_interference.bodies.interference import body_constraint_planes, body_interference
 from wire_interference.geometry.shapes import as_multipolygon, clipped_line
 
 
@@ -39,7 +39,7 @@ def _section(body, apex, linear, offset, z, extent):
     """Section at height z of {C : linear C + offset in the region of (apex, body)}."""
     xmin, xmax, ymin, ymax = extent
     window = box(xmin, ymin, xmax, ymax)
-    normals, offsets = constraint_planes(apex, body)
+    normals, offsets = body_constraint_planes(apex, body)
     # normal . (linear C + offset) = offset_q  ->  g . C + c = 0 with g = linear^T normal.
     gradients = normals @ linear
     constants = normals @ offset - offsets + gradients[:, 2] * z

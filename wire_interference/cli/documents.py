@@ -2,11 +2,11 @@
 
 import math
 
-from wire_interference.analysis.evaluation import PAIR_KINDS
 from wire_interference.analysis.section import clip_piece, wedge_polygon
-from wire_interference.analysis.states import (interference_states, LENGTH_STATE_NAMES,
-                                               length_states, STATE_NAMES)
+from wire_interference.analysis.states import (interference_states, length_states, LengthState,
+                                               State)
 from wire_interference.geometry.rotation import matrix_to_quaternion
+from wire_interference.wires.pair import PAIR_KINDS
 
 
 def check_document(robot, report, position, rotation, warning_distance):
@@ -21,19 +21,21 @@ def check_document(robot, report, position, rotation, warning_distance):
                 'min_length': float(robot.min_lengths[k]),
                 'max_length': float(robot.max_lengths[k]),
                 'length_margin': float(report.length_margins[k]),
-                'length_state': LENGTH_STATE_NAMES[lengths[k]]}
-        if report.platform_interfering is not None:
-            wire['platform'] = _body_entry(report.platform_interfering[k],
-                                           report.platform_margins[k], warning_distance)
-        wire['obstacles'] = [
-            dict(_body_entry(report.obstacle_interfering[o, k], report.obstacle_margins[o, k],
-                             warning_distance), obstacle=obstacle.name)
-            for o, obstacle in enumerate(robot.obstacles)]
+                'length_state': LengthState(lengths[k]).label}
+        obstacles = []
+        for row, body in enumerate(report.body_rows):
+            entry = _body_entry(report.body_interfering[row, k], report.body_margins[row, k],
+                                warning_distance)
+            if body.obstacle is None:
+                wire['platform'] = entry
+            else:
+                obstacles.append(dict(entry, obstacle=body.obstacle))
+        wire['obstacles'] = obstacles
         wires.append(wire)
     pairs = [{'wires': [i, j], 'name': robot.pair_name(i, j),
-              'kind': PAIR_KINDS[report.pair_kinds[p]],
+              'kind': PAIR_KINDS[report.pair_kinds[p]].value,
               'distance': float(report.pair_distances[p]),
-              'margin': float(report.pair_margins[p]), 'state': STATE_NAMES[pair_states[p]]}
+              'margin': float(report.pair_margins[p]), 'state': State(pair_states[p]).label}
              for p, (i, j) in enumerate(robot.pairs)]
     return {
         'frame_id': robot.frame_id,
@@ -42,29 +44,15 @@ def check_document(robot, report, position, rotation, warning_distance):
         'warning_distance': warning_distance,
         'interference': report.interfering,
         'within_limits': bool(report.within_limits.all()),
-        'min_margin': min_margin(report),
+        'min_margin': report.min_margin,
         'wires': wires,
         'pairs': pairs,
     }
 
 
-def min_margin(report):
-    """
-    Return the smallest margin of a pose: lengths, pairs, end-effector and obstacles.
-
-    Translational margins of pairs are never below their wire distances and are left out.
-    """
-    value = min(report.length_margins.min(), report.pair_distances.min())
-    if report.obstacle_margins.size:
-        value = min(value, report.obstacle_margins.min())
-    if report.platform_margins is not None:
-        value = min(value, report.platform_margins.min())
-    return float(value)
-
-
 def _body_entry(interfering, margin, warning_distance):
-    state = interference_states(interfering, margin, warning_distance)
-    return {'state': STATE_NAMES[int(state)], 'margin': float(margin)}
+    state = State(interference_states(interfering, margin, warning_distance))
+    return {'state': state.label, 'margin': float(margin)}
 
 
 def section_document(robot, analysis, euler=None):

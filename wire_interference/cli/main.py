@@ -18,13 +18,11 @@ import pathlib
 import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
-from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
 from wire_interference.cli.documents import check_document, section_document
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
-
-DEFAULT_NODE_NAME = 'wire_interference'
 
 
 def main(argv=None):
@@ -137,8 +135,7 @@ def _orientation_arguments(parser):
 
 
 def _robot(arguments):
-    values = load_parameter_file(arguments.params_file, arguments.node_name)
-    return robot_from_parameters(values)
+    return load_robot(arguments.params_file, arguments.node_name)
 
 
 def _rotation(arguments):

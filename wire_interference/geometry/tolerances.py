@@ -1,16 +1,56 @@
 """
-The numerical tolerances of the core, in one place.
+The numerical tolerances of the core, every one of them, each with its reason.
 
-Every geometric decision that floating point cannot make exactly uses one of these, scaled by
-the size of the robot (``WireRobot.scale``) where it is a length.
+Every decision that floating point cannot make exactly uses one of these; a length is scaled
+by the size of the robot (``WireRobot.scale``) or of the body (``Polyhedron.diagonal``) it is
+about. Nothing else in the package writes a tolerance as a number.
 """
 
-#: Relative tolerance of degeneracy tests: two directions whose angle is below this (radians)
-#: are parallel; an interference plane whose normal is within this of vertical is horizontal
-#: (the paper's eq. (2) case); two points closer than this times the robot scale coincide.
+import sys
+
+#: Degeneracy: two directions closer than this (radians) are parallel; a plane P whose
+#: normal is within this of vertical is horizontal (the paper's eq. (2)); two points closer
+#: than this times the robot's scale coincide; two wires that close touch.
 RELATIVE_TOLERANCE = 1e-9
 
-#: Relative tolerance of mesh checks (facet planarity, attachment point on the surface), as a
-#: fraction of the body's bounding-box diagonal. Looser than RELATIVE_TOLERANCE because mesh
-#: coordinates are typed by hand with a few decimals.
+#: Meshes: facet planarity, a point on the surface and contact with a body, as a fraction of
+#: the body's bounding-box diagonal; looser than RELATIVE_TOLERANCE because mesh coordinates
+#: are typed by hand with a few decimals.
 MESH_TOLERANCE = 1e-6
+
+#: A wedge edge whose vertical component is below this fraction of its length is level:
+#: such a component is rounding noise (from a rotation matrix, say), not a slope.
+LEVEL_SLOPE = 1e-13
+
+#: The coefficients of the coplanarity determinant in time, and its discriminant, count as
+#: zero below this fraction of their size: a pair that stays coplanar, a root lost to rounding.
+FLAT_DETERMINANT = 1e-12
+
+#: Barycentric slack of the segment-triangle test, so that a wire through a mesh edge or
+#: vertex hits at least one of the triangles that share it.
+BARYCENTRIC_SLACK = 1e-12
+
+#: A segment whose direction makes a determinant below this fraction of the lengths
+#: involved with a triangle runs within its plane: its contact is a distance of 0, which the
+#: margin reports, not a crossing.
+IN_PLANE = 1e-12
+
+#: A length or squared length below this is zero: far below any robot, far above underflow.
+TINY = 1e-300
+
+#: The smallest normal double: a product of lengths below it has underflowed.
+UNDERFLOW = sys.float_info.min
+
+#: A pose quaternion whose norm differs from 1 by more than this is garbage, not rounding;
+#: one within it is normalised.
+QUATERNION_NORM_TOLERANCE = 0.01
+
+#: The section markers are recomputed when the orientation turns by more than this (rad)...
+SECTION_REFRESH_ANGLE = 1e-3
+#: ... or the current Z moves by more than this (frame units): a display tolerance, margins
+#: and states are exact at every pose.
+SECTION_REFRESH_HEIGHT = 1e-3
+
+#: A section's default window is at least this fraction of the robot's scale wide, so that
+#: a workspace section of a single point still gets a window.
+MIN_EXTENT_SPAN = 1e-3

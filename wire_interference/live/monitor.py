@@ -11,9 +11,9 @@ results to messages; everything that decides something is here and tested withou
   normalised otherwise), its stamp is zero or not finite, or its stamp differs from the
   monitor's clock by more than ``max_stamp_skew`` (0 disables that check).
   A rejected pose is never used for a state.
-- An accepted pose is evaluated (``evaluation.PoseEvaluator``); the motion from the previous
-  accepted pose, if it came within ``pose_timeout``, is checked for crossings
-  (``crossing.crossed_pairs``), which stay latched until ``reset``.
+- An accepted pose is evaluated (``analysis.evaluation.PoseEvaluator``); the motion from the
+  previous accepted pose, if it came within ``pose_timeout``, is checked for crossings
+  (``wires.crossing.crossed_pairs``), which stay latched until ``reset``.
 - Without an accepted pose for ``pose_timeout`` every status is STALE.
 - An exception caught by the node in a callback is counted and keeps the summary at ERROR
   until ``reset``, like a crossing.
@@ -24,54 +24,31 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import PAIR_KINDS, PoseEvaluator
-from wire_interference.analysis.states import (CROSSED, interference_states, INTERFERING,
-                                               LENGTH_STATE_NAMES, length_states, OUTSIDE,
-                                               STATE_NAMES, WARNING)
-from wire_interference.cli.documents import min_margin
+from wire_interference.analysis.evaluation import PoseEvaluator, PoseReport
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.analysis.states import (interference_states, LENGTH_LEVELS, length_states,
+                                               LengthState, Level, State, STATE_LEVELS)
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import quaternion_to_matrix
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE, RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import dot
 from wire_interference.live.log_throttle import shortened
+from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.crossing import crossed_pairs
+from wire_interference.wires.pair import PAIR_KINDS
 
-#: Levels of diagnostic_msgs/DiagnosticStatus, as integers.
-OK, WARN, ERROR, STALE = 0, 1, 2, 3
-#: A pose quaternion whose norm differs from 1 by more than this is rejected.
-QUATERNION_NORM_TOLERANCE = 0.01
 #: A pose whose C lies further than this many longest wires (plus the robot's size) from the
 #: anchors' centre is rejected: no wire could reach it.
 MAX_REACH = 100.0
 #: Prefix of every diagnostic status name.
 PREFIX = 'wire_interference: '
 
-#: Level of each state code (``states``), and of each length state code.
-_STATE_LEVEL_TABLE = np.array([OK, WARN, ERROR, ERROR])
-_LENGTH_LEVEL_TABLE = np.array([OK, WARN, ERROR])
-
-
-@dataclass(frozen=True)
-class MonitorSettings:
-    """The monitor's settings that are not geometry (``parameters.MONITOR_PARAMETERS``)."""
-
-    warning_distance: float = 0.05
-    pose_timeout: float = 0.5
-    max_stamp_skew: float = 1.0
-    diagnostic_period: float = 1.0
-    marker_period: float = 0.1
-    section_period: float = 1.0
-    section_heights: tuple = ()
-    hardware_id: str = 'wire_robot'
-    lock_geometry: bool = False
-    reliable_pose: bool = False
-
 
 @dataclass(frozen=True)
 class Status:
     """One diagnostic status, as plain data: level, name, message and key-value pairs."""
 
-    level: int
+    level: Level
     name: str
     message: str
     values: tuple = ()
@@ -79,11 +56,11 @@ class Status:
 
 @dataclass(frozen=True, eq=False)
 class PoseUpdate:
-    """The outcome of an accepted pose."""
+    """The outcome of an accepted pose: C (3,), R (3, 3), its report, State codes per pair."""
 
     position: np.ndarray
     rotation: np.ndarray
-    report: object
+    report: PoseReport
     pair_states: np.ndarray
     interference: bool
     min_margin: float
@@ -106,9 +83,9 @@ class _Counters:
 class Monitor:
     """State of one monitored robot (see the module documentation)."""
 
-    def __init__(self, robot, settings):
+    def __init__(self, robot: WireRobot, settings: MonitorSettings = None):
         self.robot = robot
-        self.settings = settings
+        self.settings = MonitorSettings() if settings is None else settings
         self._evaluator = PoseEvaluator(robot)
         pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
         self._first, self._second = pairs[:, 0], pairs[:, 1]
@@ -153,11 +130,13 @@ class Monitor:
         self.counters.errors_since_reset += 1
         self.counters.last_error = shortened(f'{where}: {type(error).__name__}: {error}')
 
-    def pose(self, frame_id, stamp, now, position, quaternion):
+    def pose(self, frame_id: str, stamp: float, now: float, position,
+             quaternion) -> PoseUpdate | None:
         """
         Check and evaluate one pose; return a PoseUpdate, or None when it was rejected.
 
-        ``stamp`` and ``now`` are in seconds (the pose's header stamp, the monitor's clock).
+        ``stamp`` and ``now`` are in seconds (the pose's header stamp, the monitor's clock);
+        ``position`` is C (3 numbers) and ``quaternion`` (x, y, z, w) the orientation.
         """
         try:
             position, rotation = self._checked_pose(frame_id, stamp, now, position, quaternion)
@@ -166,11 +145,11 @@ class Monitor:
             return None
         report = self._evaluator.evaluate(position, rotation)
         newly = self._crossings(now, position, rotation, report)
-        pair_states = np.where(self.crossed, CROSSED, self._pair_states(report))
+        pair_states = np.where(self.crossed, State.CROSSED, self._pair_states(report))
         interference = bool(report.interfering or self.crossed.any())
         self.counters.accepted += 1
         self.last = PoseUpdate(position, rotation, report, pair_states, interference,
-                               min_margin(report), newly)
+                               report.min_margin, newly)
         self._last_time = now
         return self.last
 
@@ -203,11 +182,11 @@ class Monitor:
     def levels(self, now):
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
         if self.stale(now):
-            return (STALE,)
+            return (Level.STALE,)
         pairs, bodies, lengths = self._levels()
-        summary = max(pairs.max(initial=OK), bodies.max(initial=OK), lengths)
+        summary = max(pairs.max(initial=Level.OK), bodies.max(initial=Level.OK), lengths)
         if self.counters.errors_since_reset:
-            summary = max(summary, ERROR)
+            summary = max(summary, Level.ERROR)
         return (*pairs.tolist(), *bodies.tolist(), lengths, summary)
 
     def statuses(self, now):
@@ -218,32 +197,29 @@ class Monitor:
         if self.stale(now):
             age = ('no pose accepted yet' if self._last_time is None
                    else f'no pose accepted for {now - self._last_time:.3g} s')
-            statuses = [Status(STALE, s.name, f'stale: {age}', s.values) for s in statuses]
+            statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values)
+                        for s in statuses]
         statuses.append(self._summary_status(statuses))
         return statuses
 
     def _levels(self):
         """Return the levels of the pair statuses, the body statuses and the length status."""
         last = self.last
-        has_bodies = self.robot.platform is not None or bool(self.robot.obstacles)
+        has_bodies = bool(self._evaluator.body_rows)
         if last is None:
             return (np.zeros(len(self.robot.pairs), dtype=int),
-                    np.zeros(self.robot.wire_count if has_bodies else 0, dtype=int), OK)
-        pairs = _STATE_LEVEL_TABLE[last.pair_states]
-        bodies = (_STATE_LEVEL_TABLE[self._body_states(last.report).max(axis=0)]
+                    np.zeros(self.robot.wire_count if has_bodies else 0, dtype=int), Level.OK)
+        pairs = STATE_LEVELS[last.pair_states]
+        bodies = (STATE_LEVELS[self._body_states(last.report).max(axis=0)]
                   if has_bodies else np.zeros(0, dtype=int))
-        lengths = int(_LENGTH_LEVEL_TABLE[length_states(
+        lengths = Level(LENGTH_LEVELS[length_states(
             last.report.length_margins, self.settings.warning_distance).max()])
         return pairs, bodies, lengths
 
     def _body_states(self, report):
-        """Return the states (bodies, n) of every wire against every body."""
-        rows = [(report.platform_interfering, report.platform_margins)] if \
-            report.platform_interfering is not None else []
-        rows += list(zip(report.obstacle_interfering, report.obstacle_margins))
-        return np.array([interference_states(interfering, margins,
-                                             self.settings.warning_distance)
-                         for interfering, margins in rows]).reshape(len(rows), -1)
+        """Return the State codes (bodies, n) of every wire against every body."""
+        return interference_states(report.body_interfering, report.body_margins,
+                                   self.settings.warning_distance)
 
     def _checked_pose(self, frame_id, stamp, now, position, quaternion):
         if frame_id != self.robot.frame_id:
@@ -296,68 +272,66 @@ class Monitor:
         for k, (i, j) in enumerate(self.robot.pairs):
             name = f'{PREFIX}wires {self.robot.pair_name(i, j)}'
             if self.last is None:
-                statuses.append(Status(OK, name, 'no pose yet'))
+                statuses.append(Status(Level.OK, name, 'no pose yet'))
                 continue
-            report, state = self.last.report, int(self.last.pair_states[k])
+            report, state = self.last.report, State(self.last.pair_states[k])
             distance, margin = report.pair_distances[k], report.pair_margins[k]
-            message = {CROSSED: 'crossed (latched until ~/reset)',
-                       INTERFERING: 'interfering',
-                       WARNING: f'warning: {min(distance, margin):.4g} from interference'}.get(
-                           state, 'clear')
-            statuses.append(Status(int(levels[k]), name, message, (
-                ('state', STATE_NAMES[state]), ('distance', _number(distance)),
+            message = {State.CROSSED: 'crossed (latched until ~/reset)',
+                       State.INTERFERING: 'interfering',
+                       State.WARNING: f'warning: {min(distance, margin):.4g} from '
+                                      'interference'}.get(state, 'clear')
+            statuses.append(Status(Level(levels[k]), name, message, (
+                ('state', state.label), ('distance', _number(distance)),
                 ('translational_margin', _number(margin)),
-                ('kind', PAIR_KINDS[report.pair_kinds[k]]),
+                ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
                 ('crossed', str(bool(self.crossed[k])).lower()))))
         return statuses
 
     def _body_statuses(self, levels):
         if not len(levels):
             return []
-        labels = (['end_effector'] if self.robot.platform is not None else []) + [
-            f'obstacle.{o.name}' for o in self.robot.obstacles]
+        labels = [row.label for row in self._evaluator.body_rows]
         statuses = []
         for k, wire in enumerate(self.robot.wire_names):
             name = f'{PREFIX}wire {wire} bodies'
             if self.last is None:
-                statuses.append(Status(OK, name, 'no pose yet'))
+                statuses.append(Status(Level.OK, name, 'no pose yet'))
                 continue
             report = self.last.report
-            states = self._body_states(report)[:, k]
-            margins = ([report.platform_margins[k]] if report.platform_margins is not None
-                       else []) + list(report.obstacle_margins[:, k])
+            states = [State(code) for code in self._body_states(report)[:, k]]
             values = []
-            for label, state, margin in zip(labels, states, margins):
-                values += [(f'{label}.state', STATE_NAMES[state]),
+            for label, state, margin in zip(labels, states, report.body_margins[:, k]):
+                values += [(f'{label}.state', state.label),
                            (f'{label}.margin', _number(margin))]
             touching = [label.replace('.', ' ') for label, state in zip(labels, states)
-                        if state == INTERFERING]
+                        if state == State.INTERFERING]
             message = ('touching ' + ', '.join(touching) if touching else
-                       'warning: near a body' if WARNING in states else 'clear')
-            statuses.append(Status(int(levels[k]), name, message, tuple(values)))
+                       'warning: near a body' if State.WARNING in states else 'clear')
+            statuses.append(Status(Level(levels[k]), name, message, tuple(values)))
         return statuses
 
     def _length_status(self, level):
         name = f'{PREFIX}wire lengths'
         if self.last is None:
-            return Status(OK, name, 'no pose yet')
+            return Status(Level.OK, name, 'no pose yet')
         margins = self.last.report.length_margins
-        states = length_states(margins, self.settings.warning_distance)
+        states = [LengthState(code)
+                  for code in length_states(margins, self.settings.warning_distance)]
         values = []
         for k, wire in enumerate(self.robot.wire_names):
             values += [(f'{wire}.length', _number(self.last.report.lengths[k])),
                        (f'{wire}.margin', _number(margins[k])),
-                       (f'{wire}.state', LENGTH_STATE_NAMES[states[k]])]
-        outside = [w for w, s in zip(self.robot.wire_names, states) if s == OUTSIDE]
+                       (f'{wire}.state', states[k].label)]
+        outside = [w for w, s in zip(self.robot.wire_names, states) if s == LengthState.OUTSIDE]
         message = (f'outside limits: {", ".join(outside)}' if outside else
-                   'near a limit' if level == WARN else 'within limits')
+                   'near a limit' if level == Level.WARN else 'within limits')
         return Status(level, name, message, tuple(values))
 
     def _summary_status(self, statuses):
         counters = self.counters
-        level = max((s.level for s in statuses), default=OK)
+        level = max((s.level for s in statuses), default=Level.OK)
         if counters.errors_since_reset:
-            level = max(level, ERROR)
+            level = max(level, Level.ERROR)
         last = self.last
         values = (
             ('interference', str(bool(last and last.interference)).lower()),
@@ -373,14 +347,14 @@ class Monitor:
             ('updates_rejected', str(counters.updates_rejected)),
             ('last_update_rejection', counters.last_update_rejection),
         )
-        if level == STALE:
+        if level == Level.STALE:
             message = 'stale: no valid pose'
         elif last and last.interference:
             message = 'INTERFERENCE'
         elif counters.errors_since_reset:
             message = f'internal error: {counters.last_error}'
         else:
-            message = {WARN: 'warning', OK: 'ok'}.get(level, 'error')
+            message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
         return Status(level, f'{PREFIX}summary', message, values)
 
 

@@ -16,14 +16,11 @@ import numpy as np
 
 from wire_interference.analysis.section import (default_extent, interference_geometry,
                                                 workspace_section)
-from wire_interference.analysis.states import CLEAR, interference_states, INTERFERING
+from wire_interference.analysis.states import interference_states, State
+from wire_interference.geometry.rotation import rotation_angle_between
+from wire_interference.geometry.tolerances import SECTION_REFRESH_ANGLE, SECTION_REFRESH_HEIGHT
 from wire_interference.wires.interference_lines import pair_section
 from wire_interference.wires.pair import wire_pairs
-
-#: The section markers are recomputed when the orientation turns by more than this (rad).
-SECTION_REFRESH_ANGLE = 1e-3
-#: ... or the current Z moves by more than this (frame units).
-SECTION_REFRESH_HEIGHT = 1e-3
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,7 +31,7 @@ class PoseScene:
     wire_states: np.ndarray
     platform_edges: np.ndarray = None
     platform_triangles: np.ndarray = None
-    platform_state: int = CLEAR
+    platform_state: State = State.CLEAR
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,31 +44,55 @@ class SectionScene:
     outlines: tuple
 
 
+@dataclass(frozen=True, eq=False)
+class SectionKey:
+    """What the section markers last drawn were for: R (3, 3), Z, and the time (s)."""
+
+    rotation: np.ndarray
+    z: float
+    time: float
+
+
+def section_outdated(key, rotation, z, now, period):
+    """
+    Return whether the section markers drawn for ``key`` (None: none yet) must be redrawn.
+
+    At most every ``period`` seconds, and only when the orientation turned by more than
+    SECTION_REFRESH_ANGLE or Z moved by more than SECTION_REFRESH_HEIGHT.
+    """
+    if key is None:
+        return True
+    if now - key.time < period:
+        return False
+    return (rotation_angle_between(key.rotation, rotation) > SECTION_REFRESH_ANGLE
+            or abs(z - key.z) > SECTION_REFRESH_HEIGHT)
+
+
 def pose_scene(robot, update, warning_distance):
-    """Return the PoseScene of a PoseUpdate."""
+    """
+    Return the PoseScene of a PoseUpdate.
+
+    A wire takes the worst state of its pairs and bodies, INTERFERING when its length is
+    outside its limits; the end-effector the worst state of the wires against it (its row
+    of the report's bodies, the first one).
+    """
     report = update.report
-    states = np.full(robot.wire_count, CLEAR)
+    states = np.full(robot.wire_count, State.CLEAR)
     for k, (i, j) in enumerate(robot.pairs):
         states[i] = max(states[i], update.pair_states[k])
         states[j] = max(states[j], update.pair_states[k])
-    bodies = list(report.obstacle_interfering), list(report.obstacle_margins)
-    if report.platform_interfering is not None:
-        bodies[0].append(report.platform_interfering)
-        bodies[1].append(report.platform_margins)
-    for interfering, margins in zip(*bodies):
-        states = np.maximum(states, interference_states(interfering, margins, warning_distance))
+    bodies = interference_states(report.body_interfering, report.body_margins,
+                                 warning_distance)
+    states = np.maximum(states, bodies.max(axis=0, initial=State.CLEAR))
     outside = report.length_margins < 0.0
-    states = np.where(outside & (states < INTERFERING), INTERFERING, states)
+    states = np.where(outside & (states < State.INTERFERING), State.INTERFERING, states)
     wires = np.stack([robot.anchors, report.attachment_points], axis=1)
     if robot.platform is None:
         return PoseScene(wires, states)
     move = update.rotation, update.position
     edges = robot.platform.edges @ move[0].T + move[1]
     triangles = robot.platform.triangles @ move[0].T + move[1]
-    platform_state = int(interference_states(report.platform_interfering,
-                                             report.platform_margins,
-                                             warning_distance).max())
-    return PoseScene(wires, states, edges, triangles, platform_state)
+    return PoseScene(wires, states, edges, triangles, State(bodies[0].max()))
 
 
 def section_scene(robot, rotation, heights):

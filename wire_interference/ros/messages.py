@@ -19,23 +19,36 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from wire_interference.analysis.states import CLEAR, CROSSED, INTERFERING, WARNING
-from wire_interference.live import monitor
+from wire_interference.analysis.states import Level, State
 
-_LEVELS = {monitor.OK: DiagnosticStatus.OK, monitor.WARN: DiagnosticStatus.WARN,
-           monitor.ERROR: DiagnosticStatus.ERROR, monitor.STALE: DiagnosticStatus.STALE}
-_STATE_COLOURS = {CLEAR: (0.1, 0.75, 0.2, 1.0), WARNING: (1.0, 0.6, 0.0, 1.0),
-                  INTERFERING: (0.9, 0.1, 0.1, 1.0), CROSSED: (0.8, 0.0, 0.8, 1.0)}
+#: The DiagnosticStatus byte of each level: the only place where levels become bytes.
+DIAGNOSTIC_LEVELS = {Level.OK: DiagnosticStatus.OK, Level.WARN: DiagnosticStatus.WARN,
+                     Level.ERROR: DiagnosticStatus.ERROR, Level.STALE: DiagnosticStatus.STALE}
+#: Colours (RGBA) of the markers: wires and end-effector edges by state, and the rest.
+STATE_COLOURS = {State.CLEAR: (0.1, 0.75, 0.2, 1.0), State.WARNING: (1.0, 0.6, 0.0, 1.0),
+                 State.INTERFERING: (0.9, 0.1, 0.1, 1.0), State.CROSSED: (0.8, 0.0, 0.8, 1.0)}
+COLOURS = {'end_effector_faces': (0.6, 0.6, 0.65, 0.35), 'workspace': (0.2, 0.2, 0.2, 0.8),
+           'interference_lines': (0.85, 0.1, 0.6, 0.9), 'anchors': (0.1, 0.3, 0.9, 1.0),
+           'obstacles': (0.55, 0.35, 0.2, 0.5)}
+#: Line width of the markers as a fraction of the robot's scale; points and anchors are
+#: drawn as spheres of these many line widths.
+LINE_WIDTH = 0.004
+POINT_SIZE, ANCHOR_SIZE = 3.0, 5.0
+
+
+def line_width(robot):
+    """Return the markers' line width for a robot (frame units)."""
+    return LINE_WIDTH * robot.scale
 
 
 def diagnostic_array(statuses, stamp, hardware_id):
-    """Return a DiagnosticArray of ``monitor.Status`` values."""
+    """Return a DiagnosticArray of ``live.monitor.Status`` values."""
     array = DiagnosticArray()
     array.header.stamp = stamp
     for status in statuses:
         message = DiagnosticStatus(name=status.name, message=status.message,
                                    hardware_id=hardware_id)
-        message.level = _LEVELS[status.level]
+        message.level = DIAGNOSTIC_LEVELS[status.level]
         message.values = [KeyValue(key=key, value=value) for key, value in status.values]
         array.status.append(message)
     return array
@@ -44,16 +57,16 @@ def diagnostic_array(statuses, stamp, hardware_id):
 class MarkerBuilder:
     """Builds the marker arrays of one topic, remembering its marker count for DELETEALL."""
 
-    def __init__(self, frame_id, width):
-        self.frame_id = frame_id
-        self.width = width
+    def __init__(self, robot):
+        self.frame_id = robot.frame_id
+        self.width = line_width(robot)
         self._count = None
 
-    def configure(self, frame_id, width):
-        """Adopt a new frame and line width; a new frame deletes the old markers first."""
-        if frame_id != self.frame_id and self._count is not None:
+    def configure(self, robot):
+        """Adopt a robot's frame and line width; a new frame deletes the old markers first."""
+        if robot.frame_id != self.frame_id and self._count is not None:
             self._count = -1
-        self.frame_id, self.width = frame_id, width
+        self.frame_id, self.width = robot.frame_id, line_width(robot)
 
     def array(self, markers, stamp):
         """Return a MarkerArray of ``markers`` (a DELETEALL first if the count changed)."""
@@ -104,33 +117,34 @@ class MarkerBuilder:
 
 
 def pose_markers(builder, scene):
-    """Return the markers of a ``scene.PoseScene``."""
+    """Return the markers of a ``live.scene.PoseScene``."""
     markers = [builder.segments('wires', 0, scene.wires,
-                                [_STATE_COLOURS[int(s)] for s in scene.wire_states])]
+                                [STATE_COLOURS[s] for s in scene.wire_states])]
     if scene.platform_edges is not None:
-        colour = _STATE_COLOURS[scene.platform_state]
+        colour = STATE_COLOURS[scene.platform_state]
         markers.append(builder.segments('end_effector', 0, scene.platform_edges,
                                         [colour] * len(scene.platform_edges)))
         markers.append(builder.triangles('end_effector', 1, scene.platform_triangles,
-                                         (0.6, 0.6, 0.65, 0.35)))
+                                         COLOURS['end_effector_faces']))
     return markers
 
 
 def section_markers(builder, section, robot):
-    """Return the markers of a ``scene.SectionScene`` plus the anchors and obstacles."""
+    """Return the markers of a ``live.scene.SectionScene`` plus the anchors and obstacles."""
     markers = []
     for k in range(len(section.heights)):
         markers.append(builder.segments('workspace', k, section.outlines[k],
-                                        [(0.2, 0.2, 0.2, 0.8)] * len(section.outlines[k])))
+                                        [COLOURS['workspace']] * len(section.outlines[k])))
         markers.append(builder.segments('interference_lines', k, section.lines[k],
-                                        [(0.85, 0.1, 0.6, 0.9)] * len(section.lines[k])))
+                                        [COLOURS['interference_lines']] * len(section.lines[k])))
         markers.append(builder.spheres('interference_points', k, section.points[k],
-                                       (0.85, 0.1, 0.6, 0.9), 3.0 * builder.width))
-    markers.append(builder.spheres('anchors', 0, robot.anchors, (0.1, 0.3, 0.9, 1.0),
-                                   5.0 * builder.width))
+                                       COLOURS['interference_lines'],
+                                       POINT_SIZE * builder.width))
+    markers.append(builder.spheres('anchors', 0, robot.anchors, COLOURS['anchors'],
+                                   ANCHOR_SIZE * builder.width))
     for m, obstacle in enumerate(robot.obstacles):
         markers.append(builder.triangles('obstacles', m, obstacle.body.triangles,
-                                         (0.55, 0.35, 0.2, 0.5)))
+                                         COLOURS['obstacles']))
     return markers
 
 

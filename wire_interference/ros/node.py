@@ -23,20 +23,18 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES,
-                                                   monitor_settings_from_parameters, OBSTACLE_NAME,
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
+from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBSTACLE_NAME,
                                                    robot_from_parameters)
 from wire_interference.errors import InputError
-from wire_interference.geometry.rotation import rotation_angle_between
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
-from wire_interference.live.scene import (pose_scene, SECTION_REFRESH_ANGLE,
-                                          SECTION_REFRESH_HEIGHT, section_scene)
+from wire_interference.live.scene import pose_scene, section_outdated, section_scene, SectionKey
+from wire_interference.live.settings import monitor_settings_from_parameters
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.console import ConsoleRelay
 from wire_interference.ros.startup import check_params_files
 
-NODE_NAME = 'wire_interference'
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
 #: The signal on which the node writes the Python stack of every thread to its stderr.
@@ -47,7 +45,7 @@ class InterferenceMonitor(Node):
     """The monitor node; construction raises InputError for an invalid robot description."""
 
     def __init__(self, **node_options):
-        super().__init__(NODE_NAME, allow_undeclared_parameters=True, **node_options)
+        super().__init__(DEFAULT_NODE_NAME, allow_undeclared_parameters=True, **node_options)
         self._log_throttle = LogThrottle()
         ros_parameters.declare(self)
         values = ros_parameters.values(self)
@@ -68,7 +66,7 @@ class InterferenceMonitor(Node):
         reliability = (ReliabilityPolicy.RELIABLE if settings.reliable_pose
                        else ReliabilityPolicy.BEST_EFFORT)
         self._pose = self.create_subscription(
-            PoseStamped, 'pose', self._guarded('pose', self._on_pose),
+            PoseStamped, 'pose', self._guarded('pose', self.on_pose),
             QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self._interference = self.create_publisher(Bool, '~/interference', 10)
@@ -82,9 +80,8 @@ class InterferenceMonitor(Node):
         self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
         self._periodic = {}
         self._start_timers(settings)
-        robot = self.monitor.robot
-        self._pose_builder = ros_messages.MarkerBuilder(robot.frame_id, 0.004 * robot.scale)
-        self._section_builder = ros_messages.MarkerBuilder(robot.frame_id, 0.004 * robot.scale)
+        self._pose_builder = ros_messages.MarkerBuilder(self.monitor.robot)
+        self._section_builder = ros_messages.MarkerBuilder(self.monitor.robot)
 
     def _start_timers(self, settings):
         for timer in self._periodic.values():
@@ -97,9 +94,8 @@ class InterferenceMonitor(Node):
         }
 
     def _configure_builders(self):
-        robot = self.monitor.robot
         for builder in (self._pose_builder, self._section_builder):
-            builder.configure(robot.frame_id, 0.004 * robot.scale)
+            builder.configure(self.monitor.robot)
         self._section_key = None
 
     def _now(self):
@@ -148,7 +144,8 @@ class InterferenceMonitor(Node):
         except Exception:  # noqa: B902 (counted already; the next period publishes)
             pass
 
-    def _on_pose(self, message):
+    def on_pose(self, message):
+        """Take one PoseStamped: the subscription's callback (public to feed poses directly)."""
         header, pose = message.header, message.pose
         stamp = header.stamp.sec + header.stamp.nanosec * 1e-9
         update = self.monitor.pose(
@@ -196,22 +193,15 @@ class InterferenceMonitor(Node):
             self._markers.publish(self._pose_builder.array(
                 ros_messages.pose_markers(self._pose_builder, scene), stamp))
             self._pose_dirty = False
-        if self._section_outdated(last):
-            heights = (float(last.position[2]),) + self.monitor.settings.section_heights
-            self._section_key = (last.rotation, heights[0], self._now())
+        z = float(last.position[2])
+        if section_outdated(self._section_key, last.rotation, z, self._now(),
+                            self.monitor.settings.section_period):
+            heights = (z,) + self.monitor.settings.section_heights
+            self._section_key = SectionKey(last.rotation, z, self._now())
             scene = section_scene(self.monitor.robot, last.rotation, heights)
             self._section_markers.publish(self._section_builder.array(
                 ros_messages.section_markers(self._section_builder, scene, self.monitor.robot),
                 stamp))
-
-    def _section_outdated(self, last):
-        if self._section_key is None:
-            return True
-        rotation, z, when = self._section_key
-        if self._now() - when < self.monitor.settings.section_period:
-            return False
-        return (rotation_angle_between(rotation, last.rotation) > SECTION_REFRESH_ANGLE
-                or abs(float(last.position[2]) - z) > SECTION_REFRESH_HEIGHT)
 
     def set_parameters_atomically(self, parameter_list):
         """

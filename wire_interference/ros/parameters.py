@@ -2,7 +2,7 @@
 The parameter contract on an rclpy node: declaration with descriptors, and reading back.
 
 Every parameter is declared with ``dynamic_typing`` and checked by the core
-(``parameters.check_kind``), so that a wrong type is refused with a reason that names the
+(``analysis.parameters.check_kind``), so that a wrong type is refused with a reason that names the
 parameter, as the CLI does (rclpy's own type check does not name it). Descriptors carry the
 description, the type (in ``additional_constraints``), ranges for scalars, and
 ``read_only`` for ``lock_geometry``, ``reliable_pose`` and, when ``lock_geometry`` is true,
@@ -15,13 +15,14 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
 
-from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, MONITOR_PARAMETERS,
-                                                   OBSTACLE_NAME, obstacle_parameters)
+from wire_interference.analysis.parameters import (GEOMETRY_PARAMETERS, OBSTACLE_NAME,
+                                                   obstacle_parameters)
 from wire_interference.errors import InputError
+from wire_interference.live.settings import MONITOR_PARAMETERS
 
 _TYPE_TEXT = {'bool': 'bool', 'double': 'double', 'double_array': 'double[]',
-              'double_or_double_array': 'double or double[]', 'integer': 'integer',
-              'integer_array': 'integer[]', 'string': 'string', 'string_array': 'string[]'}
+              'double_or_double_array': 'double or double[]', 'integer_array': 'integer[]',
+              'string': 'string', 'string_array': 'string[]'}
 
 
 def descriptor(spec, read_only):
@@ -30,9 +31,8 @@ def descriptor(spec, read_only):
                                  additional_constraints=f'type: {_TYPE_TEXT[spec.kind]}',
                                  read_only=read_only, dynamic_typing=True)
     if spec.kind == 'double' and spec.minimum is not None:
-        maximum = spec.maximum if spec.maximum is not None else sys.float_info.max
-        result.floating_point_range = [FloatingPointRange(from_value=spec.minimum,
-                                                          to_value=maximum, step=0.0)]
+        result.floating_point_range = [FloatingPointRange(
+            from_value=spec.minimum, to_value=sys.float_info.max, step=0.0)]
     return result
 
 

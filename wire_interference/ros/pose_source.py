@@ -10,7 +10,6 @@ on ``/diagnostics`` and stops by itself.
 """
 
 import argparse
-import dataclasses
 import sys
 import time
 
@@ -23,61 +22,11 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_srvs.srv import Trigger
 
-from wire_interference.analysis.evaluation import PoseEvaluator
-from wire_interference.analysis.parameters import load_parameter_file, robot_from_parameters
-from wire_interference.analysis.section import analyse_section, interference_geometry
+from wire_interference.analysis.crossing_path import crossing_path
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
+from wire_interference.analysis.states import Level
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
-from wire_interference.ros.node import NODE_NAME
-
-LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
-
-
-def crossing_path(robot, rotation, z, reach=0.3):
-    """
-    Return (line name, start, end): a straight motion at height z across an interference line.
-
-    Of the points of the interference lines inside the workspace section, the one with the
-    longest stretch along the line's normal, up to ``reach`` on each side, over which no other
-    pair, body or length limit interferes.
-    """
-    wires_only = dataclasses.replace(robot, platform=None, obstacles=())
-    analysis = analyse_section(wires_only, rotation, z)
-    evaluator = PoseEvaluator(robot)
-    best = None
-    for section in analysis.pair_sections:
-        pair = robot.pairs.index((section.i, section.j))
-        for line in interference_geometry([section], analysis.extent)[0]:
-            (x0, y0), (x1, y1) = line.coords[0], line.coords[-1]
-            normal = np.array([y0 - y1, x1 - x0]) / line.length
-            for fraction in np.linspace(0.05, 0.95, 19):
-                middle = np.array(line.interpolate(fraction, normalized=True).coords[0])
-                free = _free_stretch(evaluator, rotation, z, middle, normal, pair, reach)
-                if free and (best is None or free > best[0]):
-                    best = (free, robot.pair_name(section.i, section.j), middle, normal)
-    if best is None:
-        raise InputError('--euler', 'no interference line at this orientation and height '
-                                    'has free space around it')
-    free, name, middle, normal = best
-    return name, np.array([*(middle - free * normal), z]), np.array([*(middle + free * normal),
-                                                                     z])
-
-
-def _free_stretch(evaluator, rotation, z, middle, normal, pair, reach):
-    for stretch in np.linspace(reach, 0.05, 6):
-        if all(_free(evaluator.evaluate([*(middle + s * normal), z], rotation), pair)
-               for s in np.linspace(-stretch, stretch, 9)):
-            return stretch
-    return 0.0
-
-
-def _free(report, pair):
-    others = np.ones(len(report.pair_interfering), dtype=bool)
-    others[pair] = False
-    bodies = report.obstacle_interfering.any() or (
-        report.platform_interfering is not None and report.platform_interfering.any())
-    return not (bodies or report.pair_interfering[others].any()
-                or (report.length_margins < 0.0).any())
 
 
 def schedule(start, end, rate):
@@ -100,7 +49,7 @@ class DemoPoseSource(Node):
         self.publisher = self.create_publisher(PoseStamped, 'pose', QoSProfile(
             depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 50)
-        self.reset = self.create_client(Trigger, f'/{NODE_NAME}/reset')
+        self.reset = self.create_client(Trigger, f'/{DEFAULT_NODE_NAME}/reset')
         self.sent = 0
         self.publishing = True
         self.create_timer(1.0 / rate, self._on_timer)
@@ -123,10 +72,10 @@ class DemoPoseSource(Node):
         """Print the statuses whose level changed; many alike on one line."""
         changes = {}
         for status in array.status:
-            level = int.from_bytes(status.level, 'little')
+            level = Level(int.from_bytes(status.level, 'little'))
             if self.levels.get(status.name) != level:
                 self.levels[status.name] = level
-                key = (LEVEL_NAMES.get(level, level), status.message.split(':')[0])
+                key = (level.name, status.message.split(':')[0])
                 changes.setdefault(key, []).append((status.name, status.message))
         clock = f'{time.monotonic() - self.started:6.2f} s'
         for (level, kind), entries in changes.items():
@@ -158,15 +107,14 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog='demo_pose_source', description=__doc__.split(
         '\n\n')[0].strip('`'))
     parser.add_argument('--params-file', required=True, help="the monitor's parameter file")
-    parser.add_argument('--node-name', default=NODE_NAME)
+    parser.add_argument('--node-name', default=DEFAULT_NODE_NAME)
     parser.add_argument('--euler', type=float, nargs=3, default=(0.0, 45.0, 0.0),
                         metavar=('PSI', 'THETA', 'PHI'))
     parser.add_argument('--z', type=float, default=1.0)
     parser.add_argument('--rate', type=float, default=100.0, help='poses per second')
     arguments = parser.parse_args(args)
     try:
-        robot = robot_from_parameters(load_parameter_file(arguments.params_file,
-                                                          arguments.node_name))
+        robot = load_robot(arguments.params_file, arguments.node_name)
         rotation = euler_zxz_to_matrix(*arguments.euler)
         name, start, end = crossing_path(robot, rotation, arguments.z)
     except InputError as error:

@@ -7,9 +7,10 @@ longer than any parameter accepts is refused here first, naming the parameter, b
 its items in the text: one pass over the file, no YAML parsing and nothing written.
 """
 
-from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS, MONITOR_PARAMETERS
+from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
 from wire_interference.bodies.polyhedron import MAX_FACET_INDICES, MAX_VERTICES
 from wire_interference.errors import InputError
+from wire_interference.live.settings import MONITOR_PARAMETERS
 
 #: The longest list any parameter accepts (obstacle meshes included).
 MAX_LIST_ITEMS = max([3 * MAX_VERTICES, MAX_FACET_INDICES] + [

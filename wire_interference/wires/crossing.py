@@ -22,11 +22,9 @@ P", which also counts motions that pass P beside the region.
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import segment_distances
+from wire_interference.geometry.segments import segment_distances
+from wire_interference.geometry.tolerances import FLAT_DETERMINANT
 from wire_interference.geometry.vectors import cross, dot
-
-#: Relative size below which the coefficients of the determinant count as zero.
-FLAT = 1e-12
 
 
 def crossed_pairs(anchors, first, second, motion, rotated, threshold, scale):
@@ -47,7 +45,7 @@ def crossed_pairs(anchors, first, second, motion, rotated, threshold, scale):
     c1 = dot(d, cross(u0, dw) + cross(du, w0))
     c2 = dot(d, cross(du, dw))
     size = np.linalg.norm(d, axis=1) * scale * scale
-    flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT * size
+    flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT_DETERMINANT * size
     roots = _roots_in_unit_interval(c0, c1, c2, size)
     valid = np.isfinite(roots) & ~flat[:, None]
     crossed = np.zeros(len(first), dtype=bool)
@@ -71,13 +69,14 @@ def _roots_in_unit_interval(c0, c1, c2, size):
     roots = np.full((len(c0), 2), np.nan)
     # A root that overflows lies far outside [0, 1] and is dropped below like any other.
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        linear = np.abs(c2) <= FLAT * size
+        linear = np.abs(c2) <= FLAT_DETERMINANT * size
         discriminant = c1 * c1 - 4.0 * c2 * c0
         root = np.sqrt(np.maximum(discriminant, 0.0))
         q = -0.5 * (c1 + np.where(c1 >= 0.0, root, -root))
         quadratic = ~linear & (discriminant >= 0.0)
         # A tangency lost to rounding: the vertex of the parabola.
-        touching = ~linear & (discriminant < 0.0) & (discriminant >= -FLAT * c1 * c1)
+        touching = ~linear & (discriminant < 0.0) & (
+            discriminant >= -FLAT_DETERMINANT * c1 * c1)
         roots[:, 0] = np.where(linear, -c0 / c1,
                                np.where(quadratic, q / c2,
                                         np.where(touching, -c1 / (2.0 * c2), np.nan)))
@@ -91,14 +90,14 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     d, e = a_j - a_i, p_j - p_i
     normal = np.cross(d, e)
     area = float(normal @ normal)
-    if area <= (FLAT * np.linalg.norm(d) * np.linalg.norm(e)) ** 2:
+    if area <= (FLAT_DETERMINANT * np.linalg.norm(d) * np.linalg.norm(e)) ** 2:
         if float(d @ e) < 0.0:
             return False
         return min(_segment_ray_distance(start, end, a_j - p_i, d),
                    _segment_ray_distance(start, end, a_i - p_j, -d)) <= threshold
-    for apex, u, v in ((a_j - p_i, d, e), (a_i - p_j, -d, -e)):
+    for apex, first, second in ((a_j - p_i, d, e), (a_i - p_j, -d, -e)):
         low, high = 0.0, 1.0
-        for edge, other in ((u, v), (v, u)):
+        for edge, other in ((first, second), (second, first)):
             # The coordinate of C along ``edge`` in the wedge's basis, at both ends.
             tolerance = threshold / np.linalg.norm(edge)
             side = np.cross(other, normal) * np.sign(float(np.cross(other, normal) @ edge))

@@ -1,14 +1,14 @@
 """
 Interference lines (§3.2): the interference region of a pair cut by a horizontal plane Z = z.
 
-The region (two wedges, or two rays for a parallel pair, from ``wire_pair``) is cut in the
-coordinates of each wedge, ``C = apex + a u + b v`` with a, b >= 0: the plane is the line
-``a u_z + b v_z = z - apex_z`` of the (a, b) quadrant, whose part in the quadrant is a
-segment, a ray, a point or nothing. The result is exact (segments and rays, never truncated)
-and stays well conditioned for near-parallel pairs, whose wedges are thin. A region lying in
-a horizontal plane (the paper's eq. (2) case) is a two-dimensional section at that height; a
-plane along a border of the region (at the anchors' height, say) keeps that border; a plane
-through an apex only gives an isolated point.
+The region (two wedges, or two rays for a parallel pair, from ``wires.pair``) is cut in the
+coordinates of each wedge, ``C = apex + a first + b second`` with a, b >= 0: the plane is the
+line ``a first_z + b second_z = z - apex_z`` of the (a, b) quadrant, whose part in the
+quadrant is a segment, a ray, a point or nothing. The result is exact (segments and rays,
+never truncated) and stays well conditioned for near-parallel pairs, whose wedges are thin.
+A region lying in a horizontal plane (the paper's eq. (2) case) is a two-dimensional section
+at that height; a plane along a border of the region (at the anchors' height, say) keeps
+that border; a plane through an apex only gives an isolated point.
 """
 
 from dataclasses import dataclass
@@ -16,11 +16,8 @@ import math
 
 import numpy as np
 
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.wires.pair import PairKind
-
-#: Relative size below which the vertical component of a wedge edge is rounding noise.
-ROUNDING = 1e-13
+from wire_interference.geometry.tolerances import LEVEL_SLOPE, RELATIVE_TOLERANCE
+from wire_interference.wires.pair import PairKind, Wedge
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,21 +35,13 @@ class LinePiece:
 
 
 @dataclass(frozen=True, eq=False)
-class PlanarWedge:
-    """A wedge of the region lying in the section plane, in x, y: apex + a first + b second."""
-
-    apex: np.ndarray
-    first: np.ndarray
-    second: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
 class PairSection:
     """
     The section of one pair's interference region at Z = z.
 
     ``pieces``: interference lines. ``points``: isolated points (a PARALLEL pair's rays
-    crossing the plane). ``regions``: two-dimensional parts (the region lies in the plane).
+    crossing the plane). ``regions``: two-dimensional parts (the region lies in the plane),
+    as wedges in x, y.
     ``everywhere``: the wires cross at every position of C (ANTIPARALLEL pair).
     """
 
@@ -89,42 +78,43 @@ def wedge_section(wedge, z, tolerance, level):
     """
     Return the section of a closed wedge by Z = z as (kind, value).
 
-    kind is 'piece' (a LinePiece), 'point' (x, y), 'region' (a PlanarWedge) or None.
+    kind is 'piece' (a LinePiece), 'point' (x, y), 'region' (a Wedge in x, y) or None.
     ``level`` tells that the wedge lies in a horizontal plane (eq. (2)); it is then the
     section if within ``tolerance`` of Z = z. Otherwise the cut is exact; an edge whose slope
-    is below ROUNDING is level (its slope is rounding noise, as from a rotation matrix), and a
-    plane within ``tolerance`` of touching the wedge (at its apex, or along an edge) counts as
-    touching it, so that a border is never lost to rounding.
+    is below LEVEL_SLOPE is level (its slope is rounding noise, as from a rotation matrix),
+    and a plane within ``tolerance`` of touching the wedge (at its apex, or along an edge)
+    counts as touching it, so that a border is never lost to rounding.
     """
-    u, v = wedge.first, wedge.second
+    first, second = wedge.first, wedge.second
     height = z - wedge.apex[2]
     if level:
         if abs(height) > tolerance:
             return None, None
-        if np.linalg.norm(np.cross(u, v)) <= RELATIVE_TOLERANCE * np.linalg.norm(
-                u) * np.linalg.norm(v):
-            return 'piece', _ray(wedge.apex, u)
-        return 'region', PlanarWedge(wedge.apex[:2], u[:2], v[:2])
-    p, q = (0.0 if abs(w[2]) <= ROUNDING * np.linalg.norm(w) else w[2] for w in (u, v))
+        if np.linalg.norm(np.cross(first, second)) <= RELATIVE_TOLERANCE * np.linalg.norm(
+                first) * np.linalg.norm(second):
+            return 'piece', _ray(wedge.apex, first)
+        return 'region', Wedge(wedge.apex[:2], first[:2], second[:2])
+    p, q = (0.0 if abs(w[2]) <= LEVEL_SLOPE * np.linalg.norm(w) else w[2]
+            for w in (first, second))
     if q == 0.0:
-        p, q, u, v = q, p, v, u
+        p, q, first, second = q, p, second, first
     # Now q != 0: on the section b = (height - a p) / q, with a, b >= 0.
     if p == 0.0:
         b = height / q
-        if b < 0.0 and -b * np.linalg.norm(v) > tolerance:
+        if b < 0.0 and -b * np.linalg.norm(second) > tolerance:
             return None, None
-        return 'piece', _ray(wedge.apex + max(b, 0.0) * v, u)
+        return 'piece', _ray(wedge.apex + max(b, 0.0) * second, first)
     if p * q > 0.0:
         if height / q < 0.0:
             return ('point', wedge.apex[:2].copy()) if abs(height) <= tolerance else (None, None)
-        start, end = wedge.apex + (height / q) * v, wedge.apex + (height / p) * u
+        start, end = wedge.apex + (height / q) * second, wedge.apex + (height / p) * first
         if np.linalg.norm(end[:2] - start[:2]) <= tolerance:
             return 'point', start[:2].copy()
         return 'piece', _segment(start, end)
-    # Opposite slopes: a ray from the edge the plane crosses, along u - (p / q) v.
-    origin = wedge.apex + (height / q) * v if height / q >= 0.0 else wedge.apex + (
-        height / p) * u
-    return 'piece', _ray(origin, u - (p / q) * v)
+    # Opposite slopes: a ray from the edge the plane crosses, along first - (p / q) second.
+    origin = wedge.apex + (height / q) * second if height / q >= 0.0 else wedge.apex + (
+        height / p) * first
+    return 'piece', _ray(origin, first - (p / q) * second)
 
 
 def _ray(origin, direction):

@@ -29,7 +29,11 @@ from wire_interference.geometry.vectors import cross
 
 
 class PairKind(enum.Enum):
-    """How the two wires of a pair can meet at this orientation."""
+    """
+    How the two wires of a pair can meet at this orientation.
+
+    Per-pose arrays hold a kind as its ``code``, the index in PAIR_KINDS.
+    """
 
     #: d and e not parallel: the wires meet only when C lies on the interference region, two
     #: opposite wedges in the interference plane P.
@@ -41,6 +45,15 @@ class PairKind(enum.Enum):
     #: d and e antiparallel: the wires are the diagonals of a convex trapezoid (or lie on one
     #: line, overlapping) and cross for every position of C.
     ANTIPARALLEL = 'antiparallel'
+
+    @property
+    def code(self):
+        """Return the index of this kind in PAIR_KINDS."""
+        return PAIR_KINDS.index(self)
+
+
+#: The pair kinds, indexed by code.
+PAIR_KINDS = tuple(PairKind)
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,7 +165,9 @@ class Wedge:
     """
     The closed planar cone ``apex + a * first + b * second`` (a, b >= 0) of positions of C.
 
-    When ``first`` and ``second`` are parallel it is a ray.
+    The three arrays have shape (3,) for a wedge of the interference region in space, (2,)
+    for one lying in a section plane (``interference_lines``). When ``first`` and ``second``
+    are parallel it is a ray.
     """
 
     apex: np.ndarray
@@ -208,7 +223,7 @@ def wire_pair(anchors, rotated_attachments, i, j):
     norm = float(np.linalg.norm(normal))
     if norm <= RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e):
         return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e)
-    constraint = constraint_planes(a_i, a_j, p_i, p_j)
+    constraint = pair_constraint_planes(a_i, a_j, p_i, p_j)
     separating = separating_planes(constraint)
     plane = interference_plane(a_i, p_i, normal)
     region = interference_region(separating, constraint, a_i - p_i, d, e)
@@ -223,8 +238,8 @@ def interference_plane(a_i, p_i, normal):
     return InterferencePlane(unit, offset, offset / unit[2] if horizontal else None)
 
 
-def constraint_planes(a_i, a_j, p_i, p_j):
-    """Return the five constraint planes of §3.1 for a GENERAL pair."""
+def pair_constraint_planes(a_i, a_j, p_i, p_j):
+    """Return the five constraint planes of §3.1 for a GENERAL pair (A_i, A_j, p_i, p_j: (3,))."""
     d, e = a_j - a_i, p_j - p_i
     n = cross(d, e)
     # u = C + (p_i - A_i) and v = C + (p_j - A_j); n . (x x y) = y . (n x x).

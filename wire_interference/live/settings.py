@@ -1,0 +1,78 @@
+"""
+The monitor's settings that are not geometry: their parameter specs, and the settings.
+
+``MONITOR_PARAMETERS`` is the contract (names, kinds, defaults, limits) that the node declares
+and validates; ``MonitorSettings`` takes its defaults from it.
+"""
+
+from dataclasses import dataclass
+import math
+
+from wire_interference.analysis.parameters import checked_value, ParameterSpec
+from wire_interference.errors import InputError
+
+#: Largest accepted number of section heights.
+MAX_SECTION_HEIGHTS = 16
+
+MONITOR_PARAMETERS = (
+    ParameterSpec('warning_distance', 'double',
+                  'A pair or wire with a margin below this is in warning (WARN).', 0.05,
+                  minimum=0.0),
+    ParameterSpec('pose_timeout', 'double',
+                  'Without an accepted pose for this long (s) every status is STALE.', 0.5,
+                  minimum=1e-3),
+    ParameterSpec('max_stamp_skew', 'double',
+                  'Poses stamped further than this (s) from the node clock are rejected; '
+                  '0 disables the check.', 1.0, minimum=0.0),
+    ParameterSpec('diagnostic_period', 'double',
+                  'Period of /diagnostics (s); a level change publishes at once.', 1.0,
+                  minimum=1e-2),
+    ParameterSpec('marker_period', 'double', 'Period of the pose markers (s).', 0.1,
+                  minimum=1e-3),
+    ParameterSpec('section_period', 'double',
+                  'Shortest interval (s) between two recomputations of the section markers, '
+                  'which take milliseconds and hold up the poses meanwhile.', 1.0,
+                  minimum=1e-3),
+    ParameterSpec('section_heights', 'double_array',
+                  'Heights at which the interference lines and the workspace outline are '
+                  'drawn, besides the current Z.', [], max_items=MAX_SECTION_HEIGHTS),
+    ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
+                  'wire_robot'),
+    ParameterSpec('lock_geometry', 'bool',
+                  'When true the geometry parameters are read-only at runtime.', False,
+                  read_only=True),
+    ParameterSpec('reliable_pose', 'bool',
+                  'Subscribe to pose with RELIABLE instead of BEST_EFFORT QoS (then only '
+                  'reliable publishers are received).', False, read_only=True),
+)
+
+
+def _default(name):
+    """Return the default of a monitor parameter as a setting (a list becomes a tuple)."""
+    value = next(spec.default for spec in MONITOR_PARAMETERS if spec.name == name)
+    return tuple(value) if isinstance(value, list) else value
+
+
+@dataclass(frozen=True)
+class MonitorSettings:
+    """The value of every monitor parameter, by the same names (defaults: the specs')."""
+
+    warning_distance: float = _default('warning_distance')
+    pose_timeout: float = _default('pose_timeout')
+    max_stamp_skew: float = _default('max_stamp_skew')
+    diagnostic_period: float = _default('diagnostic_period')
+    marker_period: float = _default('marker_period')
+    section_period: float = _default('section_period')
+    section_heights: tuple = _default('section_heights')
+    hardware_id: str = _default('hardware_id')
+    lock_geometry: bool = _default('lock_geometry')
+    reliable_pose: bool = _default('reliable_pose')
+
+
+def monitor_settings_from_parameters(values) -> MonitorSettings:
+    """Return the MonitorSettings of a mapping of parameter values (InputError if invalid)."""
+    checked = {spec.name: checked_value(spec, values) for spec in MONITOR_PARAMETERS}
+    heights = tuple(checked['section_heights'])
+    if not all(math.isfinite(z) for z in heights):
+        raise InputError('section_heights', f'{list(heights)} has a non-finite height')
+    return MonitorSettings(**dict(checked, section_heights=heights))
