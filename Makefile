@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
            $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test bench bench-smoke soak clean
+.PHONY: venv demo test lint bench bench-smoke soak clean
 
 venv: $(VENV)/.package
 
@@ -47,6 +47,10 @@ demo: venv
 
 test: venv
 	$(BIN)/python -m pytest test
+
+# flake8 and pep257 with ament's configuration, exactly as the tests run them.
+lint: venv
+	$(BIN)/python -m pytest -q test/test_flake8.py test/test_pep257.py
 
 # The node under random poses and parameter updates, SOAK_SEEDS runs of SOAK_MINUTES each.
 SOAK_MINUTES ?= 3

@@ -2,13 +2,18 @@
 
 import math
 import pathlib
+import sys
 
 import numpy as np
 from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.bodies.polyhedron import make_polyhedron
 
-CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CONFIG = ROOT / 'config'
+# The bodies of the tests are the bench's too.
+sys.path.insert(0, str(ROOT / 'test'))
+from bodies import sphere_parameters  # noqa: E402, I100 (a test module, on the path above)
 #: Half sizes of the box end-effector of the per-pose benchmark.
 PLATFORM = np.array([0.25, 0.15, 0.1])
 
@@ -23,29 +28,9 @@ def twelve_facet_box():
 
 
 def uv_sphere(segments=20, rings=10, radius=0.2):
-    """
-    Return a polyhedral sphere with ``segments * rings`` facets (200 by default).
-
-    Quadrilaterals between parallels (planar: two parallels, two meridians), triangles at the
-    poles, counter-clockwise seen from outside.
-    """
-    longitudes = np.linspace(0.0, 2.0 * math.pi, segments, endpoint=False)
-    latitudes = np.linspace(-0.5 * math.pi, 0.5 * math.pi, rings + 1)[1:-1]
-    vertices = [[0.0, 0.0, -radius]] + [
-        [radius * math.cos(b) * math.cos(a), radius * math.cos(b) * math.sin(a),
-         radius * math.sin(b)] for b in latitudes for a in longitudes] + [[0.0, 0.0, radius]]
-    top = len(vertices) - 1
-
-    def ring(r, k):
-        return 1 + r * segments + k % segments
-
-    facets = []
-    for k in range(segments):
-        facets += [0, ring(0, k + 1), ring(0, k), -1]
-        for r in range(rings - 2):
-            facets += [ring(r, k), ring(r, k + 1), ring(r + 1, k + 1), ring(r + 1, k), -1]
-        facets += [ring(rings - 2, k), ring(rings - 2, k + 1), top, -1]
-    return make_polyhedron(np.ravel(vertices), facets, 'platform_vertices', 'platform_facets')
+    """Return a polyhedral sphere with ``segments * rings`` facets (200 by default)."""
+    vertices, facets = sphere_parameters(segments, rings, radius)
+    return make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
 
 
 def sphere_robot(n):

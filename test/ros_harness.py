@@ -52,7 +52,7 @@ class Harness:
                                        self.margins.append, 50)
         self.probe.create_subscription(MarkerArray, f'/{NODE_NAME}/markers',
                                        self.markers.append, 10)
-        self.subscribe_section_markers()
+        self.section_subscription = self.subscribe_section_markers()
         reliability = (ReliabilityPolicy.RELIABLE if reliable_publisher
                        else ReliabilityPolicy.BEST_EFFORT)
         self.poses = self.probe.create_publisher(PoseStamped, '/pose', QoSProfile(
@@ -63,12 +63,13 @@ class Harness:
         self.expected_errors = 0
         assert self.spin_until(lambda: self.poses.get_subscription_count() > 0)
 
-    def subscribe_section_markers(self):
-        """Subscribe (again) to the latched section markers, as a late joiner would."""
+    def subscribe_section_markers(self, received=None):
+        """Subscribe to the latched section markers (into ``received``, default the harness')."""
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
+        target = self.section_markers if received is None else received
         return self.probe.create_subscription(MarkerArray, f'/{NODE_NAME}/section_markers',
-                                              self.section_markers.append, latched)
+                                              target.append, latched)
 
     def close(self):
         """Destroy the nodes and shut the context down; no callback may have failed."""

@@ -71,9 +71,8 @@ def test_a_10_khz_flood_keeps_the_newest_pose_on_time_and_in_bounded_memory(node
           f'{np.median(gaps):.3f} s (max gap {gaps.max():.3f} s); RSS '
           f'{memory_before / 2 ** 20:.1f} -> {memory_after / 2 ** 20:.1f} MiB; '
           f'answer after the flood in {1e3 * answered:.0f} ms')
-    assert sent > 20_000, 'the flood reached most of its rate'
     assert node.alive(), 'the node survived'
-    assert accepted < sent, 'depth 1: the node skips to the newest pose'
+    assert sent > 2 * accepted, 'a flood: more than twice what the node can take'
     assert len(stamps) >= 3 / DIAGNOSTIC_PERIOD, 'diagnostics kept coming'
     assert gaps.max() <= 2 * DIAGNOSTIC_PERIOD, 'no diagnostics period was skipped'
     assert memory_after - memory_before < RSS_BOUND

@@ -166,7 +166,11 @@ def test_any_pose_is_either_used_whole_or_counted_as_rejected(pose):
 
 def test_a_nearly_unit_quaternion_is_normalised(monitor):
     quaternion = np.array(matrix_to_quaternion(TILTED)) * 1.005
-    assert feed(monitor, np.zeros(3), quaternion) is not None
+    update = feed(monitor, np.zeros(3), quaternion)
+    np.testing.assert_allclose(update.rotation @ update.rotation.T, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(update.rotation, TILTED, atol=1e-12)
+    exact = feed(monitor, np.zeros(3), matrix_to_quaternion(TILTED), now=10.1)
+    np.testing.assert_allclose(update.report.lengths, exact.report.lengths, rtol=1e-12)
 
 
 def test_statuses_go_stale_without_poses_and_come_back(monitor):

@@ -8,6 +8,7 @@ import pytest
 from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
 from ros_harness import every_level, Harness
+from visualization_msgs.msg import Marker
 
 from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -190,9 +191,12 @@ def test_markers_have_the_documented_namespaces_and_ids(ros):
 def test_a_late_subscriber_gets_the_latched_section_markers(ros):
     assert ros.send_until_accepted(*CLEAR)
     assert ros.spin_until(lambda: ros.section_markers)
-    ros.section_markers.clear()
-    ros.subscribe_section_markers()
-    assert ros.spin_until(lambda: ros.section_markers)
+    published = ros.section_markers[-1].markers[0].header.stamp
+    ros.probe.destroy_subscription(ros.section_subscription)
+    late = []
+    ros.subscribe_section_markers(late)
+    assert ros.spin_until(lambda: late)
+    assert late[0].markers[0].header.stamp == published, 'the message kept, not a new one'
 
 
 def test_section_heights_add_markers_and_a_deleteall(ros):
@@ -203,7 +207,7 @@ def test_section_heights_add_markers_and_a_deleteall(ros):
     assert ros.send_until_accepted(*CLEAR)
     assert ros.spin_until(lambda: any(m.ns == 'workspace' and m.id == 2
                                       for m in ros.section_markers[-1].markers))
-    assert ros.section_markers[-1].markers[0].action == 3, 'DELETEALL first'
+    assert ros.section_markers[-1].markers[0].action == Marker.DELETEALL, 'DELETEALL first'
 
 
 def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):

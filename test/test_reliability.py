@@ -13,6 +13,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 from conftest import ROS_DOMAIN_ID
 from hypothesis import settings, strategies as st
@@ -21,6 +22,7 @@ import numpy as np
 from pose_messages import pose_message
 import pytest
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from robots import PAPER_FILE
 from updates import random_update
@@ -150,7 +152,7 @@ class RandomUpdates(RuleBasedStateMachine):
     def pose(self, x, y, z):
         counters = self.node.monitor.counters
         accepted = counters.accepted
-        self.node._pose.callback(pose_now(self.node.monitor.robot.frame_id, (x, y, z)))
+        self.node.on_pose(pose_now(self.node.monitor.robot.frame_id, (x, y, z)))
         skew = self.node.monitor.settings.max_stamp_skew
         if skew == 0.0 or skew >= 0.01:
             assert counters.accepted == accepted + 1, counters.last_rejection
@@ -219,9 +221,13 @@ def test_no_parameter_makes_the_node_read_or_write_a_file(monkeypatch, tmp_path)
                             ('hardware_id', '/etc/passwd'), ('frame_id', '../../x'),
                             ('obstacle_names', ['etc'])):
             node.set_parameters_atomically([Parameter(name, value=value)])
-        node._pose.callback(pose_now(node.monitor.robot.frame_id))
-        node._publish_markers()
-        node._publish_status()
+        node.on_pose(pose_now(node.monitor.robot.frame_id))
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        deadline = time.monotonic() + 1.2  # the marker and diagnostics timers run meanwhile
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        executor.shutdown()
     finally:
         stop_node(context, node)
     assert not os.path.exists(target)

@@ -55,13 +55,28 @@ def test_fig1_cells_cover_the_workspace_and_keep_dangling_lines_as_barriers():
     assert analysis.locate((on_line.x, on_line.y)) is None
 
 
-def crossing_between(robot, rotation, z, start, end, steps=400):
-    """Return True when, on the straight path, two wires pass through each other (brute)."""
-    positions = [np.array([*(start + t * (end - start)), z]) for t in np.linspace(0, 1, steps)]
+def crossing_between(robot, rotation, z, start, end, steps=2000):
+    """
+    Return True when, on the straight path, two wires pass through each other (brute force).
+
+    Between two samples the coplanarity determinant det(A_j - A_i, B_i - A_i, B_j - A_i) of a
+    pair changes sign, and at its root (interpolated) the two wire segments meet: their
+    distance, by direct minimisation, is a small fraction of the step.
+    """
+    ts = np.linspace(0.0, 1.0, steps)
+    rotated = robot.attachments @ rotation.T
+    step = float(np.linalg.norm(end - start)) / steps
     for i, j in robot.pairs:
-        distances = [wire_distance(robot, rotation, p, i, j) for p in positions]
-        if min(distances) <= 2.0 * np.linalg.norm(end - start) / steps:
-            return True
+        positions = np.column_stack([start + ts[:, None] * (end - start), np.full(steps, z)])
+        d = robot.anchors[j] - robot.anchors[i]
+        u = positions + rotated[i] - robot.anchors[i]
+        v = positions + rotated[j] - robot.anchors[i]
+        determinant = np.cross(u, v) @ d
+        for k in np.flatnonzero(np.sign(determinant[:-1]) != np.sign(determinant[1:])):
+            t = determinant[k] / (determinant[k] - determinant[k + 1])
+            root = positions[k] + t * (positions[k + 1] - positions[k])
+            if wire_distance(robot, rotation, root, i, j) <= 0.01 * step:
+                return True
     return False
 
 
@@ -74,10 +89,34 @@ def test_points_in_different_cells_are_separated_by_a_crossing():
     first, second = (np.array(c.polygon.representative_point().coords[0]) for c in big)
     assert analysis.locate(first) != analysis.locate(second)
     assert crossing_between(robot, rotation, 1.0, first, second)
-    inside = np.array(big[0].polygon.buffer(-0.05).representative_point().coords[0])
-    assert not crossing_between(robot, rotation, 1.0, first, inside) or big[0].barriers
+    for cell, start in zip(big, (first, second)):
+        end = farthest_clear_point(cell, start)
+        assert not crossing_between(robot, rotation, 1.0, start, end)
+        # A barrier is a crossing too, though it does not split its cell.
+        lines = [b for b in cell.barriers if b.geom_type == 'LineString']
+        assert lines
+        for barrier in lines:
+            (x0, y0), (x1, y1) = barrier.coords[0], barrier.coords[-1]
+            middle = np.array(barrier.interpolate(0.5, normalized=True).coords[0])
+            normal = np.array([y0 - y1, x1 - x0]) / np.hypot(x1 - x0, y1 - y0)
+            assert crossing_between(robot, rotation, 1.0, middle - 0.02 * normal,
+                                    middle + 0.02 * normal)
     assert sum(c.polygon.area for c in analysis.cells) == pytest.approx(
         analysis.workspace.area, rel=1e-9)
+
+
+def farthest_clear_point(cell, start):
+    """Return the grid point of a cell farthest from ``start`` along a path that stays in it."""
+    xmin, ymin, xmax, ymax = cell.polygon.bounds
+    clear = []
+    for x, y in np.stack(np.meshgrid(np.linspace(xmin, xmax, 15),
+                                     np.linspace(ymin, ymax, 15)), axis=-1).reshape(-1, 2):
+        path = LineString([start, (x, y)])
+        if path.length > 0.0 and path.within(cell.polygon) and not any(
+                path.distance(barrier) < 0.01 for barrier in cell.barriers):
+            clear.append((path.length, np.array([x, y])))
+    assert clear and max(clear, key=lambda c: c[0])[0] > 0.5, 'a long path within the cell'
+    return max(clear, key=lambda c: c[0])[1]
 
 
 def test_a_pair_crossing_everywhere_leaves_no_interference_free_cell():

@@ -23,6 +23,7 @@ import numpy as np
 from shapely.geometry import box, LineString, MultiPolygon, Point, Polygon
 from shapely.ops import polygonize, unary_union
 
+from wire_interference.analysis.robot import WireRobot
 from wire_interference.bodies.sections import obstacle_section, platform_section
 from wire_interference.geometry.shapes import as_multipolygon
 from wire_interference.geometry.tolerances import MIN_EXTENT_SPAN, RELATIVE_TOLERANCE
@@ -77,9 +78,10 @@ class SectionAnalysis:
         return None
 
 
-def analyse_section(robot, rotation, z, extent=None, arc_segments=ARC_SEGMENTS):
+def analyse_section(robot: WireRobot, rotation, z: float, extent: tuple = None,
+                    arc_segments: int = ARC_SEGMENTS) -> SectionAnalysis:
     """
-    Return the SectionAnalysis of ``robot`` at orientation ``rotation`` and height z.
+    Return the SectionAnalysis of ``robot`` at orientation ``rotation`` (3, 3) and height z.
 
     ``platform_regions`` holds (wire, polygons) per wire when the robot has an end-effector
     model, ``obstacle_regions`` (wire, obstacle name, polygons). ``extent`` (xmin, xmax,

@@ -34,9 +34,9 @@ class Polyhedron:
     A validated closed body.
 
     ``triangles`` (t, 3, 3) decompose the facets (non-convex ones by
-    ``triangulation.polygon_triangles``) with ``triangle_facets`` the facet of each; ``edges``
-    (k, 2, 3) are the distinct facet edges; ``facet_normals`` are unit and outward, and facet
-    i lies on the plane ``facet_normals[i] . x = facet_offsets[i]``.
+    ``geometry.triangulation.polygon_triangles``) with ``triangle_facets`` the facet of each;
+    ``edges`` (k, 2, 3) are the distinct facet edges; ``facet_normals`` are unit and outward,
+    and facet i lies on the plane ``facet_normals[i] . x = facet_offsets[i]``.
     """
 
     vertices: np.ndarray

@@ -274,7 +274,7 @@ def interference_region(separating, constraint, origin, d, e):
     Return the interference region on P by the algorithm of §3.2.
 
     Step 1 intersects P with the separating planes (lines D_k), steps 2–4 find and connect the
-    border pieces (``arrangement.region_border``). The lines are taken in the affine
+    border pieces (``geometry.arrangement.region_border``). The lines are taken in the affine
     coordinates (a, b) of ``C = origin + a d + b e`` on P, in which the §3.1 planes are lines
     at unit spacing whatever the angle between d and e, so near-parallel pairs stay well
     conditioned. Each connected border is a vertex with two rays, and the region is the convex

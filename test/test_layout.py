@@ -1,0 +1,125 @@
+"""
+The rooms of the package: imports go one way, and only the ROS room touches ROS.
+
+The table is the design (README, Layout): a room imports itself and the rooms below it,
+never one above or beside it; ``errors`` at the package root is below every room, and the
+root's ``__init__`` (the Python API) sits on the core rooms, not on the shells.
+"""
+
+import ast
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+PACKAGE = pathlib.Path(__file__).resolve().parents[1] / 'wire_interference'
+#: The rooms each room may import, besides itself and ``errors``.
+ALLOWED = {
+    'geometry': set(),
+    'wires': {'geometry'},
+    'bodies': {'geometry'},
+    'analysis': {'wires', 'bodies', 'geometry'},
+    'live': {'analysis', 'wires', 'bodies', 'geometry'},
+    'cli': {'analysis', 'wires', 'bodies', 'geometry'},
+    'ros': {'live', 'analysis', 'wires', 'bodies', 'geometry'},
+    '__init__': {'analysis', 'live', 'wires', 'bodies', 'geometry'},
+    'errors': set(),
+}
+#: Top-level names of ROS: rclpy, the interface packages and the launch system.
+ROS_PACKAGES = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'rosidl_runtime_py',
+                'rosidl_parser', 'launch', 'launch_ros', 'ament_index_python')
+
+
+def modules():
+    """Yield (dotted name, path) of every module of the package."""
+    for path in sorted(PACKAGE.rglob('*.py')):
+        parts = path.relative_to(PACKAGE.parent).with_suffix('').parts
+        if parts[-1] == '__init__':
+            parts = parts[:-1]
+        yield '.'.join(parts), path
+
+
+def room(module):
+    """Return the room of a dotted module name of the package."""
+    parts = module.split('.')
+    if len(parts) == 1:
+        return '__init__'
+    return parts[1]
+
+
+def imported(path):
+    """Yield the package modules a file imports (dotted names), from its syntax tree."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            if node.module == 'wire_interference':
+                for alias in node.names:
+                    yield f'wire_interference.{alias.name}'
+            elif node.module.startswith('wire_interference.'):
+                yield node.module
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names if a.name.startswith('wire_interference'))
+
+
+def test_every_module_is_in_a_room_of_the_table():
+    assert {room(name) for name, _ in modules()} == set(ALLOWED)
+
+
+@pytest.mark.parametrize('name, path', list(modules()), ids=[name for name, _ in modules()])
+def test_a_room_imports_only_the_rooms_below_it(name, path):
+    for target in imported(path):
+        target_room = room(target)
+        if target_room in (room(name), 'errors'):
+            continue
+        assert target_room in ALLOWED[room(name)], f'{name} imports {target}'
+        assert target != 'wire_interference', f'{name} imports the package root'
+
+
+def test_the_modules_import_one_another_without_a_cycle():
+    graph = {name: {t for t in imported(path) if t != name} for name, path in modules()}
+    done, active = set(), []
+
+    def visit(name):
+        if name in active:
+            raise AssertionError(' -> '.join(active[active.index(name):] + [name]))
+        if name in done or name not in graph:
+            return
+        active.append(name)
+        for target in graph[name]:
+            visit(target)
+        active.pop()
+        done.add(name)
+
+    for name in graph:
+        visit(name)
+
+
+WITHOUT_ROS = """
+import importlib, sys
+blocked = {blocked!r}
+
+class NoRos:
+    def find_spec(self, name, path=None, target=None):
+        top = name.split('.')[0]
+        if top in blocked or top.endswith(('_msgs', '_srvs')):
+            raise ImportError(f'{{name}} is not importable in this test')
+        return None
+
+sys.meta_path.insert(0, NoRos())
+for name in {names!r}:
+    importlib.import_module(name)
+try:
+    importlib.import_module('wire_interference.ros.node')
+except ImportError as error:
+    print('blocked:', error)
+"""
+
+
+def test_nothing_outside_the_ros_room_imports_rclpy_or_a_message_package():
+    names = [name for name, _ in modules() if room(name) != 'ros']
+    script = WITHOUT_ROS.format(blocked=ROS_PACKAGES, names=names)
+    result = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert 'blocked:' in result.stdout, 'the blocker blocks rclpy and the messages'
+    assert len(names) > 30
