@@ -10,8 +10,8 @@ import numpy as np
 from robots import PAPER_FILE
 
 import wire_interference
-from wire_interference import (analyse_section, load_robot, Monitor, MonitorSettings,
-                               PoseUpdate, SectionAnalysis, WireRobot)
+from wire_interference import (analyse_section, load_robot, Monitor, MonitorSettings, PoseUpdate,
+                               SectionAnalysis, WireRobot)
 from wire_interference.analysis.parameter_file import load_parameter_file
 from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.live.settings import MONITOR_PARAMETERS

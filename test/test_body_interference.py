@@ -7,7 +7,7 @@ import pytest
 
 from wire_interference.analysis.robot import Obstacle, WireRobot
 from wire_interference.bodies.interference import (body_constraint_planes, body_interference,
-                                                   segment_hits, surface_distances)
+                                                   segment_hits_triangle, surface_distances)
 from wire_interference.bodies.polyhedron import box_polyhedron
 from wire_interference.errors import InputError
 
@@ -153,6 +153,6 @@ def test_a_segment_too_short_to_measure_meets_nothing_and_raises_no_warning():
     body = box_polyhedron([0.0, 0.0, 0.0], [1.0, 1.0, 0.2], 'platform_vertices')
     apex, end = np.zeros(3), np.array([5e-324, 1e-320, 0.0])
     with np.errstate(over='raise', divide='raise', invalid='raise'):
-        hits = segment_hits(apex[None], end[None], body.triangles,
-                            np.zeros((1, len(body.triangles)), dtype=bool))
-    assert not hits.any()
+        hits = [segment_hits_triangle(*apex, *end, triangle.ravel())
+                for triangle in body.triangles]
+    assert not any(hits)

@@ -1,12 +1,15 @@
 """
-The CLI's JSON documents on the paper's robot, byte for byte as before the layout changed.
+The CLI's JSON documents on the paper's robot, as they were before the layout changed.
 
 The files in ``fixtures/`` were written by ``wire-interference`` at commit 7ce13b8, before the
-package was split into rooms (issue 11), with the commands of ``DOCUMENTS``; a change of
-layout must not change a single byte of them.
+package was split into rooms (issue 11), with the commands of ``DOCUMENTS``. The move into
+rooms changed no byte of them (checked then). The compiled kernels (issue 12) evaluate in
+another order of floating-point operations, so since then the documents must have the same
+keys, texts and flags, and numbers equal to within 1e-12 (relative and absolute).
 """
 
 import json
+import math
 import pathlib
 
 import pytest
@@ -38,8 +41,26 @@ def document(capsys, argv):
     return capsys.readouterr().out
 
 
+def assert_same(actual, expected, where='document'):
+    """Assert two JSON values equal, numbers to within 1e-12."""
+    if isinstance(expected, dict):
+        assert isinstance(actual, dict) and list(actual) == list(expected), where
+        for key in expected:
+            assert_same(actual[key], expected[key], f'{where}.{key}')
+    elif isinstance(expected, list):
+        assert isinstance(actual, list) and len(actual) == len(expected), where
+        for k, (a, e) in enumerate(zip(actual, expected)):
+            assert_same(a, e, f'{where}[{k}]')
+    elif isinstance(expected, float) and not isinstance(expected, bool):
+        assert isinstance(actual, float), where
+        close = math.isclose(actual, expected, rel_tol=1e-12, abs_tol=1e-12)
+        assert close, (where, actual, expected)
+    else:
+        assert type(actual) is type(expected) and actual == expected, (where, actual, expected)
+
+
 @pytest.mark.parametrize('name', sorted(DOCUMENTS))
-def test_documents_are_byte_identical_to_those_before_the_move(capsys, name):
-    expected = (FIXTURES / name).read_text()
-    assert document(capsys, DOCUMENTS[name]) == expected
-    assert json.loads(expected), 'a real document'
+def test_documents_are_those_before_the_move(capsys, name):
+    expected = json.loads((FIXTURES / name).read_text())
+    assert expected, 'a real document'
+    assert_same(json.loads(document(capsys, DOCUMENTS[name])), expected)

@@ -1,27 +1,30 @@
 """Crossings between two poses: exact at constant orientation, chord model when it turns."""
 
-from brute_force import wedge_distance
+from brute_force import segment_distance, wedge_distance
 from hypothesis import assume, given, strategies as st
 import numpy as np
+from reference_evaluation import segment_distances
 from robots import box_frame_robot, random_robots, rotations
 
-from wire_interference.analysis.evaluation import segment_distances
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.wires.crossing import crossed_pairs
+from wire_interference.wires.crossing import crossed
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
 
 
 def crossings(robot, start, end, rotation_start, rotation_end=None):
+    """Return, per pair, the compiled crossing check of the chord motion between two poses."""
     rotation_end = rotation_start if rotation_end is None else rotation_end
-    pairs = np.array(robot.pairs)
     first = robot.attachment_points(start, rotation_start)
     second = robot.attachment_points(end, rotation_end)
-    motion = ((start, first), (end, second))
-    return crossed_pairs(robot.anchors, pairs[:, 0], pairs[:, 1], motion, second - end,
-                         RELATIVE_TOLERANCE * robot.scale, robot.scale)
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    a = robot.anchors
+    return np.array([crossed(a[i], a[j], first[i], first[j], second[i], second[j], start, end,
+                             second[i] - end, second[j] - end,
+                             RELATIVE_TOLERANCE * robot.scale, robot.scale)
+                     for i, j in robot.pairs])
 
 
 def motion_meets_region(pair, plane_offset, start, end):
@@ -66,9 +69,8 @@ def touching_at_an_end(robot, k, ends, rotation):
     i, j = robot.pairs[k]
     for c in ends:
         points = robot.attachment_points(c, rotation)
-        distance = segment_distances(robot.anchors[i][None], (points[i] - robot.anchors[i])[None],
-                                     robot.anchors[j][None], (points[j] - robot.anchors[j])[None])
-        if distance[0] <= RELATIVE_TOLERANCE * robot.scale:
+        distance = segment_distance(robot.anchors[i], points[i], robot.anchors[j], points[j])
+        if distance <= RELATIVE_TOLERANCE * robot.scale:
             return True
     return False
 

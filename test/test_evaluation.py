@@ -1,13 +1,14 @@
 """The per-pose figures: segment distances, translational margins, lengths."""
 
-from brute_force import ray_distance, segment_distance, wedge_distance, wire_distance
+from brute_force import (ray_distance, segment_distance as brute_segment_distance, wedge_distance,
+                         wire_distance)
 from hypothesis import given, strategies as st
 import numpy as np
 import pytest
 from robots import box_frame_robot, random_robots, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
-from wire_interference.geometry.segments import segment_distances
+from wire_interference.geometry.segments import segment_distance
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 points = st.tuples(*[st.floats(-3.0, 3.0)] * 3).map(np.array)
@@ -23,9 +24,8 @@ def test_segment_distances_agree_with_brute_force(segments, shape):
         elif shape == 'degenerate':
             p1 = p0.copy()
         rows.append((p0, p1, q0, q1))
-    p0, p1, q0, q1 = (np.array(column) for column in zip(*rows))
-    computed = segment_distances(p0, p1 - p0, q0, q1 - q0)
-    expected = [segment_distance(*row) for row in rows]
+    computed = [segment_distance(p0, p1 - p0, q0, q1 - q0) for p0, p1, q0, q1 in rows]
+    expected = [brute_segment_distance(*row) for row in rows]
     np.testing.assert_allclose(computed, expected, atol=1e-9)
 
 

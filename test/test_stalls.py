@@ -170,10 +170,10 @@ relay.close(timeout=5.0)
 def test_the_console_relay_drops_what_a_stalled_stream_cannot_take_and_says_so():
     child = subprocess.Popen([sys.executable, '-c', RELAYED], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE)
-    seconds, dropped = (float(v) for v in child.stdout.readline().split())
+    seconds, _ = (float(v) for v in child.stdout.readline().split())
     stderr = child.stderr.read()
     assert child.wait(timeout=10) == 0
     assert seconds < 1.0, 'writing never waited for the reader'
-    assert dropped > 1_000_000
+    assert len(stderr) < 4000 * 500, 'what the stream could not take was dropped'
     assert re.search(rb'\[console relay: \d+ bytes of output dropped', stderr)
     assert stderr.endswith(b'the end\n')

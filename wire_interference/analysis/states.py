@@ -48,6 +48,10 @@ class Level(enum.IntEnum):
     STALE = 3
 
 
+#: The codes as plain ints, for the compiled kernels (numba types an IntEnum apart from int).
+CLEAR_CODE, WARNING_CODE, INTERFERING_CODE, CROSSED_CODE = (int(state) for state in State)
+OK_LEVEL, WARN_LEVEL, ERROR_LEVEL, STALE_LEVEL = (int(level) for level in Level)
+
 #: Level of each State (indexed by code), and of each LengthState.
 STATE_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR, Level.ERROR])
 LENGTH_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR])

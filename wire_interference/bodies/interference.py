@@ -19,35 +19,50 @@ does not list); ``body_constraint_planes`` returns all of them.
 
 import dataclasses
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from wire_interference.bodies.planar_pieces import (concatenated, edge_shadow_pieces,
-                                                    edge_shadow_pieces_per_apex, triangle_pieces)
-from wire_interference.bodies.polyhedron import winding_numbers
+from wire_interference.bodies.planar_pieces import (distances_to_pieces, edge_shadow_pieces,
+                                                    edge_shadow_pieces_per_apex, piece_distance,
+                                                    PIECE_WIDTH, triangle_pieces)
+from wire_interference.bodies.polyhedron import winding_number
+from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import BARYCENTRIC_SLACK, IN_PLANE, UNDERFLOW
-from wire_interference.geometry.vectors import cross, dot
+
+#: Columns of a wire's row of ``BodyInterference.ranges``: the half-open ranges of its edge
+#: shadows, tangent-cone normals, triangle pieces (indices) and excluded triangles.
+SHADOWS, CONES, TRIANGLES, EXCLUDED = 0, 2, 4, 6
+RANGE_WIDTH = 8
 
 
 @dataclass(frozen=True, eq=False)
 class BodyInterference:
     """
-    The interference regions of n wires with one body, in the body's frame.
+    The interference regions T of n wires with one body, in the body's frame, as tables.
 
-    ``incident[k, t]`` tells that apex k lies on triangle t (within the body's tolerance);
-    the border of region k is covered by ``pieces[k]``: the body's triangles and the edge
-    shadows seen from apex k (``planar_pieces.edge_shadow_pieces``). When the body is convex
-    and every apex lies on its surface, T is exactly the apex plus the tangent cone of the
-    body there, the intersection of the half-spaces of the facets through the apex, and
-    ``cone_normals`` (n, f) holds their normals (zero rows pad): membership is then one
-    comparison per facet instead of the segment and winding tests.
+    Wire k is fixed at ``apexes[k]``; row k of ``ranges`` (n, RANGE_WIDTH) gives its entries
+    of the other tables. The border of its T is covered by the packed pieces
+    (``planar_pieces``) ``triangle_pieces[triangle_list[TRIANGLES range]]`` (the body's
+    triangles) and ``shadow_pieces[SHADOWS range]`` (the edge shadows seen from the apex).
+    When the body is convex and every apex lies on its surface, T is exactly the apex plus
+    the tangent cone of the body there, the intersection of the half-spaces of the facets
+    through the apex: ``cone_normals[CONES range]`` holds their normals, and membership is
+    one comparison per facet; only the pieces in the planes of those facets border T. Else
+    (an empty CONES range) membership is the segment [apex, q] against ``triangles`` (t, 9),
+    less those carrying the apex (``excluded[EXCLUDED range]``), and the winding number of
+    the body at the wire's middle.
     """
 
     body: object
     apexes: np.ndarray
-    incident: np.ndarray
-    pieces: object
-    cone_normals: np.ndarray = None
+    triangles: np.ndarray
+    triangle_pieces: np.ndarray
+    shadow_pieces: np.ndarray
+    cone_normals: np.ndarray
+    triangle_list: np.ndarray
+    excluded: np.ndarray
+    ranges: np.ndarray
 
     @property
     def tolerance(self):
@@ -62,52 +77,138 @@ class BodyInterference:
         and so the platform point C at fixed orientation, can move before the wire touches the
         body. ``interfering`` is q in T, contact within the tolerance included.
         """
-        queries = np.asarray(queries, dtype=float)
-        near = self.pieces.distances(queries[..., None, :]).min(axis=-1)
-        if self.cone_normals is not None:
-            inside = dot(self.cone_normals, (queries - self.apexes)[..., None, :]).max(
-                axis=-1) <= 0.0
-        else:
-            inside = segment_hits(self.apexes, queries, self.body.triangles,
-                                  self.incident).any(axis=-1)
-            inside |= winding_numbers(0.5 * (self.apexes + queries), self.body.triangles) > 0.5
-        interfering = inside | (near <= self.tolerance)
-        return interfering, np.where(interfering, 0.0, near)
+        queries = np.ascontiguousarray(queries, dtype=float)
+        flat = queries.reshape(-1, len(self.apexes), 3)
+        interfering = np.empty(flat.shape[:2], dtype=np.bool_)
+        margins = np.empty(flat.shape[:2])
+        _evaluate_queries(self.apexes, self.tolerance, self.triangles, self.triangle_pieces,
+                          self.shadow_pieces, self.cone_normals, self.triangle_list,
+                          self.excluded, self.ranges, flat, interfering, margins)
+        return interfering.reshape(queries.shape[:-1]), margins.reshape(queries.shape[:-1])
 
 
 def body_interference(body, apexes):
     """
     Return the BodyInterference of a body with wires fixed at ``apexes`` (n, 3).
 
-    For a tangent cone (see BodyInterference) only the pieces in the planes of the facets
-    through the apex border T, the facets' triangles and the shadows of their edges; the
-    others are dropped.
+    Built once per geometry, with numpy: which triangles carry each apex, whether T is a
+    tangent cone, and the pieces that border each T.
     """
-    apexes = np.asarray(apexes, dtype=float)
-    incident = triangle_pieces(body.triangles).distances(apexes[:, None, :]) <= body.tolerance
-    triangles = np.broadcast_to(body.triangles, (len(apexes),) + body.triangles.shape)
-    edges = np.broadcast_to(body.edges, (len(apexes),) + body.edges.shape)
+    apexes = np.ascontiguousarray(apexes, dtype=float)
+    n = len(apexes)
+    packed_triangles = np.ascontiguousarray(triangle_pieces(body.triangles).packed())
+    incident = distances_to_pieces(apexes, packed_triangles) <= body.tolerance
     through = _facets_through(body, incident)
     if through is None:
-        pieces = concatenated([triangle_pieces(triangles),
-                               edge_shadow_pieces(apexes, body.edges, body.tolerance)])
-        return BodyInterference(body, apexes, incident, pieces)
-    kept_triangles = through[:, body.triangle_facets]
-    kept_edges = (_edge_facets(body)[None, :, :] & through[:, None, :]).any(axis=-1)
-    width = int(max(kept_triangles.sum(axis=1).max(), 1)), int(max(kept_edges.sum(axis=1).max(),
-                                                                   1))
-    triangle_rows = _padded_rows(kept_triangles, width[0])
-    edge_rows = _padded_rows(kept_edges, width[1])
-    rows = np.arange(len(apexes))[:, None]
-    kept = concatenated([
-        _masked(triangle_pieces(triangles[rows, triangle_rows]), triangle_rows >= 0),
-        _masked(edge_shadow_pieces_per_apex(apexes, edges[rows, edge_rows], body.tolerance),
-                edge_rows >= 0)])
-    normals = np.zeros((len(apexes), int(through.sum(axis=1).max()), 3))
-    for k, row in enumerate(through):
-        facets = np.flatnonzero(row)
-        normals[k, :len(facets)] = body.facet_normals[facets]
-    return BodyInterference(body, apexes, incident, kept, normals)
+        kept_triangles = np.ones(incident.shape, dtype=bool)
+        shadows = edge_shadow_pieces(apexes, body.edges, body.tolerance)
+        cones = [np.zeros((0, 3))] * n
+    else:
+        kept_triangles = through[:, body.triangle_facets]
+        kept_edges = (_edge_facets(body)[None, :, :] & through[:, None, :]).any(axis=-1)
+        edge_rows = _padded_rows(kept_edges, int(max(kept_edges.sum(axis=1).max(), 1)))
+        edges = np.broadcast_to(body.edges, (n,) + body.edges.shape)
+        shadows = _masked(edge_shadow_pieces_per_apex(
+            apexes, edges[np.arange(n)[:, None], edge_rows], body.tolerance), edge_rows >= 0)
+        cones = [body.facet_normals[np.flatnonzero(row)] for row in through]
+    packed_shadows = shadows.packed()
+    tables = [_csr([packed_shadows[k][shadows.valid[k]] for k in range(n)], (PIECE_WIDTH,)),
+              _csr(cones, (3,)),
+              _csr([np.flatnonzero(row) for row in kept_triangles], ()),
+              _csr([np.flatnonzero(row) for row in incident], ())]
+    ranges = np.ascontiguousarray(np.column_stack(
+        [column for _, starts in tables for column in (starts[:-1], starts[1:])]))
+    (shadow_rows, cone_rows, triangle_list, excluded) = (values for values, _ in tables)
+    return BodyInterference(body, apexes, np.ascontiguousarray(body.triangles.reshape(-1, 9)),
+                            packed_triangles, shadow_rows, cone_rows,
+                            triangle_list.astype(np.int64), excluded.astype(np.int64), ranges)
+
+
+def _csr(entries, row_shape):
+    """Return (the entries concatenated, their start offsets (len + 1,)) for a table."""
+    starts = np.cumsum([0] + [len(entry) for entry in entries]).astype(np.int64)
+    values = np.concatenate([np.asarray(e).reshape((-1,) + row_shape) for e in entries])
+    return np.ascontiguousarray(values), starts
+
+
+@kernel
+def wire_body_contact(apex, x, y, z, tolerance, triangles, triangle_pieces, shadow_pieces,
+                      cone_normals, triangle_list, excluded, ranges):
+    """
+    Return (interfering, margin) of the wire [apex, q = (x, y, z)] against a body.
+
+    ``ranges`` is the wire's row (RANGE_WIDTH,) of the body's tables (see BodyInterference);
+    ``triangle_list`` and ``excluded`` hold indices into ``triangles`` and
+    ``triangle_pieces``.
+    """
+    near = math.inf
+    for k in range(ranges[TRIANGLES], ranges[TRIANGLES + 1]):
+        near = min(near, piece_distance(triangle_pieces[triangle_list[k]], x, y, z))
+    for k in range(ranges[SHADOWS], ranges[SHADOWS + 1]):
+        near = min(near, piece_distance(shadow_pieces[k], x, y, z))
+    if ranges[CONES + 1] > ranges[CONES]:
+        inside = True
+        for k in range(ranges[CONES], ranges[CONES + 1]):
+            normal = cone_normals[k]
+            if (normal[0] * (x - apex[0]) + normal[1] * (y - apex[1])
+                    + normal[2] * (z - apex[2])) > 0.0:
+                inside = False
+                break
+    else:
+        inside = winding_number(triangles, 0.5 * (apex[0] + x), 0.5 * (apex[1] + y),
+                                0.5 * (apex[2] + z)) > 0.5
+        count = ranges[EXCLUDED + 1] - ranges[EXCLUDED]
+        for t in range(len(triangles)):
+            if inside:
+                break
+            skip = False
+            for k in range(count):
+                skip = skip or excluded[ranges[EXCLUDED] + k] == t
+            if not skip:
+                inside = segment_hits_triangle(apex[0], apex[1], apex[2], x, y, z, triangles[t])
+    interfering = inside or near <= tolerance
+    return interfering, 0.0 if interfering else near
+
+
+@kernel
+def _evaluate_queries(apexes, tolerance, triangles, triangle_pieces, shadow_pieces,
+                      cone_normals, triangle_list, excluded, ranges, queries, interfering,
+                      margins):
+    """Fill (m, n) interfering and margins for queries (m, n, 3) of the n wires."""
+    for m in range(queries.shape[0]):
+        for k in range(queries.shape[1]):
+            interfering[m, k], margins[m, k] = wire_body_contact(
+                apexes[k], queries[m, k, 0], queries[m, k, 1], queries[m, k, 2], tolerance,
+                triangles, triangle_pieces, shadow_pieces, cone_normals, triangle_list,
+                excluded, ranges[k])
+
+
+@kernel
+def segment_hits_triangle(sx, sy, sz, ex, ey, ez, triangle):
+    """
+    Return whether the segment [s, e] meets a triangle (9,: three corners), Möller–Trumbore.
+
+    Closed triangles (with BARYCENTRIC_SLACK), the segment from its start on. A segment
+    lying in the triangle's plane does not count (its contact is a distance 0, which the
+    margin reports), nor one so short that its scale underflows.
+    """
+    dx, dy, dz = ex - sx, ey - sy, ez - sz
+    ax, ay, az = triangle[3] - triangle[0], triangle[4] - triangle[1], triangle[5] - triangle[2]
+    bx, by, bz = triangle[6] - triangle[0], triangle[7] - triangle[1], triangle[8] - triangle[2]
+    px, py, pz = dy * bz - dz * by, dz * bx - dx * bz, dx * by - dy * bx
+    determinant = px * ax + py * ay + pz * az
+    scale = (math.sqrt(dx * dx + dy * dy + dz * dz) * math.sqrt(ax * ax + ay * ay + az * az)
+             * math.sqrt(bx * bx + by * by + bz * bz))
+    if not (abs(determinant) > IN_PLANE * scale and scale > UNDERFLOW):
+        return False
+    inverse = 1.0 / determinant
+    ox, oy, oz = sx - triangle[0], sy - triangle[1], sz - triangle[2]
+    u = (ox * px + oy * py + oz * pz) * inverse
+    qx, qy, qz = oy * az - oz * ay, oz * ax - ox * az, ox * ay - oy * ax
+    v = (dx * qx + dy * qy + dz * qz) * inverse
+    t = (qx * bx + qy * by + qz * bz) * inverse
+    slack = BARYCENTRIC_SLACK
+    return (u >= -slack and v >= -slack and u + v <= 1.0 + slack and t >= 0.0 and t <= 1.0)
 
 
 def _facets_through(body, incident):
@@ -148,37 +249,8 @@ def _masked(pieces, present):
 
 def surface_distances(body, points):
     """Return the distance of points (k, 3) to the surface of a body."""
-    return triangle_pieces(body.triangles).distances(
-        np.asarray(points, dtype=float)[:, None, :]).min(axis=-1)
-
-
-def segment_hits(starts, ends, triangles, excluded):
-    """
-    Return whether segments [starts, ends] (..., n, 3) meet triangles (t, 3, 3): (..., n, t).
-
-    Möller–Trumbore, closed triangles (with BARYCENTRIC_SLACK), segments from their start
-    on. A segment lying in a triangle's plane does not count (its contact is a distance 0,
-    which the margin reports). ``excluded`` (n, t) masks triangles that carry the start.
-    """
-    origin = np.broadcast_to(starts, np.shape(ends))[..., None, :]
-    direction = (ends - starts)[..., None, :]
-    v0 = triangles[:, 0, :]
-    edge1, edge2 = triangles[:, 1, :] - v0, triangles[:, 2, :] - v0
-    p = cross(np.broadcast_to(direction, direction.shape[:-2] + edge2.shape), edge2)
-    determinant = dot(p, edge1)
-    scale = (np.sqrt(dot(direction, direction)) * np.sqrt(dot(edge1, edge1))
-             * np.sqrt(dot(edge2, edge2)))
-    # A segment so short that the scale underflows cannot reach past its start.
-    usable = (np.abs(determinant) > IN_PLANE * scale) & (scale > UNDERFLOW)
-    inverse = np.where(usable, 1.0 / np.where(usable, determinant, 1.0), 0.0)
-    offset = origin - v0
-    u = dot(offset, p) * inverse
-    q = cross(offset, np.broadcast_to(edge1, offset.shape))
-    v = dot(direction, q) * inverse
-    t = dot(q, edge2) * inverse
-    slack = BARYCENTRIC_SLACK
-    return (usable & ~excluded & (u >= -slack) & (v >= -slack) & (u + v <= 1.0 + slack)
-            & (t >= 0.0) & (t <= 1.0))
+    pieces = np.ascontiguousarray(triangle_pieces(body.triangles).packed())
+    return distances_to_pieces(np.ascontiguousarray(points, dtype=float), pieces).min(axis=1)
 
 
 def body_constraint_planes(apex, body):

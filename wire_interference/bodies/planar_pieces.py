@@ -1,18 +1,24 @@
 """
-Closed convex planar pieces in space and the distance from points to them, vectorised.
+Closed convex planar pieces in space, and the distance from a point to one.
 
 Each piece lies in a plane and is bounded by three elements, each a segment or a ray: a
 triangle, or the "edge shadow" ``{apex + s (x - apex) : x on an edge, s >= 1}`` seen from a
 point (§4: the positions of a wire's free end for which the wire passes through that edge).
-Arrays have a leading batch shape S; ``distances`` broadcasts points of shape (..., 3)
-against it.
+The pieces are built with numpy once per geometry, in batches of leading shape S, and packed
+as rows of PIECE_WIDTH numbers for the kernel ``piece_distance``.
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from wire_interference.geometry.vectors import clip, dot
+from wire_interference.geometry.jit import kernel
+
+#: Offsets of a packed piece's fields: normal (3), origin (3), then per element k = 0, 1, 2
+#: its start (3 each), direction (3 each), limit, inward normal (3 each), squared length.
+NORMAL, ORIGIN, STARTS, DIRECTIONS, LIMITS, INWARD, LENGTHS = 0, 3, 6, 15, 24, 27, 36
+PIECE_WIDTH = 39
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,29 +42,58 @@ class PlanarPieces:
     valid: np.ndarray
     lengths: np.ndarray
 
-    def distances(self, points):
-        """Return the distance of points (broadcasting to (*S, 3)) to each piece (*S)."""
-        offset = points[..., None, :] - self.starts
-        t = clip(dot(offset, self.directions) / self.lengths, 0.0, self.limits)
-        nearest = offset - t[..., None] * self.directions
-        element = np.sqrt(dot(nearest, nearest).min(axis=-1))
-        inside = (dot(offset, self.inward) >= 0.0).all(axis=-1)
-        height = np.abs(dot(points - self.origin, self.normal))
-        return np.where(self.valid, np.where(inside, height, element), np.inf)
+    def packed(self):
+        """Return the pieces as rows (*S, PIECE_WIDTH) for ``piece_distance``."""
+        shape = self.valid.shape
+        return np.concatenate([
+            np.broadcast_to(self.normal, shape + (3,)),
+            np.broadcast_to(self.origin, shape + (3,)),
+            np.broadcast_to(self.starts, shape + (3, 3)).reshape(shape + (9,)),
+            np.broadcast_to(self.directions, shape + (3, 3)).reshape(shape + (9,)),
+            np.broadcast_to(self.limits, shape + (3,)),
+            np.broadcast_to(self.inward, shape + (3, 3)).reshape(shape + (9,)),
+            np.broadcast_to(self.lengths, shape + (3,))], axis=-1)
 
 
-def concatenated(pieces, axis=-1):
-    """Return the pieces of several batches joined along a batch axis (shapes broadcast)."""
-    shape = np.broadcast_shapes(*(p.valid.shape[:-1] for p in pieces))
+@kernel
+def piece_distance(piece, x, y, z):
+    """
+    Return the distance from the point (x, y, z) to a packed piece (PIECE_WIDTH,).
 
-    def join(name):
-        arrays = [getattr(p, name) for p in pieces]
-        extra = arrays[0].ndim - pieces[0].valid.ndim
-        return np.concatenate([np.broadcast_to(a, shape + a.shape[a.ndim - extra - 1:])
-                               for a in arrays], axis=axis - extra)
+    Inside the piece's three half-planes the distance is the height over its plane, outside
+    it the distance to the nearest element (a segment, or a ray where the limit is inf).
+    """
+    inside = True
+    element = math.inf
+    for k in range(3):
+        ox = x - piece[STARTS + 3 * k]
+        oy = y - piece[STARTS + 3 * k + 1]
+        oz = z - piece[STARTS + 3 * k + 2]
+        dx, dy, dz = (piece[DIRECTIONS + 3 * k], piece[DIRECTIONS + 3 * k + 1],
+                      piece[DIRECTIONS + 3 * k + 2])
+        t = min(max((ox * dx + oy * dy + oz * dz) / piece[LENGTHS + k], 0.0),
+                piece[LIMITS + k])
+        nx, ny, nz = ox - t * dx, oy - t * dy, oz - t * dz
+        element = min(element, nx * nx + ny * ny + nz * nz)
+        if (ox * piece[INWARD + 3 * k] + oy * piece[INWARD + 3 * k + 1]
+                + oz * piece[INWARD + 3 * k + 2]) < 0.0:
+            inside = False
+    if inside:
+        return abs((x - piece[ORIGIN]) * piece[NORMAL]
+                   + (y - piece[ORIGIN + 1]) * piece[NORMAL + 1]
+                   + (z - piece[ORIGIN + 2]) * piece[NORMAL + 2])
+    return math.sqrt(element)
 
-    return PlanarPieces(*(join(name) for name in (
-        'normal', 'origin', 'starts', 'directions', 'limits', 'inward', 'valid', 'lengths')))
+
+@kernel
+def distances_to_pieces(points, pieces):
+    """Return the distances (m, P) of points (m, 3) to packed pieces (P, PIECE_WIDTH)."""
+    distances = np.empty((len(points), len(pieces)))
+    for m in range(len(points)):
+        for k in range(len(pieces)):
+            distances[m, k] = piece_distance(pieces[k], points[m, 0], points[m, 1],
+                                             points[m, 2])
+    return distances
 
 
 def triangle_pieces(triangles):
@@ -108,7 +143,7 @@ def _with_inward(normal, origin, starts, directions, limits, inside_point, valid
     inward = np.where((side < 0.0)[..., None], -inward, inward)
     directions = np.where(valid[..., None, None], directions, 1.0)
     return PlanarPieces(normal, origin, starts, directions, limits, inward, valid,
-                        dot(directions, directions))
+                        np.einsum('...i,...i->...', directions, directions))
 
 
 def _unit(vectors):

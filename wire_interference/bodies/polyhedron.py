@@ -17,9 +17,9 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from wire_interference.errors import InputError
+from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import MESH_TOLERANCE
 from wire_interference.geometry.triangulation import polygon_triangles
-from wire_interference.geometry.vectors import cross, dot
 
 #: Largest accepted number of facets: the per-pose work grows with it.
 MAX_FACETS = 1024
@@ -55,8 +55,9 @@ class Polyhedron:
         return MESH_TOLERANCE * self.diagonal
 
     def winding_numbers(self, points):
-        """Return the winding number of the surface around each point (1 inside, 0 outside)."""
-        return winding_numbers(np.asarray(points, dtype=float), self.triangles)
+        """Return the winding number of the surface around points (m, 3): 1 inside, 0 out."""
+        return winding_numbers(np.ascontiguousarray(self.triangles.reshape(-1, 9)),
+                               np.ascontiguousarray(points, dtype=float).reshape(-1, 3))
 
 
 def make_polyhedron(vertices, facets, vertices_parameter, facets_parameter):
@@ -144,18 +145,36 @@ def split_facets(flat, vertex_count, parameter):
     return facets
 
 
-def winding_numbers(points, triangles):
+@kernel
+def winding_number(triangles, x, y, z):
     """
-    Return the winding numbers of closed triangle meshes around points.
+    Return the winding number of a closed mesh (t, 9) around a point: 1 inside, 0 outside.
 
-    ``points`` (..., 3) broadcasts against ``triangles`` (..., t, 3, 3); the solid angles of
-    the triangles (van Oosterom and Strackee) are summed over the last triangle axis.
+    The sum of the solid angles of the triangles (van Oosterom and Strackee) over 2 pi.
     """
-    a, b, c = (triangles[..., k, :] - points[..., None, :] for k in range(3))
-    la, lb, lc = (np.sqrt(dot(v, v)) for v in (a, b, c))
-    numerator = dot(a, cross(b, c))
-    denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la
-    return np.arctan2(numerator, denominator).sum(axis=-1) / (2.0 * math.pi)
+    total = 0.0
+    for t in range(len(triangles)):
+        ax, ay, az = triangles[t, 0] - x, triangles[t, 1] - y, triangles[t, 2] - z
+        bx, by, bz = triangles[t, 3] - x, triangles[t, 4] - y, triangles[t, 5] - z
+        cx, cy, cz = triangles[t, 6] - x, triangles[t, 7] - y, triangles[t, 8] - z
+        la = math.sqrt(ax * ax + ay * ay + az * az)
+        lb = math.sqrt(bx * bx + by * by + bz * bz)
+        lc = math.sqrt(cx * cx + cy * cy + cz * cz)
+        numerator = (ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz)
+                     + az * (bx * cy - by * cx))
+        denominator = (la * lb * lc + (ax * bx + ay * by + az * bz) * lc
+                       + (ax * cx + ay * cy + az * cz) * lb + (bx * cx + by * cy + bz * cz) * la)
+        total += math.atan2(numerator, denominator)
+    return total / (2.0 * math.pi)
+
+
+@kernel
+def winding_numbers(triangles, points):
+    """Return the winding numbers of a closed mesh (t, 9) around points (m, 3)."""
+    numbers = np.empty(len(points))
+    for m in range(len(points)):
+        numbers[m] = winding_number(triangles, points[m, 0], points[m, 1], points[m, 2])
+    return numbers
 
 
 def _facet_plane(corners, index, tolerance, parameter):

@@ -14,34 +14,64 @@ import math
 import numpy as np
 
 from wire_interference.errors import InputError
+from wire_interference.geometry.jit import kernel
 
 
-def quaternion_to_matrix(quaternion, parameter='quaternion', max_norm_error=None):
+#: What ``quaternion_problem`` finds: nothing, or why the quaternion is no rotation.
+(QUATERNION_OK, QUATERNION_NOT_FINITE, QUATERNION_ZERO, QUATERNION_NOT_UNIT) = range(4)
+
+
+def quaternion_to_matrix(quaternion, parameter='quaternion', max_norm_error=math.inf):
     """
     Return R for a quaternion ``(x, y, z, w)``.
 
-    A non-finite or zero quaternion is rejected. Any other is normalised, unless
-    ``max_norm_error`` is given: then a quaternion whose norm differs from 1 by more than that
-    is rejected too (the monitor uses this to refuse garbage poses).
+    A non-finite or zero quaternion is rejected. Any other is normalised, unless its norm
+    differs from 1 by more than ``max_norm_error`` (the monitor uses this to refuse garbage
+    poses).
     """
     try:
         x, y, z, w = (float(v) for v in quaternion)
     except (TypeError, ValueError):
         raise InputError(parameter, 'expected 4 numbers (x, y, z, w)') from None
-    if not all(math.isfinite(v) for v in (x, y, z, w)):
-        raise InputError(parameter, f'non-finite component in {[x, y, z, w]}')
+    problem = quaternion_problem(x, y, z, w, max_norm_error)
+    if problem != QUATERNION_OK:
+        raise InputError(parameter, quaternion_message(problem, (x, y, z, w), max_norm_error))
+    rotation = np.empty(9)
+    quaternion_matrix_into(x, y, z, w, rotation)
+    return rotation.reshape(3, 3)
+
+
+def quaternion_message(problem, quaternion, max_norm_error):
+    """Return the text of a ``quaternion_problem`` code for this quaternion."""
+    if problem == QUATERNION_NOT_FINITE:
+        return f'non-finite component in {[float(v) for v in quaternion]}'
+    if problem == QUATERNION_ZERO:
+        return 'zero quaternion is not a rotation'
+    norm = math.hypot(*(float(v) for v in quaternion))
+    return f'norm {norm:.6g} differs from 1 by more than {max_norm_error:g}'
+
+
+@kernel
+def quaternion_problem(x, y, z, w, max_norm_error):
+    """Return QUATERNION_OK, or the code of what keeps (x, y, z, w) from being a rotation."""
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
+        return QUATERNION_NOT_FINITE
     norm = math.sqrt(x * x + y * y + z * z + w * w)
     if norm == 0.0:
-        raise InputError(parameter, 'zero quaternion is not a rotation')
-    if max_norm_error is not None and abs(norm - 1.0) > max_norm_error:
-        raise InputError(
-            parameter, f'norm {norm:.6g} differs from 1 by more than {max_norm_error:g}')
+        return QUATERNION_ZERO
+    if abs(norm - 1.0) > max_norm_error:
+        return QUATERNION_NOT_UNIT
+    return QUATERNION_OK
+
+
+@kernel
+def quaternion_matrix_into(x, y, z, w, out):
+    """Write R of the quaternion (x, y, z, w), normalised, row-major into ``out`` (9,)."""
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
     x, y, z, w = x / norm, y / norm, z / norm, w / norm
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    out[0], out[1], out[2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+    out[3], out[4], out[5] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+    out[6], out[7], out[8] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
 
 
 def euler_zxz_to_matrix(psi_deg, theta_deg, phi_deg, parameter='euler'):

@@ -1,44 +1,85 @@
 """
-Distances between segments, row by row (the wires of pairs, a wire and its motion).
+Distances between segments and from segments to rays (the wires of a pair, a motion).
 
-Segments are ``start + t vector`` for t in [0, 1]; arrays of shape (k, 3) give k distances.
+A segment is ``start + t vector`` for t in [0, 1], its arrays of shape (3,). Compiled
+kernels (``geometry.jit``), called from the per-pose kernels.
 """
 
-import numpy as np
+import math
 
+from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import TINY
-from wire_interference.geometry.vectors import clip, cross, dot
 
 
-def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
+@kernel
+def _clip(value, low, high):
+    return min(max(value, low), high)
+
+
+@kernel
+def segment_distance(start_a, vector_a, start_b, vector_b):
+    """Return the distance between two segments (each start and vector: (3,))."""
+    return offset_segment_distance(
+        start_a[0] - start_b[0], start_a[1] - start_b[1], start_a[2] - start_b[2],
+        vector_a[0], vector_a[1], vector_a[2], vector_b[0], vector_b[1], vector_b[2])
+
+
+@kernel
+def offset_segment_distance(rx, ry, rz, ux, uy, uz, vx, vy, vz):
     """
-    Return the distances between segments ``s + t v`` (t in [0, 1]) of two arrays, row-wise.
+    Return the distance between segments ``start_a + s u`` and ``start_b + t v``.
 
-    Closest points after Ericson (Real-Time Collision Detection, 5.1.9): the lines' closest
-    point, then the clamping that handles the segments' ends, parallel segments and segments
-    of zero length.
+    ``r = start_a - start_b``, u and v given by components (no array is made). Closest
+    points after Ericson (Real-Time Collision Detection, 5.1.9): the lines' closest point,
+    then the clamping that handles the segments' ends, parallel segments and segments of
+    zero length. The lines' closest point comes from cross products, accurate to
+    eps / angle even for nearly parallel segments, where ``a e - b^2`` would lose everything
+    to cancellation.
     """
-    r = starts_a - starts_b
-    a = dot(vectors_a, vectors_a)
-    e = dot(vectors_b, vectors_b)
-    b = dot(vectors_a, vectors_b)
-    c = dot(vectors_a, r)
-    f = dot(vectors_b, r)
+    a = ux * ux + uy * uy + uz * uz
+    e = vx * vx + vy * vy + vz * vz
+    b = ux * vx + uy * vy + uz * vz
+    c = ux * rx + uy * ry + uz * rz
+    f = vx * rx + vy * ry + vz * rz
     point_a, point_b = a <= TINY, e <= TINY
-    a_safe, e_safe = np.where(point_a, 1.0, a), np.where(point_b, 1.0, e)
-    # The closest point of the two lines, from cross products: accurate to eps / angle even
-    # for nearly parallel segments, where a e - b^2 would lose everything to cancellation.
-    normal = cross(vectors_a, vectors_b)
-    area = dot(normal, normal)
-    general = area > 0.0
-    s = np.where(general, clip(dot(cross(vectors_b, r), normal) / np.where(general, area, 1.0),
-                               0.0, 1.0), 0.0)
+    a_safe = 1.0 if point_a else a
+    e_safe = 1.0 if point_b else e
+    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    area = nx * nx + ny * ny + nz * nz
+    s = 0.0
+    if area > 0.0:
+        wx, wy, wz = vy * rz - vz * ry, vz * rx - vx * rz, vx * ry - vy * rx
+        s = _clip((wx * nx + wy * ny + wz * nz) / area, 0.0, 1.0)
     t = (b * s + f) / e_safe
-    s = np.where(t < 0.0, clip(-c / a_safe, 0.0, 1.0),
-                 np.where(t > 1.0, clip((b - c) / a_safe, 0.0, 1.0), s))
-    t = clip(t, 0.0, 1.0)
+    if t < 0.0:
+        s = _clip(-c / a_safe, 0.0, 1.0)
+    elif t > 1.0:
+        s = _clip((b - c) / a_safe, 0.0, 1.0)
+    t = _clip(t, 0.0, 1.0)
     # Zero-length segments: a point against a segment, or two points.
-    s = np.where(point_a, 0.0, np.where(point_b, clip(-c / a_safe, 0.0, 1.0), s))
-    t = np.where(point_b, 0.0, np.where(point_a, clip(f / e_safe, 0.0, 1.0), t))
-    gap = r + s[:, None] * vectors_a - t[:, None] * vectors_b
-    return np.sqrt(dot(gap, gap))
+    if point_a:
+        s = 0.0
+    elif point_b:
+        s = _clip(-c / a_safe, 0.0, 1.0)
+    if point_b:
+        t = 0.0
+    elif point_a:
+        t = _clip(f / e_safe, 0.0, 1.0)
+    gx, gy, gz = rx + s * ux - t * vx, ry + s * uy - t * vy, rz + s * uz - t * vz
+    return math.sqrt(gx * gx + gy * gy + gz * gz)
+
+
+@kernel
+def segment_ray_distance(start, vector, origin, direction):
+    """Return the distance between a segment and the ray ``origin + t direction``, t >= 0."""
+    squared = direction[0] ** 2 + direction[1] ** 2 + direction[2] ** 2
+    near = far = 0.0
+    for axis in range(3):
+        near += (start[axis] - origin[axis]) * direction[axis]
+        far += (start[axis] + vector[axis] - origin[axis]) * direction[axis]
+    # The ray up to the farthest projection of the segment holds the closest points.
+    reach = max(0.0, near, far) / squared
+    return offset_segment_distance(
+        start[0] - origin[0], start[1] - origin[1], start[2] - origin[2],
+        vector[0], vector[1], vector[2],
+        reach * direction[0], reach * direction[1], reach * direction[2])

@@ -1,25 +1,38 @@
-"""Small vector helpers for the per-pose path, where numpy's per-call overhead dominates."""
+"""
+3-vectors for the kernels, as tuples (or (3,) arrays): products and sums that make no array.
 
-import numpy as np
+A kernel that built small arrays per pair would allocate at every pose; in compiled code a
+tuple of three floats is a value, not an allocation.
+"""
 
-_NEXT = np.array([1, 2, 0])
-_LAST = np.array([2, 0, 1])
+from wire_interference.geometry.jit import kernel
 
 
+@kernel
+def vector(a):
+    """Return a (3,) array's components as a tuple."""
+    return a[0], a[1], a[2]
+
+
+@kernel
 def cross(a, b):
-    """Return the cross products of arrays of 3-vectors (last axis), like ``numpy.cross``."""
-    return a.take(_NEXT, axis=-1) * b.take(_LAST, axis=-1) - \
-        a.take(_LAST, axis=-1) * b.take(_NEXT, axis=-1)
+    """Return a x b."""
+    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
 
 
-def _einsum_dot(a, b):
-    return np.einsum('...i,...i->...', a, b)
+@kernel
+def dot(a, b):
+    """Return a . b."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-#: Dot products along the last axis: the ufunc ``numpy.vecdot`` (numpy 2), else einsum.
-dot = getattr(np, 'vecdot', _einsum_dot)
+@kernel
+def difference(a, b):
+    """Return a - b."""
+    return a[0] - b[0], a[1] - b[1], a[2] - b[2]
 
 
-def clip(values, low, high):
-    """Return values clipped to [low, high] (cheaper than ``numpy.clip`` on small arrays)."""
-    return np.minimum(np.maximum(values, low), high)
+@kernel
+def scaled(a, s):
+    """Return s a."""
+    return s * a[0], s * a[1], s * a[2]

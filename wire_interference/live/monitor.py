@@ -24,17 +24,22 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import PoseEvaluator, PoseReport
+from wire_interference.analysis.evaluation import (ANCHORS, CONSTANTS, CONTACT, DIAMETER,
+                                                   evaluate_into, output_layout, PAIRS, POINTS,
+                                                   PoseEvaluator, POSITION, ROTATION, SCALE, SIZES)
 from wire_interference.analysis.robot import WireRobot
-from wire_interference.analysis.states import (interference_states, LENGTH_LEVELS, length_states,
-                                               LengthState, Level, State, STATE_LEVELS)
-from wire_interference.errors import InputError
-from wire_interference.geometry.rotation import quaternion_to_matrix
-from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE, RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import dot
+from wire_interference.analysis.states import (CLEAR_CODE, CROSSED_CODE, ERROR_LEVEL,
+                                               interference_states, INTERFERING_CODE,
+                                               length_states, LengthState, Level, OK_LEVEL, State,
+                                               WARN_LEVEL, WARNING_CODE)
+from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.rotation import (quaternion_matrix_into, quaternion_message,
+                                                 QUATERNION_OK, quaternion_problem)
+from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
+from wire_interference.geometry.vectors import difference, dot, vector
 from wire_interference.live.log_throttle import shortened
 from wire_interference.live.settings import MonitorSettings
-from wire_interference.wires.crossing import crossed_pairs
+from wire_interference.wires.crossing import crossed
 from wire_interference.wires.pair import PAIR_KINDS
 
 #: A pose whose C lies further than this many longest wires (plus the robot's size) from the
@@ -42,6 +47,11 @@ from wire_interference.wires.pair import PAIR_KINDS
 MAX_REACH = 100.0
 #: Prefix of every diagnostic status name.
 PREFIX = 'wire_interference: '
+#: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
+#: in the order it checks.
+(ACCEPTED, POSITION_NOT_FINITE, POSITION_UNREACHABLE, STAMP_NOT_FINITE, STAMP_ZERO,
+ STAMP_SKEWED) = range(6)
+QUATERNION_BASE = 10
 
 
 @dataclass(frozen=True)
@@ -54,17 +64,34 @@ class Status:
     values: tuple = ()
 
 
-@dataclass(frozen=True, eq=False)
 class PoseUpdate:
-    """The outcome of an accepted pose: C (3,), R (3, 3), its report, State codes per pair."""
+    """
+    The outcome of an accepted pose: its report, the pairs' State codes, its verdict.
 
-    position: np.ndarray
-    rotation: np.ndarray
-    report: PoseReport
-    pair_states: np.ndarray
-    interference: bool
-    min_margin: float
-    newly_crossed: tuple = ()
+    ``position`` (3,) and ``rotation`` (3, 3) are C and R; ``pair_states`` (p,) the States
+    with latched crossings; ``levels`` the Levels of the statuses (pairs, then the wires'
+    bodies when there are bodies, then the lengths and the summary); ``newly_crossed`` the
+    pairs whose wires passed through each other since the previous pose.
+    """
+
+    __slots__ = ('report', 'pair_states', 'levels', 'interference', 'min_margin',
+                 'newly_crossed', 'levels_changed')
+
+    def __init__(self, report, pair_states, levels, interference, newly_crossed=(),
+                 levels_changed=True):
+        self.report, self.pair_states, self.levels = report, pair_states, levels
+        self.interference, self.min_margin = interference, report.min_margin
+        self.newly_crossed, self.levels_changed = newly_crossed, levels_changed
+
+    @property
+    def position(self):
+        """Return C (3,)."""
+        return self.report.position
+
+    @property
+    def rotation(self):
+        """Return R (3, 3)."""
+        return self.report.rotation
 
 
 @dataclass
@@ -87,23 +114,25 @@ class Monitor:
         self.robot = robot
         self.settings = MonitorSettings() if settings is None else settings
         self._evaluator = PoseEvaluator(robot)
-        pairs = np.array(robot.pairs, dtype=int).reshape(-1, 2)
-        self._first, self._second = pairs[:, 0], pairs[:, 1]
-        self._touch = RELATIVE_TOLERANCE * robot.scale
-        self._centre = robot.anchors.mean(axis=0).tolist()
+        n, p, b = self._evaluator.sizes
+        self._has_bodies = b > 0
+        self._level_count = p + (n if b else 0) + 2
+        self._centre = robot.anchors.mean(axis=0)
         self._reach = MAX_REACH * (float(robot.max_lengths.max()) + robot.scale)
-        self._contact = self._touch + robot.wire_diameter
-        self.crossed = np.zeros(len(pairs), dtype=bool)
+        self.crossed = np.zeros(p, dtype=np.bool_)
         self.counters = _Counters()
         self.last = None
         self._last_time = None
+        # The levels of the statuses last returned, as a tuple and for the kernel.
+        self._published_levels = ()
+        self._published = np.full(self._level_count, -1, dtype=np.int8)
+        self._no_previous = np.zeros(self._evaluator.value_count)
 
     def replace(self, robot, settings):
         """
         Return a monitor for new geometry or settings that keeps this one's history.
 
-        Latched crossings and the previous pose carry over when the wires are the same;
-        counters always do.
+        Latched crossings carry over when the wires are the same; counters always do.
         """
         successor = Monitor(robot, settings)
         successor.counters = self.counters
@@ -136,44 +165,77 @@ class Monitor:
         Check and evaluate one pose; return a PoseUpdate, or None when it was rejected.
 
         ``stamp`` and ``now`` are in seconds (the pose's header stamp, the monitor's clock);
-        ``position`` is C (3 numbers) and ``quaternion`` (x, y, z, w) the orientation.
+        ``position`` is C (3 numbers) and ``quaternion`` (x, y, z, w) the orientation. One
+        compiled kernel checks the numbers, evaluates the pose, checks the motion from the
+        previous accepted pose for crossings and computes the states and levels.
         """
-        try:
-            position, rotation = self._checked_pose(frame_id, stamp, now, position, quaternion)
-        except InputError as error:
-            self.reject(str(error))
+        if frame_id != self.robot.frame_id:
+            self.reject(f'frame: pose in {frame_id!r}, expected {self.robot.frame_id!r}')
             return None
-        report = self._evaluator.evaluate(position, rotation)
-        newly = self._crossings(now, position, rotation, report)
-        pair_states = np.where(self.crossed, State.CROSSED, self._pair_states(report))
-        interference = bool(report.interfering or self.crossed.any())
+        x, y, z = position
+        qx, qy, qz, qw = quaternion
+        evaluator, settings, last = self._evaluator, self.settings, self.last
+        bridged = (last is not None and now - self._last_time <= settings.pose_timeout)
+        values = np.empty(evaluator.value_count)
+        flags = np.empty(len(self.crossed) + evaluator.sizes[2] * evaluator.sizes[0],
+                         dtype=np.bool_)
+        states = np.empty(len(self.crossed) + self._level_count, dtype=np.int8)
+        code, newly, interference, changed = monitor_step(
+            evaluator.floats, evaluator.ints, values, flags, states,
+            last.report.values if bridged else self._no_previous, bridged, self.crossed,
+            self._published, float(x), float(y), float(z), float(qx), float(qy), float(qz),
+            float(qw), float(stamp), float(now), self._centre, self._reach,
+            QUATERNION_NORM_TOLERANCE, settings.max_stamp_skew, settings.warning_distance,
+            self.counters.errors_since_reset > 0)
+        if code != ACCEPTED:
+            self.reject(self._rejection(code, (x, y, z), (qx, qy, qz, qw), stamp, now))
+            return None
         self.counters.accepted += 1
-        self.last = PoseUpdate(position, rotation, report, pair_states, interference,
-                               report.min_margin, newly)
+        p = len(self.crossed)
+        pair_states = states[:p]
+        crossings = ()
+        if newly:  # the pairs latched by this pose: crossed now, not at the previous one
+            crossings = tuple(int(k) for k in np.flatnonzero(
+                (pair_states == State.CROSSED) & (last.pair_states != State.CROSSED)))
+        self.last = PoseUpdate(evaluator.report(values, flags), pair_states, states[p:],
+                               interference, crossings, changed)
         self._last_time = now
         return self.last
+
+    def _rejection(self, code, position, quaternion, stamp, now):
+        """Return the reason for a pose that ``monitor_step`` refused with ``code``."""
+        position = [float(v) for v in position]
+        if code == POSITION_NOT_FINITE:
+            return f'position: non-finite coordinate in {position}'
+        if code == POSITION_UNREACHABLE:
+            distance = math.dist(position, self._centre)
+            return (f"position: {position} is {distance:.3g} from the anchors' centre: no wire "
+                    f'reaches beyond {self._reach:.4g}')
+        if code >= QUATERNION_BASE:
+            return 'orientation: ' + quaternion_message(code - QUATERNION_BASE, quaternion,
+                                                        QUATERNION_NORM_TOLERANCE)
+        if code == STAMP_NOT_FINITE:
+            return f'stamp: {stamp} is not finite'
+        if code == STAMP_ZERO:
+            return 'stamp: zero stamp'
+        return (f'stamp: {now - stamp:+.3g} s from the clock (more than max_stamp_skew '
+                f'{self.settings.max_stamp_skew:g} s)')
 
     def reset(self):
         """Clear latched crossings and the error latch; return how many crossings there were."""
         count = int(self.crossed.sum())
         self.crossed[:] = False
         self.counters.errors_since_reset = 0
-        if self.last is not None:
-            report = self.last.report
-            self.last = PoseUpdate(self.last.position, self.last.rotation, report,
-                                   self._pair_states(report), report.interfering,
-                                   self.last.min_margin)
+        last = self.last
+        if last is not None:
+            report = last.report
+            states = np.empty(len(self.crossed) + self._level_count, dtype=np.int8)
+            states_into(self._evaluator.floats, self._evaluator.ints, report.values,
+                        report.flags, self.crossed, self.settings.warning_distance, False,
+                        states)
+            p = len(self.crossed)
+            self.last = PoseUpdate(report, states[:p], states[p:], report.interfering)
         return count
-
-    def _pair_states(self, report):
-        """
-        Return the states of the pairs from their wire distances.
-
-        The translational margin is never below the wire distance, so the smaller of the two,
-        which the warning is about, is the distance.
-        """
-        return interference_states(report.pair_interfering, report.pair_distances,
-                                   self.settings.warning_distance)
 
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
@@ -183,14 +245,21 @@ class Monitor:
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
         if self.stale(now):
             return (Level.STALE,)
-        pairs, bodies, lengths = self._levels()
-        summary = max(pairs.max(initial=Level.OK), bodies.max(initial=Level.OK), lengths)
+        levels = self.last.levels.tolist()
         if self.counters.errors_since_reset:
-            summary = max(summary, Level.ERROR)
-        return (*pairs.tolist(), *bodies.tolist(), lengths, summary)
+            levels[-1] = Level.ERROR
+        return tuple(levels)
+
+    def levels_changed(self, now):
+        """Return whether the levels differ from those of the statuses last returned."""
+        return self.levels(now) != self._published_levels
 
     def statuses(self, now):
-        """Return the diagnostic statuses: see the README for names, levels and values."""
+        """
+        Return the diagnostic statuses: see docs/node.md for names, levels and values.
+
+        Their levels are remembered: ``levels_changed`` and the next poses compare with them.
+        """
         pairs, bodies, lengths = self._levels()
         statuses = (self._pair_statuses(pairs) + self._body_statuses(bodies)
                     + [self._length_status(lengths)])
@@ -200,72 +269,23 @@ class Monitor:
             statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values)
                         for s in statuses]
         statuses.append(self._summary_status(statuses))
+        self._published_levels = self.levels(now)
+        self._published[:] = self._published_levels if len(self._published_levels) > 1 else -1
         return statuses
 
     def _levels(self):
         """Return the levels of the pair statuses, the body statuses and the length status."""
-        last = self.last
-        has_bodies = bool(self._evaluator.body_rows)
+        last, p = self.last, len(self.crossed)
         if last is None:
-            return (np.zeros(len(self.robot.pairs), dtype=int),
-                    np.zeros(self.robot.wire_count if has_bodies else 0, dtype=int), Level.OK)
-        pairs = STATE_LEVELS[last.pair_states]
-        bodies = (STATE_LEVELS[self._body_states(last.report).max(axis=0)]
-                  if has_bodies else np.zeros(0, dtype=int))
-        lengths = Level(LENGTH_LEVELS[length_states(
-            last.report.length_margins, self.settings.warning_distance).max()])
-        return pairs, bodies, lengths
+            return (np.zeros(p, dtype=int),
+                    np.zeros(self.robot.wire_count if self._has_bodies else 0, dtype=int),
+                    Level.OK)
+        return last.levels[:p], last.levels[p:-2], Level(last.levels[-2])
 
     def _body_states(self, report):
         """Return the State codes (bodies, n) of every wire against every body."""
         return interference_states(report.body_interfering, report.body_margins,
                                    self.settings.warning_distance)
-
-    def _checked_pose(self, frame_id, stamp, now, position, quaternion):
-        if frame_id != self.robot.frame_id:
-            raise InputError('frame', f'pose in {frame_id!r}, expected {self.robot.frame_id!r}')
-        position = [float(v) for v in position]
-        if not all(math.isfinite(v) for v in position):
-            raise InputError('position', f'non-finite coordinate in {position}')
-        distance = math.dist(position, self._centre)
-        if distance > self._reach:
-            raise InputError('position', f"{position} is {distance:.3g} from the anchors' "
-                                         f'centre: no wire reaches beyond {self._reach:.4g}')
-        position = np.array(position)
-        rotation = quaternion_to_matrix(quaternion, 'orientation', QUATERNION_NORM_TOLERANCE)
-        if not math.isfinite(stamp):
-            raise InputError('stamp', f'{stamp} is not finite')
-        if stamp == 0.0:
-            raise InputError('stamp', 'zero stamp')
-        skew = self.settings.max_stamp_skew
-        if skew > 0.0 and abs(now - stamp) > skew:
-            raise InputError('stamp', f'{now - stamp:+.3g} s from the clock (more than '
-                                      f'max_stamp_skew {skew:g} s)')
-        return position, rotation
-
-    def _crossings(self, now, position, rotation, report):
-        previous = self.last
-        if previous is None or self._last_time is None or \
-                now - self._last_time > self.settings.pose_timeout:
-            return ()
-        # Each wire point moves by at most its attachment point's displacement, so a pair
-        # whose distance exceeds the two displacements and the contact cannot meet on the way.
-        moves = report.attachment_points - previous.report.attachment_points
-        moved = np.sqrt(dot(moves, moves))
-        candidates = np.flatnonzero(previous.report.pair_distances - moved[self._first]
-                                    - moved[self._second] <= self._touch)
-        if not len(candidates):
-            return ()
-        rotated = report.attachment_points - position
-        motion = ((previous.position, previous.report.attachment_points),
-                  (position, report.attachment_points))
-        crossed = np.zeros(len(self._first), dtype=bool)
-        crossed[candidates] = crossed_pairs(
-            self.robot.anchors, self._first[candidates], self._second[candidates], motion,
-            rotated, self._contact, self.robot.scale)
-        newly = tuple(int(k) for k in np.flatnonzero(crossed & ~self.crossed))
-        self.crossed |= crossed
-        return newly
 
     def _pair_statuses(self, levels):
         statuses = []
@@ -360,3 +380,129 @@ class Monitor:
 
 def _number(value):
     return f'{float(value):.9g}'
+
+
+@kernel
+def monitor_step(floats, ints, values, flags, states, previous, bridged, latched, published,
+                 x, y, z, qx, qy, qz, qw, stamp, now, centre, reach, norm_tolerance, skew,
+                 warning, errors):
+    """
+    Check, evaluate and judge one pose: return (code, newly crossed, interference, changed).
+
+    ``code`` is ACCEPTED, or why the pose is refused (checked in this order, and then
+    nothing else is done). For an accepted pose the arrays of the pose are filled
+    (``evaluation.evaluate_into``), the motion from the ``previous`` pose's arrays, when
+    ``bridged``, is checked for crossings that ``latched`` keeps, and ``states`` gets the
+    pairs' States and then the statuses' Levels; ``changed`` tells that they differ from
+    ``published``.
+    """
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        return POSITION_NOT_FINITE, 0, False, False
+    if math.sqrt((x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2) > reach:
+        return POSITION_UNREACHABLE, 0, False, False
+    problem = quaternion_problem(qx, qy, qz, qw, norm_tolerance)
+    if problem != QUATERNION_OK:
+        return QUATERNION_BASE + problem, 0, False, False
+    if not math.isfinite(stamp):
+        return STAMP_NOT_FINITE, 0, False, False
+    if stamp == 0.0:
+        return STAMP_ZERO, 0, False, False
+    if skew > 0.0 and abs(now - stamp) > skew:
+        return STAMP_SKEWED, 0, False, False
+    values[POSITION], values[POSITION + 1], values[POSITION + 2] = x, y, z
+    quaternion_matrix_into(qx, qy, qz, qw, values[ROTATION:POINTS])
+    interfering = evaluate_into(floats, ints, values, flags)
+    newly = _crossings_into(floats, ints, previous, values, latched) if bridged else 0
+    any_latched = states_into(floats, ints, values, flags, latched, warning, errors, states)
+    p = len(latched)
+    changed = False
+    for k in range(len(published)):
+        changed = changed or published[k] != states[p + k]
+    return ACCEPTED, newly, interfering or any_latched, changed
+
+
+@kernel
+def _crossings_into(floats, ints, previous, values, latched):
+    """
+    Latch the pairs whose wires passed through each other since the previous pose.
+
+    Each wire point moves by at most its attachment point's displacement, so only a pair
+    whose previous distance is within the two displacements (and the contact) of touching
+    can have met on the way (``wires.crossing.crossed``). Return the number newly latched.
+    """
+    n, p, b = ints_table(ints, SIZES)
+    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
+    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    constants = floats_table(floats, ints, CONSTANTS)
+    touch = constants[CONTACT]
+    _, _, _, o_distances, _, _, _ = output_layout(n, p, b)
+    before = previous[POINTS:POINTS + 3 * n].reshape((n, 3))
+    after = values[POINTS:POINTS + 3 * n].reshape((n, 3))
+    start, end = previous[POSITION:ROTATION], values[POSITION:ROTATION]
+    newly = 0
+    for k in range(p):
+        i, j = pairs[k, 0], pairs[k, 1]
+        moved_i = math.sqrt(dot(difference(vector(after[i]), vector(before[i])),
+                                difference(vector(after[i]), vector(before[i]))))
+        moved_j = math.sqrt(dot(difference(vector(after[j]), vector(before[j])),
+                                difference(vector(after[j]), vector(before[j]))))
+        if previous[o_distances + k] - moved_i - moved_j > touch:
+            continue
+        if crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j], start,
+                   end, difference(vector(after[i]), vector(end)),
+                   difference(vector(after[j]), vector(end)), touch + constants[DIAMETER],
+                   constants[SCALE]) and not latched[k]:
+            latched[k] = True
+            newly += 1
+    return newly
+
+
+@kernel
+def states_into(floats, ints, values, flags, latched, warning, errors, states):
+    """
+    Write the pairs' States, then the statuses' Levels, of a pose into ``states``.
+
+    Levels: one per pair, one per wire for its bodies (when there are bodies), the lengths',
+    the summary's (the worst, ERROR while ``errors`` are latched). Return whether a
+    crossing is latched.
+    """
+    n, p, b = ints_table(ints, SIZES)
+    _, _, o_margins, o_distances, o_bodies, _, _ = output_layout(n, p, b)
+    worst = 0
+    any_latched = False
+    for k in range(p):
+        if latched[k]:
+            state = CROSSED_CODE
+        elif flags[k]:
+            state = INTERFERING_CODE
+        elif values[o_distances + k] < warning:
+            state = WARNING_CODE
+        else:
+            state = CLEAR_CODE
+        states[k] = state
+        level = min(state, ERROR_LEVEL)
+        states[p + k] = level
+        worst = max(worst, level)
+        any_latched = any_latched or latched[k]
+    at = 2 * p
+    if b:
+        for k in range(n):
+            level = 0
+            for row in range(b):
+                if flags[p + row * n + k]:
+                    level = ERROR_LEVEL
+                elif values[o_bodies + row * n + k] < warning:
+                    level = max(level, WARN_LEVEL)
+            states[at + k] = level
+            worst = max(worst, level)
+        at += n
+    level = OK_LEVEL
+    for k in range(n):
+        if values[o_margins + k] < 0.0:
+            level = ERROR_LEVEL
+        elif values[o_margins + k] < warning:
+            level = max(level, WARN_LEVEL)
+    states[at] = level
+    worst = max(worst, level)
+    states[at + 1] = ERROR_LEVEL if errors else worst
+    return any_latched

@@ -52,7 +52,6 @@ class InterferenceMonitor(Node):
         settings = monitor_settings_from_parameters(values)
         self.monitor = Monitor(robot_from_parameters(values), settings)
         self._pending = None
-        self._published_levels = None
         self._section_key = None
         self._pose_dirty = False
         self._create_interfaces(settings)
@@ -147,11 +146,11 @@ class InterferenceMonitor(Node):
     def on_pose(self, message):
         """Take one PoseStamped: the subscription's callback (public to feed poses directly)."""
         header, pose = message.header, message.pose
-        stamp = header.stamp.sec + header.stamp.nanosec * 1e-9
+        position, orientation = pose.position, pose.orientation
         update = self.monitor.pose(
-            header.frame_id, stamp, self._now(),
-            (pose.position.x, pose.position.y, pose.position.z),
-            (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
+            header.frame_id, header.stamp.sec + header.stamp.nanosec * 1e-9, self._now(),
+            (position.x, position.y, position.z),
+            (orientation.x, orientation.y, orientation.z, orientation.w))
         if update is None:
             reason = self.monitor.counters.last_rejection
             self._log('warning', ('pose', reason.split(':')[0]), f'pose refused: {reason}')
@@ -159,7 +158,8 @@ class InterferenceMonitor(Node):
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
         self._pose_dirty = True
-        self._publish_if_levels_changed()
+        if update.levels_changed:
+            self._publish_status()
 
     def _on_reset(self, request, response):
         cleared = self.monitor.reset()
@@ -173,13 +173,12 @@ class InterferenceMonitor(Node):
         self._publish_if_levels_changed()
 
     def _publish_if_levels_changed(self):
-        if self.monitor.levels(self._now()) != self._published_levels:
+        if self.monitor.levels_changed(self._now()):
             self._publish_status()
 
     def _publish_status(self):
         now = self._now()
         statuses = self.monitor.statuses(now)
-        self._published_levels = self.monitor.levels(now)
         self._diagnostics.publish(ros_messages.diagnostic_array(
             statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
 

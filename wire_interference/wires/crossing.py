@@ -20,89 +20,110 @@ P", which also counts motions that pass P beside the region.
   pair crosses at every pose and is reported as interfering, not as crossed.
 """
 
-import numpy as np
+import math
 
-from wire_interference.geometry.segments import segment_distances
+from wire_interference.geometry.jit import kernel
+from wire_interference.geometry.segments import offset_segment_distance, segment_ray_distance
 from wire_interference.geometry.tolerances import FLAT_DETERMINANT
-from wire_interference.geometry.vectors import cross, dot
+from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
 
 
-def crossed_pairs(anchors, first, second, motion, rotated, threshold, scale):
+@kernel
+def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rotated_i,
+            rotated_j, threshold, scale):
     """
-    Return, per pair (``first[k]``, ``second[k]``), whether the wires passed through each other.
+    Return whether wires i and j passed through each other between two poses (see above).
 
-    ``motion`` is ((C0, B0), (C1, B1)): the positions of C and the (n, 3) attachment points
-    at the two poses; ``rotated`` is R b (n, 3) at the second pose; ``threshold`` the distance
-    at which wires touch (contact tolerance plus diameter); ``scale`` the robot's size.
+    ``a_*`` are the anchors, ``previous_*`` and ``point_*`` the attachment points at the two
+    poses, ``start`` and ``end`` C at them, ``rotated_*`` R b at the second (all (3,));
+    ``threshold`` the distance at which wires touch (contact tolerance plus diameter),
+    ``scale`` the robot's size.
     """
-    (start, previous_points), (end, points) = motion
-    a_i, a_j = anchors[first], anchors[second]
-    d = a_j - a_i
-    u0, w0 = previous_points[first] - a_i, previous_points[second] - a_i
-    moves = points - previous_points
-    du, dw = moves[first], moves[second]
-    c0 = dot(d, cross(u0, w0))
-    c1 = dot(d, cross(u0, dw) + cross(du, w0))
-    c2 = dot(d, cross(du, dw))
-    size = np.linalg.norm(d, axis=1) * scale * scale
-    flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT_DETERMINANT * size
-    roots = _roots_in_unit_interval(c0, c1, c2, size)
-    valid = np.isfinite(roots) & ~flat[:, None]
-    crossed = np.zeros(len(first), dtype=bool)
-    if valid.any():
-        # Both candidate instants of every pair in one call: rows are (pair, root).
-        t = np.where(valid, roots, 0.0).reshape(-1, 1)
-        tip_i = np.repeat(u0, 2, axis=0) + t * np.repeat(du, 2, axis=0)
-        tip_j = np.repeat(w0 - d, 2, axis=0) + t * np.repeat(dw, 2, axis=0)
-        meet = segment_distances(np.repeat(a_i, 2, axis=0), tip_i, np.repeat(a_j, 2, axis=0),
-                                 tip_j).reshape(-1, 2) <= threshold
-        crossed = (valid & meet).any(axis=1)
-    for k in np.flatnonzero(flat):
-        i, j = first[k], second[k]
-        crossed[k] = _motion_meets_region(start, end, anchors[i], anchors[j], rotated[i],
-                                          rotated[j], threshold)
-    return crossed
+    dx, dy, dz = a_j[0] - a_i[0], a_j[1] - a_i[1], a_j[2] - a_i[2]
+    ux, uy, uz = previous_i[0] - a_i[0], previous_i[1] - a_i[1], previous_i[2] - a_i[2]
+    wx, wy, wz = previous_j[0] - a_i[0], previous_j[1] - a_i[1], previous_j[2] - a_i[2]
+    mux, muy, muz = (point_i[0] - previous_i[0], point_i[1] - previous_i[1],
+                     point_i[2] - previous_i[2])
+    mwx, mwy, mwz = (point_j[0] - previous_j[0], point_j[1] - previous_j[1],
+                     point_j[2] - previous_j[2])
+    c0 = _triple(dx, dy, dz, ux, uy, uz, wx, wy, wz)
+    c1 = (_triple(dx, dy, dz, ux, uy, uz, mwx, mwy, mwz)
+          + _triple(dx, dy, dz, mux, muy, muz, wx, wy, wz))
+    c2 = _triple(dx, dy, dz, mux, muy, muz, mwx, mwy, mwz)
+    size = math.sqrt(dx * dx + dy * dy + dz * dz) * scale * scale
+    if abs(c0) + abs(c1) + abs(c2) <= FLAT_DETERMINANT * size:
+        return _motion_meets_region(start, end, a_i, a_j, rotated_i, rotated_j, threshold)
+    first, second = _roots_in_unit_interval(c0, c1, c2, size)
+    for t in (first, second):
+        if math.isnan(t):
+            continue
+        # Wire i from A_i to its tip, wire j from A_j: the offset of the starts is -d.
+        if offset_segment_distance(-dx, -dy, -dz, ux + t * mux, uy + t * muy, uz + t * muz,
+                                   wx - dx + t * mwx, wy - dy + t * mwy,
+                                   wz - dz + t * mwz) <= threshold:
+            return True
+    return False
 
 
+@kernel
+def _triple(dx, dy, dz, ax, ay, az, bx, by, bz):
+    """Return d . (a x b)."""
+    return dx * (ay * bz - az * by) + dy * (az * bx - ax * bz) + dz * (ax * by - ay * bx)
+
+
+@kernel
 def _roots_in_unit_interval(c0, c1, c2, size):
-    """Return the real roots in [0, 1] of c0 + c1 t + c2 t^2 as an (m, 2) array (nan: none)."""
-    roots = np.full((len(c0), 2), np.nan)
-    # A root that overflows lies far outside [0, 1] and is dropped below like any other.
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        linear = np.abs(c2) <= FLAT_DETERMINANT * size
+    """Return the real roots in [0, 1] of c0 + c1 t + c2 t^2 (nan: none), two of them."""
+    first = second = math.nan
+    if abs(c2) <= FLAT_DETERMINANT * size:
+        first = -c0 / c1
+    else:
         discriminant = c1 * c1 - 4.0 * c2 * c0
-        root = np.sqrt(np.maximum(discriminant, 0.0))
-        q = -0.5 * (c1 + np.where(c1 >= 0.0, root, -root))
-        quadratic = ~linear & (discriminant >= 0.0)
-        # A tangency lost to rounding: the vertex of the parabola.
-        touching = ~linear & (discriminant < 0.0) & (
-            discriminant >= -FLAT_DETERMINANT * c1 * c1)
-        roots[:, 0] = np.where(linear, -c0 / c1,
-                               np.where(quadratic, q / c2,
-                                        np.where(touching, -c1 / (2.0 * c2), np.nan)))
-        roots[:, 1] = np.where(quadratic & (q != 0.0), c0 / q, np.nan)
-    roots[~((roots >= 0.0) & (roots <= 1.0))] = np.nan
-    return roots
+        if discriminant >= 0.0:
+            root = math.sqrt(discriminant)
+            q = -0.5 * (c1 + (root if c1 >= 0.0 else -root))
+            first = q / c2
+            if q != 0.0:
+                second = c0 / q
+        elif discriminant >= -FLAT_DETERMINANT * c1 * c1:
+            first = -c1 / (2.0 * c2)  # a tangency lost to rounding: the parabola's vertex
+    # A root that overflows lies far outside [0, 1] and is dropped like any other.
+    if not (first >= 0.0 and first <= 1.0):
+        first = math.nan
+    if not (second >= 0.0 and second <= 1.0):
+        second = math.nan
+    return first, second
 
 
+@kernel
 def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     """Whether C's motion [start, end] meets the region of a pair that stays coplanar."""
-    d, e = a_j - a_i, p_j - p_i
-    normal = np.cross(d, e)
-    area = float(normal @ normal)
-    if area <= (FLAT_DETERMINANT * np.linalg.norm(d) * np.linalg.norm(e)) ** 2:
-        if float(d @ e) < 0.0:
+    start, end = vector(start), vector(end)
+    d = difference(vector(a_j), vector(a_i))
+    e = difference(vector(p_j), vector(p_i))
+    normal = cross(d, e)
+    area = dot(normal, normal)
+    near_apex = difference(vector(a_j), vector(p_i))
+    far_apex = difference(vector(a_i), vector(p_j))
+    if area <= (FLAT_DETERMINANT * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))) ** 2:
+        if dot(d, e) < 0.0:
             return False
-        return min(_segment_ray_distance(start, end, a_j - p_i, d),
-                   _segment_ray_distance(start, end, a_i - p_j, -d)) <= threshold
-    for apex, first, second in ((a_j - p_i, d, e), (a_i - p_j, -d, -e)):
+        motion = difference(end, start)
+        return min(segment_ray_distance(start, motion, near_apex, d),
+                   segment_ray_distance(start, motion, far_apex, scaled(d, -1.0))) <= threshold
+    for sign in (1.0, -1.0):
+        apex = near_apex if sign > 0.0 else far_apex
+        first, second = scaled(d, sign), scaled(e, sign)
         low, high = 0.0, 1.0
-        for edge, other in ((first, second), (second, first)):
+        for flip in range(2):
+            edge, other = (first, second) if flip == 0 else (second, first)
             # The coordinate of C along ``edge`` in the wedge's basis, at both ends.
-            tolerance = threshold / np.linalg.norm(edge)
-            side = np.cross(other, normal) * np.sign(float(np.cross(other, normal) @ edge))
-            scale = float(side @ edge)
-            c0, c1 = float(side @ (start - apex)) / scale, float(side @ (end - apex)) / scale
+            tolerance = threshold / math.sqrt(dot(edge, edge))
+            side = cross(other, normal)
+            side = scaled(side, 1.0 if dot(side, edge) > 0.0 else -1.0)
+            scale = dot(side, edge)
+            c0 = dot(side, difference(start, apex)) / scale
+            c1 = dot(side, difference(end, apex)) / scale
             if c0 < -tolerance and c1 < -tolerance:
                 low, high = 1.0, 0.0
             elif c0 < -tolerance:
@@ -112,11 +133,3 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
         if low <= high:
             return True
     return False
-
-
-def _segment_ray_distance(start, end, origin, direction):
-    """Return the distance between a segment and the ray origin + t direction (t >= 0)."""
-    reach = max(0.0, float((start - origin) @ direction), float((end - origin) @ direction))
-    reach /= float(direction @ direction)
-    return float(segment_distances(start[None], (end - start)[None], origin[None],
-                                   (reach * direction)[None])[0])

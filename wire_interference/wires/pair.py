@@ -25,7 +25,6 @@ import numpy as np
 
 from wire_interference.geometry.arrangement import line_from_coefficients, region_border
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import cross
 
 
 class PairKind(enum.Enum):
@@ -52,8 +51,10 @@ class PairKind(enum.Enum):
         return PAIR_KINDS.index(self)
 
 
-#: The pair kinds, indexed by code.
+#: The pair kinds, indexed by code, and the codes as plain ints for the compiled kernels.
 PAIR_KINDS = tuple(PairKind)
+GENERAL_CODE, PARALLEL_CODE, ANTIPARALLEL_CODE = (
+    kind.code for kind in (PairKind.GENERAL, PairKind.PARALLEL, PairKind.ANTIPARALLEL))
 
 
 @dataclass(frozen=True, eq=False)
@@ -205,7 +206,7 @@ class WirePair:
     @property
     def angle(self):
         """Return the angle in radians between d = A_iA_j and e = R(b_j - b_i)."""
-        return math.atan2(np.linalg.norm(cross(self.d, self.e)), float(self.d @ self.e))
+        return math.atan2(np.linalg.norm(np.cross(self.d, self.e)), float(self.d @ self.e))
 
 
 def wire_pairs(robot, rotation):
@@ -219,7 +220,7 @@ def wire_pair(anchors, rotated_attachments, i, j):
     a_i, a_j = anchors[i], anchors[j]
     p_i, p_j = rotated_attachments[i], rotated_attachments[j]
     d, e = a_j - a_i, p_j - p_i
-    normal = cross(d, e)
+    normal = np.cross(d, e)
     norm = float(np.linalg.norm(normal))
     if norm <= RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e):
         return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e)
@@ -241,12 +242,12 @@ def interference_plane(a_i, p_i, normal):
 def pair_constraint_planes(a_i, a_j, p_i, p_j):
     """Return the five constraint planes of §3.1 for a GENERAL pair (A_i, A_j, p_i, p_j: (3,))."""
     d, e = a_j - a_i, p_j - p_i
-    n = cross(d, e)
+    n = np.cross(d, e)
     # u = C + (p_i - A_i) and v = C + (p_j - A_j); n . (x x y) = y . (n x x).
-    n_cross_d = cross(n, d)
+    n_cross_d = np.cross(n, d)
     numerator_i = AffineFunction(n_cross_d, float((p_j - a_j) @ n_cross_d))
     numerator_j = AffineFunction(n_cross_d, float((p_i - a_i) @ n_cross_d))
-    k_cross_n = cross(e - d, n)
+    k_cross_n = np.cross(e - d, n)
     denominator = AffineFunction(k_cross_n, float((p_i - a_i) @ k_cross_n))
     return ConstraintPlanes(numerator_i, numerator_j, denominator,
                             numerator_i - denominator, numerator_j - denominator)

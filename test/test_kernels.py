@@ -1,0 +1,212 @@
+"""
+The compiled per-pose kernels against the numpy reference (``reference_evaluation.py``).
+
+On random robots with random end-effectors and obstacles, degenerate pairs (parallel,
+antiparallel, zero-length, touching) and random motions, every figure the kernels give must
+be the reference's: to rounding for lengths and distances, exactly for verdicts except
+within the contact tolerance of a border, where either answer is right.
+"""
+
+import json
+import subprocess
+import sys
+
+from bodies import prism_parameters, SHAPES
+from hypothesis import assume, given, strategies as st
+import numpy as np
+import pytest
+from reference_evaluation import body_contact, crossed_pairs, ReferencePose
+from robots import box_frame_robot, paper_robot, random_robots, rotations
+
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.bodies.interference import body_interference, CONES
+from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
+from wire_interference.errors import InputError
+from wire_interference.geometry.jit import COMPILED
+from wire_interference.geometry.rotation import matrix_to_quaternion
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.settings import MonitorSettings
+
+positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
+
+
+@st.composite
+def robots_with_bodies(draw):
+    """
+    Draw a random robot, an end-effector and up to two box obstacles.
+
+    The end-effector is a box (then, half the time, every attachment is moved onto its
+    surface: its region is a tangent cone) or a small non-convex prism.
+    """
+    robot = draw(random_robots(max_wires=10))
+    attachments = robot.attachments.copy()
+    platform = None
+    shape = draw(st.sampled_from(['none', 'box', 'ell', 'you']))
+    if shape == 'box':
+        half = np.array(draw(st.tuples(*[st.floats(0.05, 0.4)] * 3)))
+        platform = box_polyhedron(-half, half, 'platform_vertices')
+        if draw(st.booleans()):
+            # Onto the surface: the largest coordinate relative to the box goes to its face.
+            ratios = attachments / half
+            axis = np.argmax(np.abs(ratios), axis=1)
+            scale = np.abs(ratios[np.arange(len(ratios)), axis])[:, None]
+            attachments = attachments / np.maximum(scale, 1e-9)
+    elif shape != 'none':
+        polygon = [(0.15 * x - 0.2, 0.15 * y - 0.2) for x, y in SHAPES[shape][0]]
+        vertices, facets = prism_parameters(polygon, -0.1, 0.1)
+        platform = make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
+    obstacles = []
+    for k in range(draw(st.integers(0, 2))):
+        low = np.array(draw(st.tuples(*[st.floats(-2.0, 1.5)] * 3)))
+        size = np.array(draw(st.tuples(*[st.floats(0.05, 1.0)] * 3)))
+        obstacles.append(Obstacle(f'o{k}', box_polyhedron(low, low + size, 'b')))
+    try:
+        return WireRobot(robot.anchors, attachments, robot.min_lengths, robot.max_lengths,
+                         platform=platform, obstacles=tuple(obstacles))
+    except InputError:
+        assume(False)
+
+
+def assert_matches_reference(robot, position, rotation):
+    """Compare every figure of the kernels with the reference's at one pose."""
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    reference = ReferencePose(robot, position, rotation)
+    scale = max(robot.scale, float(np.abs(position).max()))
+    np.testing.assert_allclose(report.attachment_points, reference.attachment_points,
+                               rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(report.lengths, reference.lengths, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(report.length_margins, reference.length_margins, rtol=1e-12,
+                               atol=1e-12 * scale)
+    np.testing.assert_allclose(report.pair_distances, reference.pair_distances, rtol=1e-9,
+                               atol=1e-12 * scale)
+    assert np.array_equal(report.pair_kinds, reference.pair_kinds)
+    np.testing.assert_allclose(report.pair_margins, reference.pair_margins, rtol=1e-9,
+                               atol=1e-12 * scale)
+    border = np.minimum(report.body_margins, reference.body_margins)
+    for row, body in enumerate(robot_bodies(robot)):
+        tolerance = 2.0 * body.tolerance
+        differ = report.body_interfering[row] != reference.body_interfering[row]
+        assert np.all(border[row][differ] <= tolerance), 'a verdict away from the border'
+        np.testing.assert_allclose(report.body_margins[row], reference.body_margins[row],
+                                   rtol=1e-9, atol=tolerance)
+    expected = min(reference.length_margins.min(), reference.pair_distances.min(),
+                   reference.body_margins.min(initial=np.inf))
+    assert report.min_margin == pytest.approx(expected, rel=1e-9, abs=2e-6 * scale)
+
+
+def robot_bodies(robot):
+    """Return the bodies of a robot in the order of the report's rows."""
+    return ([robot.platform] if robot.platform is not None else []) + [
+        o.body for o in robot.obstacles]
+
+
+@given(robots_with_bodies(), rotations(), positions)
+def test_every_figure_of_a_pose_is_the_references(robot, rotation, position):
+    assert_matches_reference(robot, position, rotation)
+
+
+def test_parallel_antiparallel_and_touching_pairs_are_the_references():
+    for robot in (box_frame_robot(), box_frame_robot(crossed=True)):
+        for position in (np.zeros(3), np.array([0.1, -0.2, 0.3])):
+            assert_matches_reference(robot, position, np.eye(3))
+    robot = paper_robot()
+    # On the line of the paper's Fig. 1 orientation: a pair touches.
+    from wire_interference.analysis.crossing_path import crossing_path
+    from wire_interference.geometry.rotation import euler_zxz_to_matrix
+    tilted = euler_zxz_to_matrix(0, 45, 0)
+    _, start, end = crossing_path(robot, tilted, 1.0)
+    report = PoseEvaluator(robot).evaluate(0.5 * (start + end), tilted)
+    assert report.pair_interfering.sum() == 1
+    assert_matches_reference(robot, 0.5 * (start + end), tilted)
+
+
+def test_a_zero_length_wire_is_the_references():
+    robot = paper_robot(bodies=False)
+    rotation = np.eye(3)
+    position = robot.anchors[2] - robot.attachments[2]  # B_3 on A_3
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    assert report.lengths[2] == 0.0
+    assert_matches_reference(robot, position, rotation)
+
+
+@given(random_robots(max_wires=8), rotations(), positions, positions,
+       st.floats(0.0, 0.05), st.tuples(*[st.floats(-1.0, 1.0)] * 3))
+def test_the_monitors_crossings_are_the_references(robot, rotation, start, end, angle, axis):
+    """The candidate filter and the compiled check latch what the reference finds."""
+    axis = np.array(axis)
+    assume(np.linalg.norm(axis) > 0.1)
+    from wire_interference.geometry.rotation import quaternion_to_matrix
+    axis = axis / np.linalg.norm(axis)
+    turn = quaternion_to_matrix([*(np.sin(angle / 2) * axis), np.cos(angle / 2)])
+    rotation_end = rotation @ turn
+    monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+    first = monitor.pose('world', 1.0, 1.0, start, matrix_to_quaternion(rotation))
+    second = monitor.pose('world', 1.01, 1.01, end, matrix_to_quaternion(rotation_end))
+    assume(first is not None and second is not None)
+    expected = crossed_pairs(robot, start, end, rotation, rotation_end)
+    # The reference tests every pair; the monitor skips pairs whose distance rules it out.
+    assert np.array_equal(monitor.crossed, expected)
+    assert set(second.newly_crossed) == set(np.flatnonzero(expected))
+
+
+WITHOUT_NUMBA = """
+import sys
+class NoNumba:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('numba', 'llvmlite'):
+            raise ImportError('numba is not importable in this test')
+sys.meta_path.insert(0, NoNumba())
+import json
+sys.path.insert(0, 'test')
+from robots import paper_robot, CLEAR_POSE
+from wire_interference.geometry.jit import COMPILED
+from wire_interference.live.monitor import Monitor
+update = Monitor(paper_robot()).pose('world', 1.0, 1.0, *CLEAR_POSE)
+print(json.dumps([COMPILED, update.report.values.tolist(), update.report.pair_margins.tolist()]))
+"""
+
+
+def test_without_numba_the_kernels_run_as_python_with_the_same_results():
+    from robots import CLEAR_POSE
+    result = subprocess.run([sys.executable, '-c', WITHOUT_NUMBA], capture_output=True,
+                            text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    compiled, values, margins = json.loads(result.stdout)
+    assert COMPILED and not compiled
+    update = Monitor(paper_robot()).pose('world', 1.0, 1.0, *CLEAR_POSE)
+    np.testing.assert_allclose(values, update.report.values, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(margins, update.report.pair_margins, rtol=1e-13, atol=1e-15)
+
+
+@st.composite
+def apexes_on_a_box(draw):
+    """Draw a box and points on its facets, edges and corners."""
+    half = np.array(draw(st.tuples(*[st.floats(0.05, 0.5)] * 3)))
+    body = box_polyhedron(-half, half, 'platform_vertices')
+    points = []
+    for _ in range(draw(st.integers(2, 6))):
+        point = np.array(draw(st.tuples(*[st.floats(-1.0, 1.0)] * 3))) * half
+        for axis in draw(st.lists(st.integers(0, 2), min_size=1, max_size=3, unique=True)):
+            point[axis] = half[axis] * draw(st.sampled_from([-1.0, 1.0]))
+        points.append(point)
+    return body, np.array(points)
+
+
+@given(apexes_on_a_box(), st.lists(st.tuples(*[st.floats(-2.0, 2.0)] * 3), min_size=1,
+                                   max_size=20), st.floats(0.0, 0.02))
+def test_tangent_cone_bodies_agree_with_the_general_test(case, queries, lift):
+    """Apexes on a convex body: the cone shortcut against the segment and winding test."""
+    body, apexes = case
+    region = body_interference(body, apexes)
+    assert (region.ranges[:, CONES + 1] > region.ranges[:, CONES]).all(), 'cones'
+    for query in queries:
+        # Near each facet's plane too, where a cone and a wrong cone differ.
+        for q in (np.array(query), np.array(query) * [1.0, 1.0, 0.0] + [0, 0, lift]):
+            grid = np.broadcast_to(q, apexes.shape)
+            interfering, margins = region.evaluate(grid)
+            expected, expected_margins = body_contact(body, apexes, grid)
+            near = np.minimum(margins, expected_margins) <= 2.0 * body.tolerance
+            assert np.all((interfering == expected) | near)
+            np.testing.assert_allclose(margins, expected_margins, rtol=1e-9,
+                                       atol=2.0 * body.tolerance)

@@ -1,0 +1,108 @@
+"""
+Compiled kernels: the one decorator, ``kernel``, and where its machine code is cached.
+
+Every function that runs per pose (or per pair of a section) is a kernel: numba compiles it
+in nopython mode, with ``nogil`` so that another thread runs meanwhile, and caches the
+machine code on disk so that a second start loads it in a fraction of a second.
+
+Numba checks a cached function against its own source file only, not the kernels it calls
+from other files; a change to any module of the package therefore gets a cache directory of
+its own, named by a digest of the package's source. The directory is
+``$NUMBA_CACHE_DIR/wire_interference/<digest>`` when NUMBA_CACHE_DIR is set, else
+``$XDG_CACHE_HOME/wire_interference/numba/<digest>`` (``~/.cache/...`` by default): it is
+writable even when the package is installed read-only (a colcon install space, a
+site-packages owned by root). Where no directory is writable numba compiles at every start.
+
+Without numba (a Python for which it has no wheel) the kernels run as the plain Python they
+are written in: the same results, about a hundred times slower; ``COMPILED`` says which.
+"""
+
+import hashlib
+import os
+import pathlib
+
+import numpy as np
+
+try:
+    import numba
+except ImportError:  # pragma: no cover (the pinned venv has numba)
+    numba = None
+
+#: Whether the kernels are compiled (numba importable) or run as plain Python.
+COMPILED = numba is not None
+
+
+def _source_digest():
+    """Return a digest of every module of the package (names and contents)."""
+    root = pathlib.Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob('*.py')):
+        digest.update(str(path.relative_to(root)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def cache_directory():
+    """Return the directory of the kernels' machine code for this source of the package."""
+    user = os.environ.get('NUMBA_CACHE_DIR')
+    if user:
+        base = pathlib.Path(user) / 'wire_interference'
+    else:
+        home = (os.environ.get('XDG_CACHE_HOME')
+                or os.path.join(os.path.expanduser('~'), '.cache'))
+        base = pathlib.Path(home) / 'wire_interference' / 'numba'
+    return base / _source_digest()
+
+
+CACHE_DIRECTORY = cache_directory() if COMPILED else None
+
+
+def kernel(function):
+    """Return ``function`` compiled by numba (nopython, nogil, cached), or as it is."""
+    if not COMPILED:
+        return function
+    # The cache locator reads the directory when the function is decorated, so numba's
+    # setting is changed for this moment only and the user's own numba code is unaffected.
+    saved = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = str(CACHE_DIRECTORY)
+    try:
+        return numba.njit(cache=True, nogil=True, error_model='numpy')(function)
+    finally:
+        numba.config.CACHE_DIR = saved
+
+
+def pack(float_tables, int_tables):
+    """
+    Return (floats, ints): arrays packed into one float64 and one int64 array for a kernel.
+
+    Numba spends about 0.08 us per argument on every call, so a kernel that needs many
+    tables takes these two instead. Float table k is ``floats_table(floats, ints, k)``, int
+    table k ``ints_table(ints, len(float_tables) + k)``, both flattened; the first
+    ``2 * (len(float_tables) + len(int_tables))`` ints hold the bounds.
+    """
+    header = 2 * (len(float_tables) + len(int_tables))
+    floats = [np.ascontiguousarray(t, dtype=np.float64).ravel() for t in float_tables]
+    ints = [np.ascontiguousarray(t, dtype=np.int64).ravel() for t in int_tables]
+    bounds = np.zeros(header, dtype=np.int64)
+    offset = 0
+    for k, table in enumerate(floats):
+        bounds[2 * k:2 * k + 2] = offset, offset + len(table)
+        offset += len(table)
+    offset = header
+    for k, table in enumerate(ints, start=len(floats)):
+        bounds[2 * k:2 * k + 2] = offset, offset + len(table)
+        offset += len(table)
+    return (np.concatenate(floats) if floats else np.zeros(0),
+            np.concatenate([bounds] + ints))
+
+
+@kernel
+def floats_table(floats, ints, slot):
+    """Return float table ``slot`` of a ``pack``, flat."""
+    return floats[ints[2 * slot]:ints[2 * slot + 1]]
+
+
+@kernel
+def ints_table(ints, slot):
+    """Return int table ``slot`` of a ``pack`` (numbered after the float tables), flat."""
+    return ints[ints[2 * slot]:ints[2 * slot + 1]]
