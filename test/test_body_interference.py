@@ -153,6 +153,6 @@ def test_a_segment_too_short_to_measure_meets_nothing_and_raises_no_warning():
     body = box_polyhedron([0.0, 0.0, 0.0], [1.0, 1.0, 0.2], 'platform_vertices')
     apex, end = np.zeros(3), np.array([5e-324, 1e-320, 0.0])
     with np.errstate(over='raise', divide='raise', invalid='raise'):
-        hits = [segment_hits_triangle(*apex, *end, triangle.ravel())
-                for triangle in body.triangles]
+        triangles = body.triangles.reshape(-1, 9)
+        hits = [segment_hits_triangle(*apex, *end, triangles, t) for t in range(len(triangles))]
     assert not any(hits)

@@ -27,6 +27,7 @@ from wire_interference.geometry.jit import COMPILED
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.wires.pair import PairKind
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
 
@@ -81,8 +82,18 @@ def assert_matches_reference(robot, position, rotation):
     np.testing.assert_allclose(report.pair_distances, reference.pair_distances, rtol=1e-9,
                                atol=1e-12 * scale)
     assert np.array_equal(report.pair_kinds, reference.pair_kinds)
-    np.testing.assert_allclose(report.pair_margins, reference.pair_margins, rtol=1e-9,
-                               atol=1e-12 * scale)
+    # The distance to a region loses accuracy as 1 / sin(angle(d, e)) (docs/analysis.md).
+    pairs = np.array(robot.pairs)
+    d = robot.anchors[pairs[:, 1]] - robot.anchors[pairs[:, 0]]
+    rotated = robot.attachments @ rotation.T
+    e = rotated[pairs[:, 1]] - rotated[pairs[:, 0]]
+    sine = np.linalg.norm(np.cross(d, e), axis=1) / (np.linalg.norm(d, axis=1)
+                                                     * np.linalg.norm(e, axis=1))
+    general = reference.pair_kinds == PairKind.GENERAL.code
+    conditioning = 1e-12 * scale + np.where(general, 1e-14 * scale / np.maximum(sine, 1e-300),
+                                            0.0)
+    assert np.all(np.abs(report.pair_margins - reference.pair_margins)
+                  <= 1e-9 * np.abs(reference.pair_margins) + conditioning)
     border = np.minimum(report.body_margins, reference.body_margins)
     for row, body in enumerate(robot_bodies(robot)):
         tolerance = 2.0 * body.tolerance

@@ -49,20 +49,23 @@ ROW_WIDTH = 10
 POSITION, ROTATION, POINTS = 0, 3, 12
 
 
-@kernel
+@kernel(inline=True)
 def output_layout(n, p, b):
     """
     Return the offsets of a pose's float array for n wires, p pairs and b bodies.
 
-    (points, lengths, length margins, pair distances, body margins, min margin, total);
-    the flag array holds pair_interfering (p), then body_interfering (b n).
+    (points, lengths, length margins, pair distances, body margins, moves, min margin,
+    total): ``moves`` is how far each attachment point moved since the monitor's previous
+    pose (0 without one); the flag array holds pair_interfering (p), then body_interfering
+    (b n).
     """
     lengths = POINTS + 3 * n
     margins = lengths + n
     distances = margins + n
     bodies = distances + p
-    minimum = bodies + b * n
-    return POINTS, lengths, margins, distances, bodies, minimum, minimum + 1
+    moves = bodies + b * n
+    minimum = moves + n
+    return POINTS, lengths, margins, distances, bodies, moves, minimum, minimum + 1
 
 
 @dataclass(frozen=True)
@@ -86,7 +89,8 @@ class PoseReport:
     and ``pair_interfering`` (p,); ``body_interfering`` and ``body_margins`` (b, n), row k
     for ``body_rows[k]`` (the end-effector first, then the obstacles). ``pair_margins`` and
     ``pair_kinds`` (p,; kinds as PairKind codes) are computed when first read. All are views
-    of the pose's two arrays (``values``, ``flags``), made when first read.
+    of the pose's two arrays (``values``; ``flags``, int8, whose first p + b n entries are
+    the verdicts), made when first read.
     """
 
     __slots__ = ('_evaluator', 'values', 'flags', '_views', '_translational')
@@ -98,13 +102,12 @@ class PoseReport:
     def _view(self, index):
         if self._views is None:
             n, p, b = self._evaluator.sizes
-            points, lengths, margins, distances, bodies, minimum, _ = output_layout(n, p, b)
-            values, flags = self.values, self.flags
+            points, lengths, margins, distances, bodies, _, _, _ = output_layout(n, p, b)
+            values, flags = self.values, self.flags[:p + b * n].view(np.bool_)
             self._views = (
                 values[points:lengths].reshape(n, 3), values[lengths:margins],
                 values[margins:distances], values[distances:bodies],
-                values[bodies:minimum].reshape(b, n), flags[:p],
-                flags[p:p + b * n].reshape(b, n))
+                values[bodies:bodies + b * n].reshape(b, n), flags[:p], flags[p:].reshape(b, n))
         return self._views[index]
 
     attachment_points = property(lambda self: self._view(0), doc='B_i (n, 3).')
@@ -158,7 +161,7 @@ class PoseReport:
     @property
     def interfering(self):
         """Return True when any pair, or any wire with the end-effector or an obstacle, is."""
-        return bool(self.flags.any())
+        return bool(self.pair_interfering.any() or self.body_interfering.any())
 
     @property
     def min_margin(self):
@@ -209,7 +212,7 @@ class PoseEvaluator:
         values = np.empty(self.value_count)
         values[POSITION:ROTATION] = position
         values[ROTATION:POINTS] = np.asarray(rotation, dtype=float).ravel()
-        flags = np.empty(self.sizes[1] + self.sizes[2] * self.sizes[0], dtype=np.bool_)
+        flags = np.empty(self.sizes[1] + self.sizes[2] * self.sizes[0], dtype=np.int8)
         evaluate_into(self.floats, self.ints, values, flags)
         return PoseReport(self, values, flags)
 
@@ -241,6 +244,7 @@ def evaluate_into(floats, ints, values, flags):
     """
     Fill a pose's arrays from C and R already in ``values``; return whether it interferes.
 
+    ``flags`` (int8, at least p + b n) gets the pairs' and the bodies' verdicts (0 or 1).
     Lengths and their margins, every pair's wire distance, every wire against every body
     (``bodies.interference.wire_body_contact``), and the smallest margin.
     """
@@ -251,7 +255,8 @@ def evaluate_into(floats, ints, values, flags):
     max_lengths = floats_table(floats, ints, MAX_LENGTHS)
     constants = floats_table(floats, ints, CONSTANTS)
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
-    o_points, o_lengths, o_margins, o_distances, o_bodies, o_minimum, _ = output_layout(n, p, b)
+    o_points, o_lengths, o_margins, o_distances, o_bodies, o_moves, o_minimum, _ = \
+        output_layout(n, p, b)
     cx, cy, cz = values[POSITION], values[POSITION + 1], values[POSITION + 2]
     r = values[ROTATION:POINTS]
     minimum = math.inf
@@ -267,6 +272,7 @@ def evaluate_into(floats, ints, values, flags):
         values[o_lengths + k] = length
         margin = min(length - min_lengths[k], max_lengths[k] - length)
         values[o_margins + k] = margin
+        values[o_moves + k] = 0.0
         minimum = min(minimum, margin)
     points = values[o_points:o_lengths].reshape((n, 3))
     interfering = False
@@ -280,11 +286,11 @@ def evaluate_into(floats, ints, values, flags):
             points[j, 2] - anchors[j, 2]) - constants[DIAMETER]
         values[o_distances + k] = distance
         flags[k] = distance <= constants[CONTACT]
-        interfering = interfering or flags[k]
+        interfering = interfering or flags[k] != 0
         minimum = min(minimum, distance)
     minimum = min(minimum, _bodies_into(floats, ints, values, flags, n, p, b, o_bodies))
     for k in range(p, p + b * n):
-        interfering = interfering or flags[k]
+        interfering = interfering or flags[k] != 0
     values[o_minimum] = minimum
     return interfering
 
@@ -310,6 +316,11 @@ def _bodies_into(floats, ints, values, flags, n, p, b, o_bodies):
     minimum = math.inf
     for row in range(b):
         o = rows[row]
+        row_triangles, row_pieces = triangles[o[0]:o[1]], triangle_pieces[o[0]:o[1]]
+        row_shadows, row_cones = shadow_pieces[o[2]:o[3]], cone_normals[o[4]:o[5]]
+        row_lists, row_excluded = lists[o[6]:o[7]], excluded[o[8]:o[9]]
+        row_apexes = apexes[row * n:(row + 1) * n]
+        row_ranges = ranges[row * n:(row + 1) * n]
         for k in range(n):
             if frames[row] == PLATFORM_FRAME:
                 # The anchor seen from the platform: q = R^T (A_k - C).
@@ -320,9 +331,8 @@ def _bodies_into(floats, ints, values, flags, n, p, b, o_bodies):
             else:
                 qx, qy, qz = points[k, 0], points[k, 1], points[k, 2]
             hit, margin = wire_body_contact(
-                apexes[row * n + k], qx, qy, qz, tolerances[row], triangles[o[0]:o[1]],
-                triangle_pieces[o[0]:o[1]], shadow_pieces[o[2]:o[3]], cone_normals[o[4]:o[5]],
-                lists[o[6]:o[7]], excluded[o[8]:o[9]], ranges[row * n + k])
+                row_apexes, k, qx, qy, qz, tolerances[row], row_triangles, row_pieces,
+                row_shadows, row_cones, row_lists, row_excluded, row_ranges)
             values[o_bodies + row * n + k] = margin
             flags[p + row * n + k] = hit
             minimum = min(minimum, margin)
@@ -374,7 +384,7 @@ def _wedge_distance(offset, first, second, normal, area, degenerate):
     return min(_ray_distance(offset, first), _ray_distance(offset, second))
 
 
-@kernel
+@kernel(inline=True)
 def _ray_distance(offset, direction):
     """Distance of a point at ``offset`` from a ray's origin to the ray."""
     t = max(dot(offset, direction) / dot(direction, direction), 0.0)

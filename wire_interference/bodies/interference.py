@@ -131,43 +131,54 @@ def _csr(entries, row_shape):
     return np.ascontiguousarray(values), starts
 
 
-@kernel
-def wire_body_contact(apex, x, y, z, tolerance, triangles, triangle_pieces, shadow_pieces,
-                      cone_normals, triangle_list, excluded, ranges):
+@kernel(inline=True)
+def wire_body_contact(apexes, wire, x, y, z, tolerance, triangles, triangle_pieces,
+                      shadow_pieces, cone_normals, triangle_list, excluded, ranges):
     """
     Return (interfering, margin) of the wire [apex, q = (x, y, z)] against a body.
 
-    ``ranges`` is the wire's row (RANGE_WIDTH,) of the body's tables (see BodyInterference);
-    ``triangle_list`` and ``excluded`` hold indices into ``triangles`` and
-    ``triangle_pieces``.
+    The apex is ``apexes[wire]`` and ``ranges[wire]`` (RANGE_WIDTH) its row of the body's
+    tables (see BodyInterference); ``triangle_list`` and ``excluded`` hold indices into
+    ``triangles`` and ``triangle_pieces``. Tables and rows are passed, never a row as an
+    array, so that the per-pose path makes no array.
     """
     near = math.inf
-    for k in range(ranges[TRIANGLES], ranges[TRIANGLES + 1]):
-        near = min(near, piece_distance(triangle_pieces[triangle_list[k]], x, y, z))
-    for k in range(ranges[SHADOWS], ranges[SHADOWS + 1]):
-        near = min(near, piece_distance(shadow_pieces[k], x, y, z))
-    if ranges[CONES + 1] > ranges[CONES]:
+    for k in range(ranges[wire, TRIANGLES], ranges[wire, TRIANGLES + 1]):
+        near = min(near, piece_distance(triangle_pieces, triangle_list[k], x, y, z))
+    for k in range(ranges[wire, SHADOWS], ranges[wire, SHADOWS + 1]):
+        near = min(near, piece_distance(shadow_pieces, k, x, y, z))
+    ax, ay, az = apexes[wire, 0], apexes[wire, 1], apexes[wire, 2]
+    if ranges[wire, CONES + 1] > ranges[wire, CONES]:
         inside = True
-        for k in range(ranges[CONES], ranges[CONES + 1]):
-            normal = cone_normals[k]
-            if (normal[0] * (x - apex[0]) + normal[1] * (y - apex[1])
-                    + normal[2] * (z - apex[2])) > 0.0:
+        for k in range(ranges[wire, CONES], ranges[wire, CONES + 1]):
+            if (cone_normals[k, 0] * (x - ax) + cone_normals[k, 1] * (y - ay)
+                    + cone_normals[k, 2] * (z - az)) > 0.0:
                 inside = False
                 break
     else:
-        inside = winding_number(triangles, 0.5 * (apex[0] + x), 0.5 * (apex[1] + y),
-                                0.5 * (apex[2] + z)) > 0.5
-        count = ranges[EXCLUDED + 1] - ranges[EXCLUDED]
-        for t in range(len(triangles)):
-            if inside:
-                break
-            skip = False
-            for k in range(count):
-                skip = skip or excluded[ranges[EXCLUDED] + k] == t
-            if not skip:
-                inside = segment_hits_triangle(apex[0], apex[1], apex[2], x, y, z, triangles[t])
+        inside = _through_body(ax, ay, az, x, y, z, triangles, excluded,
+                               ranges[wire, EXCLUDED], ranges[wire, EXCLUDED + 1])
     interfering = inside or near <= tolerance
     return interfering, 0.0 if interfering else near
+
+
+@kernel
+def _through_body(ax, ay, az, x, y, z, triangles, excluded, first, last):
+    """
+    Whether the wire [apex, q] passes through the body: the general test (not inlined).
+
+    Its middle inside the body (winding number), or the segment through a triangle that
+    does not carry the apex (not in ``excluded[first:last]``).
+    """
+    if winding_number(triangles, 0.5 * (ax + x), 0.5 * (ay + y), 0.5 * (az + z)) > 0.5:
+        return True
+    for t in range(len(triangles)):
+        skip = False
+        for k in range(first, last):
+            skip = skip or excluded[k] == t
+        if not skip and segment_hits_triangle(ax, ay, az, x, y, z, triangles, t):
+            return True
+    return False
 
 
 @kernel
@@ -178,23 +189,27 @@ def _evaluate_queries(apexes, tolerance, triangles, triangle_pieces, shadow_piec
     for m in range(queries.shape[0]):
         for k in range(queries.shape[1]):
             interfering[m, k], margins[m, k] = wire_body_contact(
-                apexes[k], queries[m, k, 0], queries[m, k, 1], queries[m, k, 2], tolerance,
+                apexes, k, queries[m, k, 0], queries[m, k, 1], queries[m, k, 2], tolerance,
                 triangles, triangle_pieces, shadow_pieces, cone_normals, triangle_list,
-                excluded, ranges[k])
+                excluded, ranges)
 
 
-@kernel
-def segment_hits_triangle(sx, sy, sz, ex, ey, ez, triangle):
+@kernel(inline=True)
+def segment_hits_triangle(sx, sy, sz, ex, ey, ez, triangles, t):
     """
-    Return whether the segment [s, e] meets a triangle (9,: three corners), Möller–Trumbore.
+    Return whether the segment [s, e] meets triangle ``triangles[t]`` (corners, 9 values).
 
-    Closed triangles (with BARYCENTRIC_SLACK), the segment from its start on. A segment
-    lying in the triangle's plane does not count (its contact is a distance 0, which the
-    margin reports), nor one so short that its scale underflows.
+    Möller–Trumbore: closed triangles (with BARYCENTRIC_SLACK), the segment from its start
+    on. A segment lying in the triangle's plane does not count (its contact is a distance 0,
+    which the margin reports), nor one so short that its scale underflows.
     """
     dx, dy, dz = ex - sx, ey - sy, ez - sz
-    ax, ay, az = triangle[3] - triangle[0], triangle[4] - triangle[1], triangle[5] - triangle[2]
-    bx, by, bz = triangle[6] - triangle[0], triangle[7] - triangle[1], triangle[8] - triangle[2]
+    ax = triangles[t, 3] - triangles[t, 0]
+    ay = triangles[t, 4] - triangles[t, 1]
+    az = triangles[t, 5] - triangles[t, 2]
+    bx = triangles[t, 6] - triangles[t, 0]
+    by = triangles[t, 7] - triangles[t, 1]
+    bz = triangles[t, 8] - triangles[t, 2]
     px, py, pz = dy * bz - dz * by, dz * bx - dx * bz, dx * by - dy * bx
     determinant = px * ax + py * ay + pz * az
     scale = (math.sqrt(dx * dx + dy * dy + dz * dz) * math.sqrt(ax * ax + ay * ay + az * az)
@@ -202,13 +217,14 @@ def segment_hits_triangle(sx, sy, sz, ex, ey, ez, triangle):
     if not (abs(determinant) > IN_PLANE * scale and scale > UNDERFLOW):
         return False
     inverse = 1.0 / determinant
-    ox, oy, oz = sx - triangle[0], sy - triangle[1], sz - triangle[2]
+    ox, oy, oz = sx - triangles[t, 0], sy - triangles[t, 1], sz - triangles[t, 2]
     u = (ox * px + oy * py + oz * pz) * inverse
     qx, qy, qz = oy * az - oz * ay, oz * ax - ox * az, ox * ay - oy * ax
     v = (dx * qx + dy * qy + dz * qz) * inverse
-    t = (qx * bx + qy * by + qz * bz) * inverse
+    along = (qx * bx + qy * by + qz * bz) * inverse
     slack = BARYCENTRIC_SLACK
-    return (u >= -slack and v >= -slack and u + v <= 1.0 + slack and t >= 0.0 and t <= 1.0)
+    return (u >= -slack and v >= -slack and u + v <= 1.0 + slack and along >= 0.0
+            and along <= 1.0)
 
 
 def _facets_through(body, incident):

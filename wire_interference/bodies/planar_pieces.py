@@ -55,33 +55,35 @@ class PlanarPieces:
             np.broadcast_to(self.lengths, shape + (3,))], axis=-1)
 
 
-@kernel
-def piece_distance(piece, x, y, z):
+@kernel(inline=True)
+def piece_distance(pieces, row, x, y, z):
     """
-    Return the distance from the point (x, y, z) to a packed piece (PIECE_WIDTH,).
+    Return the distance from the point (x, y, z) to the packed piece ``pieces[row]``.
 
     Inside the piece's three half-planes the distance is the height over its plane, outside
     it the distance to the nearest element (a segment, or a ray where the limit is inf).
+    The table and the row are passed, not the row as an array, so that no array is made.
     """
     inside = True
     element = math.inf
     for k in range(3):
-        ox = x - piece[STARTS + 3 * k]
-        oy = y - piece[STARTS + 3 * k + 1]
-        oz = z - piece[STARTS + 3 * k + 2]
-        dx, dy, dz = (piece[DIRECTIONS + 3 * k], piece[DIRECTIONS + 3 * k + 1],
-                      piece[DIRECTIONS + 3 * k + 2])
-        t = min(max((ox * dx + oy * dy + oz * dz) / piece[LENGTHS + k], 0.0),
-                piece[LIMITS + k])
+        ox = x - pieces[row, STARTS + 3 * k]
+        oy = y - pieces[row, STARTS + 3 * k + 1]
+        oz = z - pieces[row, STARTS + 3 * k + 2]
+        dx = pieces[row, DIRECTIONS + 3 * k]
+        dy = pieces[row, DIRECTIONS + 3 * k + 1]
+        dz = pieces[row, DIRECTIONS + 3 * k + 2]
+        t = min(max((ox * dx + oy * dy + oz * dz) / pieces[row, LENGTHS + k], 0.0),
+                pieces[row, LIMITS + k])
         nx, ny, nz = ox - t * dx, oy - t * dy, oz - t * dz
         element = min(element, nx * nx + ny * ny + nz * nz)
-        if (ox * piece[INWARD + 3 * k] + oy * piece[INWARD + 3 * k + 1]
-                + oz * piece[INWARD + 3 * k + 2]) < 0.0:
+        if (ox * pieces[row, INWARD + 3 * k] + oy * pieces[row, INWARD + 3 * k + 1]
+                + oz * pieces[row, INWARD + 3 * k + 2]) < 0.0:
             inside = False
     if inside:
-        return abs((x - piece[ORIGIN]) * piece[NORMAL]
-                   + (y - piece[ORIGIN + 1]) * piece[NORMAL + 1]
-                   + (z - piece[ORIGIN + 2]) * piece[NORMAL + 2])
+        return abs((x - pieces[row, ORIGIN]) * pieces[row, NORMAL]
+                   + (y - pieces[row, ORIGIN + 1]) * pieces[row, NORMAL + 1]
+                   + (z - pieces[row, ORIGIN + 2]) * pieces[row, NORMAL + 2])
     return math.sqrt(element)
 
 
@@ -91,7 +93,7 @@ def distances_to_pieces(points, pieces):
     distances = np.empty((len(points), len(pieces)))
     for m in range(len(points)):
         for k in range(len(pieces)):
-            distances[m, k] = piece_distance(pieces[k], points[m, 0], points[m, 1],
+            distances[m, k] = piece_distance(pieces, k, points[m, 0], points[m, 1],
                                              points[m, 2])
     return distances
 

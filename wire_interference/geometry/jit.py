@@ -57,8 +57,16 @@ def cache_directory():
 CACHE_DIRECTORY = cache_directory() if COMPILED else None
 
 
-def kernel(function):
-    """Return ``function`` compiled by numba (nopython, nogil, cached), or as it is."""
+def kernel(function=None, *, inline=False):
+    """
+    Return ``function`` compiled by numba (nopython, nogil, cached), or as it is.
+
+    ``@kernel(inline=True)`` marks a small function that hot loops call: numba then copies
+    its code into its callers instead of calling it, which saves the call and the reference
+    counting of its array arguments (a tenfold difference for a few arithmetic lines).
+    """
+    if function is None:
+        return lambda decorated: kernel(decorated, inline=inline)
     if not COMPILED:
         return function
     # The cache locator reads the directory when the function is decorated, so numba's
@@ -66,7 +74,8 @@ def kernel(function):
     saved = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = str(CACHE_DIRECTORY)
     try:
-        return numba.njit(cache=True, nogil=True, error_model='numpy')(function)
+        return numba.njit(cache=True, nogil=True, error_model='numpy',
+                          inline='always' if inline else 'never')(function)
     finally:
         numba.config.CACHE_DIR = saved
 
@@ -96,13 +105,13 @@ def pack(float_tables, int_tables):
             np.concatenate([bounds] + ints))
 
 
-@kernel
+@kernel(inline=True)
 def floats_table(floats, ints, slot):
     """Return float table ``slot`` of a ``pack``, flat."""
     return floats[ints[2 * slot]:ints[2 * slot + 1]]
 
 
-@kernel
+@kernel(inline=True)
 def ints_table(ints, slot):
     """Return int table ``slot`` of a ``pack`` (numbered after the float tables), flat."""
     return ints[ints[2 * slot]:ints[2 * slot + 1]]

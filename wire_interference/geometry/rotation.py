@@ -51,7 +51,7 @@ def quaternion_message(problem, quaternion, max_norm_error):
     return f'norm {norm:.6g} differs from 1 by more than {max_norm_error:g}'
 
 
-@kernel
+@kernel(inline=True)
 def quaternion_problem(x, y, z, w, max_norm_error):
     """Return QUATERNION_OK, or the code of what keeps (x, y, z, w) from being a rotation."""
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
@@ -64,7 +64,7 @@ def quaternion_problem(x, y, z, w, max_norm_error):
     return QUATERNION_OK
 
 
-@kernel
+@kernel(inline=True)
 def quaternion_matrix_into(x, y, z, w, out):
     """Write R of the quaternion (x, y, z, w), normalised, row-major into ``out`` (9,)."""
     norm = math.sqrt(x * x + y * y + z * z + w * w)

@@ -11,12 +11,12 @@ from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import TINY
 
 
-@kernel
+@kernel(inline=True)
 def _clip(value, low, high):
     return min(max(value, low), high)
 
 
-@kernel
+@kernel(inline=True)
 def segment_distance(start_a, vector_a, start_b, vector_b):
     """Return the distance between two segments (each start and vector: (3,))."""
     return offset_segment_distance(
@@ -24,7 +24,7 @@ def segment_distance(start_a, vector_a, start_b, vector_b):
         vector_a[0], vector_a[1], vector_a[2], vector_b[0], vector_b[1], vector_b[2])
 
 
-@kernel
+@kernel(inline=True)
 def offset_segment_distance(rx, ry, rz, ux, uy, uz, vx, vy, vz):
     """
     Return the distance between segments ``start_a + s u`` and ``start_b + t v``.

@@ -8,31 +8,31 @@ tuple of three floats is a value, not an allocation.
 from wire_interference.geometry.jit import kernel
 
 
-@kernel
+@kernel(inline=True)
 def vector(a):
     """Return a (3,) array's components as a tuple."""
     return a[0], a[1], a[2]
 
 
-@kernel
+@kernel(inline=True)
 def cross(a, b):
     """Return a x b."""
     return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
 
 
-@kernel
+@kernel(inline=True)
 def dot(a, b):
     """Return a . b."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@kernel
+@kernel(inline=True)
 def difference(a, b):
     """Return a - b."""
     return a[0] - b[0], a[1] - b[1], a[2] - b[2]
 
 
-@kernel
+@kernel(inline=True)
 def scaled(a, s):
     """Return s a."""
     return s * a[0], s * a[1], s * a[2]

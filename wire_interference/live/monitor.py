@@ -36,7 +36,7 @@ from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.rotation import (quaternion_matrix_into, quaternion_message,
                                                  QUATERNION_OK, quaternion_problem)
 from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
-from wire_interference.geometry.vectors import difference, dot, vector
+from wire_interference.geometry.vectors import difference, vector
 from wire_interference.live.log_throttle import shortened
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.crossing import crossed
@@ -71,17 +71,29 @@ class PoseUpdate:
     ``position`` (3,) and ``rotation`` (3, 3) are C and R; ``pair_states`` (p,) the States
     with latched crossings; ``levels`` the Levels of the statuses (pairs, then the wires'
     bodies when there are bodies, then the lengths and the summary); ``newly_crossed`` the
-    pairs whose wires passed through each other since the previous pose.
+    pairs whose wires passed through each other since the previous pose;
+    ``levels_changed`` that the levels differ from the statuses last published. States and
+    levels are views of the pose's marks, made when first read.
     """
 
-    __slots__ = ('report', 'pair_states', 'levels', 'interference', 'min_margin',
+    __slots__ = ('report', '_marks', '_start', '_pairs', 'interference', 'min_margin',
                  'newly_crossed', 'levels_changed')
 
-    def __init__(self, report, pair_states, levels, interference, newly_crossed=(),
+    def __init__(self, report, marks, start, pairs, interference, newly_crossed=(),
                  levels_changed=True):
-        self.report, self.pair_states, self.levels = report, pair_states, levels
+        self.report, self._marks, self._start, self._pairs = report, marks, start, pairs
         self.interference, self.min_margin = interference, report.min_margin
         self.newly_crossed, self.levels_changed = newly_crossed, levels_changed
+
+    @property
+    def pair_states(self):
+        """Return the pairs' State codes (p,)."""
+        return self._marks[self._start:self._start + self._pairs]
+
+    @property
+    def levels(self):
+        """Return the statuses' Levels."""
+        return self._marks[self._start + self._pairs:]
 
     @property
     def position(self):
@@ -116,17 +128,30 @@ class Monitor:
         self._evaluator = PoseEvaluator(robot)
         n, p, b = self._evaluator.sizes
         self._has_bodies = b > 0
+        #: Per pose: the bodies' verdicts and the pairs' (flags), States, Levels.
+        self._flag_count = p + b * n
         self._level_count = p + (n if b else 0) + 2
-        self._centre = robot.anchors.mean(axis=0)
         self._reach = MAX_REACH * (float(robot.max_lengths.max()) + robot.scale)
-        self.crossed = np.zeros(p, dtype=np.bool_)
+        self._limits = np.array([*robot.anchors.mean(axis=0), self._reach,
+                                 QUATERNION_NORM_TOLERANCE, self.settings.max_stamp_skew,
+                                 self.settings.warning_distance])
+        # Kept between poses: the latched crossings, then the levels last published.
+        self._memory = np.zeros(p + self._level_count, dtype=np.int8)
+        self._memory[p:] = -1
         self.counters = _Counters()
         self.last = None
         self._last_time = None
-        # The levels of the statuses last returned, as a tuple and for the kernel.
         self._published_levels = ()
-        self._published = np.full(self._level_count, -1, dtype=np.int8)
         self._no_previous = np.zeros(self._evaluator.value_count)
+        # Read at every pose.
+        self._timeout = self.settings.pose_timeout
+        self._value_count = self._evaluator.value_count
+        self._mark_count = self._flag_count + len(self._memory)
+
+    @property
+    def crossed(self):
+        """Return, per pair, whether a crossing is latched (until ``reset``)."""
+        return self._memory[:len(self.robot.pairs)].view(np.bool_)
 
     def replace(self, robot, settings):
         """
@@ -137,7 +162,7 @@ class Monitor:
         successor = Monitor(robot, settings)
         successor.counters = self.counters
         if robot.pairs == self.robot.pairs:
-            successor.crossed = self.crossed.copy()
+            successor.crossed[:] = self.crossed
         return successor
 
     def reject(self, reason):
@@ -174,33 +199,36 @@ class Monitor:
             return None
         x, y, z = position
         qx, qy, qz, qw = quaternion
-        evaluator, settings, last = self._evaluator, self.settings, self.last
-        bridged = (last is not None and now - self._last_time <= settings.pose_timeout)
-        values = np.empty(evaluator.value_count)
-        flags = np.empty(len(self.crossed) + evaluator.sizes[2] * evaluator.sizes[0],
-                         dtype=np.bool_)
-        states = np.empty(len(self.crossed) + self._level_count, dtype=np.int8)
+        evaluator, last = self._evaluator, self.last
+        bridged = last is not None and now - self._last_time <= self._timeout
+        values = np.empty(self._value_count)
+        marks = np.empty(self._mark_count, dtype=np.int8)
         code, newly, interference, changed = monitor_step(
-            evaluator.floats, evaluator.ints, values, flags, states,
-            last.report.values if bridged else self._no_previous, bridged, self.crossed,
-            self._published, float(x), float(y), float(z), float(qx), float(qy), float(qz),
-            float(qw), float(stamp), float(now), self._centre, self._reach,
-            QUATERNION_NORM_TOLERANCE, settings.max_stamp_skew, settings.warning_distance,
-            self.counters.errors_since_reset > 0)
+            evaluator.floats, evaluator.ints, self._limits, self._memory, values, marks,
+            last.report.values if bridged else self._no_previous, bridged, float(x),
+            float(y), float(z), float(qx), float(qy), float(qz), float(qw), float(stamp),
+            float(now), self.counters.errors_since_reset > 0)
         if code != ACCEPTED:
             self.reject(self._rejection(code, (x, y, z), (qx, qy, qz, qw), stamp, now))
             return None
         self.counters.accepted += 1
-        p = len(self.crossed)
-        pair_states = states[:p]
-        crossings = ()
-        if newly:  # the pairs latched by this pose: crossed now, not at the previous one
-            crossings = tuple(int(k) for k in np.flatnonzero(
-                (pair_states == State.CROSSED) & (last.pair_states != State.CROSSED)))
-        self.last = PoseUpdate(evaluator.report(values, flags), pair_states, states[p:],
-                               interference, crossings, changed)
+        self.last = self._update(values, marks, interference, changed, last if newly else None)
         self._last_time = now
         return self.last
+
+    def _update(self, values, marks, interference, changed, before=None):
+        """
+        Return the PoseUpdate of a pose's arrays as a kernel filled them.
+
+        ``before``, the previous update when the pose latched crossings, tells which pairs
+        it latched: crossed now, not then.
+        """
+        update = PoseUpdate(self._evaluator.report(values, marks), marks, self._flag_count,
+                            len(self._memory) - self._level_count, interference, (), changed)
+        if before is not None:
+            update.newly_crossed = tuple(int(k) for k in np.flatnonzero(
+                (update.pair_states == State.CROSSED) & (before.pair_states != State.CROSSED)))
+        return update
 
     def _rejection(self, code, position, quaternion, stamp, now):
         """Return the reason for a pose that ``monitor_step`` refused with ``code``."""
@@ -208,7 +236,7 @@ class Monitor:
         if code == POSITION_NOT_FINITE:
             return f'position: non-finite coordinate in {position}'
         if code == POSITION_UNREACHABLE:
-            distance = math.dist(position, self._centre)
+            distance = math.dist(position, self._limits[CENTRE:CENTRE + 3])
             return (f"position: {position} is {distance:.3g} from the anchors' centre: no wire "
                     f'reaches beyond {self._reach:.4g}')
         if code >= QUATERNION_BASE:
@@ -229,12 +257,11 @@ class Monitor:
         last = self.last
         if last is not None:
             report = last.report
-            states = np.empty(len(self.crossed) + self._level_count, dtype=np.int8)
-            states_into(self._evaluator.floats, self._evaluator.ints, report.values,
-                        report.flags, self.crossed, self.settings.warning_distance, False,
-                        states)
-            p = len(self.crossed)
-            self.last = PoseUpdate(report, states[:p], states[p:], report.interfering)
+            marks = np.empty(self._flag_count + len(self._memory), dtype=np.int8)
+            marks[:self._flag_count] = report.flags[:self._flag_count]
+            states_into(self._evaluator.floats, self._evaluator.ints, self._limits,
+                        self._memory, report.values, marks, False)
+            self.last = self._update(report.values, marks, report.interfering, True)
         return count
 
     def stale(self, now):
@@ -270,7 +297,8 @@ class Monitor:
                         for s in statuses]
         statuses.append(self._summary_status(statuses))
         self._published_levels = self.levels(now)
-        self._published[:] = self._published_levels if len(self._published_levels) > 1 else -1
+        published = self._memory[len(self.robot.pairs):]
+        published[:] = self._published_levels if len(self._published_levels) > 1 else -1
         return statuses
 
     def _levels(self):
@@ -382,49 +410,56 @@ def _number(value):
     return f'{float(value):.9g}'
 
 
+#: The monitor's limits (``Monitor._limits``): the anchors' centre (3), the reach, the
+#: quaternion tolerance, the stamp skew, the warning distance.
+CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE = 0, 3, 4, 5, 6
+
+
 @kernel
-def monitor_step(floats, ints, values, flags, states, previous, bridged, latched, published,
-                 x, y, z, qx, qy, qz, qw, stamp, now, centre, reach, norm_tolerance, skew,
-                 warning, errors):
+def monitor_step(floats, ints, limits, memory, values, marks, previous, bridged, x, y, z, qx,
+                 qy, qz, qw, stamp, now, errors):
     """
     Check, evaluate and judge one pose: return (code, newly crossed, interference, changed).
 
     ``code`` is ACCEPTED, or why the pose is refused (checked in this order, and then
-    nothing else is done). For an accepted pose the arrays of the pose are filled
-    (``evaluation.evaluate_into``), the motion from the ``previous`` pose's arrays, when
-    ``bridged``, is checked for crossings that ``latched`` keeps, and ``states`` gets the
-    pairs' States and then the statuses' Levels; ``changed`` tells that they differ from
-    ``published``.
+    nothing else is done). For an accepted pose the pose's arrays are filled: ``values``
+    (``evaluation.evaluate_into``), and ``marks``: its flags, then the pairs' States, then
+    the statuses' Levels (``states_into``). The motion from the ``previous`` pose's values,
+    when ``bridged``, is checked for crossings, which stay latched in ``memory`` (its first
+    p entries; the rest are the Levels last published). ``changed``: the Levels differ from
+    those published.
     """
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         return POSITION_NOT_FINITE, 0, False, False
-    if math.sqrt((x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2) > reach:
+    if math.sqrt((x - limits[CENTRE]) ** 2 + (y - limits[CENTRE + 1]) ** 2
+                 + (z - limits[CENTRE + 2]) ** 2) > limits[REACH]:
         return POSITION_UNREACHABLE, 0, False, False
-    problem = quaternion_problem(qx, qy, qz, qw, norm_tolerance)
+    problem = quaternion_problem(qx, qy, qz, qw, limits[NORM_TOLERANCE])
     if problem != QUATERNION_OK:
         return QUATERNION_BASE + problem, 0, False, False
     if not math.isfinite(stamp):
         return STAMP_NOT_FINITE, 0, False, False
     if stamp == 0.0:
         return STAMP_ZERO, 0, False, False
-    if skew > 0.0 and abs(now - stamp) > skew:
+    if limits[SKEW] > 0.0 and abs(now - stamp) > limits[SKEW]:
         return STAMP_SKEWED, 0, False, False
     values[POSITION], values[POSITION + 1], values[POSITION + 2] = x, y, z
     quaternion_matrix_into(qx, qy, qz, qw, values[ROTATION:POINTS])
-    interfering = evaluate_into(floats, ints, values, flags)
-    newly = _crossings_into(floats, ints, previous, values, latched) if bridged else 0
-    any_latched = states_into(floats, ints, values, flags, latched, warning, errors, states)
-    p = len(latched)
+    interfering = evaluate_into(floats, ints, values, marks)
+    newly = _crossings_into(floats, ints, previous, values, memory) if bridged else 0
+    any_latched = states_into(floats, ints, limits, memory, values, marks, errors)
+    n, p, b = ints_table(ints, SIZES)
+    start = p + b * n + p
     changed = False
-    for k in range(len(published)):
-        changed = changed or published[k] != states[p + k]
+    for k in range(len(memory) - p):
+        changed = changed or memory[p + k] != marks[start + k]
     return ACCEPTED, newly, interfering or any_latched, changed
 
 
 @kernel
 def _crossings_into(floats, ints, previous, values, latched):
     """
-    Latch the pairs whose wires passed through each other since the previous pose.
+    Latch (``latched[k] = 1``) the pairs whose wires passed through each other.
 
     Each wire point moves by at most its attachment point's displacement, so only a pair
     whose previous distance is within the two displacements (and the contact) of touching
@@ -435,18 +470,19 @@ def _crossings_into(floats, ints, previous, values, latched):
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
     constants = floats_table(floats, ints, CONSTANTS)
     touch = constants[CONTACT]
-    _, _, _, o_distances, _, _, _ = output_layout(n, p, b)
+    _, _, _, o_distances, _, o_moves, _, _ = output_layout(n, p, b)
     before = previous[POINTS:POINTS + 3 * n].reshape((n, 3))
     after = values[POINTS:POINTS + 3 * n].reshape((n, 3))
     start, end = previous[POSITION:ROTATION], values[POSITION:ROTATION]
+    for k in range(n):
+        values[o_moves + k] = math.sqrt((after[k, 0] - before[k, 0]) ** 2
+                                        + (after[k, 1] - before[k, 1]) ** 2
+                                        + (after[k, 2] - before[k, 2]) ** 2)
+    moves = values[o_moves:o_moves + n]
     newly = 0
     for k in range(p):
         i, j = pairs[k, 0], pairs[k, 1]
-        moved_i = math.sqrt(dot(difference(vector(after[i]), vector(before[i])),
-                                difference(vector(after[i]), vector(before[i]))))
-        moved_j = math.sqrt(dot(difference(vector(after[j]), vector(before[j])),
-                                difference(vector(after[j]), vector(before[j]))))
-        if previous[o_distances + k] - moved_i - moved_j > touch:
+        if previous[o_distances + k] - moves[i] - moves[j] > touch:
             continue
         if crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j], start,
                    end, difference(vector(after[i]), vector(end)),
@@ -458,16 +494,19 @@ def _crossings_into(floats, ints, previous, values, latched):
 
 
 @kernel
-def states_into(floats, ints, values, flags, latched, warning, errors, states):
+def states_into(floats, ints, limits, latched, values, marks, errors):
     """
-    Write the pairs' States, then the statuses' Levels, of a pose into ``states``.
+    Write the pairs' States, then the statuses' Levels, into ``marks`` after its flags.
 
     Levels: one per pair, one per wire for its bodies (when there are bodies), the lengths',
-    the summary's (the worst, ERROR while ``errors`` are latched). Return whether a
-    crossing is latched.
+    the summary's (the worst, ERROR while ``errors`` are latched). ``latched`` starts with
+    the pairs' latched crossings. Return whether a crossing is latched.
     """
     n, p, b = ints_table(ints, SIZES)
-    _, _, o_margins, o_distances, o_bodies, _, _ = output_layout(n, p, b)
+    warning = limits[WARNING_DISTANCE]
+    flags = marks
+    states = marks[p + b * n:]
+    _, _, o_margins, o_distances, o_bodies, _, _, _ = output_layout(n, p, b)
     worst = 0
     any_latched = False
     for k in range(p):
@@ -483,7 +522,7 @@ def states_into(floats, ints, values, flags, latched, warning, errors, states):
         level = min(state, ERROR_LEVEL)
         states[p + k] = level
         worst = max(worst, level)
-        any_latched = any_latched or latched[k]
+        any_latched = any_latched or latched[k] != 0
     at = 2 * p
     if b:
         for k in range(n):

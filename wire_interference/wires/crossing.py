@@ -65,13 +65,13 @@ def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rota
     return False
 
 
-@kernel
+@kernel(inline=True)
 def _triple(dx, dy, dz, ax, ay, az, bx, by, bz):
     """Return d . (a x b)."""
     return dx * (ay * bz - az * by) + dy * (az * bx - ax * bz) + dz * (ax * by - ay * bx)
 
 
-@kernel
+@kernel(inline=True)
 def _roots_in_unit_interval(c0, c1, c2, size):
     """Return the real roots in [0, 1] of c0 + c1 t + c2 t^2 (nan: none), two of them."""
     first = second = math.nan
