@@ -5,7 +5,8 @@ The files in ``fixtures/`` were written by ``wire-interference`` at commit 7ce13
 package was split into rooms (issue 11), with the commands of ``DOCUMENTS``. The move into
 rooms changed no byte of them (checked then). The compiled kernels (issue 12) evaluate in
 another order of floating-point operations, so since then the documents must have the same
-keys, texts and flags, and numbers equal to within 1e-12 (relative and absolute).
+keys, texts and flags, and numbers equal to within 1e-12 (relative and absolute), except for
+what ``CHANGED`` lists and its test explains.
 """
 
 import json
@@ -32,6 +33,10 @@ DOCUMENTS = {
     'check_interfering.json': ['check', *ROBOT, '--pose', '0', '0', '0', '--euler', '70', '30',
                                '0'],
 }
+
+
+#: Parts of documents that the exact regions of issue 12 changed on purpose.
+CHANGED = {'section_eq2.json': 'cells'}
 
 
 def document(capsys, argv):
@@ -62,5 +67,30 @@ def assert_same(actual, expected, where='document'):
 @pytest.mark.parametrize('name', sorted(DOCUMENTS))
 def test_documents_are_those_before_the_move(capsys, name):
     expected = json.loads((FIXTURES / name).read_text())
+    actual = json.loads(document(capsys, DOCUMENTS[name]))
     assert expected, 'a real document'
-    assert_same(json.loads(document(capsys, DOCUMENTS[name])), expected)
+    if name in CHANGED:
+        actual.pop(CHANGED[name]), expected.pop(CHANGED[name])
+    assert_same(actual, expected)
+
+
+def test_an_exact_region_apex_splits_the_cell_that_rounding_joined(capsys):
+    """
+    Z = 1.5 has one cell more than before, the same free area: rounding joined two cells.
+
+    At Z = 1.5 (the anchors' height) the pairs 1-2, 1-3 and 2-3 have their regions in the
+    plane and pair 1-4 a line along a region's border. Before, the regions' apexes came off
+    by 1e-16 (2.3000000000000003 for 2.3), the line stopped that short of the region, and
+    two parts of the free area stayed one cell; now they are computed exactly (P's affine
+    coordinates, issue 12), the line reaches the region, and the parts are two cells, which
+    share that line: the same free area, one cell more.
+    """
+    from shapely.geometry import Polygon
+    expected = json.loads((FIXTURES / 'section_eq2.json').read_text())['cells']
+    actual = json.loads(document(capsys, DOCUMENTS['section_eq2.json']))['cells']
+    assert len(actual) == len(expected) + 1
+    assert sum(c['area'] for c in actual) == pytest.approx(sum(c['area'] for c in expected),
+                                                           rel=1e-9)
+    parts = [Polygon(c['polygon'], c['holes']) for c in actual]
+    shared = parts[0].intersection(parts[-1])
+    assert shared.geom_type == 'LineString' and shared.length > 0.1

@@ -9,7 +9,8 @@ from robots import box_frame_robot, paper_robot, random_robots, rotations
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.arrangement import line_from_coefficients, region_border
 from wire_interference.geometry.rotation import euler_zxz_to_matrix
-from wire_interference.wires.pair import PairKind, wire_pair, wire_pairs
+from wire_interference.wires.pair import (AFFINE_CONSTRAINT_PLANES, PairKind, wire_pair,
+                                          wire_pairs)
 
 
 def general_pairs(robot, rotation):
@@ -210,3 +211,15 @@ def test_near_parallel_pairs_give_finite_results(angle, sign):
     segments = robot.anchors[0], position + attachments[0], robot.anchors[1], position + \
         attachments[1]
     assert segment_distance(*segments) <= 1e-9
+
+
+@given(random_robots(), rotations())
+def test_in_the_affine_coordinates_of_p_every_pair_has_the_same_five_planes(robot, rotation):
+    """Why §3.2 runs once: C = A_i - p_i + a d + b e maps each pair's planes onto the same."""
+    for pair in general_pairs(robot, rotation):
+        rotated = robot.attachments @ rotation.T
+        origin = robot.anchors[pair.i] - rotated[pair.i]
+        squared = float(np.cross(pair.d, pair.e) @ np.cross(pair.d, pair.e))
+        for f, g in zip(pair.constraint_planes.functions(), AFFINE_CONSTRAINT_PLANES.functions()):
+            got = np.array([f.gradient @ pair.d, f.gradient @ pair.e, f(origin)]) / squared
+            np.testing.assert_allclose(got, [*g.gradient, g.offset], atol=1e-6)

@@ -27,8 +27,7 @@ from wire_interference.analysis.robot import WireRobot
 from wire_interference.bodies.sections import obstacle_section, platform_section
 from wire_interference.geometry.shapes import as_multipolygon
 from wire_interference.geometry.tolerances import MIN_EXTENT_SPAN, RELATIVE_TOLERANCE
-from wire_interference.wires.interference_lines import pair_section
-from wire_interference.wires.pair import wire_pairs
+from wire_interference.wires.interference_lines import pair_sections
 
 #: Polygon vertices per full circle of an annulus (the arc resolution).
 ARC_SEGMENTS = 256
@@ -93,7 +92,7 @@ def analyse_section(robot: WireRobot, rotation, z: float, extent: tuple = None,
     workspace, arc_error = workspace_section(robot, rotation, z, arc_segments)
     if extent is None:
         extent = default_extent(robot, rotation, workspace)
-    sections = tuple(pair_section(pair, z, robot.scale) for pair in wire_pairs(robot, rotation))
+    sections = pair_sections(robot, rotation, z)
     platform = tuple((wire, platform_section(robot, rotation, z, extent, wire))
                      for wire in range(robot.wire_count) if robot.platform is not None)
     obstacles = tuple((wire, obstacle.name,

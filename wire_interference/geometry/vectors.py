@@ -33,6 +33,12 @@ def difference(a, b):
 
 
 @kernel(inline=True)
+def sum_of(a, b):
+    """Return a + b."""
+    return a[0] + b[0], a[1] + b[1], a[2] + b[2]
+
+
+@kernel(inline=True)
 def scaled(a, s):
     """Return s a."""
     return s * a[0], s * a[1], s * a[2]

@@ -19,8 +19,7 @@ from wire_interference.analysis.section import (default_extent, interference_geo
 from wire_interference.analysis.states import interference_states, State
 from wire_interference.geometry.rotation import rotation_angle_between
 from wire_interference.geometry.tolerances import SECTION_REFRESH_ANGLE, SECTION_REFRESH_HEIGHT
-from wire_interference.wires.interference_lines import pair_section
-from wire_interference.wires.pair import wire_pairs
+from wire_interference.wires.interference_lines import pair_sections
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,12 +96,11 @@ def pose_scene(robot, update, warning_distance):
 
 def section_scene(robot, rotation, heights):
     """Return the SectionScene of an orientation at the given heights."""
-    pairs = wire_pairs(robot, rotation)
     lines, points, outlines = [], [], []
     for z in heights:
         workspace, _ = workspace_section(robot, rotation, z)
         extent = default_extent(robot, rotation, workspace)
-        sections = [pair_section(pair, z, robot.scale) for pair in pairs]
+        sections = pair_sections(robot, rotation, z)
         segments, isolated, _ = interference_geometry(sections, extent)
         lines.append(_lifted([np.asarray(s.coords) for s in segments], z))
         points.append(np.array([[p.x, p.y, z] for p in isolated]).reshape(-1, 3))

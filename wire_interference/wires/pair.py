@@ -24,7 +24,9 @@ import math
 import numpy as np
 
 from wire_interference.geometry.arrangement import line_from_coefficients, region_border
+from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.vectors import cross, difference, dot, scaled, sum_of, vector
 
 
 class PairKind(enum.Enum):
@@ -227,7 +229,7 @@ def wire_pair(anchors, rotated_attachments, i, j):
     constraint = pair_constraint_planes(a_i, a_j, p_i, p_j)
     separating = separating_planes(constraint)
     plane = interference_plane(a_i, p_i, normal)
-    region = interference_region(separating, constraint, a_i - p_i, d, e)
+    region = interference_region(a_i - p_i, d, e)
     return WirePair(i, j, PairKind.GENERAL, d, e, region, plane, constraint, separating)
 
 
@@ -270,42 +272,99 @@ def separating_planes(constraint):
     return SeparatingPlanes(s1, s2, constraint.denominator, s1_mirror, s2_mirror)
 
 
-def interference_region(separating, constraint, origin, d, e):
+#: The five constraint functions of every GENERAL pair, in the affine coordinates (a, b) of P
+#: where ``C = A_i - p_i + a d + b e`` and divided by |d x e|^2: N(l_i) = b + 1, N(l_j) = b,
+#: D = a + b, N(l_i) - D = 1 - a, N(l_j) - D = -a. They are the same for every pair
+#: (``pair_constraint_planes`` gives them in space; a test checks the correspondence).
+AFFINE_CONSTRAINT_PLANES = ConstraintPlanes(
+    AffineFunction(np.array([0.0, 1.0]), 1.0), AffineFunction(np.array([0.0, 1.0]), 0.0),
+    AffineFunction(np.array([1.0, 1.0]), 0.0), AffineFunction(np.array([-1.0, 0.0]), 1.0),
+    AffineFunction(np.array([-1.0, 0.0]), 0.0))
+
+
+def affine_region():
     """
-    Return the interference region on P by the algorithm of §3.2.
+    Return the interference region in P's affine coordinates by the algorithm of §3.2.
 
     Step 1 intersects P with the separating planes (lines D_k), steps 2–4 find and connect the
-    border pieces (``geometry.arrangement.region_border``). The lines are taken in the affine
-    coordinates (a, b) of ``C = origin + a d + b e`` on P, in which the §3.1 planes are lines
-    at unit spacing whatever the angle between d and e, so near-parallel pairs stay well
-    conditioned. Each connected border is a vertex with two rays, and the region is the convex
-    wedge between them; anything else contradicts the paper's analysis and raises
-    ArithmeticError rather than returning a wrong region.
+    border pieces (``geometry.arrangement.region_border``). In the coordinates (a, b) of
+    ``C = A_i - p_i + a d + b e`` the §3.1 planes are the same five lines for every pair
+    (``AFFINE_CONSTRAINT_PLANES``), so the algorithm runs once and every pair's region is the
+    image of its result: two wedges, each a vertex with two rays. Returns their (apex, first,
+    second) in (a, b); anything but two convex wedges contradicts the paper's analysis and
+    raises ArithmeticError.
     """
-    basis = np.array([d, e])
-
-    def to_space(points):
-        return origin + np.atleast_2d(points) @ basis
-
-    lines = [line_from_coefficients(float(f.gradient @ d), float(f.gradient @ e),
-                                    float(f(origin)))
-             for f in separating.planes()]
-    chains = region_border(lines, lambda points: constraint.inside(to_space(points)),
-                           RELATIVE_TOLERANCE)
+    constraint = AFFINE_CONSTRAINT_PLANES
+    lines = [line_from_coefficients(float(f.gradient[0]), float(f.gradient[1]), f.offset)
+             for f in separating_planes(constraint).planes()]
     wedges = []
-    for chain in chains:
+    for chain in region_border(lines, constraint.inside, RELATIVE_TOLERANCE):
         if len(chain.vertices) != 1 or chain.start_direction is None \
                 or chain.end_direction is None:
             raise ArithmeticError(f'§3.2 border is not a wedge: {chain}')
-        apex = to_space(chain.vertices[0])[0]
-        first = np.asarray(chain.start_direction) @ basis
-        second = np.asarray(chain.end_direction) @ basis
+        apex, first, second = (np.array(v) for v in (
+            chain.vertices[0], chain.start_direction, chain.end_direction))
         if not constraint.inside(apex + first + second):
             raise ArithmeticError('§3.2 region is not the convex side of its border')
-        wedges.append(Wedge(apex, first, second))
+        wedges.append((apex, first, second))
     if len(wedges) != 2:
         raise ArithmeticError(f'§3.2 found {len(wedges)} wedges instead of 2')
-    return InterferenceRegion(tuple(wedges))
+    return tuple(wedges)
+
+
+def interference_region(origin, d, e):
+    """
+    Return the interference region (§3.2) of a GENERAL pair: two wedges in P.
+
+    The image of ``AFFINE_WEDGES`` by ``C = origin + a d + b e``, with origin = A_i - p_i.
+    """
+    return InterferenceRegion(tuple(
+        Wedge(origin + (a * d + b * e), fa * d + fb * e, sa * d + sb * e)
+        for a, b, fa, fb, sa, sb in AFFINE_WEDGES))
+
+
+@kernel
+def regions_into(anchors, rotated, pairs, kinds, levels, wedges):
+    """
+    Fill, for every pair at one orientation, what ``wire_pair`` says of its region.
+
+    ``rotated`` is R b (n, 3), ``pairs`` (p, 2); per pair: ``kinds`` its PairKind code,
+    ``levels`` whether its region lies in a horizontal plane (the paper's eq. (2), or a
+    parallel pair with level d), ``wedges`` (p, 2, 9) its two wedges' apex, first and second
+    edge (rays for a parallel pair, zeros for an antiparallel one).
+    """
+    for k in range(len(pairs)):
+        i, j = pairs[k, 0], pairs[k, 1]
+        a_i, a_j = vector(anchors[i]), vector(anchors[j])
+        p_i, p_j = vector(rotated[i]), vector(rotated[j])
+        d, e = difference(a_j, a_i), difference(p_j, p_i)
+        normal = cross(d, e)
+        norm = math.sqrt(dot(normal, normal))
+        length_d = math.sqrt(dot(d, d))
+        wedges[k] = 0.0
+        if norm <= RELATIVE_TOLERANCE * length_d * math.sqrt(dot(e, e)):
+            if dot(d, e) < 0.0:
+                kinds[k], levels[k] = ANTIPARALLEL_CODE, False
+                continue
+            kinds[k] = PARALLEL_CODE
+            levels[k] = abs(d[2]) <= RELATIVE_TOLERANCE * length_d
+            _put(wedges[k, 0], difference(a_j, p_i), d, d)
+            _put(wedges[k, 1], difference(a_i, p_j), scaled(d, -1.0), scaled(d, -1.0))
+            continue
+        kinds[k] = GENERAL_CODE
+        levels[k] = math.hypot(normal[0] / norm, normal[1] / norm) <= RELATIVE_TOLERANCE
+        origin = difference(a_i, p_i)
+        for w in range(2):
+            a, b, fa, fb, sa, sb = AFFINE_WEDGES[w]
+            _put(wedges[k, w], sum_of(origin, sum_of(scaled(d, a), scaled(e, b))),
+                 sum_of(scaled(d, fa), scaled(e, fb)), sum_of(scaled(d, sa), scaled(e, sb)))
+
+
+@kernel(inline=True)
+def _put(row, apex, first, second):
+    """Write a wedge's apex, first and second edge into a row of 9."""
+    for axis in range(3):
+        row[axis], row[3 + axis], row[6 + axis] = apex[axis], first[axis], second[axis]
 
 
 def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
@@ -325,3 +384,7 @@ def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
 def _point_on(function):
     gradient = function.gradient
     return -function.offset * gradient / float(gradient @ gradient)
+
+
+#: ``affine_region()``: (apex, first, second) in (a, b) of the two wedges, as numbers.
+AFFINE_WEDGES = tuple(tuple(float(c) for v in wedge for c in v) for wedge in affine_region())
