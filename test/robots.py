@@ -13,7 +13,6 @@ from wire_interference.bodies.polyhedron import make_polyhedron
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
                                                  quaternion_to_matrix)
-import yaml
 
 PAPER_FILE = CONFIG / 'merlet2004_6wire.yaml'
 #: A pose (C, quaternion) of the paper's robot where every pair, wire and length is clear.
@@ -89,20 +88,3 @@ def sphere_robot(n, segments, rings):
                                   0.4 * np.sign(heights)])
     nearest = np.argmax(directions @ sphere.vertices.T, axis=1)
     return WireRobot(anchors, sphere.vertices[nearest], 0.5, 6.0, platform=sphere)
-
-
-def write_parameter_file(path, robot, **parameters):
-    """Write ``robot`` (and further parameters) as a ROS 2 parameter file for every node."""
-    values = {
-        'frame_id': robot.frame_id, 'wire_names': list(robot.wire_names),
-        'anchors': robot.anchors.ravel().tolist(),
-        'attachments': robot.attachments.ravel().tolist(),
-        'min_wire_length': robot.min_lengths.tolist(),
-        'max_wire_length': robot.max_lengths.tolist(),
-        'wire_diameter': robot.wire_diameter}
-    if robot.platform is not None:
-        values['platform_vertices'] = robot.platform.vertices.ravel().tolist()
-        values['platform_facets'] = [v for facet in robot.platform.facets for v in (*facet, -1)]
-    values.update(parameters)
-    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': values}}))
-    return path

@@ -14,10 +14,11 @@ import sys
 import time
 
 from node_process import Client
+from parameter_files import write_parameter_file
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from robots import CLEAR_POSE, PAPER_FILE, sphere_robot, write_parameter_file
+from robots import CLEAR_POSE, PAPER_FILE, sphere_robot
 
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
