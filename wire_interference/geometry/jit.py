@@ -7,11 +7,12 @@ machine code on disk so that a second start loads it in a fraction of a second.
 
 Numba checks a cached function against its own source file only, not the kernels it calls
 from other files; a change to any module of the package therefore gets a cache directory of
-its own, named by a digest of the package's source. The directory is
-``$NUMBA_CACHE_DIR/wire_interference/<digest>`` when NUMBA_CACHE_DIR is set, else
-``$XDG_CACHE_HOME/wire_interference/numba/<digest>`` (``~/.cache/...`` by default): it is
-writable even when the package is installed read-only (a colcon install space, a
-site-packages owned by root). Where no directory is writable numba compiles at every start.
+its own, named by a digest of the package's source. The directory is the first writable of
+``$NUMBA_CACHE_DIR/wire_interference/<digest>`` (when NUMBA_CACHE_DIR is set) and
+``$XDG_CACHE_HOME/wire_interference/numba/<digest>`` (``~/.cache/...`` by default): never the
+package's own directory, so the cache works when the package is installed read-only (a colcon
+install space, a site-packages owned by root). Where neither is writable the kernels are
+compiled at every start, without a cache, rather than cached somewhere shared.
 
 Without numba (a Python for which it has no wheel) the kernels run as the plain Python they
 are written in: the same results, about a hundred times slower; ``COMPILED`` says which.
@@ -20,6 +21,7 @@ are written in: the same results, about a hundred times slower; ``COMPILED`` say
 import hashlib
 import os
 import pathlib
+import tempfile
 
 import numpy as np
 
@@ -43,17 +45,26 @@ def _source_digest():
 
 
 def cache_directory():
-    """Return the directory of the kernels' machine code for this source of the package."""
-    user = os.environ.get('NUMBA_CACHE_DIR')
-    if user:
-        base = pathlib.Path(user) / 'wire_interference'
-    else:
-        home = (os.environ.get('XDG_CACHE_HOME')
-                or os.path.join(os.path.expanduser('~'), '.cache'))
-        base = pathlib.Path(home) / 'wire_interference' / 'numba'
-    return base / _source_digest()
+    """Return the writable directory of the kernels' machine code for this source, or None."""
+    candidates = []
+    if os.environ.get('NUMBA_CACHE_DIR'):
+        candidates.append(pathlib.Path(os.environ['NUMBA_CACHE_DIR']) / 'wire_interference')
+    home = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
+    candidates.append(pathlib.Path(home) / 'wire_interference' / 'numba')
+    digest = _source_digest()
+    for base in candidates:
+        directory = base / digest
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryFile(dir=directory):
+                pass
+        except OSError:
+            continue
+        return directory
+    return None
 
 
+#: Where the kernels are cached (None: nowhere writable, or not compiled).
 CACHE_DIRECTORY = cache_directory() if COMPILED else None
 
 
@@ -69,13 +80,16 @@ def kernel(function=None, *, inline=False):
         return lambda decorated: kernel(decorated, inline=inline)
     if not COMPILED:
         return function
+    decorate = numba.njit(cache=CACHE_DIRECTORY is not None, nogil=True,
+                          error_model='numpy', inline='always' if inline else 'never')
+    if CACHE_DIRECTORY is None:
+        return decorate(function)
     # The cache locator reads the directory when the function is decorated, so numba's
     # setting is changed for this moment only and the user's own numba code is unaffected.
     saved = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = str(CACHE_DIRECTORY)
     try:
-        return numba.njit(cache=True, nogil=True, error_model='numpy',
-                          inline='always' if inline else 'never')(function)
+        return decorate(function)
     finally:
         numba.config.CACHE_DIR = saved
 
