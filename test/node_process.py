@@ -32,7 +32,8 @@ class NodeProcess:
     node is left in a pipe that nobody reads. ``report()`` gives the last lines for a failure.
     """
 
-    def __init__(self, params_file, overrides=(), folder=None, stderr=subprocess.STDOUT):
+    def __init__(self, params_file, overrides=(), folder=None, stderr=subprocess.STDOUT,
+                 start_new_session=False):
         self.folder = pathlib.Path(folder or tempfile.mkdtemp(prefix='wire_interference_'))
         self.folder.mkdir(parents=True, exist_ok=True)
         self.log_path = self.folder / 'node.log'
@@ -44,7 +45,8 @@ class NodeProcess:
         with open(self.log_path, 'wb') as log:
             self.process = subprocess.Popen(
                 args, stdin=subprocess.DEVNULL, stdout=log, stderr=stderr,
-                env=dict(os.environ, ROS_LOG_DIR=str(self.ros_log)))
+                env=dict(os.environ, ROS_LOG_DIR=str(self.ros_log)),
+                start_new_session=start_new_session)
         self.pid = self.process.pid
 
     def alive(self):

@@ -231,9 +231,10 @@ def test_no_parameter_makes_the_node_read_or_write_a_file(monkeypatch, tmp_path)
     finally:
         stop_node(context, node)
     assert not os.path.exists(target)
-    # Only rclpy's own package files are read (rosidl's grammar, on first use).
-    assert all(path.startswith(sys.prefix) and not _writes(mode) for path, mode in opened), \
-        opened
+    # Only rclpy's own package files are read (rosidl's grammar, on first use); an open of
+    # a number is of a file descriptor, the pipe to the node's drawing process.
+    assert all((path.startswith(sys.prefix) and not _writes(mode)) or path.isdigit()
+               for path, mode in opened), opened
 
 
 def _writes(mode):

@@ -133,8 +133,8 @@ class PoseReport:
         """Return the BodyRow of each row of ``body_interfering`` and ``body_margins``."""
         return self._evaluator.body_rows
 
-    def _translational_margins(self):
-        """Return (margins, kinds) of the pairs, computed once."""
+    def translational_margins(self):
+        """Return (margins, kinds) of the pairs (``pair_margins``, ``pair_kinds``), once."""
         if self._translational is None:
             p = self._evaluator.sizes[1]
             margins, kinds = np.empty(p), np.empty(p, dtype=np.int64)
@@ -146,12 +146,12 @@ class PoseReport:
     @property
     def pair_margins(self):
         """Return the translational margins of the pairs."""
-        return self._translational_margins()[0]
+        return self.translational_margins()[0]
 
     @property
     def pair_kinds(self):
         """Return the kinds of the pairs at this orientation (PairKind codes)."""
-        return self._translational_margins()[1]
+        return self.translational_margins()[1]
 
     @property
     def within_limits(self):

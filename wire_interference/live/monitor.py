@@ -38,6 +38,7 @@ from wire_interference.geometry.rotation import (quaternion_matrix_into, quatern
 from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
 from wire_interference.geometry.vectors import difference, vector
 from wire_interference.live.log_throttle import shortened
+from wire_interference.live.scene import section_scene
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.crossing import crossed
 from wire_interference.wires.pair import PAIR_KINDS
@@ -147,6 +148,25 @@ class Monitor:
         self._timeout = self.settings.pose_timeout
         self._value_count = self._evaluator.value_count
         self._mark_count = self._flag_count + len(self._memory)
+
+    def warm_up(self):
+        """
+        Compile, or load from the cache, every kernel the monitor and its markers use.
+
+        On scratch arrays, at the anchors' centre: nothing of the monitor changes. The node
+        calls it before it subscribes, so that its first pose is as fast as the thousandth.
+        """
+        memory, values = self._memory.copy(), np.empty(self._value_count)
+        marks = np.empty(self._mark_count, dtype=np.int8)
+        x, y, z = self._limits[CENTRE:CENTRE + 3]
+        for bridged in (False, True):
+            monitor_step(self._evaluator.floats, self._evaluator.ints, self._limits, memory,
+                         values, marks, values.copy(), bridged, x, y, z, 0.0, 0.0, 0.0, 1.0,
+                         1.0, 1.0, False)
+        self._evaluator.report(values, marks).translational_margins()
+        states_into(self._evaluator.floats, self._evaluator.ints, self._limits, memory, values,
+                    marks, False)
+        section_scene(self.robot, np.eye(3), (z,))
 
     @property
     def crossed(self):

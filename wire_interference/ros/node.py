@@ -29,16 +29,21 @@ from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBS
 from wire_interference.errors import InputError
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
-from wire_interference.live.scene import pose_scene, section_outdated, section_scene, SectionKey
+from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.console import ConsoleRelay
+from wire_interference.ros.drawing import Drawing
+from wire_interference.ros.offload import Offload
 from wire_interference.ros.startup import check_params_files
+from wire_interference.ros.worker import Worker
 
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
 #: The signal on which the node writes the Python stack of every thread to its stderr.
 STACK_DUMP_SIGNAL = signal.SIGUSR1
+#: The interpreter's switch interval in the node (s; Python's default is 5 ms).
+SWITCH_INTERVAL = 1e-4
 
 
 class InterferenceMonitor(Node):
@@ -51,9 +56,15 @@ class InterferenceMonitor(Node):
         values = ros_parameters.values(self)
         settings = monitor_settings_from_parameters(values)
         self.monitor = Monitor(robot_from_parameters(values), settings)
+        # Compile, or load from the cache, every kernel before the first pose can arrive.
+        self.monitor.warm_up()
         self._pending = None
         self._section_key = None
         self._pose_dirty = False
+        # Started after the warm-up, so that the child loads the kernels from their cache.
+        self._offload = Offload(Drawing, 'wire_interference markers')
+        self._offload.start()
+        self._worker = Worker('markers', lambda: not self.context.ok())
         self._create_interfaces(settings)
         self.add_on_set_parameters_callback(self._guarded_check_parameters)
         self.add_post_set_parameters_callback(self._guarded('parameters', self._apply_parameters))
@@ -79,8 +90,6 @@ class InterferenceMonitor(Node):
         self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
         self._periodic = {}
         self._start_timers(settings)
-        self._pose_builder = ros_messages.MarkerBuilder(self.monitor.robot)
-        self._section_builder = ros_messages.MarkerBuilder(self.monitor.robot)
 
     def _start_timers(self, settings):
         for timer in self._periodic.values():
@@ -92,10 +101,10 @@ class InterferenceMonitor(Node):
                                          self._guarded('markers', self._publish_markers)),
         }
 
-    def _configure_builders(self):
-        for builder in (self._pose_builder, self._section_builder):
-            builder.configure(self.monitor.robot)
+    def _redraw(self):
+        """Draw everything anew with the next marker period (the geometry or settings changed)."""
         self._section_key = None
+        self._pose_dirty = True
 
     def _now(self):
         return self.get_clock().now().nanoseconds * 1e-9
@@ -170,6 +179,8 @@ class InterferenceMonitor(Node):
         return response
 
     def _on_watchdog(self):
+        for key, error in self._worker.errors():
+            self._record_error(key, error)
         self._publish_if_levels_changed()
 
     def _publish_if_levels_changed(self):
@@ -183,24 +194,27 @@ class InterferenceMonitor(Node):
             statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
 
     def _publish_markers(self):
-        last = self.monitor.last
+        """Hand the markers of the newest pose, and of its section when outdated, to the worker."""
+        last, robot, settings = self.monitor.last, self.monitor.robot, self.monitor.settings
         if last is None:
             return
-        stamp = self.get_clock().now().to_msg()
+        stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
-            scene = pose_scene(self.monitor.robot, last, self.monitor.settings.warning_distance)
-            self._markers.publish(self._pose_builder.array(
-                ros_messages.pose_markers(self._pose_builder, scene), stamp))
+            self._worker.submit('pose markers', lambda: self._markers.publish(self._offload.call(
+                'pose', robot, pose_scene(robot, last, settings.warning_distance), stamp)))
             self._pose_dirty = False
-        z = float(last.position[2])
-        if section_outdated(self._section_key, last.rotation, z, self._now(),
-                            self.monitor.settings.section_period):
-            heights = (z,) + self.monitor.settings.section_heights
-            self._section_key = SectionKey(last.rotation, z, self._now())
-            scene = section_scene(self.monitor.robot, last.rotation, heights)
-            self._section_markers.publish(self._section_builder.array(
-                ros_messages.section_markers(self._section_builder, scene, self.monitor.robot),
-                stamp))
+        z, now = float(last.position[2]), self._now()
+        if section_outdated(self._section_key, last.rotation, z, now, settings.section_period):
+            heights = (z,) + settings.section_heights
+            self._section_key = SectionKey(last.rotation, z, now)
+            self._worker.submit('section markers', lambda: self._section_markers.publish(
+                self._offload.call('section', robot, last.rotation, heights, stamp)))
+
+    def destroy_node(self):
+        """End the drawing process and the worker, then destroy the node as rclpy does."""
+        self._offload.close()
+        self._worker.stop()
+        return super().destroy_node()
 
     def set_parameters_atomically(self, parameter_list):
         """
@@ -268,8 +282,7 @@ class InterferenceMonitor(Node):
         self.monitor = self.monitor.replace(robot, settings)
         if periods_changed:
             self._start_timers(settings)
-        self._configure_builders()
-        self._pose_dirty = True
+        self._redraw()
         names = ', '.join(p.name for p in parameters)
         self._log('info', ('update accepted',), f'parameters accepted: {names}' + (
             f' (geometry: {robot.wire_count} wires)' if geometry else ''))
@@ -319,6 +332,8 @@ def main(args=None):
     # rclpy's handler shuts the context down and then calls this one, which ends a long
     # callback at its next Python instruction instead of after it.
     signal.signal(signal.SIGTERM, _terminate)
+    # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
+    sys.setswitchinterval(SWITCH_INTERVAL)
     node = None
     try:
         check_params_files(sys.argv if args is None else args)

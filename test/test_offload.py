@@ -1,0 +1,147 @@
+"""
+The node's drawing process (``ros.offload``): answers, errors, death, and no orphans.
+
+Unit tests drive an ``Offload`` of a small object here; the process tests start the node
+(``node_process``) and look at its children in /proc after it ends however it ends.
+"""
+
+import os
+import pathlib
+import signal
+import threading
+import time
+
+from node_process import Client
+import pytest
+from robots import CLEAR_POSE, PAPER_FILE
+
+from wire_interference.ros.offload import Offload, OFFLOAD_NICENESS, OffloadError
+
+
+class Probe:
+    """What the tests' child runs."""
+
+    def where(self):
+        """Return the child's pid, niceness and session."""
+        return os.getpid(), os.nice(0), os.getsid(0)
+
+    def fail(self):
+        """Raise in the child."""
+        raise ValueError('no such thing')
+
+    def sleep(self, seconds):
+        """Take a while."""
+        time.sleep(seconds)
+        return seconds
+
+
+@pytest.fixture
+def offload():
+    offload = Offload(Probe, 'probe')
+    yield offload
+    offload.close()
+
+
+def children(pid):
+    """Return the pids of the processes whose parent is ``pid``."""
+    found = []
+    for stat in pathlib.Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def alive(pid):
+    """Return whether process ``pid`` exists and is not a zombie."""
+    try:
+        return pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
+def wait_until(condition, timeout):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.02)
+    return condition()
+
+
+def test_the_child_answers_at_a_lower_priority_in_a_session_of_its_own(offload):
+    pid, niceness, session = offload.call('where')
+    assert pid != os.getpid() and pid == offload.pid()
+    assert niceness == min(os.nice(0) + OFFLOAD_NICENESS, 19)
+    assert session == pid != os.getsid(0)
+
+
+def test_an_exception_in_the_child_is_raised_with_its_message_and_the_child_goes_on(offload):
+    pid = offload.call('where')[0]
+    with pytest.raises(OffloadError, match='ValueError: no such thing'):
+        offload.call('fail')
+    assert offload.call('where')[0] == pid
+
+
+def test_a_child_that_dies_fails_its_call_and_is_started_again_at_the_next(offload):
+    pid = offload.call('where')[0]
+    os.kill(pid, signal.SIGKILL)
+    with pytest.raises(OffloadError, match='the process ended'):
+        offload.call('sleep', 0.0)
+    assert not alive(pid)
+    assert offload.call('where')[0] not in (pid, None)
+
+
+def test_close_ends_a_call_that_waits_and_refuses_the_next(offload):
+    pid = offload.call('where')[0]
+    errors = []
+
+    def waiting():
+        try:
+            offload.call('sleep', 30.0)
+        except OffloadError as error:
+            errors.append(error)
+    thread = threading.Thread(target=waiting)
+    thread.start()
+    time.sleep(0.2)
+    start = time.monotonic()
+    offload.close()
+    thread.join(5.0)
+    assert time.monotonic() - start < 2.0 and errors and not alive(pid)
+    with pytest.raises(OffloadError, match='closed'):
+        offload.call('where')
+
+
+@pytest.fixture
+def client():
+    client = Client()
+    yield client
+    client.close()
+
+
+@pytest.mark.parametrize('how', ['SIGTERM', 'SIGINT to the group', 'SIGKILL',
+                                 'SIGINT to the group at start-up'])
+def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, client, how):
+    node = node_process(PAPER_FILE, start_new_session=True)
+    # The node spawns the drawing process before it subscribes; at start-up, the signal
+    # comes while the child still imports (a Ctrl-C right after launch).
+    assert wait_until(lambda: children(node.pid), 60.0), node.report()
+    drawing = children(node.pid)
+    if not how.endswith('start-up'):
+        assert client.wait_for(client.connected, 60.0), node.report()
+        assert client.answer_time('world', *CLEAR_POSE) < 1.0, node.report()
+    if how == 'SIGKILL':
+        os.kill(node.pid, signal.SIGKILL)
+        node.process.wait(5.0)
+    elif how == 'SIGTERM':
+        assert node.stop() <= 2.0, node.report()
+        assert node.process.returncode == 0, node.report()
+    else:  # a terminal's Ctrl-C reaches the node and its children
+        os.killpg(node.pid, signal.SIGINT)
+        node.process.wait(5.0)
+        assert node.process.returncode == 0, node.report()
+    assert wait_until(lambda: not any(map(alive, drawing)), 2.0), (drawing, node.report())
+    assert 'Traceback' not in node.tail(200), node.report()

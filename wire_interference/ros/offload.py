@@ -1,0 +1,137 @@
+"""
+The node's heavy work in a process of its own, at a lower priority than the node.
+
+Drawing markers means thousands of small Python objects and their serialisation: done in a
+thread of the node, it would hold the interpreter lock, and take a core, while poses wait.
+``Offload`` runs an object in a child process instead and calls its methods from the node's
+worker thread (``worker.Worker``), which waits for the answer without the lock.
+
+The child is a fresh interpreter (not a fork, which would copy the state of the node's DDS
+threads) in a session of its own, so that a terminal's Ctrl-C or a signal to the node's
+process group reaches the node alone, which then ends the child; it runs ``nice``-ed by
+OFFLOAD_NICENESS so that the node and the controller beside it get the cores first, and
+dies with the node however the node ends (``PR_SET_PDEATHSIG``, and its pipe's end).
+
+A child that dies is started again at the next call, which raises OffloadError meanwhile;
+an exception in the child is raised in the caller as OffloadError with the child's message.
+"""
+
+import ctypes
+import multiprocessing.connection
+import os
+import signal
+import subprocess
+import sys
+import threading
+
+#: How much lower than the node's the child's scheduling priority is (``nice`` steps).
+OFFLOAD_NICENESS = 10
+#: prctl's option that signals a process when its parent ends (linux/prctl.h).
+_PR_SET_PDEATHSIG = 1
+#: What the child runs: ``serve`` on the descriptor and parent given as arguments.
+_CHILD = ('import sys; from wire_interference.ros.offload import serve; '
+          'serve(int(sys.argv[1]), int(sys.argv[2]))')
+
+
+class OffloadError(RuntimeError):
+    """A call to the child failed: it raised, or it died."""
+
+
+class Offload:
+    """An object made by ``factory()`` in a child process; ``call`` runs its methods."""
+
+    def __init__(self, factory, name):
+        self._factory, self._name = factory, name
+        # _lock: one call at a time; _state: the child's start and end (close takes only it).
+        self._lock, self._state = threading.Lock(), threading.Lock()
+        self._process = self._connection = None
+        self._closed = False
+
+    def start(self):
+        """Start the child now rather than at the first call (its imports take a second)."""
+        with self._lock:
+            if self._process is None:
+                self._start()
+
+    def call(self, method, *args):
+        """Return ``method(*args)`` of the child's object (starting the child if need be)."""
+        with self._lock:
+            if self._closed:
+                raise OffloadError(f'{self._name}: closed')
+            if self._process is None:
+                self._start()
+            try:
+                self._connection.send((method, args))
+                ok, result = self._connection.recv()
+            except (EOFError, OSError) as error:
+                code = self._stop()
+                raise OffloadError(f'{self._name}: the process ended (exit code {code})'
+                                   ) from error
+        if not ok:
+            raise OffloadError(f'{self._name}: {result}')
+        return result
+
+    def pid(self):
+        """Return the child's process id, None when it is not running."""
+        process = self._process
+        return None if process is None else process.pid
+
+    def close(self):
+        """End the child (a call that waits on it raises OffloadError); calls are refused."""
+        with self._state:
+            self._closed = True
+            process = self._process
+        if process is not None:
+            process.kill()
+            process.wait(5.0)
+
+    def _start(self):
+        with self._state:
+            if self._closed:
+                raise OffloadError(f'{self._name}: closed')
+            self._connection, child = multiprocessing.connection.Pipe()
+            try:
+                self._process = subprocess.Popen(
+                    [sys.executable, '-c', _CHILD, str(child.fileno()), str(os.getpid())],
+                    pass_fds=(child.fileno(),),
+                    start_new_session=True,
+                    env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+            finally:
+                child.close()
+        # The first message: what the child is to make (pickled by reference).
+        self._connection.send(self._factory)
+
+    def _stop(self):
+        """Forget a child that ended; return its exit code."""
+        with self._state:
+            process, self._process = self._process, None
+        self._connection.close()
+        process.kill()
+        process.wait(5.0)
+        return process.returncode
+
+
+def serve(descriptor, parent):
+    """Run in the child: make the object, answer (method, args) calls until the pipe ends."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (AttributeError, OSError):  # pragma: no cover (not linux; the pipe still ends it)
+        pass
+    if os.getppid() != parent:  # the node ended before the line above
+        return
+    os.nice(OFFLOAD_NICENESS)
+    connection = multiprocessing.connection.Connection(descriptor)
+    try:
+        target = connection.recv()()
+    except EOFError:
+        return
+    while True:
+        try:
+            method, args = connection.recv()
+        except EOFError:
+            return
+        try:
+            answer = True, getattr(target, method)(*args)
+        except Exception as error:  # noqa: B902 (sent to the caller, which raises it)
+            answer = False, f'{type(error).__name__}: {error}'
+        connection.send(answer)
