@@ -33,7 +33,7 @@ class NodeProcess:
     """
 
     def __init__(self, params_file, overrides=(), folder=None, stderr=subprocess.STDOUT,
-                 start_new_session=False):
+                 start_new_session=False, environment=()):
         self.folder = pathlib.Path(folder or tempfile.mkdtemp(prefix='wire_interference_'))
         self.folder.mkdir(parents=True, exist_ok=True)
         self.log_path = self.folder / 'node.log'
@@ -45,7 +45,7 @@ class NodeProcess:
         with open(self.log_path, 'wb') as log:
             self.process = subprocess.Popen(
                 args, stdin=subprocess.DEVNULL, stdout=log, stderr=stderr,
-                env=dict(os.environ, ROS_LOG_DIR=str(self.ros_log)),
+                env=dict(os.environ, ROS_LOG_DIR=str(self.ros_log), **dict(environment)),
                 start_new_session=start_new_session)
         self.pid = self.process.pid
 

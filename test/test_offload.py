@@ -15,15 +15,15 @@ from node_process import Client
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE
 
-from wire_interference.ros.offload import Offload, OFFLOAD_NICENESS, OffloadError
+from wire_interference.ros.offload import Offload, OffloadError
 
 
 class Probe:
     """What the tests' child runs."""
 
     def where(self):
-        """Return the child's pid, niceness and session."""
-        return os.getpid(), os.nice(0), os.getsid(0)
+        """Return the child's pid, scheduling policy and session."""
+        return os.getpid(), os.sched_getscheduler(0), os.getsid(0)
 
     def fail(self):
         """Raise in the child."""
@@ -73,9 +73,9 @@ def wait_until(condition, timeout):
 
 
 def test_the_child_answers_at_a_lower_priority_in_a_session_of_its_own(offload):
-    pid, niceness, session = offload.call('where')
+    pid, policy, session = offload.call('where')
     assert pid != os.getpid() and pid == offload.pid()
-    assert niceness == min(os.nice(0) + OFFLOAD_NICENESS, 19)
+    assert policy == os.SCHED_IDLE
     assert session == pid != os.getsid(0)
 
 

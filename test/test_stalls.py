@@ -144,6 +144,18 @@ def test_a_signal_stops_the_node_within_2_s_during_a_long_section_recomputation(
     assert 'callback failed' not in node.tail(200)
 
 
+@pytest.mark.parametrize('signal_number', [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_during_the_kernels_compilation_ends_the_start_up_at_once(
+        node_process, tmp_path, signal_number):
+    """An empty kernel cache: start-up compiles for about ten seconds; the signal ends it."""
+    node = node_process(PAPER_FILE, environment={'NUMBA_CACHE_DIR': str(tmp_path / 'empty')})
+    time.sleep(3.0)
+    assert node.alive(), node.report()
+    assert node.stop(signal_number=signal_number) <= 1.0, node.report()
+    assert node.process.returncode == 0, node.report()
+    assert 'Traceback' not in node.tail(200) and 'Exception ignored' not in node.tail(200)
+
+
 def test_sigusr1_dumps_every_thread_and_the_node_goes_on(node_process, client):
     node = node_process(PAPER_FILE)
     assert client.wait_for(client.connected), node.report()

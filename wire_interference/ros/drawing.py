@@ -1,9 +1,10 @@
 """
 The node's markers, drawn and serialised in its offload process (``offload.Offload``).
 
-The node's worker thread sends each pose's PoseScene, and each orientation and heights whose
-section markers are outdated, with the robot; the child answers with the MarkerArray already
-serialised, which the node publishes as it is. The section itself is computed here too.
+The node's worker thread sends the robot when it changes (or the process is new), then each
+pose's PoseScene and each orientation and heights whose section markers are outdated; the
+child answers with the MarkerArray already serialised, which the node publishes as it is.
+The section itself is computed here too.
 """
 
 from builtin_interfaces.msg import Time
@@ -17,26 +18,32 @@ class Drawing:
     """The marker arrays of ``~/markers`` and ``~/section_markers``, one builder each."""
 
     def __init__(self):
+        self._robot = None
         self._builders = {}
 
-    def pose(self, robot, scene, stamp):
+    def configure(self, robot):
+        """Draw ``robot`` from now on (sent once per geometry, not with every call)."""
+        self._robot = robot
+        for builder in self._builders.values():
+            builder.configure(robot)
+
+    def pose(self, scene, stamp):
         """Return the serialised markers of a ``live.scene.PoseScene`` (stamp in ns)."""
-        builder = self._builder('pose', robot)
+        builder = self._builder('pose')
         return serialize_message(builder.array(ros_messages.pose_markers(builder, scene),
                                                _time(stamp)))
 
-    def section(self, robot, rotation, heights, stamp):
+    def section(self, rotation, heights, stamp):
         """Return the serialised section markers of R (3, 3) at ``heights`` (stamp in ns)."""
-        builder = self._builder('section', robot)
-        scene = section_scene(robot, rotation, heights)
+        builder = self._builder('section')
+        scene = section_scene(self._robot, rotation, heights)
         return serialize_message(builder.array(
-            ros_messages.section_markers(builder, scene, robot), _time(stamp)))
+            ros_messages.section_markers(builder, scene, self._robot), _time(stamp)))
 
-    def _builder(self, topic, robot):
+    def _builder(self, topic):
         builder = self._builders.get(topic)
         if builder is None:
-            builder = self._builders[topic] = ros_messages.MarkerBuilder(robot)
-        builder.configure(robot)
+            builder = self._builders[topic] = ros_messages.MarkerBuilder(self._robot)
         return builder
 
 

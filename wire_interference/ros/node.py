@@ -8,6 +8,7 @@ subscribes ``pose``; publishes ``/diagnostics``, ``~/interference``, ``~/min_mar
 """
 
 import faulthandler
+import os
 import signal
 import sys
 import time
@@ -64,6 +65,7 @@ class InterferenceMonitor(Node):
         # Started after the warm-up, so that the child loads the kernels from their cache.
         self._offload = Offload(Drawing, 'wire_interference markers')
         self._offload.start()
+        self._drawing = None  # the robot the drawing process has, with its pid
         self._worker = Worker('markers', lambda: not self.context.ok())
         self._create_interfaces(settings)
         self.add_on_set_parameters_callback(self._guarded_check_parameters)
@@ -200,15 +202,23 @@ class InterferenceMonitor(Node):
             return
         stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
-            self._worker.submit('pose markers', lambda: self._markers.publish(self._offload.call(
-                'pose', robot, pose_scene(robot, last, settings.warning_distance), stamp)))
+            self._worker.submit('pose markers', lambda: self._markers.publish(self._draw(
+                robot, 'pose', pose_scene(robot, last, settings.warning_distance), stamp)))
             self._pose_dirty = False
         z, now = float(last.position[2]), self._now()
         if section_outdated(self._section_key, last.rotation, z, now, settings.section_period):
             heights = (z,) + settings.section_heights
             self._section_key = SectionKey(last.rotation, z, now)
             self._worker.submit('section markers', lambda: self._section_markers.publish(
-                self._offload.call('section', robot, last.rotation, heights, stamp)))
+                self._draw(robot, 'section', last.rotation, heights, stamp)))
+
+    def _draw(self, robot, method, *args):
+        """Return the drawing process's answer for ``robot`` (in the worker's thread)."""
+        pid = self._offload.pid()
+        if self._drawing is None or self._drawing[0] is not robot or self._drawing[1] != pid:
+            self._offload.call('configure', robot)
+            self._drawing = robot, self._offload.pid()
+        return self._offload.call(method, *args)
 
     def destroy_node(self):
         """End the drawing process and the worker, then destroy the node as rclpy does."""
@@ -308,6 +318,37 @@ def _terminate(signal_number, frame):
     raise Terminated()
 
 
+#: The signals that stop the node, and what they raise once it runs.
+STOP_SIGNALS = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: _terminate}
+
+
+class _StartUpSignals:
+    """
+    Ends the process at once when a stop signal comes during start-up.
+
+    Start-up is mostly the kernels' compilation or load, seconds on an empty cache, where an
+    exception raised inside one of numba's ctypes callbacks is printed and dropped, and
+    start-up would go on into a context that rclpy has already shut down. Nothing has been
+    published yet and nothing needs undoing (numba writes each cache file whole, the drawing
+    process dies with the node): the console is flushed and the process exits with 0.
+    """
+
+    def __init__(self, relay):
+        self._relay = relay
+        for number in STOP_SIGNALS:
+            signal.signal(number, self._stop)
+
+    def _stop(self, signal_number, frame):
+        sys.stderr.flush()
+        self._relay.close(timeout=0.2)
+        os._exit(0)
+
+    def done(self):
+        """Start-up is over: from now on the stop signals raise (``STOP_SIGNALS``)."""
+        for number, handler in STOP_SIGNALS.items():
+            signal.signal(number, handler)
+
+
 def spin_until_shutdown(node):
     """
     Spin ``node`` until its context is shut down (SIGINT, SIGTERM).
@@ -329,9 +370,9 @@ def main(args=None):
     stacks = open(relay.original(2), 'w', closefd=False)
     faulthandler.enable(stacks)
     faulthandler.register(STACK_DUMP_SIGNAL, stacks, all_threads=True)
-    # rclpy's handler shuts the context down and then calls this one, which ends a long
-    # callback at its next Python instruction instead of after it.
-    signal.signal(signal.SIGTERM, _terminate)
+    # rclpy's handler shuts the context down and then calls the one set here: during start-up
+    # it ends the process, then it ends a long callback at its next Python instruction.
+    start_up = _StartUpSignals(relay)
     # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
     sys.setswitchinterval(SWITCH_INTERVAL)
     node = None
@@ -339,6 +380,7 @@ def main(args=None):
         check_params_files(sys.argv if args is None else args)
         rclpy.init(args=args)
         node = InterferenceMonitor()
+        start_up.done()
         spin_until_shutdown(node)
     except InputError as error:
         print(f'interference_monitor: error: {error}', file=sys.stderr)

@@ -8,9 +8,10 @@ worker thread (``worker.Worker``), which waits for the answer without the lock.
 
 The child is a fresh interpreter (not a fork, which would copy the state of the node's DDS
 threads) in a session of its own, so that a terminal's Ctrl-C or a signal to the node's
-process group reaches the node alone, which then ends the child; it runs ``nice``-ed by
-OFFLOAD_NICENESS so that the node and the controller beside it get the cores first, and
-dies with the node however the node ends (``PR_SET_PDEATHSIG``, and its pipe's end).
+process group reaches the node alone, which then ends the child; it runs in the idle
+scheduling class (SCHED_IDLE: only on a core that nothing else wants, so that the node and
+the controller beside it always come first), and dies with the node however the node ends
+(``PR_SET_PDEATHSIG``, and its pipe's end).
 
 A child that dies is started again at the next call, which raises OffloadError meanwhile;
 an exception in the child is raised in the caller as OffloadError with the child's message.
@@ -24,8 +25,9 @@ import subprocess
 import sys
 import threading
 
-#: How much lower than the node's the child's scheduling priority is (``nice`` steps).
-OFFLOAD_NICENESS = 10
+#: How much lower than the node's the child's priority is (``nice`` steps), where the idle
+#: scheduling class (run only on a core nobody else wants) is not available.
+OFFLOAD_NICENESS = 19
 #: prctl's option that signals a process when its parent ends (linux/prctl.h).
 _PR_SET_PDEATHSIG = 1
 #: What the child runs: ``serve`` on the descriptor and parent given as arguments.
@@ -119,7 +121,10 @@ def serve(descriptor, parent):
         pass
     if os.getppid() != parent:  # the node ended before the line above
         return
-    os.nice(OFFLOAD_NICENESS)
+    try:
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+    except (AttributeError, OSError):  # pragma: no cover (not linux)
+        os.nice(OFFLOAD_NICENESS)
     connection = multiprocessing.connection.Connection(descriptor)
     try:
         target = connection.recv()()
