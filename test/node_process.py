@@ -114,7 +114,8 @@ class Client:
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       100)
         self._answered = threading.Event()
-        self.node.create_subscription(Float64, f'/{NODE_NAME}/min_margin', self._on_margin, 100)
+        self._margin_subscription = self.node.create_subscription(
+            Float64, f'/{NODE_NAME}/min_margin', self._on_margin, 100)
         self.parameters = AsyncParameterClient(self.node, NODE_NAME)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -139,9 +140,9 @@ class Client:
         return bool(condition())
 
     def connected(self):
-        """Whether the node subscribes to the poses and publishes its margins."""
+        """Whether the node's pose subscription and margin publisher are matched with ours."""
         return (self.publisher.get_subscription_count() > 0
-                and self.node.count_publishers(f'/{NODE_NAME}/min_margin') > 0)
+                and self._margin_subscription.get_publisher_count() > 0)
 
     def send(self, frame, position, quaternion):
         """Publish a pose stamped now."""
