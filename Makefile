@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
            $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test lint bench bench-smoke soak clean
+.PHONY: venv demo test test-numba-oldest lint bench bench-smoke soak clean
 
 venv: $(VENV)/.package
 
@@ -48,6 +48,24 @@ demo: venv
 test: venv
 	$(BIN)/python -m pytest test
 
+# The core's tests (no ROS) on the oldest numba and numpy the project supports, in a venv of
+# their own (requirements/numba-oldest.txt) with a kernel cache of its own.
+OLDEST := .venv-numba-oldest
+CORE_TESTS := test_kernels test_kernel_cache test_monitor test_evaluation test_crossing \
+              test_section test_interference_lines test_body_interference test_wire_pair \
+              test_polyhedron test_body_sections
+$(OLDEST)/.requirements: requirements/numba-oldest.txt
+	$(PYTHON) -m venv $(OLDEST)
+	$(OLDEST)/bin/pip install --quiet --disable-pip-version-check -r requirements/numba-oldest.txt
+	touch $@
+
+test-numba-oldest: $(OLDEST)/.requirements $(SOURCES)
+	rm -rf build *.egg-info
+	$(OLDEST)/bin/pip install --quiet --disable-pip-version-check --no-deps --force-reinstall .
+	rm -rf build *.egg-info
+	NUMBA_CACHE_DIR=$(CURDIR)/$(OLDEST)/numba-cache $(OLDEST)/bin/python -m pytest -q \
+	    -p no:cacheprovider $(patsubst %,test/%.py,$(CORE_TESTS))
+
 # flake8 and pep257 with ament's configuration, exactly as the tests run them.
 lint: venv
 	$(BIN)/python -m pytest -q test/test_flake8.py test/test_pep257.py
@@ -66,4 +84,4 @@ bench-smoke: venv
 	cd bench && ../$(BIN)/python run.py --smoke --output ../out/bench-smoke.json
 
 clean:
-	rm -rf $(VENV) build install log out *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OLDEST) build install log out *.egg-info .pytest_cache .hypothesis

@@ -1,6 +1,7 @@
 """The benchmark's side of the node runs: publish poses at a rate, time ~/min_margin."""
 
 import os
+import pathlib
 import sys
 import threading
 import time
@@ -14,21 +15,17 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from std_msgs.msg import Float64
 
-from wire_interference.geometry.rotation import matrix_to_quaternion
-from wire_interference.live.monitor import Monitor
-from wire_interference.live.settings import MonitorSettings
-
 
 class NodeClient:
     """A publisher of poses and a subscriber of ~/min_margin, spinning in a thread."""
 
-    def __init__(self, domain_id):
+    def __init__(self, domain_id, name='bench_client'):
         # Hand the interpreter over between threads every 50 us (not 5 ms), so that the
         # receiving thread times answers while the main thread publishes.
         sys.setswitchinterval(5e-5)
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = Node('bench_client', context=self.context)
+        self.node = Node(name, context=self.context)
         self.publisher = self.node.create_publisher(PoseStamped, '/pose', 10)
         self.received = []
         self.node.create_subscription(Float64, '/wire_interference/min_margin',
@@ -61,47 +58,38 @@ class NodeClient:
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 
-    def run(self, robot, start, rotation, rate, duration, pid):
+    def run(self, frame, positions, quaternions, answers, rate, pid):
         """
-        Publish poses at ``rate`` for ``duration`` seconds; return the run's figures.
+        Publish the poses at ``rate`` (after a warm-up at the first); return the run's figures.
 
-        Each pose moves C by 1 um from ``start``, so that the ~/min_margin answer identifies
-        its pose: the values the node must publish are computed here with the same core
-        beforehand (poses whose value repeats are not timed).
+        ``answers`` maps the value the node publishes on ``~/min_margin`` to the index of the
+        pose it answers (None: ambiguous, not timed), so that each answer is timed from its
+        own pose's publication.
         """
-        count = int(rate * duration)
-        quaternion = matrix_to_quaternion(rotation)
-        positions = start + np.outer(np.arange(count) * 1e-6, [1.0, 0.7, 0.4])
-        monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
-        expected = {}
-        for k, position in enumerate(positions):
-            margin = monitor.pose('world', 1.0, 1.0, position, quaternion).min_margin
-            # The start pose is also the warm-up's: its answers cannot be timed.
-            expected[margin] = None if margin in expected or k == 0 else k
-        # Warm-up at the start pose for longer than section_period: the node recomputes its
-        # section markers for this height (8 ms of work) before the timed run, not during it.
+        count = len(positions)
+        # Warm-up at the first pose for longer than section_period: the node draws its
+        # section markers for this height before the timed run, not during it.
         for _ in range(120):
-            self._publish(robot.frame_id, positions[0], quaternion)
+            self._publish(frame, positions[0], quaternions[0])
             time.sleep(0.01)
         self.received.clear()
         accepted_before = self._accepted_now()
         sent = np.zeros(count)
         cpu_before, start = _cpu_seconds(pid), time.perf_counter()
-        for k, position in enumerate(positions):
+        for k in range(count):
             # Sleep, never spin: the receiving thread needs the interpreter meanwhile.
             remaining = start + k / rate - time.perf_counter()
             if remaining > 0.0:
                 time.sleep(remaining)
             sent[k] = time.perf_counter()
-            self._publish(robot.frame_id, position, quaternion)
+            self._publish(frame, positions[k], quaternions[k])
         elapsed = time.perf_counter() - start
         cpu = (_cpu_seconds(pid) - cpu_before) / (time.perf_counter() - start)
         time.sleep(0.5)  # the last poses reach the node, its counters its diagnostics
         processed = self._accepted_now() - accepted_before
-        latencies = [received - sent[expected[value]] for value, received in self.received
-                     if expected.get(value) is not None]
-        latencies = np.array(latencies) * 1e3
-        identifiable = sum(1 for k in expected.values() if k is not None)
+        latencies = np.array([received - sent[answers[value]] for value, received in
+                              self.received if answers.get(value) is not None]) * 1e3
+        identifiable = sum(1 for k in answers.values() if k is not None)
         return {
             'sent': count, 'processed_by_node': processed, 'dropped': count - processed,
             'answers_timed': len(latencies), 'answers_lost': identifiable - len(latencies),
@@ -133,8 +121,13 @@ class NodeClient:
 
 
 def _cpu_seconds(pid):
-    """Return the CPU time (user + system, s) a process has used, from /proc."""
-    with open(f'/proc/{pid}/stat') as stream:
-        fields = stream.read().rsplit(')', 1)[1].split()
-    ticks = int(fields[11]) + int(fields[12])
-    return ticks / os.sysconf('SC_CLK_TCK')
+    """Return the CPU time (user + system, s) of a process and its children, from /proc."""
+    total = 0.0
+    for stat in pathlib.Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:  # it ended meanwhile
+            continue
+        if int(stat.parent.name) == pid or int(fields[1]) == pid:
+            total += (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+    return total

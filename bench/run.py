@@ -1,16 +1,19 @@
 """
-``make bench``: measured speed of the analysis and of the live node.
+``make bench``: measured speed of the analysis and of the live node, side by side.
 
-The same robots, seed and poses every run. Prints a table and writes it as JSON
+The same robots, seed and poses every run. Prints the tables and writes them as JSON
 (``bench/results.json``).
 
 1. Section analysis (``analyse_section``: interference lines of all pairs, workspace section,
-   cells) beside a sampling baseline on a grid (``sampling.py``), in the same run.
+   cells; and the interference lines alone) beside a sampling baseline on a grid
+   (``sampling.py``), in the same run.
 2. The per-pose work of the monitor's core (``Monitor.pose``: checks, lengths, distances,
-   end-effector, crossing check, states) without ROS, against a 12-facet end-effector.
-3. The node end to end with the real rclpy on loopback: poses published at fixed rates,
-   latency from publish to receipt of ``~/min_margin``, drops, the node's CPU use, and the
-   highest rate it sustains without a drop.
+   end-effector, crossing check, states) without ROS, against a 12-facet end-effector; and
+   the start-up: the kernels compiled on an empty cache, then loaded from it.
+3. The node end to end with the real rclpy on loopback, beside the floor (``floor_node.py``,
+   the same topics and QoS and no work) driven by the same client in the same run: poses at
+   fixed rates, latency from publish to receipt of ``~/min_margin``, drops, CPU, the
+   highest rate without a drop; and the latency while the section markers are redrawn.
 
 ``--smoke`` runs a few seconds of each, for CI.
 """
@@ -29,14 +32,18 @@ import time
 
 from bench_robots import (box_frame_robot, pose_robots, section_robots, sphere_robot,
                           twelve_facet_box)
+import numba
 import numpy as np
+from parameter_files import write_parameter_file
 from sampling import sampled_crossings
 
+from visualization_msgs.msg import MarkerArray
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.section import analyse_section, clip_piece
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.wires.interference_lines import pair_sections
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
 #: The paper's robot is cut at the orientation of its Fig. 1 (at ROTATION no line meets it).
@@ -75,7 +82,9 @@ def bench_sections(smoke):
         rotation = SECTION_ROTATIONS.get(n, ROTATION)
         analysis = analyse_section(robot, rotation, 0.0)
         exact = median_and_p99(timed(lambda: analyse_section(robot, rotation, 0.0),
-                                     3 if smoke else 21))[0]
+                                     3 if smoke else 51))[0]
+        lines = median_and_p99(timed(lambda: pair_sections(robot, rotation, 0.0),
+                                     3 if smoke else 201))[0]
         step = 0.05 if smoke else 0.01
         start = time.perf_counter()
         sampled = sampled_crossings(robot, rotation, 0.0, analysis.extent, step)
@@ -83,6 +92,7 @@ def bench_sections(smoke):
         errors = _sampling_errors(analysis, sampled)
         rows.append({
             'wires': n, 'pairs': len(robot.pairs), 'exact_ms': 1e3 * exact,
+            'interference_lines_ms': 1e3 * lines,
             'baseline_step_m': step, 'baseline_ms': 1e3 * baseline,
             'ratio': baseline / exact, 'baseline_points': int(sum(map(len, sampled.values()))),
             'baseline_max_error_m': errors[0], 'baseline_median_error_m': errors[1]})
@@ -133,6 +143,7 @@ def bench_per_pose(smoke):
         robots.append((16, sphere_robot(16)))
     for n, robot in robots:
         monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+        monitor.warm_up()
         times = []
         for k in range(count):
             now = 1.0 + 1e-3 * k
@@ -143,7 +154,7 @@ def bench_per_pose(smoke):
         evaluator = PoseEvaluator(robot)
 
         def every_figure():
-            return evaluator.evaluate(positions[0], np.eye(3)).pair_margins
+            return evaluator.evaluate(positions[0], np.eye(3)).translational_margins()
 
         full = median_and_p99(timed(every_figure, 200 if smoke else 2000))[0]
         rows.append({'wires': n, 'pairs': len(robot.pairs),
@@ -167,70 +178,204 @@ def node_robot(robot):
                                max_lengths=np.full(robot.wire_count, lengths.max() + 0.05))
 
 
+def run_path(count):
+    """Return the node runs' poses: C moves by 1 um per pose from RUN_START at RUN_ROTATION."""
+    positions = RUN_START + np.outer(np.arange(count) * 1e-6, [1.0, 0.7, 0.4])
+    return positions, [matrix_to_quaternion(RUN_ROTATION)] * count
+
+
+def turning_path(count, rate):
+    """Return poses whose platform turns at 0.5 rad/s about Z: the section is always outdated."""
+    positions, _ = run_path(count)
+    return positions, [matrix_to_quaternion(euler_zxz_to_matrix(
+        math.degrees(0.5 * k / rate), 5.0, 3.0)) for k in range(count)]
+
+
+def monitor_answers(robot, positions, quaternions):
+    """Return {~/min_margin value: pose index} of the monitor (None: a value not unique)."""
+    monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+    answers = {}
+    for k, (position, quaternion) in enumerate(zip(positions, quaternions)):
+        margin = monitor.pose('world', 1.0, 1.0, position, quaternion).min_margin
+        # The first pose is also the warm-up's: its answers cannot be timed.
+        answers[margin] = None if margin in answers or k == 0 else k
+    return answers
+
+
+def floor_answers(positions):
+    """Return {~/min_margin value: pose index} of the floor node, which publishes C's x."""
+    return {float(x): (k if k else None) for k, x in enumerate(positions[:, 0])}
+
+
+class NodeUnderTest:
+    """The monitor or the floor as its own process on a robot, with a client beside it."""
+
+    def __init__(self, kind, robot, folder, domain_id, **parameters):
+        self.kind, self.robot = kind, robot
+        folder = pathlib.Path(folder) / kind
+        folder.mkdir(parents=True)
+        self.log = folder / 'node.log'
+        params = write_parameter_file(folder / 'robot.yaml', robot, max_stamp_skew=0.0,
+                                      pose_timeout=10.0, **parameters)
+        # The node runs as in production: without the field checks of the test runs.
+        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                   ROS_DOMAIN_ID=str(domain_id), ROS_PYTHON_CHECK_FIELDS='0',
+                   ROS_LOG_DIR=str(folder / 'ros_log'))
+        module = (['-m', 'wire_interference.ros.node'] if kind == 'monitor'
+                  else [str(HERE / 'floor_node.py')])
+        # Its output goes to a file: a pipe that nobody reads would stall it once full.
+        with open(self.log, 'wb') as log:
+            self.process = subprocess.Popen(
+                [sys.executable, *module, '--ros-args', '--params-file', str(params)],
+                env=env, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
+        from node_client import NodeClient
+        self.client = NodeClient(domain_id, f'bench_client_{kind}_{domain_id}')
+
+    def run(self, positions, quaternions, rate):
+        """Return the client's figures of one run of these poses at ``rate``."""
+        answers = (monitor_answers(self.robot, positions, quaternions)
+                   if self.kind == 'monitor' else floor_answers(positions))
+        return dict(self.client.run('world', positions, quaternions, answers, rate,
+                                    self.process.pid), rate_hz=rate)
+
+    def report(self):
+        """Return the node's last log lines."""
+        return f'the {self.kind}, last lines:\n{self.log.read_text(errors="replace")[-4000:]}'
+
+    def close(self):
+        """Stop the client and the node."""
+        self.client.close()
+        self.process.terminate()
+        self.process.wait(timeout=10)
+
+
+def _domain_id(offset):
+    """Return a ROS domain of this run (its own, so that nodes of one run do not meet)."""
+    return 1 + (os.getpid() + 50 + offset) % 100
+
+
+def _median_run(runs):
+    """Return the median over runs of each figure."""
+    return {key: float(np.median([run[key] for run in runs])) for key in runs[0]}
+
+
 def bench_node(smoke):
-    """Run the node end to end: latency at fixed rates, drops, CPU, highest sustained rate."""
-    results = {'box_frame_8_wires_12_facets': _node_runs(
-        node_robot(box_frame_robot(twelve_facet_box())), (100.0,) if smoke else (100.0, 1000.0),
-        () if smoke else (200.0, 500.0, 1000.0, 1500.0, 2000.0, 3000.0), smoke)}
-    if not smoke:
-        results['ring_16_wires_200_facets'] = _node_runs(
-            node_robot(sphere_robot(16)), (1000.0,), (), smoke)
+    """
+    Run the floor and the monitor side by side, then the load case and the section markers.
+
+    Both nodes run at once, each in its own ROS domain with its own client, and take turns:
+    each fixed rate ``rounds`` times in alternation (the medians are reported), then a
+    ladder of rates, each once per node, until a node drops a pose.
+    """
+    duration, rounds = (1.0, 1) if smoke else (5.0, 3)
+    rates = (100.0,) if smoke else (100.0, 1000.0)
+    ladder = () if smoke else (200.0, 500.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0)
+    robot = node_robot(box_frame_robot(twelve_facet_box()))
+    results = {}
+    with tempfile.TemporaryDirectory() as folder:
+        nodes = {}
+        try:
+            for offset, (key, kind) in enumerate((('floor', 'floor'),
+                                                  ('box_frame_8_wires_12_facets', 'monitor'))):
+                nodes[key] = NodeUnderTest(kind, robot, folder, _domain_id(offset))
+            runs = {key: [] for key in nodes}
+            for rate in rates:
+                turns = {key: [] for key in nodes}
+                for _ in range(rounds):
+                    for key, node in nodes.items():
+                        turns[key].append(node.run(*run_path(int(rate * duration)), rate))
+                for key in nodes:
+                    runs[key].append(_median_run(turns[key]))
+            sustained, climbing = dict.fromkeys(nodes), set(nodes)
+            for rate in ladder:
+                for key in sorted(climbing):
+                    if nodes[key].run(*run_path(int(2.0 * rate)), rate)['dropped'] > 0:
+                        climbing.discard(key)
+                    else:
+                        sustained[key] = rate
+            for key, node in nodes.items():
+                results[key] = {'kind': node.kind, 'wires': robot.wire_count,
+                                'facets': len(robot.platform.facets), 'rounds': rounds,
+                                'runs': runs[key]}
+                if ladder:
+                    results[key]['highest_rate_without_drops_hz'] = sustained[key]
+        except BaseException:
+            for node in nodes.values():
+                print(node.report(), file=sys.stderr)
+            raise
+        finally:
+            for node in nodes.values():
+                node.close()
+        if not smoke:
+            ring = node_robot(sphere_robot(16))
+            node = NodeUnderTest('monitor', ring, pathlib.Path(folder) / 'ring', _domain_id(2))
+            try:
+                results['ring_16_wires_200_facets'] = {
+                    'kind': 'monitor', 'wires': ring.wire_count,
+                    'facets': len(ring.platform.facets), 'rounds': rounds,
+                    'runs': [_median_run([node.run(*run_path(5000), 1000.0)
+                                          for _ in range(rounds)])]}
+            finally:
+                node.close()
+            results['section_markers'] = _section_runs(robot, 1000.0, duration, folder)
     return results
 
 
-def _node_runs(robot, rates, ladder, smoke):
-    """Start the node on ``robot``, run each rate, then climb ``ladder`` until a drop."""
+def _section_runs(robot, rate, duration, folder, rounds=3):
+    """
+    Pose latency while the section markers are redrawn, against runs without redrawing.
+
+    The monitor with ``section_period`` 0.05 s, ``rounds`` times in turn: the platform keeping
+    its orientation (no section to draw) and turning (a section every 50 ms, in the node's
+    drawing process); the median over the rounds of each figure. The client counts the
+    sections it receives without deserialising them: its own work must not move the times.
+    """
+    count = int(rate * duration)
+    runs = {'still': [], 'turning': []}
+    node = NodeUnderTest('monitor', robot, pathlib.Path(folder) / 'sections', _domain_id(3),
+                         section_period=0.05)
+    try:
+        drawn = []
+        node.client.node.create_subscription(
+            MarkerArray, '/wire_interference/section_markers', drawn.append, 100, raw=True)
+        for _ in range(rounds):
+            for name, path in (('still', run_path(count)), ('turning', turning_path(count, rate))):
+                drawn.clear()
+                runs[name].append(dict(node.run(*path, rate), sections_drawn=len(drawn)))
+    finally:
+        node.close()
+    return {'wires': robot.wire_count, 'rounds': rounds,
+            **{name: _median_run(results) for name, results in runs.items()}}
+
+
+STARTUP = """
+import sys, time
+start = time.perf_counter()
+sys.path.insert(0, {bench!r})
+from bench_robots import sphere_robot
+from wire_interference.live.monitor import Monitor
+robot = sphere_robot(16)
+imported = time.perf_counter()
+monitor = Monitor(robot)
+built = time.perf_counter()
+monitor.warm_up()
+print(imported - start, built - imported, time.perf_counter() - built)
+"""
+
+
+def bench_startup():
+    """Import, build and warm up a monitor, with an empty kernel cache and then a full one."""
+    rows = {}
     with tempfile.TemporaryDirectory() as folder:
-        params = pathlib.Path(folder) / 'robot.yaml'
-        _write_robot_file(params, robot)
-        # The node runs as in production: without the field checks of the test runs.
-        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-                   ROS_DOMAIN_ID=str(1 + (os.getpid() + 50) % 100), ROS_PYTHON_CHECK_FIELDS='0')
-        # Its output goes to a file: a pipe that nobody reads would stall it once full.
-        log_path = pathlib.Path(folder) / 'node.log'
-        with open(log_path, 'wb') as log:
-            node = subprocess.Popen(
-                [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
-                 str(params), '-p', 'max_stamp_skew:=0.0', '-p', 'pose_timeout:=10.0', '-p',
-                 'diagnostic_period:=0.2'],
-                env=dict(env, ROS_LOG_DIR=str(pathlib.Path(folder) / 'ros_log')),
-                stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
-        try:
-            from node_client import NodeClient
-            client = NodeClient(int(env['ROS_DOMAIN_ID']))
-            try:
-                runs = [dict(client.run(robot, RUN_START, RUN_ROTATION, rate,
-                                        1.0 if smoke else 5.0, node.pid), rate_hz=rate)
-                        for rate in rates]
-                sustained = None
-                for rate in ladder:
-                    if client.run(robot, RUN_START, RUN_ROTATION, rate, 2.0,
-                                  node.pid)['dropped'] > 0:
-                        break
-                    sustained = rate
-            finally:
-                client.close()
-        except BaseException:
-            print(f'the node, last lines:\n{log_path.read_text(errors="replace")[-4000:]}',
-                  file=sys.stderr)
-            raise
-        finally:
-            node.terminate()
-            node.wait(timeout=10)
-    return {'wires': robot.wire_count, 'facets': len(robot.platform.facets), 'runs': runs,
-            'highest_rate_without_drops_hz': sustained}
-
-
-def _write_robot_file(path, robot):
-    platform_facets = [v for f in robot.platform.facets for v in (*f, -1)]
-    lines = ['/**:', '  ros__parameters:',
-             f'    anchors: {[float(v) for v in robot.anchors.ravel()]}',
-             f'    attachments: {[float(v) for v in robot.attachments.ravel()]}',
-             f'    min_wire_length: {float(robot.min_lengths[0])}',
-             f'    max_wire_length: {float(robot.max_lengths[0])}',
-             f'    platform_vertices: {[float(v) for v in robot.platform.vertices.ravel()]}',
-             f'    platform_facets: {platform_facets}']
-    path.write_text('\n'.join(lines) + '\n')
+        env = dict(os.environ, NUMBA_CACHE_DIR=folder)
+        for name in ('cold_cache', 'warm_cache'):
+            start = time.perf_counter()
+            result = subprocess.run([sys.executable, '-c', STARTUP.format(bench=str(HERE))],
+                                    env=env, capture_output=True, text=True, check=True)
+            imported, built, warmed = (float(v) for v in result.stdout.split())
+            rows[name] = {'process_s': time.perf_counter() - start, 'import_s': imported,
+                          'monitor_s': built, 'kernels_s': warmed}
+    return rows
 
 
 def machine():
@@ -239,40 +384,61 @@ def machine():
                   pathlib.Path('/proc/cpuinfo').read_text().splitlines()
                   if line.startswith('model name')), platform.processor())
     return {'cpu': model, 'cores': os.cpu_count(), 'python': platform.python_version(),
-            'numpy': np.__version__}
+            'numpy': np.__version__, 'numba': numba.__version__}
 
 
 def table(results):
-    """Return the results as the README's markdown tables."""
+    """Return the results as the markdown tables of docs/performance.md."""
     step = results['sections'][0]['baseline_step_m']
-    lines = [f'| wires | pairs | exact (ms) | {100 * step:.0f} cm sampling (ms) | ratio '
-             '| sampling max error (m) |',
-             '| --- | --- | --- | --- | --- | --- |']
+    lines = [f'| wires | pairs | section (ms) | interference lines alone (ms) '
+             f'| {100 * step:.0f} cm sampling (ms) | ratio | sampling max error (m) |',
+             '|' + ' --- |' * 7]
     for row in results['sections']:
         lines.append(f'| {row["wires"]} | {row["pairs"]} | {row["exact_ms"]:.2f} | '
-                     f'{row["baseline_ms"]:.0f} | {row["ratio"]:.0f}x | '
-                     f'{row["baseline_max_error_m"]:.4f} |')
+                     f'{row["interference_lines_ms"]:.3f} | {row["baseline_ms"]:.0f} | '
+                     f'{row["ratio"]:.0f}x | {row["baseline_max_error_m"]:.4f} |')
     lines += ['', '| wires | facets | per pose median (us) | p99 (us) | evaluation with '
               'translational margins (us) | WireX per pose (us, quoted) |',
-              '| --- | --- | --- | --- | --- | --- |']
+              '|' + ' --- |' * 6]
     for row in results['per_pose']:
         wirex = row['wirex_per_pose_us']
-        lines.append(f'| {row["wires"]} | {row["facets"]} | {row["median_us"]:.0f} | '
-                     f'{row["p99_us"]:.0f} | '
-                     f'{row["evaluation_with_translational_margins_us"]:.0f} | '
+        lines.append(f'| {row["wires"]} | {row["facets"]} | {row["median_us"]:.1f} | '
+                     f'{row["p99_us"]:.1f} | '
+                     f'{row["evaluation_with_translational_margins_us"]:.1f} | '
                      f'{"-" if wirex is None else wirex} |')
-    lines += ['', '| robot | rate (Hz) | sent | dropped by the node | latency p50 (ms) '
+    lines += ['', '| start-up (16 wires, 200 facets) | process (s) | imports (s) '
+              '| Monitor (s) | kernels (s) |', '|' + ' --- |' * 5]
+    for name, row in results['startup'].items():
+        lines.append(f'| {name.replace("_", " ")} | {row["process_s"]:.2f} | '
+                     f'{row["import_s"]:.2f} | {row["monitor_s"]:.3f} | {row["kernels_s"]:.2f} |')
+    lines += ['', '| node | rate (Hz) | sent | dropped by the node | latency p50 (ms) '
               '| p99 (ms) | max (ms) | node CPU |', '|' + ' --- |' * 8]
-    for node in results['node'].values():
-        for run in node['runs']:
-            lines.append(f'| {node["wires"]} wires, {node["facets"]} facets | '
-                         f'{run["rate_hz"]:.0f} | {run["sent"]} | {run["dropped"]} | '
-                         f'{run["latency_p50_ms"]:.2f} | {run["latency_p99_ms"]:.2f} | '
-                         f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% |')
-    box = results['node']['box_frame_8_wires_12_facets']
-    lines.append(f'\nhighest rate without drops ({box["wires"]} wires): '
-                 f'{box["highest_rate_without_drops_hz"]} Hz')
+    sections = results['node'].get('section_markers')
+    runs = [(_node_name(node), run) for key, node in results['node'].items()
+            if key != 'section_markers' for run in node['runs']]
+    if sections is not None:
+        runs += [(f'monitor, {sections["wires"]} wires, section markers {name}'
+                  f' ({sections[name]["sections_drawn"]:.0f} drawn; median of '
+                  f'{sections["rounds"]} runs)', sections[name])
+                 for name in ('still', 'turning')]
+    for name, run in runs:
+        lines.append(f'| {name} | {run["rate_hz"]:.0f} | {run["sent"]:.0f} | '
+                     f'{run["dropped"]:.0f} | '
+                     f'{run["latency_p50_ms"]:.2f} | {run["latency_p99_ms"]:.2f} | '
+                     f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% |')
+    lines.append('')
+    for key, node in results['node'].items():
+        if key != 'section_markers' and 'highest_rate_without_drops_hz' in node:
+            lines.append(f'highest rate without drops, {_node_name(node)}: '
+                         f'{node["highest_rate_without_drops_hz"]} Hz')
     return '\n'.join(lines)
+
+
+def _node_name(node):
+    """Return how the tables name a node run: the floor, or the monitor on its robot."""
+    if node['kind'] == 'floor':
+        return 'floor (no work)'
+    return f'monitor, {node["wires"]} wires, {node["facets"]} facets'
 
 
 def main():
@@ -284,6 +450,7 @@ def main():
     results = {'machine': machine(), 'smoke': arguments.smoke,
                'sections': bench_sections(arguments.smoke),
                'per_pose': bench_per_pose(arguments.smoke),
+               'startup': bench_startup(),
                'node': bench_node(arguments.smoke)}
     pathlib.Path(arguments.output).write_text(json.dumps(results, indent=1) + '\n')
     print(f'machine: {results["machine"]}')
