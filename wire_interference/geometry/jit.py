@@ -68,6 +68,22 @@ def cache_directory():
 CACHE_DIRECTORY = cache_directory() if COMPILED else None
 
 
+def kernels_note():
+    """
+    Return one line for a log: whether the kernels are about to be compiled or loaded, and where.
+
+    A first start after an install or an upgrade compiles them (seconds: the bench measures
+    it); every later start loads them from the cache.
+    """
+    if not COMPILED:
+        return 'numba is not installed: the kernels run as plain Python, about 100 times slower'
+    if CACHE_DIRECTORY is None:
+        return 'compiling the kernels (no writable cache directory: at every start)'
+    if any(CACHE_DIRECTORY.glob('*.nbi')):
+        return f'loading the compiled kernels from {CACHE_DIRECTORY}'
+    return f'compiling the kernels (first start of this version; cached in {CACHE_DIRECTORY})'
+
+
 def kernel(function=None, *, inline=False):
     """
     Return ``function`` compiled by numba (nopython, nogil, cached), or as it is.

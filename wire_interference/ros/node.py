@@ -28,6 +28,7 @@ from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
 from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBSTACLE_NAME,
                                                    robot_from_parameters)
 from wire_interference.errors import InputError
+from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
@@ -58,6 +59,7 @@ class InterferenceMonitor(Node):
         settings = monitor_settings_from_parameters(values)
         self.monitor = Monitor(robot_from_parameters(values), settings)
         # Compile, or load from the cache, every kernel before the first pose can arrive.
+        self.get_logger().info(kernels_note())
         self.monitor.warm_up()
         self._pending = None
         self._section_key = None
