@@ -14,6 +14,7 @@ imports rclpy) and ``cli`` sit on top. The names below are the Python API::
 
 from wire_interference.analysis.evaluation import PoseEvaluator, PoseReport
 from wire_interference.analysis.parameter_file import load_robot
+from wire_interference.analysis.path_check import check_path, PathReport, PathViolation
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.section import analyse_section, SectionAnalysis
 from wire_interference.errors import InputError
@@ -21,6 +22,6 @@ from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_
 from wire_interference.live.monitor import Monitor, PoseUpdate
 from wire_interference.live.settings import MonitorSettings
 
-__all__ = ['analyse_section', 'euler_zxz_to_matrix', 'InputError', 'load_robot', 'Monitor',
-           'MonitorSettings', 'PoseEvaluator', 'PoseReport', 'PoseUpdate',
-           'quaternion_to_matrix', 'SectionAnalysis', 'WireRobot']
+__all__ = ['analyse_section', 'check_path', 'euler_zxz_to_matrix', 'InputError', 'load_robot',
+           'Monitor', 'MonitorSettings', 'PathReport', 'PathViolation', 'PoseEvaluator',
+           'PoseReport', 'PoseUpdate', 'quaternion_to_matrix', 'SectionAnalysis', 'WireRobot']

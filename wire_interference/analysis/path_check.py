@@ -1,0 +1,584 @@
+"""
+Certified check of a planned path: the whole interpolated motion, free of interference.
+
+**Motion model.** A path is a list of poses (C, unit quaternion). Between poses k and k + 1,
+C moves on the straight segment and the orientation by slerp along the shorter rotation,
+both with the same parameter s in [0, 1]: C(s) = C_k + s (C_k+1 - C_k), R(s) turns at the
+constant rate theta_k (the angle between the two orientations) per unit s.
+
+**Guarantee.** ``valid`` means that along the whole motion no two wires touch or cross, no
+wire touches the end-effector or an obstacle, and every wire length stays within its limits.
+It rests on a bound, not on samples: every margin of the evaluation (``evaluation.py``) is
+1-Lipschitz in the displacement of the points it depends on, the attachment points B_j
+(pairs, lengths, obstacles) or the anchors seen from the platform R^T (A_j - C) (the
+end-effector), and on a piece of length h those move by at most
+
+- ``(|dC| + |b_j| theta) h`` for B_j = C + R b_j (a chord is never longer than its arc),
+- ``(|dC| + max |A_j - C| theta) h`` for R^T (A_j - C), the maximum over the segment's ends
+  (|A_j - C(s)| is convex in s),
+
+with |dC| and theta per unit s. A margin m with values m0 and m1 at the piece's ends and rate
+r is therefore at least ``min(m0, m1, (m0 + m1 - r h) / 2)`` on the whole piece. A piece
+where every margin's bound is clear is certified; otherwise it is halved, the new pose
+evaluated exactly, until either a pose in violation is found or the piece is within
+``resolution`` of motion (the largest such displacement over the piece). There, a pair is
+tested for crossing on the piece's chord with the exact test of the live monitor
+(``wires.crossing``: exact at constant orientation, within ``|b| (theta h)^2 / 8`` of the
+arc otherwise), and any margin still not certified is reported ``unresolved`` with its
+interval, unless it lies within ``resolution`` of a violation of the same item found on its
+segment (the pieces beside a crossing cannot be proved clear either: they locate it). The
+check never says valid without a proof for every piece.
+
+**Violations** are reported where they start, in path order: a pair touching (at a pose)
+or crossing (within a piece of at most ``resolution``), a wire touching the end-effector or
+an obstacle, a length below or above its limits, and unresolved intervals. A violation
+that lasts is reported once, when it begins.
+"""
+
+from dataclasses import dataclass
+import enum
+import math
+
+import numpy as np
+
+from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, CONSTANTS, CONTACT,
+                                                   DIAMETER, evaluate_into, MIN_LENGTHS,
+                                                   output_layout, PAIRS, PLATFORM_FRAME,
+                                                   POINTS, PoseEvaluator, POSITION, ROTATION,
+                                                   ROW_FRAMES, SCALE, SIZES, TOLERANCES)
+from wire_interference.errors import InputError
+from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
+from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
+from wire_interference.geometry.vectors import difference, vector
+from wire_interference.wires.crossing import crossed
+
+#: Default resolution: the largest motion (frame units, metres for the example robot) of a
+#: piece that the check still subdivides to certify it.
+DEFAULT_RESOLUTION = 1e-3
+#: The most pieces one check evaluates; beyond, the rest of the path is ``unresolved``.
+MAX_PIECES = 2_000_000
+#: The most violations a report lists (a report says how many more there were).
+MAX_VIOLATIONS = 1000
+#: Halvings of one segment at most (2^-60 of a segment is below any resolution).
+_DEPTH = 60
+#: A record of the kernel: segment, start and end fraction, kind, item, value.
+_RECORD = 6
+
+
+class ViolationKind(enum.IntEnum):
+    """What a violation is (the JSON and the node's report use the names)."""
+
+    PAIR_TOUCHING = 0
+    PAIR_CROSSING = 1
+    END_EFFECTOR = 2
+    OBSTACLE = 3
+    LENGTH_BELOW = 4
+    LENGTH_ABOVE = 5
+    UNRESOLVED = 6
+
+    @property
+    def label(self):
+        """Return the name used in documents: ``pair_touching``, ``unresolved``..."""
+        return self.name.lower()
+
+
+#: The kinds as the kernels' integer codes.
+(PAIR_TOUCHING, PAIR_CROSSING, END_EFFECTOR, OBSTACLE, LENGTH_BELOW, LENGTH_ABOVE,
+ UNRESOLVED) = (int(kind) for kind in ViolationKind)
+
+
+@dataclass(frozen=True)
+class PathViolation:
+    """
+    One violation: where it starts (segment, fraction; ``fraction_end`` for an interval).
+
+    ``subject`` is what it concerns, for every kind including ``unresolved``: ``pair``
+    (``wires`` (i, j)), ``end_effector`` or ``obstacle`` (``wire``; ``obstacle`` names it) or
+    ``length`` (``wire``); ``value`` is the distance or margin at ``fraction`` (for
+    ``unresolved``, the bound that was not clear). ``position`` (3,) and ``quaternion``
+    (x, y, z, w) are the pose at ``fraction``.
+    """
+
+    segment: int
+    fraction: float
+    kind: ViolationKind
+    value: float
+    position: np.ndarray
+    quaternion: np.ndarray
+    subject: str
+    wires: tuple = None
+    wire: int = None
+    obstacle: str = None
+    fraction_end: float = None
+
+
+@dataclass(frozen=True)
+class PathReport:
+    """
+    The answer of ``check_path``.
+
+    ``certified``: every piece was proved clear or a violation was found on it (no
+    ``unresolved`` interval); ``valid``: certified and no violation. ``min_margin`` is the
+    smallest margin at the evaluated poses (pairs, bodies and lengths alike; 0 on a piece
+    where two wires cross) and ``min_margin_at`` its (segment, fraction); ``pieces`` is
+    how many pieces were checked, ``waypoint_margins`` (m) the smallest margin at each pose
+    of the path and ``waypoint_violated`` (m) whether one is violated there, and
+    ``violations_left_out`` how many violations beyond MAX_VIOLATIONS were not listed.
+    """
+
+    valid: bool
+    certified: bool
+    violations: tuple
+    min_margin: float
+    min_margin_at: tuple
+    segments_checked: int
+    pieces: int
+    waypoint_margins: np.ndarray
+    waypoint_violated: np.ndarray
+    violations_left_out: int = 0
+
+
+def path_poses(positions, quaternions, labels=None):
+    """
+    Return (positions (m, 3), unit quaternions (m, 4)) of a path, or raise InputError.
+
+    Refused, naming the pose (``labels[k]``, default ``pose k``): fewer than two poses, a
+    non-finite value, a quaternion whose norm is 0 or further than QUATERNION_NORM_TOLERANCE
+    from 1 (as the live monitor refuses it; one within the tolerance is normalised).
+    """
+    positions = np.asarray(positions, dtype=float)
+    quaternions = np.asarray(quaternions, dtype=float)
+    if positions.ndim != 2 or positions.shape[1] != 3:
+        raise InputError('path', f'positions must be (m, 3), got shape {positions.shape}')
+    if quaternions.shape != (len(positions), 4):
+        raise InputError('path', f'quaternions must be ({len(positions)}, 4), got shape '
+                                 f'{quaternions.shape}')
+    if len(positions) < 2:
+        raise InputError('path', f'{len(positions)} pose(s), at least 2 are needed')
+
+    def name(k):
+        return f'pose {k}' if labels is None else labels[k]
+    bad = ~(np.isfinite(positions).all(axis=1) & np.isfinite(quaternions).all(axis=1))
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise InputError('path', f'{name(k)}: non-finite value in position '
+                                 f'{positions[k].tolist()} or quaternion '
+                                 f'{quaternions[k].tolist()}')
+    norms = np.linalg.norm(quaternions, axis=1)
+    off = np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE
+    if off.any():
+        k = int(np.argmax(off))
+        what = 'zero quaternion' if norms[k] == 0.0 else (
+            f'quaternion {quaternions[k].tolist()} has norm {norms[k]:.6g}, more than '
+            f'{QUATERNION_NORM_TOLERANCE:g} from 1')
+        raise InputError('path', f'{name(k)}: {what}')
+    return positions, quaternions / norms[:, None]
+
+
+def check_path(robot, positions, quaternions, resolution=DEFAULT_RESOLUTION,
+               max_pieces=MAX_PIECES, labels=None):
+    """
+    Check the interpolated motion through poses (positions (m, 3), quaternions (m, 4)).
+
+    Return a PathReport (see the module documentation for the model and the guarantee);
+    raise InputError for a bad path (naming the pose by ``labels``, see ``path_poses``) or a
+    resolution that is not a positive number.
+    """
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+            and resolution > 0.0):
+        raise InputError('resolution', f'{resolution!r} is not a positive number')
+    positions, quaternions = path_poses(positions, quaternions, labels)
+    evaluator = PoseEvaluator(robot)
+    records = np.zeros((MAX_VIOLATIONS, _RECORD))
+    summary, speeds = np.zeros(4), np.zeros(len(positions) - 1)
+    waypoints = np.zeros(len(positions))
+    violated = np.zeros(len(positions), dtype=np.bool_)
+    listed, total, pieces = check_path_into(
+        evaluator.floats, evaluator.ints, positions, quaternions, float(resolution),
+        int(max_pieces), records, summary, speeds, waypoints, violated)
+    kept = _absorbed(records[:listed], speeds, resolution)
+    unresolved = int(summary[3]) - (listed - len(kept))
+    violations = tuple(_violation(robot, evaluator, positions, quaternions, row)
+                       for row in kept)
+    total -= listed - len(kept)
+    return PathReport(
+        valid=unresolved == 0 and total == 0, certified=unresolved == 0,
+        violations=violations, min_margin=float(summary[0]),
+        min_margin_at=(int(summary[1]), float(summary[2])),
+        segments_checked=len(positions) - 1, pieces=int(pieces),
+        waypoint_margins=waypoints, waypoint_violated=violated,
+        violations_left_out=int(total - len(kept)))
+
+
+def _absorbed(records, speeds, resolution):
+    """
+    Return the records without the unresolved intervals that lie next to a violation.
+
+    Around a crossing or a contact found at a pose, the pieces just beside it cannot be
+    proved clear of the same pair or body either (the margin rises from zero no faster than
+    its bound): an unresolved interval of the same item within ``resolution`` of motion of
+    such a violation on its segment is part of that violation's location, not a separate
+    unknown.
+    """
+    found = records[records[:, 3] != UNRESOLVED]
+    keep = []
+    for row in records:
+        segment, start, end, kind, item = row[:5]
+        if kind == UNRESOLVED:
+            near = found[(found[:, 0] == segment) & (found[:, 4] == item)]
+            reach = resolution / max(speeds[int(segment)], 1e-300)
+            if len(near) and np.any((near[:, 1] <= end + reach) & (near[:, 2] >= start - reach)):
+                continue
+        keep.append(row)
+    return np.array(keep).reshape(-1, _RECORD)
+
+
+def describe(robot, violation):
+    """Return one line saying what a violation is and where, naming wires as the robot does."""
+    if violation.wires is not None:
+        what = f'wires {robot.pair_name(*violation.wires)}'
+    else:
+        what = f'wire {robot.wire_names[violation.wire]}'
+        what += {'end_effector': ' against the end-effector', 'length': ' length',
+                 'obstacle': f' against obstacle {violation.obstacle!r}'}[violation.subject]
+    where = f'segment {violation.segment} at {violation.fraction:.4f}'
+    if violation.fraction_end is not None:
+        where += f'-{violation.fraction_end:.4f}'
+    return f'{violation.kind.label} of {what}, {where} (value {violation.value:.4g})'
+
+
+def pose_along(positions, quaternions, segment, fraction):
+    """Return (C (3,), unit quaternion (4,)) at ``fraction`` of ``segment`` of a path."""
+    start, end = positions[segment], positions[segment + 1]
+    q0, q1 = quaternions[segment], quaternions[segment + 1]
+    out = np.empty(4)
+    slerp_into(q0[0], q0[1], q0[2], q0[3], q1[0], q1[1], q1[2], q1[3], fraction, out)
+    return start + fraction * (end - start), out
+
+
+def path_margins(robot, positions, quaternions, samples_per_segment=20):
+    """
+    Return (segment, fraction, pair, body, length margins) at evenly spaced poses of a path.
+
+    The smallest pair distance, body margin and length margin at each sample (NaN where the
+    robot has no such figure): for plotting a path, never for deciding on it.
+    """
+    positions, quaternions = path_poses(positions, quaternions)
+    evaluator = PoseEvaluator(robot)
+    n, p, b = evaluator.sizes
+    rows = []
+    for segment in range(len(positions) - 1):
+        last = segment == len(positions) - 2
+        for fraction in np.linspace(0.0, 1.0, samples_per_segment + 1)[:None if last else -1]:
+            position, quaternion = pose_along(positions, quaternions, segment, fraction)
+            report = evaluator.evaluate(position, quaternion_to_matrix(quaternion))
+            rows.append((segment, fraction,
+                         float(report.pair_distances.min()) if p else math.nan,
+                         float(report.body_margins.min()) if b else math.nan,
+                         float(report.length_margins.min())))
+    return np.array(rows)
+
+
+def _violation(robot, evaluator, positions, quaternions, row):
+    """Return the PathViolation of a kernel record."""
+    segment, fraction, end, kind, item, value = row
+    segment, kind, item = int(segment), ViolationKind(int(kind)), int(item)
+    position, quaternion = pose_along(positions, quaternions, segment, fraction)
+    n, p, b = evaluator.sizes
+    details = {}
+    if item < p:
+        details['subject'] = 'pair'
+        details['wires'] = tuple(int(w) for w in robot.pairs[item])
+    elif item < p + b * n:
+        body, wire = divmod(item - p, n)
+        obstacle = evaluator.body_rows[body].obstacle
+        details['subject'] = 'end_effector' if obstacle is None else 'obstacle'
+        details['wire'] = wire
+        details['obstacle'] = obstacle
+    else:
+        details['subject'] = 'length'
+        details['wire'] = item - p - b * n
+    if kind == ViolationKind.UNRESOLVED:
+        details['fraction_end'] = float(end)
+    return PathViolation(segment, float(fraction), kind, float(value), position, quaternion,
+                         **details)
+
+
+@kernel(inline=True)
+def slerp_into(ax, ay, az, aw, bx, by, bz, bw, s, out):
+    """Write the slerp of two unit quaternions at s, along the shorter rotation, into out."""
+    cosine = ax * bx + ay * by + az * bz + aw * bw
+    if cosine < 0.0:
+        bx, by, bz, bw, cosine = -bx, -by, -bz, -bw, -cosine
+    if cosine > 0.9995:
+        wa, wb = 1.0 - s, s
+    else:
+        half = math.acos(min(cosine, 1.0))
+        wa = math.sin((1.0 - s) * half) / math.sin(half)
+        wb = math.sin(s * half) / math.sin(half)
+    x, y, z, w = wa * ax + wb * bx, wa * ay + wb * by, wa * az + wb * bz, wa * aw + wb * bw
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    out[0], out[1], out[2], out[3] = x / norm, y / norm, z / norm, w / norm
+
+
+@kernel
+def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, flags, quaternion):
+    """Evaluate the pose at s of a segment into ``values`` and ``flags``."""
+    for axis in range(3):
+        values[POSITION + axis] = (positions[segment, axis] + s * (
+            positions[segment + 1, axis] - positions[segment, axis]))
+    a, c = quaternions[segment], quaternions[segment + 1]
+    slerp_into(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3], s, quaternion)
+    quaternion_matrix_into(quaternion[0], quaternion[1], quaternion[2], quaternion[3],
+                           values[ROTATION:POINTS])
+    evaluate_into(floats, ints, values, flags)
+
+
+@kernel
+def _margins_into(values, flags, limits, min_lengths, margins, bad, below, n, p, b):
+    """
+    Copy a pose's margins item by item (pairs, body rows, lengths) and their verdicts.
+
+    ``bad`` marks an item in violation at this pose (``limits``: what a length margin must
+    not go below); ``below`` a wire shorter than its minimum.
+    """
+    _, o_lengths, o_margins, o_distances, o_bodies, _, _, _ = output_layout(n, p, b)
+    for k in range(p):
+        margins[k] = values[o_distances + k]
+        bad[k] = flags[k] != 0
+    for k in range(b * n):
+        margins[p + k] = values[o_bodies + k]
+        bad[p + k] = flags[p + k] != 0
+    for k in range(n):
+        margins[p + b * n + k] = values[o_margins + k]
+        bad[p + b * n + k] = values[o_margins + k] < limits[p + b * n + k]
+        below[k] = values[o_lengths + k] < min_lengths[k]
+
+
+@kernel
+def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces, records,
+                    summary, speeds, waypoints, violated):
+    """
+    Check every segment of a path (module documentation); return (listed, total, pieces).
+
+    ``records`` (r, 6) gets the violations in path order (segment, fraction, end fraction,
+    ViolationKind, item, value; items are the pairs, then the body rows b n, then the
+    lengths), at most r of them, ``total`` counting all; ``summary`` (4) the smallest margin
+    at an evaluated pose, its segment and fraction, and the number of unresolved intervals;
+    ``speeds`` (m - 1) each segment's largest displacement per unit s; ``waypoints`` (m) the
+    smallest margin at each pose of the path and ``violated`` (m) whether one is violated.
+    Once ``max_pieces`` pieces are spent no piece is halved any more: what is left unproved
+    is reported unresolved.
+    """
+    n, p, b = ints_table(ints, SIZES)
+    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
+    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
+    min_lengths = floats_table(floats, ints, MIN_LENGTHS)
+    constants = floats_table(floats, ints, CONSTANTS)
+    tolerances = floats_table(floats, ints, TOLERANCES)
+    frames = ints_table(ints, ROW_FRAMES)
+    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    size = output_layout(n, p, b)[-1]
+    items = p + b * n + n
+    # What each item's margin must stay above: the contact distance for pairs, the body's
+    # tolerance for body rows, 0 for lengths; and each item's kind when a pose violates it.
+    limits, kinds = np.zeros(items), np.empty(items, dtype=np.int64)
+    for k in range(p):
+        limits[k], kinds[k] = constants[CONTACT], PAIR_TOUCHING
+    for row in range(b):
+        for k in range(n):
+            limits[p + row * n + k] = tolerances[row]
+            kinds[p + row * n + k] = END_EFFECTOR if frames[row] == PLATFORM_FRAME else OBSTACLE
+    reach = np.empty(n)
+    for k in range(n):
+        reach[k] = math.sqrt(attachments[k, 0] ** 2 + attachments[k, 1] ** 2
+                             + attachments[k, 2] ** 2)
+    left_values, left_flags = np.empty(size), np.zeros(items, dtype=np.int8)
+    stack_s = np.empty(_DEPTH + 1)
+    stack_values = np.empty((_DEPTH + 1, size))
+    stack_flags = np.zeros((_DEPTH + 1, items), dtype=np.int8)
+    left_margins, right_margins = np.empty(items), np.empty(items)
+    left_bad, right_bad = np.zeros(items, dtype=np.bool_), np.zeros(items, dtype=np.bool_)
+    below = np.zeros(n, dtype=np.bool_)
+    rates, quaternion = np.empty(items), np.empty(4)
+    active = np.zeros(items, dtype=np.bool_)
+    # The record of an item's unresolved interval that ends where the next piece starts
+    # (-1: none), so that adjacent unresolved pieces make one interval.
+    open_interval = np.full(items, -1)
+    listed = total = pieces = 0
+    summary[0], summary[1], summary[2], summary[3] = math.inf, 0.0, 0.0, 0.0
+    _evaluate_at(floats, ints, positions, quaternions, 0, 0.0, left_values, left_flags,
+                 quaternion)
+    _margins_into(left_values, left_flags, limits, min_lengths, left_margins, left_bad,
+                  below, n, p, b)
+    listed, total = _sample_into(records, listed, total, active, left_bad, left_margins,
+                                 below, kinds, 0, 0.0, summary, p, b, n)
+    waypoints[0], violated[0] = _waypoint(left_margins, left_bad)
+    for segment in range(len(positions) - 1):
+        fastest = _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment,
+                              rates, n, p, b)
+        speeds[segment] = fastest
+        left_s = 0.0
+        depth = 0
+        stack_s[0] = 1.0
+        _evaluate_at(floats, ints, positions, quaternions, segment, 1.0, stack_values[0],
+                     stack_flags[0], quaternion)
+        while depth >= 0:
+            right_s = stack_s[depth]
+            right_values, right_flags = stack_values[depth], stack_flags[depth]
+            _margins_into(right_values, right_flags, limits, min_lengths, right_margins,
+                          right_bad, below, n, p, b)
+            h = right_s - left_s
+            pieces += 1
+            fine = fastest * h <= resolution or depth == _DEPTH or pieces >= max_pieces
+            halve = False
+            for k in range(items):
+                if fine or halve:
+                    break
+                halve = not (left_bad[k] or right_bad[k]) and _bound(
+                    left_margins[k], right_margins[k], rates[k], h) <= limits[k]
+            if halve:
+                # Not proved yet: halve the piece; the left half is checked first.
+                depth += 1
+                stack_s[depth] = 0.5 * (left_s + right_s)
+                _evaluate_at(floats, ints, positions, quaternions, segment, stack_s[depth],
+                             stack_values[depth], stack_flags[depth], quaternion)
+                continue
+            # The piece is done: proved clear, in violation at an end, or at its finest.
+            for k in range(items):
+                if left_bad[k] or right_bad[k]:
+                    open_interval[k] = -1  # reported at its pose
+                    continue
+                bound = _bound(left_margins[k], right_margins[k], rates[k], h)
+                if bound > limits[k]:
+                    active[k] = False
+                    open_interval[k] = -1
+                elif k < p and _crossed_on_chord(floats, ints, left_values, right_values, k,
+                                                 n, p):
+                    open_interval[k] = -1
+                    listed, total = _record(records, listed, total, segment, left_s, right_s,
+                                            PAIR_CROSSING, k, min(left_margins[k],
+                                                                  right_margins[k]))
+                    # The wires meet on the piece: their distance is zero there.
+                    if summary[0] > 0.0:
+                        summary[0], summary[1], summary[2] = 0.0, segment, left_s
+                elif open_interval[k] >= 0:
+                    records[open_interval[k], 2] = right_s
+                    records[open_interval[k], 5] = min(records[open_interval[k], 5], bound)
+                else:
+                    open_interval[k] = listed if listed < len(records) else -1
+                    summary[3] += 1
+                    listed, total = _record(records, listed, total, segment, left_s, right_s,
+                                            UNRESOLVED, k, bound)
+            listed, total = _sample_into(records, listed, total, active, right_bad,
+                                         right_margins, below, kinds, segment, right_s,
+                                         summary, p, b, n)
+            if depth == 0:
+                waypoints[segment + 1], violated[segment + 1] = _waypoint(right_margins,
+                                                                          right_bad)
+            left_s = right_s
+            left_values[:] = right_values
+            left_flags[:] = right_flags
+            left_margins[:] = right_margins
+            left_bad[:] = right_bad
+            depth -= 1
+        # An unresolved interval does not run on across a waypoint (it names one segment).
+        open_interval[:] = -1
+    return listed, total, pieces
+
+
+@kernel(inline=True)
+def _waypoint(margins, bad):
+    """Return the smallest margin at a pose and whether one of its margins is violated."""
+    smallest, violated = math.inf, False
+    for k in range(len(margins)):
+        smallest = min(smallest, margins[k])
+        violated = violated or bad[k]
+    return smallest, violated
+
+
+@kernel(inline=True)
+def _bound(left, right, rate, h):
+    """Return the lower bound of a margin with these end values and rate on a piece of h."""
+    return min(left, right, 0.5 * (left + right - rate * h))
+
+
+@kernel
+def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, rates, n, p,
+                b):
+    """
+    Fill each item's rate per unit s on a segment (module documentation).
+
+    Return the largest displacement rate, which decides when a piece is within the
+    resolution.
+    """
+    dx = positions[segment + 1, 0] - positions[segment, 0]
+    dy = positions[segment + 1, 1] - positions[segment, 1]
+    dz = positions[segment + 1, 2] - positions[segment, 2]
+    step = math.sqrt(dx * dx + dy * dy + dz * dz)
+    a, c = quaternions[segment], quaternions[segment + 1]
+    theta = 2.0 * math.acos(min(abs(a[0] * c[0] + a[1] * c[1] + a[2] * c[2] + a[3] * c[3]),
+                                1.0))
+    fastest = 0.0
+    for k in range(n):
+        rate_b = step + reach[k] * theta
+        far = 0.0
+        for end in range(2):
+            ex = anchors[k, 0] - positions[segment + end, 0]
+            ey = anchors[k, 1] - positions[segment + end, 1]
+            ez = anchors[k, 2] - positions[segment + end, 2]
+            far = max(far, math.sqrt(ex * ex + ey * ey + ez * ez))
+        rate_q = step + far * theta
+        rates[p + b * n + k] = rate_b
+        fastest = max(fastest, rate_b)
+        for row in range(b):
+            rate = rate_q if frames[row] == PLATFORM_FRAME else rate_b
+            rates[p + row * n + k] = rate
+            fastest = max(fastest, rate)
+    for k in range(p):
+        rates[k] = rates[p + b * n + pairs[k, 0]] + rates[p + b * n + pairs[k, 1]]
+    return fastest
+
+
+@kernel
+def _crossed_on_chord(floats, ints, left, right, k, n, p):
+    """Whether pair k's wires pass through each other on the chord between two poses."""
+    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
+    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    constants = floats_table(floats, ints, CONSTANTS)
+    i, j = pairs[k, 0], pairs[k, 1]
+    before = left[POINTS:POINTS + 3 * n].reshape((n, 3))
+    after = right[POINTS:POINTS + 3 * n].reshape((n, 3))
+    end = right[POSITION:ROTATION]
+    return crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j],
+                   left[POSITION:ROTATION], end, difference(vector(after[i]), vector(end)),
+                   difference(vector(after[j]), vector(end)),
+                   constants[CONTACT] + constants[DIAMETER], constants[SCALE])
+
+
+@kernel(inline=True)
+def _record(records, listed, total, segment, start, end, kind, item, value):
+    """Append a record (if there is room); return the new (listed, total)."""
+    if listed < len(records):
+        records[listed, 0], records[listed, 1], records[listed, 2] = segment, start, end
+        records[listed, 3], records[listed, 4], records[listed, 5] = kind, item, value
+        listed += 1
+    return listed, total + 1
+
+
+@kernel
+def _sample_into(records, listed, total, active, bad, margins, below, kinds, segment, s,
+                 summary, p, b, n):
+    """Record the violations that start at an evaluated pose; track the smallest margin."""
+    for k in range(len(margins)):
+        if margins[k] < summary[0]:
+            summary[0], summary[1], summary[2] = margins[k], segment, s
+        if bad[k] and not active[k]:
+            kind = kinds[k]
+            if k >= p + b * n:
+                kind = LENGTH_BELOW if below[k - p - b * n] else LENGTH_ABOVE
+            listed, total = _record(records, listed, total, segment, s, s, kind, k,
+                                    margins[k])
+        active[k] = bad[k]
+    return listed, total
