@@ -11,7 +11,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
-           $(wildcard config/*.yaml) $(wildcard launch/*.py) resource/wire_interference
+           $(wildcard config/*.yaml config/*.csv) $(wildcard launch/*.py) resource/wire_interference
 
 .PHONY: venv demo test test-numba-oldest lint bench bench-smoke soak clean
 
@@ -39,6 +39,9 @@ demo: venv
 	    --z 0 --euler 20 30 0 --figure docs/section_psi20_plate.png
 	$(BIN)/wire-interference check --params-file config/merlet2004_6wire.yaml \
 	    --pose 0 0 0 --euler 20 30 0 --warning-distance 0.05
+	@echo '--- a planned path whose waypoints are clear but whose motion crosses a line (exit 1)'
+	$(BIN)/wire-interference path --params-file config/merlet2004_6wire.yaml --no-bodies \
+	    --path config/merlet2004_path.csv --figure docs/path_merlet2004.png; test $$? = 1
 	@echo '--- the live monitor, driven across an interference line by the demo pose source'
 	$(BIN)/interference_monitor --ros-args --params-file config/merlet2004_6wire.yaml \
 	    > out/monitor.log 2>&1 & monitor=$$!; \
@@ -53,7 +56,7 @@ test: venv
 OLDEST := .venv-numba-oldest
 CORE_TESTS := test_kernels test_kernel_cache test_monitor test_evaluation test_crossing \
               test_section test_interference_lines test_body_interference test_wire_pair \
-              test_polyhedron test_body_sections
+              test_polyhedron test_body_sections test_path_check
 $(OLDEST)/.requirements: requirements/numba-oldest.txt
 	$(PYTHON) -m venv $(OLDEST)
 	$(OLDEST)/bin/pip install --quiet --disable-pip-version-check -r requirements/numba-oldest.txt

@@ -13,7 +13,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
-        (f'share/{PACKAGE}/config', sorted(glob.glob('config/*.yaml'))),
+        (f'share/{PACKAGE}/config',
+         sorted(glob.glob('config/*.yaml') + glob.glob('config/*.csv'))),
         (f'share/{PACKAGE}/launch', sorted(glob.glob('launch/*.py'))),
     ],
     install_requires=['setuptools'],

@@ -50,6 +50,37 @@ def check_document(robot, report, position, rotation, warning_distance):
     }
 
 
+def path_document(robot, report, resolution):
+    """Return the JSON-ready dict of a PathReport (``wire-interference path``)."""
+    violations = []
+    for v in report.violations:
+        entry = {'segment': v.segment, 'fraction': v.fraction,
+                 'position': _floats(v.position), 'quaternion': _floats(v.quaternion),
+                 'kind': v.kind.label, 'subject': v.subject, 'value': _finite_or_none(v.value)}
+        if v.wires is not None:
+            entry['wires'] = list(v.wires)
+        else:
+            entry['wire'] = v.wire
+        if v.obstacle is not None:
+            entry['obstacle'] = v.obstacle
+        if v.fraction_end is not None:
+            entry['fraction_end'] = v.fraction_end
+        violations.append(entry)
+    return {
+        'frame_id': robot.frame_id,
+        'valid': report.valid,
+        'certified': report.certified,
+        'resolution': resolution,
+        'violations': violations,
+        'violations_left_out': report.violations_left_out,
+        'min_margin': _finite_or_none(report.min_margin),
+        'min_margin_at': {'segment': report.min_margin_at[0],
+                          'fraction': report.min_margin_at[1]},
+        'segments_checked': report.segments_checked,
+        'pieces': report.pieces,
+    }
+
+
 def _body_entry(interfering, margin, warning_distance):
     state = State(interference_states(interfering, margin, warning_distance))
     return {'state': state.label, 'margin': float(margin)}

@@ -1,4 +1,4 @@
-"""The paper's Fig. 1 for any robot: workspace section and dashed interference lines."""
+"""Figures of the CLI: the paper's Fig. 1 for any robot, and the margins along a path."""
 
 from matplotlib import colormaps
 from matplotlib.figure import Figure
@@ -6,6 +6,7 @@ from matplotlib.patches import PathPatch
 from matplotlib.path import Path
 import numpy as np
 
+from wire_interference.analysis.path_check import path_margins
 from wire_interference.analysis.section import interference_geometry
 
 FIGURE_SUFFIXES = ('.png', '.svg')
@@ -106,3 +107,63 @@ def _decorate(axes, robot, analysis, orientation):
 def _cell_count(analysis):
     count = len(analysis.cells)
     return f'{count} interference-free cell{"s" if count != 1 else ""}'
+
+
+#: Samples per segment of the path figure (a picture: the check itself never samples).
+PATH_SAMPLES = 40
+#: The most violations of a path figure that get a label (all are marked).
+PATH_LABELS = 20
+
+
+def draw_path(robot, positions, quaternions, report, path):
+    """
+    Write the margins along a path to ``path``: path length of C on x, violations marked.
+
+    The smallest wire–wire distance, body margin and length margin at evenly spaced poses;
+    where C does not move (a pure rotation) the x axis is the segment index instead.
+    """
+    rows = path_margins(robot, positions, quaternions, PATH_SAMPLES)
+    steps = np.linalg.norm(np.diff(positions, axis=0), axis=1)
+    moving = steps.sum() > 0.0
+    starts = np.concatenate([[0.0], np.cumsum(steps)]) if moving else np.arange(len(positions))
+
+    def along(segment, fraction):
+        step = steps[int(segment)] if moving else 1.0
+        return starts[int(segment)] + fraction * step
+
+    figure = Figure(figsize=(10.0, 4.5))
+    axes = figure.subplots()
+    x = np.array([along(s, f) for s, f in rows[:, :2]])
+    for column, label, colour in ((2, 'wire–wire distance (smallest pair)', 'tab:blue'),
+                                  (3, 'wire–body margin (smallest)', 'tab:orange'),
+                                  (4, 'length margin (smallest wire)', 'tab:green')):
+        if np.isfinite(rows[:, column]).any():
+            axes.plot(x, rows[:, column], color=colour, linewidth=1.2, label=label)
+    axes.axhline(0.0, color='black', linewidth=0.8)
+    for k, violation in enumerate(report.violations):
+        start = along(violation.segment, violation.fraction)
+        colour = 'grey' if violation.kind.label == 'unresolved' else 'red'
+        if violation.fraction_end is not None:
+            axes.axvspan(start, along(violation.segment, violation.fraction_end),
+                         color=colour, alpha=0.25)
+        else:
+            axes.axvline(start, color=colour, linewidth=1.0, linestyle='--')
+        if k >= PATH_LABELS:
+            continue
+        what = (robot.pair_name(*violation.wires) if violation.wires is not None
+                else robot.wire_names[violation.wire])
+        axes.annotate(f'{violation.kind.label} {what}', (start, 0.0),
+                      xytext=(3, 12 + 12 * (k % 4)), textcoords='offset points',
+                      color=colour, fontsize=8, rotation=0)
+    for start in starts[1:-1]:
+        axes.axvline(start, color='grey', linewidth=0.4, linestyle=':')
+    axes.set_xlabel(f'path length of C [m] in frame {robot.frame_id!r}' if moving
+                    else 'segment (C does not move)')
+    axes.set_ylabel('margin [m]')
+    axes.grid(True, linewidth=0.3)
+    axes.legend(loc='upper right', fontsize=9)
+    verdict = ('valid (certified)' if report.valid else
+               'not valid' if report.certified else 'not valid (not certified)')
+    axes.set_title(f'{len(positions)} poses: {verdict}, {len(report.violations)} '
+                   f'violation(s), smallest margin {report.min_margin:.4g}', fontsize=11)
+    figure.savefig(path, dpi=120, bbox_inches='tight')

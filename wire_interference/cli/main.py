@@ -6,6 +6,8 @@ Commands:
 - ``section``: the workspace section and the interference lines at one height and
   orientation (the paper's Fig. 1), as JSON and as a figure;
 - ``check``: one pose: is it safe, and how close is it to the limits and to interference?
+- ``path``: a planned motion through poses: certified free of interference, or where not
+  (``analysis.path_check``); exit code 0 when valid, 1 when not.
 
 Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
 """
@@ -19,14 +21,16 @@ import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
+from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
-from wire_interference.cli.documents import check_document, section_document
+from wire_interference.cli.documents import check_document, path_document, section_document
+from wire_interference.cli.path_file import read_path
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
 
 
 def main(argv=None):
-    """Run the CLI; return the exit code (0, or 2 for invalid input)."""
+    """Run the CLI; return the exit code (0; 1 for a path that is not valid; 2 for bad input)."""
     parser = _parser()
     arguments = parser.parse_args(argv)
     try:
@@ -38,8 +42,6 @@ def main(argv=None):
 def run_section(arguments):
     """Analyse one section and write the requested outputs."""
     robot = _robot(arguments)
-    if arguments.no_bodies:
-        robot = dataclasses.replace(robot, platform=None, obstacles=())
     rotation, euler = _rotation(arguments)
     z = _finite(arguments.z, '--z')
     extent = _extent(arguments.extent)
@@ -77,6 +79,26 @@ def run_check(arguments):
     return 0
 
 
+def run_path(arguments):
+    """Check a planned path; print the report (text or JSON); 0 when valid, else 1."""
+    robot = _robot(arguments)
+    resolution = _finite(arguments.resolution, '--resolution')
+    if resolution <= 0.0:
+        raise InputError('--resolution', f'{resolution:g} is not positive')
+    figure = _figure_path(arguments.figure)
+    positions, quaternions, labels = read_path(arguments.path)
+    report = check_path(robot, positions, quaternions, resolution, labels=labels)
+    document = path_document(robot, report, resolution)
+    if figure is not None:
+        from wire_interference.cli.figure import draw_path
+        draw_path(robot, positions, quaternions, report, figure)
+    if arguments.json:
+        _write_json(document, '-')
+    else:
+        print(_path_summary(robot, document, figure))
+    return 0 if report.valid else 1
+
+
 def _parser():
     parser = argparse.ArgumentParser(
         prog='wire-interference',
@@ -99,9 +121,7 @@ def _parser():
                          help='report the cell containing this point (repeatable)')
     section.add_argument('--arc-segments', type=int, default=ARC_SEGMENTS,
                          help=f'polygon vertices per circle (default {ARC_SEGMENTS})')
-    section.add_argument('--no-bodies', action='store_true',
-                         help="wires only, as in the paper's Fig. 1: leave out the "
-                              'end-effector and the obstacles')
+    _no_bodies_argument(section)
     section.set_defaults(command=run_section)
     check = commands.add_parser(
         'check', help='lengths, distances, margins and states at one pose',
@@ -115,7 +135,26 @@ def _parser():
     check.add_argument('--warning-distance', type=float, default=0.0, metavar='W',
                        help='report "warning" for margins below W (default 0)')
     check.add_argument('--json', action='store_true', help='print the report as JSON')
+    _no_bodies_argument(check)
     check.set_defaults(command=run_check)
+    path = commands.add_parser(
+        'path', help='certified check of a planned path through poses',
+        description='Is the whole motion through these poses free of interference? C moves '
+                    'on straight segments and the orientation by slerp between consecutive '
+                    'poses; exit code 0 when certified valid, 1 when not (a violation, or a '
+                    'piece that could not be proved at --resolution), 2 on bad input.')
+    _robot_arguments(path)
+    path.add_argument('--path', required=True, metavar='FILE',
+                      help='CSV with a header (x,y,z,qx,qy,qz,qw or x,y,z,psi,theta,phi, '
+                           'optionally t), or YAML/JSON: a list of such records')
+    path.add_argument('--resolution', type=float, default=DEFAULT_RESOLUTION, metavar='R',
+                      help='motion below which a piece is not subdivided further (default '
+                           f'{DEFAULT_RESOLUTION:g}, in frame units)')
+    _no_bodies_argument(path)
+    path.add_argument('--json', action='store_true', help='print the report as JSON')
+    path.add_argument('--figure', metavar='OUT.png|OUT.svg',
+                      help='write the margins along the path here')
+    path.set_defaults(command=run_path)
     return parser
 
 
@@ -124,6 +163,12 @@ def _robot_arguments(parser):
                         help='ROS 2 parameter YAML file describing the robot')
     parser.add_argument('--node-name', default=DEFAULT_NODE_NAME, metavar='NAME',
                         help=f'node whose parameters to read (default {DEFAULT_NODE_NAME})')
+
+
+def _no_bodies_argument(parser):
+    parser.add_argument('--no-bodies', action='store_true',
+                        help="wires only, as in the paper's Fig. 1: leave out the "
+                             'end-effector and the obstacles')
 
 
 def _orientation_arguments(parser):
@@ -135,7 +180,10 @@ def _orientation_arguments(parser):
 
 
 def _robot(arguments):
-    return load_robot(arguments.params_file, arguments.node_name)
+    robot = load_robot(arguments.params_file, arguments.node_name)
+    if getattr(arguments, 'no_bodies', False):
+        robot = dataclasses.replace(robot, platform=None, obstacles=())
+    return robot
 
 
 def _rotation(arguments):
@@ -204,6 +252,35 @@ def _section_summary(robot, analysis, document, figure):
                 body = what or f'obstacle {entry["obstacle"]!r}'
                 lines.append(f'wire {entry["name"]} meets {body} on an area of '
                              f'{entry["area"]:.4g} of the extent')
+    if figure is not None:
+        lines.append(f'figure written to {figure}')
+    return '\n'.join(lines)
+
+
+def _path_summary(robot, document, figure):
+    verdict = ('valid (certified)' if document['valid'] else
+               'NOT VALID' if document['certified'] else 'NOT VALID (not certified)')
+    at = document['min_margin_at']
+    lines = [f'path of {document["segments_checked"]} segment(s) in {robot.frame_id!r}: '
+             f'{verdict}; {document["pieces"]} pieces checked at resolution '
+             f'{document["resolution"]:g}; smallest margin {document["min_margin"]:.6g} at '
+             f'segment {at["segment"]}, fraction {at["fraction"]:.4f}']
+    for v in document['violations']:
+        what = (f'wires {robot.pair_name(*v["wires"])}' if 'wires' in v else
+                f'wire {robot.wire_names[v["wire"]]}')
+        if 'obstacle' in v:
+            what += f' / obstacle {v["obstacle"]!r}'
+        elif v['subject'] == 'end_effector':
+            what += ' / end-effector'
+        elif v['subject'] == 'length':
+            what += ' length'
+        where = (f'{v["fraction"]:.4f}-{v["fraction_end"]:.4f}' if 'fraction_end' in v
+                 else f'{v["fraction"]:.4f}')
+        value = '-' if v['value'] is None else f'{v["value"]:.4g}'
+        lines.append(f'  segment {v["segment"]} at {where}: {v["kind"]:<14} {what} '
+                     f'(value {value})')
+    if document['violations_left_out']:
+        lines.append(f'  ... and {document["violations_left_out"]} more')
     if figure is not None:
         lines.append(f'figure written to {figure}')
     return '\n'.join(lines)
