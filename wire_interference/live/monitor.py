@@ -27,6 +27,7 @@ import numpy as np
 from wire_interference.analysis.evaluation import (ANCHORS, CONSTANTS, CONTACT, DIAMETER,
                                                    evaluate_into, output_layout, PAIRS, POINTS,
                                                    PoseEvaluator, POSITION, ROTATION, SCALE, SIZES)
+from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import (CLEAR_CODE, CROSSED_CODE, ERROR_LEVEL,
                                                interference_states, INTERFERING_CODE,
@@ -118,6 +119,9 @@ class _Counters:
     updates_accepted: int = 0
     updates_rejected: int = 0
     last_update_rejection: str = ''
+    paths_checked: int = 0
+    paths_refused: int = 0
+    last_path_refusal: str = ''
 
 
 class Monitor:
@@ -151,7 +155,7 @@ class Monitor:
 
     def warm_up(self):
         """
-        Compile, or load from the cache, every kernel the monitor and its markers use.
+        Compile, or load from the cache, every kernel of the monitor, markers and path checks.
 
         On scratch arrays, at the anchors' centre: nothing of the monitor changes. The node
         calls it before it subscribes, so that its first pose is as fast as the thousandth.
@@ -167,6 +171,8 @@ class Monitor:
         states_into(self._evaluator.floats, self._evaluator.ints, self._limits, memory, values,
                     marks, False)
         section_scene(self.robot, np.eye(3), (z,))
+        check_path(self.robot, [[x, y, z], [x, y, z + self.robot.scale]],
+                   [[0.0, 0.0, 0.0, 1.0]] * 2)
 
     @property
     def crossed(self):
@@ -197,6 +203,14 @@ class Monitor:
         else:
             self.counters.updates_rejected += 1
             self.counters.last_update_rejection = shortened(rejection)
+
+    def record_path(self, refusal=None):
+        """Count a path sent to ``~/check_path``: checked, or refused for ``refusal``."""
+        if refusal is None:
+            self.counters.paths_checked += 1
+        else:
+            self.counters.paths_refused += 1
+            self.counters.last_path_refusal = shortened(refusal)
 
     def record_error(self, where, error):
         """Count an unexpected exception caught by the node in callback ``where``."""
@@ -349,8 +363,8 @@ class Monitor:
                        State.WARNING: f'warning: {min(distance, margin):.4g} from '
                                       'interference'}.get(state, 'clear')
             statuses.append(Status(Level(levels[k]), name, message, (
-                ('state', state.label), ('distance', _number(distance)),
-                ('translational_margin', _number(margin)),
+                ('state', state.label), ('distance', status_number(distance)),
+                ('translational_margin', status_number(margin)),
                 ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
                 ('crossed', str(bool(self.crossed[k])).lower()))))
         return statuses
@@ -370,7 +384,7 @@ class Monitor:
             values = []
             for label, state, margin in zip(labels, states, report.body_margins[:, k]):
                 values += [(f'{label}.state', state.label),
-                           (f'{label}.margin', _number(margin))]
+                           (f'{label}.margin', status_number(margin))]
             touching = [label.replace('.', ' ') for label, state in zip(labels, states)
                         if state == State.INTERFERING]
             message = ('touching ' + ', '.join(touching) if touching else
@@ -387,8 +401,8 @@ class Monitor:
                   for code in length_states(margins, self.settings.warning_distance)]
         values = []
         for k, wire in enumerate(self.robot.wire_names):
-            values += [(f'{wire}.length', _number(self.last.report.lengths[k])),
-                       (f'{wire}.margin', _number(margins[k])),
+            values += [(f'{wire}.length', status_number(self.last.report.lengths[k])),
+                       (f'{wire}.margin', status_number(margins[k])),
                        (f'{wire}.state', states[k].label)]
         outside = [w for w, s in zip(self.robot.wire_names, states) if s == LengthState.OUTSIDE]
         message = (f'outside limits: {", ".join(outside)}' if outside else
@@ -403,7 +417,7 @@ class Monitor:
         last = self.last
         values = (
             ('interference', str(bool(last and last.interference)).lower()),
-            ('min_margin', _number(last.min_margin if last else math.nan)),
+            ('min_margin', status_number(last.min_margin if last else math.nan)),
             ('crossed_pairs', ', '.join(self.robot.pair_name(i, j) for k, (i, j)
                                         in enumerate(self.robot.pairs) if self.crossed[k])),
             ('poses_accepted', str(counters.accepted)),
@@ -414,6 +428,9 @@ class Monitor:
             ('updates_accepted', str(counters.updates_accepted)),
             ('updates_rejected', str(counters.updates_rejected)),
             ('last_update_rejection', counters.last_update_rejection),
+            ('paths_checked', str(counters.paths_checked)),
+            ('paths_refused', str(counters.paths_refused)),
+            ('last_path_refusal', counters.last_path_refusal),
         )
         if level == Level.STALE:
             message = 'stale: no valid pose'
@@ -426,7 +443,8 @@ class Monitor:
         return Status(level, f'{PREFIX}summary', message, values)
 
 
-def _number(value):
+def status_number(value):
+    """Return a number as the statuses write it (9 significant digits)."""
     return f'{float(value):.9g}'
 
 

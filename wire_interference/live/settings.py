@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import math
 
 from wire_interference.analysis.parameters import checked_value, ParameterSpec
+from wire_interference.analysis.path_check import DEFAULT_RESOLUTION
 from wire_interference.errors import InputError
 
 #: Largest accepted number of section heights.
@@ -30,12 +31,16 @@ MONITOR_PARAMETERS = (
     ParameterSpec('marker_period', 'double', 'Period of the pose markers (s).', 0.1,
                   minimum=1e-3),
     ParameterSpec('section_period', 'double',
-                  'Shortest interval (s) between two recomputations of the section markers, '
-                  'which take milliseconds and hold up the poses meanwhile.', 1.0,
+                  'Shortest interval (s) between two recomputations of the section markers '
+                  "(in the node's drawing process: they never hold up a pose).", 1.0,
                   minimum=1e-3),
     ParameterSpec('section_heights', 'double_array',
                   'Heights at which the interference lines and the workspace outline are '
                   'drawn, besides the current Z.', [], max_items=MAX_SECTION_HEIGHTS),
+    ParameterSpec('path_resolution', 'double',
+                  'Motion (frame units) below which the path check subdivides a piece no '
+                  'further: a piece it cannot prove clear at this size is unresolved.',
+                  DEFAULT_RESOLUTION, minimum=1e-9),
     ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
                   'wire_robot'),
     ParameterSpec('lock_geometry', 'bool',
@@ -64,6 +69,7 @@ class MonitorSettings:
     marker_period: float = _default('marker_period')
     section_period: float = _default('section_period')
     section_heights: tuple = _default('section_heights')
+    path_resolution: float = _default('path_resolution')
     hardware_id: str = _default('hardware_id')
     lock_geometry: bool = _default('lock_geometry')
     reliable_pose: bool = _default('reliable_pose')

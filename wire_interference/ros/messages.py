@@ -7,7 +7,9 @@ Markers (namespaces and ids are stable, documented in the README):
   (edges) and 1 (faces) when the robot has an end-effector model;
 - ``~/section_markers`` (TRANSIENT_LOCAL), per orientation and height: ``workspace`` k,
   ``interference_lines`` k and ``interference_points`` k for height k (0 is the current Z,
-  then ``section_heights`` in order), ``anchors`` 0, ``obstacles`` m.
+  then ``section_heights`` in order), ``anchors`` 0, ``obstacles`` m;
+- ``~/path_markers`` (TRANSIENT_LOCAL), per checked path: ``path`` 0, ``path_violations`` 0,
+  ``path_unresolved`` 0 (``ros.path_report``).
 
 An array whose number of markers differs from the previous one on its topic starts with a
 DELETEALL marker, so that RViz drops markers that no longer exist.
@@ -29,7 +31,7 @@ STATE_COLOURS = {State.CLEAR: (0.1, 0.75, 0.2, 1.0), State.WARNING: (1.0, 0.6, 0
                  State.INTERFERING: (0.9, 0.1, 0.1, 1.0), State.CROSSED: (0.8, 0.0, 0.8, 1.0)}
 COLOURS = {'end_effector_faces': (0.6, 0.6, 0.65, 0.35), 'workspace': (0.2, 0.2, 0.2, 0.8),
            'interference_lines': (0.85, 0.1, 0.6, 0.9), 'anchors': (0.1, 0.3, 0.9, 1.0),
-           'obstacles': (0.55, 0.35, 0.2, 0.5)}
+           'obstacles': (0.55, 0.35, 0.2, 0.5), 'unresolved': (0.5, 0.5, 0.5, 1.0)}
 #: Line width of the markers as a fraction of the robot's scale; points and anchors are
 #: drawn as spheres of these many line widths.
 LINE_WIDTH = 0.004
@@ -89,6 +91,13 @@ class MarkerBuilder:
         for (start, end), colour in zip(segments, colours):
             marker.points += [_point(start), _point(end)]
             marker.colors += [_colour(colour), _colour(colour)]
+        return marker
+
+    def strip(self, ns, marker_id, points, colours):
+        """Return a LINE_STRIP through (k, 3) points, one RGBA tuple per point."""
+        marker = self._marker(ns, marker_id, Marker.LINE_STRIP, self.width)
+        marker.points = [_point(p) for p in points]
+        marker.colors = [_colour(c) for c in colours]
         return marker
 
     def triangles(self, ns, marker_id, triangles, colour):

@@ -11,10 +11,12 @@ import faulthandler
 import os
 import signal
 import sys
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -30,13 +32,14 @@ from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBS
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
-from wire_interference.live.monitor import Monitor
+from wire_interference.live.monitor import Monitor, PREFIX
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.console import ConsoleRelay
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
+from wire_interference.ros.path_report import PathChecker
 from wire_interference.ros.startup import check_params_files
 from wire_interference.ros.worker import Worker
 
@@ -44,6 +47,8 @@ from wire_interference.ros.worker import Worker
 WATCHDOG_PERIOD = 0.05
 #: The signal on which the node writes the Python stack of every thread to its stderr.
 STACK_DUMP_SIGNAL = signal.SIGUSR1
+#: The most paths that wait for their check (each is answered, in order); beyond, refused.
+MAX_WAITING_PATHS = 10
 #: The interpreter's switch interval in the node (s; Python's default is 5 ms).
 SWITCH_INTERVAL = 1e-4
 
@@ -69,6 +74,11 @@ class InterferenceMonitor(Node):
         self._offload.start()
         self._drawing = None  # the robot the drawing process has, with its pid
         self._worker = Worker('markers', lambda: not self.context.ok())
+        # Path checks take their own process and thread: a long one delays no marker.
+        self._paths = Offload(PathChecker, 'wire_interference paths')
+        self._path_worker = Worker('paths', lambda: not self.context.ok())
+        self._paths_received = 0
+        self._path_lock = threading.Lock()
         self._create_interfaces(settings)
         self.add_on_set_parameters_callback(self._guarded_check_parameters)
         self.add_post_set_parameters_callback(self._guarded('parameters', self._apply_parameters))
@@ -90,6 +100,12 @@ class InterferenceMonitor(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
         self._section_markers = self.create_publisher(MarkerArray, '~/section_markers', latched)
+        # A path is taken as it arrived, serialised: the path process reads it.
+        self.create_subscription(Path, '~/check_path', self._guarded('check_path', self._on_path),
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+                                 raw=True)
+        self._path_report = self.create_publisher(DiagnosticArray, '~/path_report', latched)
+        self._path_markers = self.create_publisher(MarkerArray, '~/path_markers', latched)
         self.create_service(Trigger, '~/reset', self._guarded('reset', self._on_reset))
         self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
         self._periodic = {}
@@ -183,7 +199,7 @@ class InterferenceMonitor(Node):
         return response
 
     def _on_watchdog(self):
-        for key, error in self._worker.errors():
+        for key, error in self._worker.errors() + self._path_worker.errors():
             self._record_error(key, error)
         self._publish_if_levels_changed()
 
@@ -222,10 +238,42 @@ class InterferenceMonitor(Node):
             self._drawing = robot, self._offload.pid()
         return self._offload.call(method, *args)
 
+    def _on_path(self, raw):
+        """Queue a serialised nav_msgs/Path for the path worker (at most MAX_WAITING_PATHS)."""
+        waiting = self._path_worker.waiting()
+        if waiting >= MAX_WAITING_PATHS:
+            refusal = f'{waiting} paths wait to be checked already; this one is not checked'
+            self._record_path(refusal)
+            self._log('warning', ('path',), f'path refused: {refusal}')
+            return
+        robot, settings = self.monitor.robot, self.monitor.settings
+        self._paths_received += 1
+        self._path_worker.submit(self._paths_received,
+                                 lambda: self._check_path(robot, settings, raw))
+
+    def _check_path(self, robot, settings, raw):
+        """Have a path checked and publish its report and markers (in the path worker)."""
+        report, markers, refusal = self._paths.call(
+            'check', robot, raw, PREFIX, settings.hardware_id, settings.path_resolution,
+            settings.warning_distance)
+        # Counted first: whoever has the report finds the path in the counters.
+        self._record_path(refusal)
+        self._path_report.publish(report)
+        self._path_markers.publish(markers)
+        if refusal is not None:
+            self._log('warning', ('path',), f'path refused: {refusal}')
+
+    def _record_path(self, refusal):
+        # Both the executor (a full queue) and the path worker count paths.
+        with self._path_lock:
+            self.monitor.record_path(refusal)
+
     def destroy_node(self):
-        """End the drawing process and the worker, then destroy the node as rclpy does."""
-        self._offload.close()
-        self._worker.stop()
+        """End the helper processes and their workers, then destroy the node as rclpy does."""
+        for offload in (self._offload, self._paths):
+            offload.close()
+        for worker in (self._worker, self._path_worker):
+            worker.stop()
         return super().destroy_node()
 
     def set_parameters_atomically(self, parameter_list):

@@ -42,6 +42,11 @@ class Worker:
             errors, self._errors = self._errors, []
         return errors
 
+    def waiting(self):
+        """Return how many jobs wait (not counting the one that runs)."""
+        with self._condition:
+            return len(self._jobs)
+
     def idle(self):
         """Return whether no job runs or waits."""
         with self._condition:
