@@ -1,13 +1,14 @@
 """The robots of the benchmark: fixed, so that every run measures the same work."""
 
+import dataclasses
 import math
 import pathlib
 import sys
 
 import numpy as np
 from wire_interference.analysis.parameter_file import load_robot
-from wire_interference.analysis.robot import WireRobot
-from wire_interference.bodies.polyhedron import make_polyhedron
+from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config'
@@ -53,6 +54,13 @@ def box_frame_robot(platform=None):
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
                      dtype=float)
     return WireRobot(signs * [2.0, 1.5, 1.25], signs * PLATFORM, 0.1, 6.0, platform=platform)
+
+
+def path_robot():
+    """Return the path benchmark's robot: the box frame, 12-facet box, a box obstacle (a table)."""
+    robot = box_frame_robot(twelve_facet_box())
+    table = box_polyhedron([-0.6, -0.5, -1.0], [0.6, 0.5, -0.9], 'obstacles.table')
+    return dataclasses.replace(robot, obstacles=(Obstacle('table', table),))
 
 
 def ring_robot(n, platform=None):

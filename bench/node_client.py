@@ -30,7 +30,7 @@ class NodeClient:
         self.received = []
         self.node.create_subscription(Float64, '/wire_interference/min_margin',
                                       self._on_margin, QoSProfile(depth=1000))
-        self.accepted = 0
+        self.accepted, self.summary = 0, {}
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       10)
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -49,8 +49,8 @@ class NodeClient:
     def _on_diagnostics(self, array):
         for status in array.status:
             if status.name.endswith('summary'):
-                values = {kv.key: kv.value for kv in status.values}
-                self.accepted = int(values['poses_accepted'])
+                self.summary = {kv.key: kv.value for kv in status.values}
+                self.accepted = int(self.summary['poses_accepted'])
 
     def close(self):
         """Stop spinning and shut the context down."""

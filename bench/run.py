@@ -30,8 +30,8 @@ import sys
 import tempfile
 import time
 
-from bench_robots import (box_frame_robot, pose_robots, section_robots, sphere_robot,
-                          twelve_facet_box)
+from bench_robots import (box_frame_robot, path_robot, pose_robots, section_robots,
+                          sphere_robot, twelve_facet_box)
 import numba
 import numpy as np
 from parameter_files import write_parameter_file
@@ -39,6 +39,7 @@ from sampling import sampled_crossings
 
 from visualization_msgs.msg import MarkerArray
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section, clip_piece
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
@@ -218,9 +219,9 @@ class NodeUnderTest:
         params = write_parameter_file(folder / 'robot.yaml', robot, max_stamp_skew=0.0,
                                       pose_timeout=10.0, **parameters)
         # The node runs as in production: without the field checks of the test runs.
-        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-                   ROS_DOMAIN_ID=str(domain_id), ROS_PYTHON_CHECK_FIELDS='0',
-                   ROS_LOG_DIR=str(folder / 'ros_log'))
+        self.env = env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                              ROS_DOMAIN_ID=str(domain_id), ROS_PYTHON_CHECK_FIELDS='0',
+                              ROS_LOG_DIR=str(folder / 'ros_log'))
         module = (['-m', 'wire_interference.ros.node'] if kind == 'monitor'
                   else [str(HERE / 'floor_node.py')])
         # Its output goes to a file: a pipe that nobody reads would stall it once full.
@@ -318,6 +319,7 @@ def bench_node(smoke):
             finally:
                 node.close()
             results['section_markers'] = _section_runs(robot, 1000.0, duration, folder)
+            results['path_check'] = _path_runs(1000.0, duration, folder)
     return results
 
 
@@ -346,6 +348,78 @@ def _section_runs(robot, rate, duration, folder, rounds=3):
         node.close()
     return {'wires': robot.wire_count, 'rounds': rounds,
             **{name: _median_run(results) for name, results in runs.items()}}
+
+
+def planned_path(count, degrees=30.0):
+    """Return the path bench's poses: C on a gentle S from -0.4 to 0.4 m, turning ``degrees``."""
+    s = np.linspace(0.0, 1.0, count)
+    positions = np.column_stack([-0.4 + 0.8 * s, 0.2 * np.sin(2.0 * math.pi * s),
+                                 0.1 * s])
+    quaternions = np.array([matrix_to_quaternion(euler_zxz_to_matrix(degrees * t, 0.0, 0.0))
+                            for t in s])
+    return positions, quaternions
+
+
+def bench_path_check(smoke):
+    """Time the certified check of a 1000-pose path turning 30° (8 wires, 12 facets, a table)."""
+    robot = path_robot()
+    positions, quaternions = planned_path(1000)
+    report = check_path(robot, positions, quaternions)
+    total = median_and_p99(timed(lambda: check_path(robot, positions, quaternions),
+                                 2 if smoke else 11))[0]
+    return {'poses': len(positions), 'wires': robot.wire_count,
+            'facets': len(robot.platform.facets), 'obstacles': len(robot.obstacles),
+            'turn_deg': 30.0, 'total_ms': 1e3 * total,
+            'per_segment_us': 1e6 * total / (len(positions) - 1), 'pieces': report.pieces,
+            'valid': report.valid, 'certified': report.certified,
+            'violations': len(report.violations)}
+
+
+def _path_runs(rate, duration, folder, rounds=3, poses=10_000):
+    """
+    Pose latency while the node checks a 10 000-pose path, against runs without.
+
+    A planner process (``path_publisher.py``) sends the path every 0.25 s during the busy
+    runs, faster than it is checked, so that the node's path process is never idle; idle
+    and busy runs alternate, and an idle run waits until the paths still queued are done.
+    """
+    robot = node_robot(path_robot())
+    path_file = pathlib.Path(folder) / 'path.npy'
+    positions, quaternions = planned_path(poses)
+    np.save(path_file, np.column_stack([positions, quaternions]))
+    node = NodeUnderTest('monitor', robot, pathlib.Path(folder) / 'paths', _domain_id(4))
+    runs = {'idle': [], 'checking': []}
+    try:
+        for _ in range(rounds):
+            runs['idle'].append(node.run(*run_path(int(rate * duration)), rate))
+            checked = int(node.client.summary.get('paths_checked', 0))
+            planner = subprocess.Popen(
+                [sys.executable, str(HERE / 'path_publisher.py'), str(_domain_id(4)),
+                 str(path_file), '0.25'], env=node.env, stdout=subprocess.DEVNULL)
+            try:
+                time.sleep(2.0)  # the planner is up and the first path is being checked
+                busy = node.run(*run_path(int(rate * duration)), rate)
+            finally:
+                planner.terminate()
+                planner.wait(timeout=10)
+            busy['paths_checked'] = int(node.client.summary.get('paths_checked', 0)) - checked
+            runs['checking'].append(busy)
+            _paths_drained(node.client)
+    finally:
+        node.close()
+    return {'wires': robot.wire_count, 'path_poses': poses, 'rounds': rounds,
+            **{name: _median_run(results) for name, results in runs.items()}}
+
+
+def _paths_drained(client, quiet=2.0, timeout=60.0):
+    """Wait until the node has checked the paths still queued (its counters stay put)."""
+    def counted():
+        return (client.summary.get('paths_checked'), client.summary.get('paths_refused'))
+    last, since, deadline = counted(), time.monotonic(), time.monotonic() + timeout
+    while time.monotonic() - since < quiet and time.monotonic() < deadline:
+        time.sleep(0.1)
+        if counted() != last:
+            last, since = counted(), time.monotonic()
 
 
 STARTUP = """
@@ -410,17 +484,32 @@ def table(results):
               '| Monitor (s) | kernels (s) |', '|' + ' --- |' * 5]
     for name, row in results['startup'].items():
         lines.append(f'| {name.replace("_", " ")} | {row["process_s"]:.2f} | '
-                     f'{row["import_s"]:.2f} | {row["monitor_s"]:.3f} | {row["kernels_s"]:.2f} |')
+                     f'{row["import_s"]:.2f} | {row["monitor_s"]:.3f} | '
+                     f'{row["kernels_s"]:.2f} |')
+    path = results['path_check']
+    lines += ['', '| path check | poses | turn | pieces | verdict | total (ms) '
+              '| per segment (us) |',
+              '|' + ' --- |' * 7,
+              f'| {path["wires"]} wires, {path["facets"]} facets, {path["obstacles"]} obstacle | '
+              f'{path["poses"]} | {path["turn_deg"]:.0f}° | {path["pieces"]} | '
+              f'{"valid" if path["valid"] else "not valid"} | {path["total_ms"]:.2f} | '
+              f'{path["per_segment_us"]:.2f} |']
     lines += ['', '| node | rate (Hz) | sent | dropped by the node | latency p50 (ms) '
               '| p99 (ms) | max (ms) | node CPU |', '|' + ' --- |' * 8]
     sections = results['node'].get('section_markers')
     runs = [(_node_name(node), run) for key, node in results['node'].items()
-            if key != 'section_markers' for run in node['runs']]
+            if 'runs' in node for run in node['runs']]
     if sections is not None:
         runs += [(f'monitor, {sections["wires"]} wires, section markers {name}'
                   f' ({sections[name]["sections_drawn"]:.0f} drawn; median of '
                   f'{sections["rounds"]} runs)', sections[name])
                  for name in ('still', 'turning')]
+    checks = results['node'].get('path_check')
+    if checks is not None:
+        checking = (f'checking {checks["checking"]["paths_checked"]:.0f} paths of '
+                    f'{checks["path_poses"]} poses')
+        runs += [(f'monitor, {checks["wires"]} wires, {label} (median of {checks["rounds"]} runs)',
+                  checks[name]) for name, label in (('idle', 'idle'), ('checking', checking))]
     for name, run in runs:
         lines.append(f'| {name} | {run["rate_hz"]:.0f} | {run["sent"]:.0f} | '
                      f'{run["dropped"]:.0f} | '
@@ -428,7 +517,7 @@ def table(results):
                      f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% |')
     lines.append('')
     for key, node in results['node'].items():
-        if key != 'section_markers' and 'highest_rate_without_drops_hz' in node:
+        if 'highest_rate_without_drops_hz' in node:
             lines.append(f'highest rate without drops, {_node_name(node)}: '
                          f'{node["highest_rate_without_drops_hz"]} Hz')
     return '\n'.join(lines)
@@ -451,6 +540,7 @@ def main():
                'sections': bench_sections(arguments.smoke),
                'per_pose': bench_per_pose(arguments.smoke),
                'startup': bench_startup(),
+               'path_check': bench_path_check(arguments.smoke),
                'node': bench_node(arguments.smoke)}
     pathlib.Path(arguments.output).write_text(json.dumps(results, indent=1) + '\n')
     print(f'machine: {results["machine"]}')
