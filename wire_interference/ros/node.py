@@ -32,7 +32,7 @@ from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBS
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
-from wire_interference.live.monitor import Monitor, PREFIX
+from wire_interference.live.monitor import Monitor
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
@@ -40,7 +40,7 @@ from wire_interference.ros.console import ConsoleRelay
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
 from wire_interference.ros.path_report import PathChecker
-from wire_interference.ros.startup import check_params_files
+from wire_interference.ros.startup import check_params_files, held_stderr, init_problem
 from wire_interference.ros.worker import Worker
 
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
@@ -62,7 +62,9 @@ class InterferenceMonitor(Node):
         ros_parameters.declare(self)
         values = ros_parameters.values(self)
         settings = monitor_settings_from_parameters(values)
-        self.monitor = Monitor(robot_from_parameters(values), settings)
+        # Statuses are named for this node, namespace included: two monitors never mix.
+        self.monitor = Monitor(robot_from_parameters(values), settings,
+                               self.get_fully_qualified_name().lstrip('/'))
         # Compile, or load from the cache, every kernel before the first pose can arrive.
         self.get_logger().info(kernels_note())
         self.monitor.warm_up()
@@ -254,7 +256,8 @@ class InterferenceMonitor(Node):
     def _check_path(self, robot, settings, raw):
         """Have a path checked and publish its report and markers (in the path worker)."""
         report, markers, refusal = self._paths.call(
-            'check', robot, raw, PREFIX, settings.hardware_id, settings.path_resolution,
+            'check', robot, raw, self.monitor.prefix, settings.hardware_id,
+            settings.path_resolution,
             settings.warning_distance)
         # Counted first: whoever has the report finds the path in the counters.
         self._record_path(refusal)
@@ -428,7 +431,14 @@ def main(args=None):
     node = None
     try:
         check_params_files(sys.argv if args is None else args)
-        rclpy.init(args=args)
+        try:
+            with held_stderr():
+                rclpy.init(args=args)
+        except RuntimeError as error:  # rcl's errors: RCLError, UnknownROSArgsError
+            problem = init_problem(error)
+            if problem is None:
+                raise
+            raise problem from None
         node = InterferenceMonitor()
         start_up.done()
         spin_until_shutdown(node)

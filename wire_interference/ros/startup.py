@@ -1,11 +1,21 @@
 """
-A look at the node's parameter files before rcl parses them: refuse lists too long to use.
+The node's command line before and while rcl reads it: every problem as one InputError.
 
 rcl's YAML parser takes time quadratic in the length of a list (a million facet indices
 take minutes), and it runs in ``rclpy.init`` before any validation of the node. A list
 longer than any parameter accepts is refused here first, naming the parameter, by counting
-its items in the text: one pass over the file, no YAML parsing and nothing written.
+its items in the text: one pass over the file and nothing written. A file that cannot be
+read or is not YAML is refused here too, with the line; what rcl itself refuses in
+``rclpy.init`` (an unknown ``--ros-args`` option, an override it cannot parse, YAML it does
+not take) ``init_problem`` turns into the same one-line form.
 """
+
+import contextlib
+import os
+import re
+import tempfile
+
+import yaml
 
 from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
 from wire_interference.bodies.polyhedron import MAX_FACET_INDICES, MAX_VERTICES
@@ -29,12 +39,44 @@ def check_params_files(arguments):
         try:
             with open(path, encoding='utf-8', errors='replace') as stream:
                 text = stream.read()
-        except OSError:
-            continue  # rcl reports a file it cannot read
+        except OSError as error:
+            raise InputError('--params-file', f'cannot read {path}: {error.strerror}') \
+                from None
         for name, count in list_lengths(text):
             if count > MAX_LIST_ITEMS:
                 raise InputError(name, f'{count} values in {path}, more than the '
                                        f'{MAX_LIST_ITEMS} any parameter accepts')
+        try:
+            yaml.safe_load(text)
+        except yaml.YAMLError as error:
+            mark = getattr(error, 'problem_mark', None)
+            where = f' (line {mark.line + 1})' if mark is not None else ''
+            problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
+            raise InputError('--params-file', f'{path} is not valid YAML: {problem}{where}') \
+                from None
+
+
+def init_problem(error):
+    """
+    Return the InputError for an exception of ``rclpy.init``, or None for another kind.
+
+    rcl's messages end in the C source locations of the check (``, at /.../arguments.c:415``),
+    which say nothing to a user and are left out.
+    """
+    kind = type(error).__name__
+    text = str(error)
+    if kind == 'UnknownROSArgsError':
+        unknown = re.findall(r"'([^']*)'", text) or [text]
+        return InputError('--ros-args', f'unknown argument {" ".join(unknown)}')
+    if kind != 'RCLError':
+        return None
+    text = re.sub(r', at /[^,]*', '', text).removeprefix('failed to initialize rcl: ')
+    found = re.match(r"Couldn't parse (params file|parameter override rule): '([^']*)'\. "
+                     r'Error: (.*)', text)
+    if found is None:
+        return InputError('--ros-args', text)
+    what, argument, why = found.groups()
+    return InputError(argument, f'rcl cannot parse this {what.split()[-1]}: {why}')
 
 
 def list_lengths(text):
@@ -73,3 +115,27 @@ def _name(keys):
     if 'ros__parameters' in names:
         names = names[names.index('ros__parameters') + 1:]
     return '.'.join(names)
+
+
+@contextlib.contextmanager
+def held_stderr():
+    """
+    Hold back what is written to file descriptor 2 meanwhile; pass it on unless it raises.
+
+    rcl logs its own line (``Failed to parse global arguments``) before ``rclpy.init`` raises;
+    the node says the problem once, in its own line, and drops rcl's.
+    """
+    with tempfile.TemporaryFile() as held:
+        saved = os.dup(2)
+        os.dup2(held.fileno(), 2)
+        try:
+            yield
+        except BaseException:
+            os.dup2(saved, 2)
+            raise
+        else:
+            os.dup2(saved, 2)
+            held.seek(0)
+            os.write(2, held.read())
+        finally:
+            os.close(saved)
