@@ -33,7 +33,7 @@ class NodeProcess:
     """
 
     def __init__(self, params_file, overrides=(), folder=None, stderr=subprocess.STDOUT,
-                 start_new_session=False, environment=()):
+                 start_new_session=False, environment=(), arguments=()):
         self.folder = pathlib.Path(folder or tempfile.mkdtemp(prefix='wire_interference_'))
         self.folder.mkdir(parents=True, exist_ok=True)
         self.log_path = self.folder / 'node.log'
@@ -42,6 +42,7 @@ class NodeProcess:
                 '--params-file', str(params_file)]
         for name, value in overrides:
             args += ['-p', f'{name}:={value}']
+        args += list(arguments)
         with open(self.log_path, 'wb') as log:
             self.process = subprocess.Popen(
                 args, stdin=subprocess.DEVNULL, stdout=log, stderr=stderr,
@@ -181,5 +182,6 @@ class Client:
     def close(self):
         """Stop spinning and shut the context down."""
         self.executor.shutdown()
+        self.thread.join(timeout=5.0)  # its spin has ended before the node is destroyed
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)

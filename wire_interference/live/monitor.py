@@ -27,6 +27,7 @@ import numpy as np
 from wire_interference.analysis.evaluation import (ANCHORS, CONSTANTS, CONTACT, DIAMETER,
                                                    evaluate_into, output_layout, PAIRS, POINTS,
                                                    PoseEvaluator, POSITION, ROTATION, SCALE, SIZES)
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import (CLEAR_CODE, CROSSED_CODE, ERROR_LEVEL,
@@ -47,8 +48,6 @@ from wire_interference.wires.pair import PAIR_KINDS
 #: A pose whose C lies further than this many longest wires (plus the robot's size) from the
 #: anchors' centre is rejected: no wire could reach it.
 MAX_REACH = 100.0
-#: Prefix of every diagnostic status name.
-PREFIX = 'wire_interference: '
 #: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
 #: in the order it checks.
 (ACCEPTED, POSITION_NOT_FINITE, POSITION_UNREACHABLE, STAMP_NOT_FINITE, STAMP_ZERO,
@@ -127,9 +126,14 @@ class _Counters:
 class Monitor:
     """State of one monitored robot (see the module documentation)."""
 
-    def __init__(self, robot: WireRobot, settings: MonitorSettings = None):
+    def __init__(self, robot: WireRobot, settings: MonitorSettings = None,
+                 name: str = DEFAULT_NODE_NAME):
         self.robot = robot
         self.settings = MonitorSettings() if settings is None else settings
+        #: The monitor's name (the node's, without its leading ``/``); statuses are named
+        #: ``<name>: <task>``, as diagnostic_updater names them.
+        self.name = name
+        self.prefix = f'{name}: '
         self._evaluator = PoseEvaluator(robot)
         n, p, b = self._evaluator.sizes
         self._has_bodies = b > 0
@@ -185,7 +189,7 @@ class Monitor:
 
         Latched crossings carry over when the wires are the same; counters always do.
         """
-        successor = Monitor(robot, settings)
+        successor = Monitor(robot, settings, self.name)
         successor.counters = self.counters
         if robot.pairs == self.robot.pairs:
             successor.crossed[:] = self.crossed
@@ -352,7 +356,7 @@ class Monitor:
     def _pair_statuses(self, levels):
         statuses = []
         for k, (i, j) in enumerate(self.robot.pairs):
-            name = f'{PREFIX}wires {self.robot.pair_name(i, j)}'
+            name = f'{self.prefix}wires {self.robot.pair_name(i, j)}'
             if self.last is None:
                 statuses.append(Status(Level.OK, name, 'no pose yet'))
                 continue
@@ -375,7 +379,7 @@ class Monitor:
         labels = [row.label for row in self._evaluator.body_rows]
         statuses = []
         for k, wire in enumerate(self.robot.wire_names):
-            name = f'{PREFIX}wire {wire} bodies'
+            name = f'{self.prefix}wire {wire} bodies'
             if self.last is None:
                 statuses.append(Status(Level.OK, name, 'no pose yet'))
                 continue
@@ -393,7 +397,7 @@ class Monitor:
         return statuses
 
     def _length_status(self, level):
-        name = f'{PREFIX}wire lengths'
+        name = f'{self.prefix}wire lengths'
         if self.last is None:
             return Status(Level.OK, name, 'no pose yet')
         margins = self.last.report.length_margins
@@ -440,7 +444,7 @@ class Monitor:
             message = f'internal error: {counters.last_error}'
         else:
             message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
-        return Status(level, f'{PREFIX}summary', message, values)
+        return Status(level, f'{self.prefix}summary', message, values)
 
 
 def status_number(value):

@@ -1,0 +1,58 @@
+"""Two monitors in one graph: each names its statuses after itself, and they never mix."""
+
+from node_process import Client, NodeProcess
+from robots import CLEAR_POSE, PAPER_FILE
+from ros_harness import LEVELS
+
+#: The node name each start gives, and the prefix its statuses must carry.
+MONITORS = {('-r', '__node:=left_monitor'): 'left_monitor: ',
+            ('-r', '__ns:=/right'): 'right/wire_interference: '}
+
+
+def prefix(name):
+    return name.split(': ', 1)[0] + ': '
+
+
+def test_two_monitors_publish_distinct_statuses_that_never_mix(tmp_path):
+    # One parameter file for both: its section applies to any node name.
+    params = tmp_path / 'robot.yaml'
+    params.write_text(PAPER_FILE.read_text().replace('wire_interference:', '/**:', 1))
+    nodes = [NodeProcess(params, folder=tmp_path / str(k), arguments=arguments)
+             for k, arguments in enumerate(MONITORS)]
+    client = Client()
+    try:
+        def seen():
+            return {prefix(s.name) for array in client.diagnostics for s in array.status}
+
+        while not client.wait_for(lambda: seen() == set(MONITORS.values()), 1.0):
+            assert all(node.alive() for node in nodes), [node.report() for node in nodes]
+            client.send('world', *CLEAR_POSE)  # only left_monitor listens on /pose
+            if len(client.diagnostics) > 400:
+                raise AssertionError(f'statuses seen from {seen()}')
+
+        def left_live():
+            return any(prefix(s.name) == 'left_monitor: ' and LEVELS[s.level] != 'STALE'
+                       for array in client.diagnostics for s in array.status)
+
+        for _ in range(300):  # poses until left_monitor's statuses are live
+            client.send('world', *CLEAR_POSE)
+            if client.wait_for(left_live, 0.1):
+                break
+        by_monitor = {}
+        for array in client.diagnostics:
+            prefixes = {prefix(s.name) for s in array.status}
+            assert len(prefixes) == 1, f'one array mixes {prefixes}'
+            assert prefixes <= set(MONITORS.values()), prefixes
+            by_monitor.setdefault(prefixes.pop(), []).append(array)
+        tasks = [{s.name.split(': ', 1)[1] for a in arrays for s in a.status}
+                 for arrays in by_monitor.values()]
+        assert tasks[0] == tasks[1] and 'summary' in tasks[0]
+        # The right monitor never had a pose: all its statuses are STALE.
+        assert {LEVELS[s.level] for a in by_monitor['right/wire_interference: ']
+                for s in a.status} == {'STALE'}
+        assert any(LEVELS[s.level] != 'STALE' for a in by_monitor['left_monitor: ']
+                   for s in a.status)
+    finally:
+        client.close()
+        for node in nodes:
+            node.stop()
