@@ -146,6 +146,16 @@ def test_bad_robot_files_exit_2_with_the_parameter_named(tmp_path, capsys):
         capsys.readouterr().err
 
 
+def test_a_wire_name_outside_the_pattern_exits_2_naming_it(tmp_path, capsys):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(PAPER_FILE.read_text().replace('"5", "6"]', '"5", "6/7"]'))
+    with pytest.raises(SystemExit) as raised:
+        main(['check', '--params-file', str(path), '--pose', '0', '0', '0',
+              '--euler', '0', '0', '0'])
+    assert raised.value.code == 2
+    assert "wire_names: '6/7' is not a wire name" in capsys.readouterr().err
+
+
 def test_the_installed_console_script_reports_errors_without_traceback(tmp_path):
     script = VENV_BIN / 'wire-interference'
     assert script.exists(), 'run the tests with `make test`, which installs the package'

@@ -55,7 +55,11 @@ B = paper_parameters()['attachments']
     ({'wire_diameter': -0.01}, 'wire_diameter', 'below 0'),
     ({'wire_names': ['a', 'b']}, 'wire_names', '2 names for 6 wires'),
     ({'wire_names': ['a', 'b', 'c', 'd', 'e', 'a']}, 'wire_names', "'a' is used twice"),
-    ({'wire_names': ['a', 'b', 'c', 'd', 'e', ' ']}, 'wire_names', 'non-empty'),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', ' ']}, 'wire_names', "' ' is not a wire name"),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', 'f/g']}, 'wire_names', "'f/g' is not a wire name"),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', '5-6']}, 'wire_names', "'5-6' is not a wire name"),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', '_f']}, 'wire_names', "'_f' is not a wire name"),
+    ({'wire_names': ['a', 'b', 'c', 'd', 'e', 'f' * 33]}, 'wire_names', 'at most 32 characters'),
     ({'frame_id': ''}, 'frame_id', 'non-empty'),
     ({'anchors': None}, 'anchors', 'required parameter is not set'),
     ({'max_wire_length': None}, 'max_wire_length', 'required'),
@@ -78,6 +82,11 @@ def test_invalid_descriptions_name_the_parameter_and_the_problem(changes, parame
     assert raised.value.parameter == parameter
     assert problem in raised.value.problem
     assert str(raised.value).startswith(f'{parameter}: ')
+
+
+def test_wire_names_of_letters_digits_and_underscores_are_accepted():
+    names = ['1', 'A', 'front_left', 'W2', '9_b', 'x' * 32]
+    assert robot_from_parameters(with_changes(wire_names=names)).wire_names == tuple(names)
 
 
 def test_per_wire_lengths_are_accepted():

@@ -180,6 +180,7 @@ TestRandomUpdates = RandomUpdates.TestCase
     ('platform_facets:=[0, 1, 2, -1]', 'platform_facets: 1 facets cannot close a body'),
     ('warning_distance:=-1.0', 'warning_distance: out of the range [0, 1.79769e+308]'),
     ("frame_id:=''", 'frame_id: must be a non-empty string'),
+    ('wire_names:=[a, b, c, d, e, f/g]', "wire_names: 'f/g' is not a wire name"),
 ])
 def test_an_invalid_start_up_parameter_is_refused_with_its_reason(argument, reason):
     with pytest.raises(InputError) as raised:

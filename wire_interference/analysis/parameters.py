@@ -55,7 +55,8 @@ GEOMETRY_PARAMETERS = (
                   'Attachment points B_1..B_n in the platform frame relative to C, 3n values.',
                   required=True, max_items=3 * MAX_WIRES),
     ParameterSpec('wire_names', 'string_array',
-                  'Names of the wires, n values; default "1".."n" as in the paper.',
+                  'Names of the wires, n values; default "1".."n" as in the paper. Each a '
+                  'letter or digit, then letters, digits and _ (at most 32).',
                   max_items=MAX_WIRES),
     ParameterSpec('min_wire_length', 'double_or_double_array',
                   'Smallest wire length: one value, or one per wire.', required=True,

@@ -9,6 +9,7 @@ attachment point in the platform frame. Optionally the end-effector is a closed 
 
 from dataclasses import dataclass, field
 import itertools
+import re
 
 import numpy as np
 
@@ -147,6 +148,13 @@ def _reject_inside(body, points, parameter, letter, what, advice):
                                     f'its surface): {advice}')
 
 
+#: The most characters of a wire name.
+MAX_WIRE_NAME = 32
+#: A wire name: a letter or digit, then letters, digits and ``_``. No ``-`` (it joins the
+#: names of a pair, ``1-2``), no ``/`` (diagnostic_aggregator splits names there), no space.
+WIRE_NAME = re.compile(f'[A-Za-z0-9][A-Za-z0-9_]{{0,{MAX_WIRE_NAME - 1}}}')
+
+
 def _wire_names(names, n):
     if names is None or len(names) == 0:
         return tuple(str(k + 1) for k in range(n))
@@ -154,8 +162,10 @@ def _wire_names(names, n):
     if len(names) != n:
         raise InputError('wire_names', f'{len(names)} names for {n} wires')
     for name in names:
-        if not isinstance(name, str) or not name.strip():
-            raise InputError('wire_names', f'{name!r} is not a non-empty string')
+        if not isinstance(name, str) or not WIRE_NAME.fullmatch(name):
+            raise InputError('wire_names', f'{name!r} is not a wire name: a letter or digit, '
+                                           f'then letters, digits and _, at most '
+                                           f'{MAX_WIRE_NAME} characters')
     if len(set(names)) != n:
         duplicate = next(name for name in names if names.count(name) > 1)
         raise InputError('wire_names', f'{duplicate!r} is used twice')
