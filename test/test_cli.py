@@ -101,10 +101,25 @@ def test_check_reports_every_wire_and_pair(capsys):
 def test_check_prints_a_table(capsys):
     argv = ['check', '--params-file', str(PAPER_FILE), '--pose', '0', '0', '0', '--euler',
             '70', '30', '0']
-    assert main(argv) == 0
+    assert main(argv) == 1  # the plate interferes: a script's `check ... && move` stops
     table = capsys.readouterr().out
     assert table.startswith("pose [0.0, 0.0, 0.0] in 'world': INTERFERENCE")
     assert 'interfering 0' in table and '1-2   general' in table
+
+
+@pytest.mark.parametrize('pose, interference, within_limits', [
+    (['0', '0', '-6'], False, False),
+    (['0.8609781226714412', '-0.9642649105136578', '0'], True, True),  # on line 1-3
+])
+def test_check_exits_1_when_a_pose_interferes_or_a_length_is_outside(capsys, pose,
+                                                                     interference,
+                                                                     within_limits):
+    argv = ['check', '--params-file', str(PAPER_FILE), '--no-bodies', '--pose', *pose,
+            '--euler', '70', '30', '0', '--json']
+    assert main(argv) == 1
+    document = json.loads(capsys.readouterr().out)
+    assert (document['interference'], document['within_limits']) == (interference,
+                                                                      within_limits)
 
 
 def test_quaternion_and_extent_options(capsys):

@@ -63,7 +63,7 @@ def run_section(arguments):
 
 
 def run_check(arguments):
-    """Evaluate one pose and print the report (a table, or JSON)."""
+    """Evaluate one pose and print the report (table or JSON); 0 when safe, else 1."""
     robot = _robot(arguments)
     rotation, _ = _rotation(arguments)
     position = [_finite(v, '--pose') for v in arguments.pose]
@@ -76,7 +76,7 @@ def run_check(arguments):
         _write_json(document, '-')
     else:
         print(_check_table(document))
-    return 0
+    return 1 if document['interference'] or not document['within_limits'] else 0
 
 
 def run_path(arguments):
