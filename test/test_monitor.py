@@ -234,3 +234,34 @@ def test_callback_errors_keep_the_summary_at_error_until_reset(monitor):
     assert dict(summary.values)['callback_errors'] == '4'
     monitor.reset()
     assert monitor.statuses(10.0)[-1].level == Level.OK
+
+
+def test_safe_only_for_a_fresh_accepted_pose_with_nothing_latched(monitor):
+    assert not monitor.safe(10.0), 'no pose yet'
+    feed(monitor, *CLEAR_POSE, now=10.0)
+    assert monitor.safe(10.0) and monitor.safe(10.5) and not monitor.safe(10.51), 'stale'
+    feed(monitor, [math.nan, 0.0, 0.0], now=10.1)
+    assert not monitor.safe(10.1), 'the newest pose was refused'
+    feed(monitor, *CLEAR_POSE, now=10.2)
+    assert monitor.safe(10.2)
+    feed(monitor, ON_LINE, now=10.3)
+    assert not monitor.safe(10.3), 'interfering'
+    feed(monitor, *CLEAR_POSE, now=10.4)
+    monitor.record_error('pose', RuntimeError('test'))
+    assert not monitor.safe(10.4), 'a callback error is latched'
+    monitor.reset()
+    assert monitor.safe(10.4)
+    feed(monitor, START + 0.05 * (END - START), now=11.0)
+    feed(monitor, END + 0.05 * (END - START), now=11.01)
+    assert monitor.crossed[PAIR] and not monitor.safe(11.01), 'a crossing is latched'
+    feed(monitor, END + 0.05 * (END - START), now=11.02)
+    assert not monitor.safe(11.02)
+    monitor.reset()
+    assert monitor.safe(11.02)
+
+
+def test_statuses_are_named_for_the_monitor():
+    named = Monitor(ROBOT, MonitorSettings(), 'left/wire_interference')
+    feed(named, *CLEAR_POSE)
+    assert {s.name.split(': ')[0] for s in named.statuses(10.0)} == {'left/wire_interference'}
+    assert named.replace(ROBOT, MonitorSettings()).prefix == 'left/wire_interference: '

@@ -150,6 +150,7 @@ class Monitor:
         self.counters = _Counters()
         self.last = None
         self._last_time = None
+        self._newest_refused = False
         self._published_levels = ()
         self._no_previous = np.zeros(self._evaluator.value_count)
         # Read at every pose.
@@ -197,6 +198,7 @@ class Monitor:
 
     def reject(self, reason):
         """Count a pose that could not be used, keeping the reason (shortened)."""
+        self._newest_refused = True
         self.counters.rejected += 1
         self.counters.last_rejection = shortened(reason)
 
@@ -250,6 +252,7 @@ class Monitor:
             self.reject(self._rejection(code, (x, y, z), (qx, qy, qz, qw), stamp, now))
             return None
         self.counters.accepted += 1
+        self._newest_refused = False
         self.last = self._update(values, marks, interference, changed, last if newly else None)
         self._last_time = now
         return self.last
@@ -305,6 +308,18 @@ class Monitor:
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
         return self._last_time is None or now - self._last_time > self.settings.pose_timeout
+
+    def safe(self, now):
+        """
+        Return what the ~/safe heartbeat says at ``now``.
+
+        True only when the newest pose was accepted and is fresh (within ``pose_timeout``),
+        every status is OK or WARN (every pair, wire and length clear or in warning), no
+        crossing is latched and no callback error happened since ``reset``.
+        """
+        if self._newest_refused or self.counters.errors_since_reset or self.stale(now):
+            return False
+        return not self.crossed.any() and max(self.last.levels.tolist()) <= Level.WARN
 
     def levels(self, now):
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""

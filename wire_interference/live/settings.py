@@ -14,6 +14,11 @@ from wire_interference.errors import InputError
 
 #: Largest accepted number of section heights.
 MAX_SECTION_HEIGHTS = 16
+#: The ~/safe heartbeat's QoS deadline and liveliness lease, in periods ``safe_period``: a
+#: consumer that subscribes with this deadline hears within it when the monitor died, hangs
+#: or is starved. Two, so that one late period is tolerated and a dead monitor is seen within
+#: three periods of its last heartbeat.
+SAFE_DEADLINE = 2.0
 
 MONITOR_PARAMETERS = (
     ParameterSpec('warning_distance', 'double',
@@ -41,6 +46,9 @@ MONITOR_PARAMETERS = (
                   'Motion (frame units) below which the path check subdivides a piece no '
                   'further: a piece it cannot prove clear at this size is unresolved.',
                   DEFAULT_RESOLUTION, minimum=1e-9),
+    ParameterSpec('safe_period', 'double',
+                  'Period (s) of the ~/safe heartbeat; its QoS deadline is SAFE_DEADLINE '
+                  'periods.', 0.05, minimum=1e-3, read_only=True),
     ParameterSpec('hardware_id', 'string', 'hardware_id of the diagnostic statuses.',
                   'wire_robot'),
     ParameterSpec('lock_geometry', 'bool',
@@ -70,6 +78,7 @@ class MonitorSettings:
     section_period: float = _default('section_period')
     section_heights: tuple = _default('section_heights')
     path_resolution: float = _default('path_resolution')
+    safe_period: float = _default('safe_period')
     hardware_id: str = _default('hardware_id')
     lock_geometry: bool = _default('lock_geometry')
     reliable_pose: bool = _default('reliable_pose')

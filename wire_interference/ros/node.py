@@ -19,9 +19,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
@@ -34,7 +36,7 @@ from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
-from wire_interference.live.settings import monitor_settings_from_parameters
+from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.console import ConsoleRelay
 from wire_interference.ros.drawing import Drawing
@@ -51,6 +53,19 @@ STACK_DUMP_SIGNAL = signal.SIGUSR1
 MAX_WAITING_PATHS = 10
 #: The interpreter's switch interval in the node (s; Python's default is 5 ms).
 SWITCH_INTERVAL = 1e-4
+
+
+def safe_qos(period):
+    """
+    Return the QoS of ``~/safe`` for a heartbeat every ``period`` seconds.
+
+    RELIABLE, depth 1; deadline and liveliness lease (AUTOMATIC) SAFE_DEADLINE periods. A
+    consumer subscribes with the same profile to get the deadline-missed event.
+    """
+    lease = Duration(seconds=SAFE_DEADLINE * period)
+    return QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                      reliability=ReliabilityPolicy.RELIABLE, deadline=lease,
+                      liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=lease)
 
 
 class InterferenceMonitor(Node):
@@ -110,6 +125,10 @@ class InterferenceMonitor(Node):
         self._path_markers = self.create_publisher(MarkerArray, '~/path_markers', latched)
         self.create_service(Trigger, '~/reset', self._guarded('reset', self._on_reset))
         self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
+        # The heartbeat runs in the executor's thread, as the poses do: a hung or starved
+        # executor stops it, and its consumers' deadline fires.
+        self._safe = self.create_publisher(Bool, '~/safe', safe_qos(settings.safe_period))
+        self.create_timer(settings.safe_period, self._guarded('safe', self._publish_safe))
         self._periodic = {}
         self._start_timers(settings)
 
@@ -122,6 +141,9 @@ class InterferenceMonitor(Node):
             'markers': self.create_timer(settings.marker_period,
                                          self._guarded('markers', self._publish_markers)),
         }
+
+    def _publish_safe(self):
+        self._safe.publish(Bool(data=self.monitor.safe(self._now())))
 
     def _redraw(self):
         """Draw everything anew with the next marker period (the geometry or settings changed)."""

@@ -1,0 +1,175 @@
+"""
+The ``~/safe`` heartbeat as a consumer sees it, with the QoS the README gives consumers.
+
+The node runs as its own process (``node_process``), so that it can be killed and frozen:
+the consumer must hear ``false`` within one period of an unsafe pose, a stale stream or a
+latched crossing, and get its deadline-missed event within three periods of the node dying
+(SIGKILL) or hanging (SIGSTOP).
+"""
+
+import os
+import signal
+import threading
+import time
+
+from conftest import ROS_DOMAIN_ID
+from node_process import Client, NodeProcess
+from parameter_files import write_parameter_file
+import pytest
+import rclpy
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from robots import CLEAR_POSE, paper_robot
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+
+from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.ros.node import safe_qos
+
+PERIOD = 0.05
+#: Scheduling and delivery on a loaded 2-core machine, on top of the periods promised.
+SLACK = 0.03
+FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
+#: On the interference line of wires 1-3 at Fig. 1's orientation: the wires meet.
+ON_LINE = ((0.8609781226714412, -0.9642649105136578, 0.0), FIG1)
+#: Two clear poses on either side of that line, close enough to be bridged: a crossing.
+BEFORE, AFTER = ((1.02, -0.53, 0.0), FIG1), ((1.16, -0.64, 0.0), FIG1)
+
+
+class Consumer:
+    """Subscribes ``~/safe`` as the README shows; records values and deadline events."""
+
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=ROS_DOMAIN_ID)
+        self.node = Node('safety_consumer', context=self.context)
+        self.values, self.deadlines = [], []
+        self.lock = threading.Lock()
+        self.node.create_subscription(
+            Bool, f'/{NODE_NAME}/safe', self._on_safe, safe_qos(PERIOD),
+            event_callbacks=SubscriptionEventCallbacks(deadline=self._on_deadline))
+        self.reset = self.node.create_client(Trigger, f'/{NODE_NAME}/reset')
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def _on_safe(self, message):
+        with self.lock:
+            self.values.append((time.monotonic(), message.data))
+
+    def _on_deadline(self, event):
+        with self.lock:
+            self.deadlines.append(time.monotonic())
+
+    def first(self, value, since, timeout=5.0):
+        """Return the time of the first ``value`` received after ``since``, or None."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                found = [t for t, v in self.values if t >= since and v is value]
+            if found:
+                return found[0]
+            time.sleep(0.005)
+        return None
+
+    def first_deadline(self, since, timeout=5.0):
+        """Return the time of the first deadline-missed event after ``since``, or None."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                found = [t for t in self.deadlines if t >= since]
+            if found:
+                return found[0]
+            time.sleep(0.005)
+        return None
+
+    def close(self):
+        self.executor.shutdown()
+        self.thread.join(timeout=5.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+@pytest.fixture
+def monitor(tmp_path):
+    """Yield (node process, pose client, consumer) on the paper's robot without its plate."""
+    params = write_parameter_file(tmp_path / 'robot.yaml', paper_robot(bodies=False),
+                                  safe_period=PERIOD, max_stamp_skew=0.0)
+    node = NodeProcess(params, folder=tmp_path / 'node')
+    client, consumer = Client(), Consumer()
+    try:
+        assert consumer.first(False, 0.0, timeout=120.0) is not None, node.report()
+        yield node, client, consumer
+    finally:
+        consumer.close()
+        client.close()
+        if node.alive():
+            node.stop()
+
+
+def safe_now(client, consumer, pose=CLEAR_POSE, timeout=10.0):
+    """Send ``pose`` until the consumer hears ``true``; return when it was last sent, or None."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        sent = time.monotonic()
+        client.send('world', *pose)
+        if consumer.first(True, sent, timeout=0.1) is not None:
+            return sent
+    return None
+
+
+def test_false_within_one_period_of_a_pose_where_two_wires_meet(monitor):
+    node, client, consumer = monitor
+    assert safe_now(client, consumer) is not None, node.report()
+    sent = time.monotonic()
+    client.send('world', *ON_LINE)
+    heard = consumer.first(False, sent)
+    assert heard is not None and heard - sent <= PERIOD + SLACK, (heard, sent)
+
+
+def test_false_within_one_period_of_a_stale_stream(monitor):
+    node, client, consumer = monitor
+    stopped = safe_now(client, consumer)  # the last pose: stale after pose_timeout (0.5 s)
+    assert stopped is not None, node.report()
+    heard = consumer.first(False, stopped)
+    assert heard is not None and heard - stopped <= 0.5 + PERIOD + SLACK, heard - stopped
+    assert heard - stopped >= 0.5 - SLACK, 'false before the stream went stale'
+
+
+def test_false_while_a_crossing_is_latched_until_reset(monitor):
+    node, client, consumer = monitor
+    assert safe_now(client, consumer, BEFORE) is not None, node.report()
+    sent = time.monotonic()
+    client.send('world', *AFTER)
+    heard = consumer.first(False, sent)
+    assert heard is not None and heard - sent <= PERIOD + SLACK
+    # Clear poses do not make it safe again: the crossing is latched.
+    for _ in range(20):
+        client.send('world', *AFTER)
+        time.sleep(0.01)
+    assert consumer.first(True, time.monotonic(), timeout=0.3) is None
+    assert consumer.reset.wait_for_service(timeout_sec=10.0)
+    consumer.reset.call_async(Trigger.Request())
+    assert safe_now(client, consumer, AFTER) is not None
+
+
+@pytest.mark.parametrize('freeze', [signal.SIGKILL, signal.SIGSTOP])
+def test_the_deadline_fires_within_three_periods_of_a_dead_or_frozen_node(monitor, freeze):
+    node, client, consumer = monitor
+    assert safe_now(client, consumer) is not None, node.report()
+    time.sleep(0.5)  # a quiet time without events: only the heartbeat's own pace
+    with consumer.lock:
+        assert not consumer.deadlines or consumer.deadlines[-1] < time.monotonic() - 0.4
+    stopped = time.monotonic()
+    os.kill(node.pid, freeze)
+    try:
+        fired = consumer.first_deadline(stopped)
+        assert fired is not None and fired - stopped <= 3 * PERIOD + SLACK, fired
+    finally:
+        if freeze == signal.SIGSTOP:
+            os.kill(node.pid, signal.SIGCONT)
+        else:
+            node.process.wait(timeout=10)
