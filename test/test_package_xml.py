@@ -1,0 +1,75 @@
+"""package.xml declares every third-party module that the installed files and the tests import."""
+
+import ast
+import pathlib
+import sys
+import xml.etree.ElementTree as ElementTree
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+#: The rosdep keys of the Python modules that are not ROS packages (rosdistro's python.yaml).
+PYTHON_KEYS = {'numpy': 'python3-numpy', 'numba': 'python3-numba',
+               'shapely': 'python3-shapely', 'matplotlib': 'python3-matplotlib',
+               'yaml': 'python3-yaml', 'pytest': 'python3-pytest',
+               'hypothesis': 'python3-hypothesis'}
+#: ROS packages are imported under their own name, which is their rosdep key.
+ROS_PACKAGES = {'rclpy', 'std_msgs', 'std_srvs', 'geometry_msgs', 'visualization_msgs',
+                'nav_msgs', 'diagnostic_msgs', 'rcl_interfaces', 'builtin_interfaces',
+                'launch', 'launch_ros', 'ament_index_python', 'ament_flake8', 'ament_pep257'}
+
+
+def imported(paths):
+    """Return {top-level module: first file importing it} of every import in ``paths``."""
+    found = {}
+    for path in paths:
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                found.setdefault(name.split('.')[0], path.relative_to(ROOT))
+    return found
+
+
+def dependencies(*tags):
+    root = ElementTree.parse(ROOT / 'package.xml').getroot()
+    return {element.text.strip() for tag in tags for element in root.iter(tag)}
+
+
+def third_party(modules, local=()):
+    """Return the modules that are neither the standard library, this package nor local."""
+    return {name: path for name, path in modules.items()
+            if name not in sys.stdlib_module_names and name != 'wire_interference'
+            and name not in local}
+
+
+def key(module):
+    assert module in PYTHON_KEYS or module in ROS_PACKAGES, \
+        f'{module}: no known rosdep key; add it here and to package.xml'
+    return PYTHON_KEYS.get(module, module)
+
+
+def test_every_import_of_the_installed_files_is_an_exec_depend():
+    installed = sorted((ROOT / 'wire_interference').rglob('*.py')) + sorted(
+        (ROOT / 'launch').glob('*.py'))
+    declared = dependencies('exec_depend', 'depend')
+    for module, path in third_party(imported(installed)).items():
+        assert key(module) in declared, f'{path} imports {module}: declare {key(module)}'
+
+
+def test_every_import_of_the_tests_is_declared():
+    tests = sorted((ROOT / 'test').glob('*.py'))
+    local = {path.stem for path in tests}
+    declared = dependencies('exec_depend', 'depend', 'test_depend')
+    for module, path in third_party(imported(tests), local).items():
+        assert key(module) in declared, f'{path} imports {module}: declare {key(module)}'
+
+
+def test_every_declared_dependency_is_imported():
+    used = {key(module) for module in third_party(imported(
+        sorted(ROOT.glob('wire_interference/**/*.py')) + sorted(ROOT.glob('launch/*.py'))
+        + sorted(ROOT.glob('test/*.py'))), {p.stem for p in (ROOT / 'test').glob('*.py')})}
+    declared = dependencies('exec_depend', 'depend', 'test_depend')
+    assert declared - used == set(), 'declared but never imported'
