@@ -118,8 +118,8 @@ def test_check_exits_1_when_a_pose_interferes_or_a_length_is_outside(capsys, pos
             '--euler', '70', '30', '0', '--json']
     assert main(argv) == 1
     document = json.loads(capsys.readouterr().out)
-    assert (document['interference'], document['within_limits']) == (interference,
-                                                                      within_limits)
+    assert document['interference'] == interference
+    assert document['within_limits'] == within_limits
 
 
 def test_quaternion_and_extent_options(capsys):

@@ -15,12 +15,11 @@ import os
 import re
 import tempfile
 
-import yaml
-
 from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
 from wire_interference.bodies.polyhedron import MAX_FACET_INDICES, MAX_VERTICES
 from wire_interference.errors import InputError
 from wire_interference.live.settings import MONITOR_PARAMETERS
+import yaml
 
 #: The longest list any parameter accepts (obstacle meshes included).
 MAX_LIST_ITEMS = max([3 * MAX_VERTICES, MAX_FACET_INDICES] + [
