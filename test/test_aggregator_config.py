@@ -10,10 +10,10 @@ they do not cover (``regex``) fails the test rather than being guessed.
 from conftest import CONFIG
 import pytest
 from robots import CLEAR_POSE, paper_robot
-import yaml
 
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
+import yaml
 
 RULES = ('startswith', 'find_and_remove_prefix', 'contains', 'name', 'expected')
 KNOWN = {'type', 'path', 'timeout', 'num_items', 'discard_stale', 'remove_prefix', *RULES}
