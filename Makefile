@@ -11,7 +11,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
-           $(wildcard config/*.yaml config/*.csv) $(wildcard launch/*.py) resource/wire_interference
+           $(wildcard config/*.yaml config/*.csv config/*.rviz) $(wildcard launch/*.py) resource/wire_interference
 
 .PHONY: venv demo test test-numba-oldest lint bench bench-smoke soak clean
 

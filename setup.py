@@ -14,7 +14,8 @@ setup(
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config',
-         sorted(glob.glob('config/*.yaml') + glob.glob('config/*.csv'))),
+         sorted(glob.glob('config/*.yaml') + glob.glob('config/*.csv')
+                + glob.glob('config/*.rviz'))),
         (f'share/{PACKAGE}/launch', sorted(glob.glob('launch/*.py'))),
     ],
     install_requires=['setuptools'],
