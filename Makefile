@@ -31,7 +31,8 @@ $(VENV)/.package: $(VENV)/.requirements $(SOURCES)
 demo: venv
 	mkdir -p docs out
 	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml --no-bodies \
-	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004.png --json out/fig1_merlet2004.json
+	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004.png --json out/fig1_merlet2004.json \
+	    --point 0 0 --point 2.5 2.5
 	$(BIN)/wire-interference section --params-file config/merlet2004_6wire.yaml \
 	    --z 0 --euler 70 30 0 --figure docs/fig1_merlet2004_plate.png \
 	    --json out/fig1_merlet2004_plate.json

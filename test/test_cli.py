@@ -5,6 +5,7 @@ import pathlib
 import subprocess
 import sys
 
+from matplotlib.figure import Figure
 import pytest
 from robots import PAPER_FILE
 
@@ -45,8 +46,8 @@ def test_section_json_document(capsys):
             assert exact['t_min'] is None or exact['t_max'] is None or \
                 exact['t_min'] <= exact['t_max']
     assert len(document['cells']) == 1 and len(document['cells'][0]['barriers']) == 4
-    assert document['located'] == [{'point': [0.0, 0.0], 'cell': 0},
-                                   {'point': [9.0, 9.0], 'cell': None}]
+    assert document['located'] == [{'point': [0.0, 0.0], 'cell': 0, 'where': 'cell 0'},
+                                   {'point': [9.0, 9.0], 'cell': None, 'where': 'outside'}]
 
 
 def test_section_writes_json_and_figure_files(tmp_path, capsys):
@@ -57,6 +58,33 @@ def test_section_writes_json_and_figure_files(tmp_path, capsys):
     assert png.read_bytes().startswith(b'\x89PNG')
     assert main(FIG1 + ['--figure', str(svg)]) == 0
     assert b'<svg' in svg.read_bytes()[:500]
+
+
+def test_section_text_and_figure_show_the_cells_barriers_and_points(capsys, monkeypatch,
+                                                                    tmp_path):
+    drawn = []
+    monkeypatch.setattr(Figure, 'savefig', lambda figure, *a, **k: drawn.append(figure))
+    on_line = ['0.8609781226714412', '-0.9642649105136578']  # on the line of wires 1-3
+    assert main(FIG1 + ['--figure', str(tmp_path / 'f.png'), '--point', '0', '0',
+                        '--point', '9', '9', '--point', *on_line]) == 0
+    text = capsys.readouterr().out
+    assert 'point (0, 0): cell 0' in text and 'point (9, 9): outside' in text
+    assert 'point (0.860978, -0.964265): on a line' in text
+    [axes] = drawn[0].axes
+    labels = {t.get_text() for t in axes.texts}
+    assert '0' in labels, 'the cell is numbered'
+    assert {'cell 0', 'outside', 'on a line'} <= labels, 'each point says where it lies'
+    legend = {t.get_text() for t in axes.get_legend().get_texts()}
+    assert {'interference-free cells', 'barriers inside a cell'} <= legend
+    widths = {line.get_label(): line.get_linewidth() for line in axes.lines}
+    assert widths['barriers inside a cell'] > 1.5 * max(
+        line.get_linewidth() for line in axes.lines if line.get_linestyle() == '--')
+
+
+def test_a_point_in_a_body_region_says_so(capsys):
+    assert main(['section', '--params-file', str(PAPER_FILE), '--z', '0', '--euler', '20',
+                 '30', '0', '--point', '1', '1']) == 0
+    assert 'point (1, 1): in a body region' in capsys.readouterr().out
 
 
 def test_section_with_the_end_effector_plate(capsys):

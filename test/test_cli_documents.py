@@ -6,7 +6,7 @@ package was split into rooms (issue 11), with the commands of ``DOCUMENTS``. The
 rooms changed no byte of them (checked then). The compiled kernels (issue 12) evaluate in
 another order of floating-point operations, so since then the documents must have the same
 keys, texts and flags, and numbers equal to within 1e-12 (relative and absolute), except for
-what ``CHANGED`` lists and its test explains.
+what ``CHANGED`` lists and its test explains, and the keys ``ADDED`` lists.
 """
 
 import json
@@ -37,6 +37,8 @@ DOCUMENTS = {
 
 #: Parts of documents that the exact regions of issue 12 changed on purpose.
 CHANGED = {'section_eq2.json': 'cells'}
+#: Keys added since, per entry of a list: (list, key). Issue 14 says where each point lies.
+ADDED = {'section_fig1_wires.json': ('located', 'where')}
 
 
 def document(capsys, argv):
@@ -71,6 +73,10 @@ def test_documents_are_those_before_the_move(capsys, name):
     assert expected, 'a real document'
     if name in CHANGED:
         actual.pop(CHANGED[name]), expected.pop(CHANGED[name])
+    if name in ADDED:
+        entries, key = ADDED[name]
+        for entry in actual[entries]:
+            assert isinstance(entry.pop(key), str)
     assert_same(actual, expected)
 
 

@@ -76,6 +76,28 @@ class SectionAnalysis:
             return index
         return None
 
+    def place(self, point):
+        """
+        Return where (x, y) lies, in words.
+
+        ``cell k``, ``outside`` the workspace section, ``in a body region`` (a wire meets the
+        end-effector or an obstacle there) or ``on a line`` (an interference line or a cell's
+        border, within ``locate``'s tolerance).
+        """
+        index = self.locate(point)
+        if index is not None:
+            return f'cell {index}'
+        target = Point(float(point[0]), float(point[1]))
+        xmin, xmax, ymin, ymax = self.extent
+        tolerance = RELATIVE_TOLERANCE * math.hypot(xmax - xmin, ymax - ymin)
+        if self.workspace.distance(target) > tolerance:
+            return 'outside'
+        regions = [polygons for _, polygons in self.platform_regions]
+        regions += [polygons for _, _, polygons in self.obstacle_regions]
+        if any(region.distance(target) <= 0.0 for region in regions if not region.is_empty):
+            return 'in a body region'
+        return 'on a line'
+
 
 def analyse_section(robot: WireRobot, rotation, z: float, extent: tuple = None,
                     arc_segments: int = ARC_SEGMENTS) -> SectionAnalysis:

@@ -12,15 +12,59 @@ from wire_interference.analysis.section import interference_geometry
 FIGURE_SUFFIXES = ('.png', '.svg')
 
 
-def draw_section(robot, analysis, path, orientation=''):
-    """Write the figure of a SectionAnalysis to ``path`` (.png or .svg)."""
+def draw_section(robot, analysis, path, orientation='', points=()):
+    """
+    Write the figure of a SectionAnalysis to ``path`` (.png or .svg).
+
+    The interference-free cells are shaded and numbered as in the JSON's ``cells``, their
+    barriers drawn bold over the dashed lines, and each of ``points`` (x, y) marked with
+    the cell it lies in (or where it lies otherwise: ``SectionAnalysis.place``).
+    """
     figure = Figure(figsize=(8.0, 8.0))
     axes = figure.subplots()
+    _draw_cells(axes, analysis)
     _draw_workspace(axes, analysis)
     _draw_body_regions(axes, analysis)
     _draw_interference(axes, robot, analysis)
+    _draw_barriers(axes, analysis)
+    _draw_points(axes, analysis, points)
     _decorate(axes, robot, analysis, orientation)
     figure.savefig(path, dpi=120, bbox_inches='tight')
+
+
+def _draw_cells(axes, analysis):
+    """Shade each cell in a light colour of its own and write its number in it."""
+    colours = colormaps['Pastel1']
+    for index, cell in enumerate(analysis.cells):
+        colour = colours(index % colours.N)
+        axes.add_patch(_patch(cell.polygon, facecolor=colour, alpha=0.6, edgecolor='none',
+                              label='interference-free cells' if index == 0 else None))
+        centre = cell.polygon.representative_point()
+        axes.text(centre.x, centre.y, str(index), ha='center', va='center', fontsize=12,
+                  fontweight='bold', color='dimgrey')
+
+
+def _draw_barriers(axes, analysis):
+    """Draw the barriers, the lines that end inside a cell, bolder than cell borders."""
+    parts = [part for cell in analysis.cells for barrier in cell.barriers
+             for part in getattr(barrier, 'geoms', [barrier])]
+    for k, part in enumerate(parts):
+        style = {'color': 'black', 'label': None if k else 'barriers inside a cell'}
+        if part.geom_type == 'Point':
+            axes.plot(part.x, part.y, marker='o', markersize=5, linestyle='none', **style)
+        else:
+            x, y = part.xy
+            axes.plot(x, y, linewidth=2.8, solid_capstyle='round', **style)
+
+
+def _draw_points(axes, analysis, points):
+    """Mark each point asked about with the cell it lies in, or where it lies."""
+    for k, (x, y) in enumerate(points):
+        place = analysis.place((x, y))
+        axes.plot(x, y, marker='*', markersize=12, color='crimson',
+                  label='points asked about' if k == 0 else None)
+        axes.annotate(place, (x, y), xytext=(6, 6), textcoords='offset points',
+                      color='crimson', fontsize=9)
 
 
 def _draw_workspace(axes, analysis):

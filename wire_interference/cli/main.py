@@ -50,13 +50,15 @@ def run_section(arguments):
     figure = _figure_path(arguments.figure)
     analysis = analyse_section(robot, rotation, z, extent, arguments.arc_segments)
     document = section_document(robot, analysis, euler)
-    if arguments.point:
-        document['located'] = [{'point': point, 'cell': analysis.locate(point)}
-                               for point in arguments.point]
+    points = arguments.point or []
+    if points:
+        document['located'] = [{'point': point, 'cell': analysis.locate(point),
+                                'where': analysis.place(point)} for point in points]
     _write_json(document, arguments.json)
     if figure is not None:
         from wire_interference.cli.figure import draw_section
-        draw_section(robot, analysis, figure, _orientation_text(euler, document['quaternion']))
+        draw_section(robot, analysis, figure, _orientation_text(euler, document['quaternion']),
+                     points)
     if arguments.json != '-':
         print(_section_summary(robot, analysis, document, figure))
     return 0
@@ -252,6 +254,9 @@ def _section_summary(robot, analysis, document, figure):
                 body = what or f'obstacle {entry["obstacle"]!r}'
                 lines.append(f'wire {entry["name"]} meets {body} on an area of '
                              f'{entry["area"]:.4g} of the extent')
+    for entry in document.get('located', []):
+        x, y = entry['point']
+        lines.append(f'point ({x:g}, {y:g}): {entry["where"]}')
     if figure is not None:
         lines.append(f'figure written to {figure}')
     return '\n'.join(lines)
