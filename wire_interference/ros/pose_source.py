@@ -45,6 +45,7 @@ class DemoPoseSource(Node):
         self.positions = positions
         self.quaternion = matrix_to_quaternion(rotation)
         self.levels = {}
+        self.crossed = False
         self.started = time.monotonic()
         self.publisher = self.create_publisher(PoseStamped, 'pose', QoSProfile(
             depth=1, reliability=ReliabilityPolicy.RELIABLE))
@@ -56,7 +57,9 @@ class DemoPoseSource(Node):
 
     def _on_timer(self):
         """Publish the next pose; after the last one, hold it while ``publishing``."""
-        if not self.publishing:
+        # Not before the monitor listens: it subscribes once its kernels are loaded, and a
+        # schedule sent before would leave it nothing to see.
+        if not self.publishing or self.publisher.get_subscription_count() == 0:
             return
         message = PoseStamped()
         message.header.stamp = self.get_clock().now().to_msg()
@@ -73,6 +76,7 @@ class DemoPoseSource(Node):
         changes = {}
         for status in array.status:
             level = Level(int.from_bytes(status.level, 'little'))
+            self.crossed = self.crossed or status.message.startswith('crossed')
             if self.levels.get(status.name) != level:
                 self.levels[status.name] = level
                 key = (level.name, status.message.split(':')[0])
@@ -102,7 +106,7 @@ def spin_until(node, condition, timeout):
 
 
 def main(argv=None):
-    """Run the demo pose source; return 0, or 1 when the monitor does not answer."""
+    """Run the demo pose source; return 0, or 1 when the monitor does not answer or see it."""
     args = rclpy.utilities.remove_ros_args(sys.argv if argv is None else argv)[1:]
     parser = argparse.ArgumentParser(prog='demo_pose_source', description=__doc__.split(
         '\n\n')[0].strip('`'))
@@ -139,6 +143,9 @@ def main(argv=None):
         print('demo: the pose source stops publishing', flush=True)
         node.publishing = False
         spin_until(node, lambda: False, 1.5)
+        if not node.crossed:
+            print('demo: the monitor did not report the crossing', file=sys.stderr)
+            return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
