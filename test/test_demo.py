@@ -1,4 +1,4 @@
-"""``make demo``'s live part: the pose source jumps across a line, the monitor sees the crossing."""
+"""``make demo``'s live part: the pose source jumps across a line, the monitor sees it cross."""
 
 import subprocess
 import sys

@@ -94,10 +94,14 @@ def _same_value(a, b):
     return type(a) is type(b) and a == b
 
 
+#: The parameters a remote update may never change.
+READ_ONLY = {spec.name for spec in GEOMETRY_PARAMETERS + MONITOR_PARAMETERS if spec.read_only}
+
+
 def expected_outcome(values, update):
     """Return (robot, settings) the core validates for ``values`` updated, or the error."""
     candidate = dict(values, **dict(update))
-    if any(name in ('lock_geometry', 'reliable_pose') for name, _ in update):
+    if any(name in READ_ONLY for name, _ in update):
         return 'read-only'
     try:
         return robot_from_parameters(candidate), monitor_settings_from_parameters(candidate)
