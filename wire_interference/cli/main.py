@@ -6,6 +6,7 @@ Commands:
 - ``section``: the workspace section and the interference lines at one height and
   orientation (the paper's Fig. 1), as JSON and as a figure;
 - ``check``: one pose: is it safe, and how close is it to the limits and to interference?
+  Exit code 0 when safe, 1 when a pair or wire interferes or a length is outside its limits.
 - ``path``: a planned motion through poses: certified free of interference, or where not
   (``analysis.path_check``); exit code 0 when valid, 1 when not.
 
@@ -30,7 +31,7 @@ from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_
 
 
 def main(argv=None):
-    """Run the CLI; return the exit code (0; 1 for a path that is not valid; 2 for bad input)."""
+    """Run the CLI; return the exit code (0; 1 for an unsafe pose or path; 2 for bad input)."""
     parser = _parser()
     arguments = parser.parse_args(argv)
     try:

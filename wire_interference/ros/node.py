@@ -279,8 +279,7 @@ class InterferenceMonitor(Node):
         """Have a path checked and publish its report and markers (in the path worker)."""
         report, markers, refusal = self._paths.call(
             'check', robot, raw, self.monitor.prefix, settings.hardware_id,
-            settings.path_resolution,
-            settings.warning_distance)
+            settings.path_resolution, settings.warning_distance)
         # Counted first: whoever has the report finds the path in the counters.
         self._record_path(refusal)
         self._path_report.publish(report)
