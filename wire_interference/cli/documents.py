@@ -82,7 +82,7 @@ def path_document(robot, report, resolution):
 
 
 def _body_entry(interfering, margin, warning_distance):
-    state = State(interference_states(interfering, margin, warning_distance))
+    state = State(int(interference_states(interfering, margin, warning_distance)))
     return {'state': state.label, 'margin': float(margin)}
 
 
