@@ -8,6 +8,7 @@ latched crossing, and get its deadline-missed event within three periods of the 
 """
 
 import os
+import pathlib
 import signal
 import threading
 import time
@@ -173,3 +174,14 @@ def test_the_deadline_fires_within_three_periods_of_a_dead_or_frozen_node(monito
             os.kill(node.pid, signal.SIGCONT)
         else:
             node.process.wait(timeout=10)
+
+
+def test_the_readme_consumer_asks_for_the_qos_the_node_offers():
+    readme = (pathlib.Path(__file__).resolve().parents[1] / 'README.md').read_text()
+    block = readme.split('### The heartbeat `~/safe`', 1)[1].split('\n\n    import rclpy', 1)[1]
+    code = '\n'.join(line[4:] for line in block.split('\n\n')[1].split('\n')
+                     if line.lstrip().startswith(('lease', 'qos', 'liveliness=')))
+    names = {}
+    exec('from rclpy.duration import Duration\nfrom rclpy.qos import LivelinessPolicy, '
+         'QoSProfile, ReliabilityPolicy\n' + code, names)
+    assert names['qos'] == safe_qos(PERIOD)
