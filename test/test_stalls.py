@@ -86,8 +86,9 @@ def test_sigterm_while_an_update_is_logged_into_a_full_pipe_ends_the_node(node_p
             [Parameter('warning_distance', value=0.05 + 0.001 * k)]))
     client.parameters.set_parameters_atomically([Parameter('warning_distance', value=0.2)])
     assert node.stop() <= 2.0
-    assert node.process.returncode == 0
-    assert b'callback failed' not in node.process.stderr.read()
+    stderr = node.process.stderr.read()  # its end says why, should the exit code be wrong
+    assert node.process.returncode == 0, stderr[-4000:].decode(errors='replace')
+    assert b'callback failed' not in stderr
 
 
 @pytest.mark.parametrize('callback', ['parameters', 'pose'])
