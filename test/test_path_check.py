@@ -57,8 +57,18 @@ def matrices(q):
         axis=1)
 
 
+#: A box met only within this fraction of a wire from its anchor is met at the anchor alone.
+APEX_ONLY = 1e-9
+
+
 def slab_hits(starts, ends, low, high):
-    """Return whether each segment [start, end] meets the box [low, high] (slab test)."""
+    """
+    Return whether each segment [start, end] meets the box [low, high] (slab test).
+
+    A segment that meets the box at its start alone does not count: the start is the wire's
+    anchor, and an anchor on an obstacle's surface is where the wire is fixed (the rule of
+    ``bodies/interference.py``); running along the surface or into the box from it counts.
+    """
     direction = ends - starts
     with np.errstate(divide='ignore', invalid='ignore'):
         a = (low - starts) / direction
@@ -69,7 +79,7 @@ def slab_hits(starts, ends, low, high):
     far = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(a, b))
     t0 = np.maximum(near.max(axis=1), 0.0)
     t1 = np.minimum(far.min(axis=1), 1.0)
-    return t0 <= t1
+    return (t0 <= t1) & (t1 > APEX_ONLY)
 
 
 class Oracle:
@@ -366,3 +376,18 @@ def test_the_margins_along_a_path_are_those_of_its_poses():
     assert rows.shape == (5, 5) and rows[0, 1] == 0.0 and rows[-1, 1] == 1.0
     report = check_path(robot, positions, np.array([FIG1, FIG1]))
     assert report.min_margin <= np.nanmin(rows[:, 2:]) + 1e-12
+
+
+def test_an_anchor_on_an_obstacle_touches_it_only_where_the_wire_leaves_it():
+    """The case hypothesis found: anchors on a box's edge, wires leaving it or running along."""
+    box = Obstacle('box', box_polyhedron(np.array([-0.5, 0.0, -0.5]), np.array([0.5, 1.0, 0.5]),
+                                         'obstacles.box'))
+    # Wire 1 is anchored on the top edge of the face y = 0 and leaves the box upwards; wire
+    # 2 is anchored on the same edge and runs down along that face.
+    robot = WireRobot(np.array([[0.0, 0.0, 0.5], [0.2, 0.0, 0.5], [3.0, 3.0, 3.0]]),
+                      np.array([[0.0, 0.0, 0.6], [0.2, 0.0, -0.4], [0.0, 0.0, 0.55]]), 0.05,
+                      8.0, obstacles=(box,))
+    report = check_path(robot, np.zeros((2, 3)), [[0.0, 0.0, 0.0, 1.0]] * 2)
+    assert {v.wire for v in report.violations if v.subject == 'obstacle'} == {1}
+    assert slab_hits(robot.anchors, robot.attachments, box.body.vertices.min(axis=0),
+                     box.body.vertices.max(axis=0)).tolist() == [False, True, False]
