@@ -36,7 +36,6 @@ that lasts is reported once, when it begins.
 """
 
 from dataclasses import dataclass
-import enum
 import math
 
 import numpy as np
@@ -46,6 +45,7 @@ from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, CONSTAN
                                                    output_layout, PAIRS, PLATFORM_FRAME,
                                                    POINTS, PoseEvaluator, POSITION, ROTATION,
                                                    ROW_FRAMES, SCALE, SIZES, TOLERANCES)
+from wire_interference.analysis.states import Labelled
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
@@ -66,7 +66,7 @@ _DEPTH = 60
 _RECORD = 6
 
 
-class ViolationKind(enum.IntEnum):
+class ViolationKind(Labelled):
     """What a violation is (the JSON and the node's report use the names)."""
 
     PAIR_TOUCHING = 0
@@ -76,11 +76,6 @@ class ViolationKind(enum.IntEnum):
     LENGTH_BELOW = 4
     LENGTH_ABOVE = 5
     UNRESOLVED = 6
-
-    @property
-    def label(self):
-        """Return the name used in documents: ``pair_touching``, ``unresolved``..."""
-        return self.name.lower()
 
 
 #: The kinds as the kernels' integer codes.

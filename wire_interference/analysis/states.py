@@ -11,7 +11,16 @@ import enum
 import numpy as np
 
 
-class State(enum.IntEnum):
+class Labelled(enum.IntEnum):
+    """Codes whose ``label``, their name in lower case, is their text in documents."""
+
+    @property
+    def label(self):
+        """Return the code's name in documents and statuses."""
+        return self.name.lower()
+
+
+class State(Labelled):
     """A pair of wires, or a wire against a body."""
 
     CLEAR = 0
@@ -19,11 +28,6 @@ class State(enum.IntEnum):
     INTERFERING = 2
     #: Pairs only: the wires passed through each other between two poses (latched).
     CROSSED = 3
-
-    @property
-    def label(self):
-        """Return the state's name in documents and statuses."""
-        return self.name.lower()
 
 
 class LengthState(enum.IntEnum):

@@ -22,7 +22,7 @@ import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
-from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION
+from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
 from wire_interference.cli.documents import check_document, path_document, section_document
 from wire_interference.cli.path_file import read_path
@@ -98,7 +98,7 @@ def run_path(arguments):
     if arguments.json:
         _write_json(document, '-')
     else:
-        print(_path_summary(robot, document, figure))
+        print(_path_summary(robot, report, document, figure))
     return 0 if report.valid else 1
 
 
@@ -263,7 +263,7 @@ def _section_summary(robot, analysis, document, figure):
     return '\n'.join(lines)
 
 
-def _path_summary(robot, document, figure):
+def _path_summary(robot, report, document, figure):
     verdict = ('valid (certified)' if document['valid'] else
                'NOT VALID' if document['certified'] else 'NOT VALID (not certified)')
     at = document['min_margin_at']
@@ -271,20 +271,7 @@ def _path_summary(robot, document, figure):
              f'{verdict}; {document["pieces"]} pieces checked at resolution '
              f'{document["resolution"]:g}; smallest margin {document["min_margin"]:.6g} at '
              f'segment {at["segment"]}, fraction {at["fraction"]:.4f}']
-    for v in document['violations']:
-        what = (f'wires {robot.pair_name(*v["wires"])}' if 'wires' in v else
-                f'wire {robot.wire_names[v["wire"]]}')
-        if 'obstacle' in v:
-            what += f' / obstacle {v["obstacle"]!r}'
-        elif v['subject'] == 'end_effector':
-            what += ' / end-effector'
-        elif v['subject'] == 'length':
-            what += ' length'
-        where = (f'{v["fraction"]:.4f}-{v["fraction_end"]:.4f}' if 'fraction_end' in v
-                 else f'{v["fraction"]:.4f}')
-        value = '-' if v['value'] is None else f'{v["value"]:.4g}'
-        lines.append(f'  segment {v["segment"]} at {where}: {v["kind"]:<14} {what} '
-                     f'(value {value})')
+    lines += [f'  {describe(robot, violation)}' for violation in report.violations]
     if document['violations_left_out']:
         lines.append(f'  ... and {document["violations_left_out"]} more')
     if figure is not None:
