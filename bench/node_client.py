@@ -3,7 +3,6 @@
 import os
 import pathlib
 import sys
-import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -13,6 +12,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
+from spinning import SpinningThread  # of test/, on the path that bench_robots sets
 from std_msgs.msg import Float64
 
 
@@ -33,10 +33,9 @@ class NodeClient:
         self.accepted, self.summary = 0, {}
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       10)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        executor = SingleThreadedExecutor(context=self.context)
+        executor.add_node(self.node)
+        self.spinning = SpinningThread(executor)
         deadline = time.monotonic() + 30.0
         while time.monotonic() < deadline and (
                 self.publisher.get_subscription_count() == 0
@@ -54,7 +53,7 @@ class NodeClient:
 
     def close(self):
         """Stop spinning and shut the context down."""
-        self.executor.shutdown()
+        self.spinning.stop()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 

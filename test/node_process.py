@@ -17,6 +17,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter_client import AsyncParameterClient
+from spinning import SpinningThread
 from std_msgs.msg import Float64
 
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
@@ -118,10 +119,9 @@ class Client:
         self._margin_subscription = self.node.create_subscription(
             Float64, f'/{NODE_NAME}/min_margin', self._on_margin, 100)
         self.parameters = AsyncParameterClient(self.node, NODE_NAME)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        executor = SingleThreadedExecutor(context=self.context)
+        executor.add_node(self.node)
+        self.spinning = SpinningThread(executor)
 
     def _on_margin(self, message):
         self.margins.append(message.data)
@@ -181,7 +181,6 @@ class Client:
 
     def close(self):
         """Stop spinning and shut the context down."""
-        self.executor.shutdown()
-        self.thread.join(timeout=5.0)  # its spin has ended before the node is destroyed
+        self.spinning.stop()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)

@@ -22,6 +22,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from robots import CLEAR_POSE, paper_robot
+from spinning import SpinningThread
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
@@ -52,10 +53,9 @@ class Consumer:
             Bool, f'/{NODE_NAME}/safe', self._on_safe, safe_qos(PERIOD),
             event_callbacks=SubscriptionEventCallbacks(deadline=self._on_deadline))
         self.reset = self.node.create_client(Trigger, f'/{NODE_NAME}/reset')
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        executor = SingleThreadedExecutor(context=self.context)
+        executor.add_node(self.node)
+        self.spinning = SpinningThread(executor)
 
     def _on_safe(self, message):
         with self.lock:
@@ -88,8 +88,7 @@ class Consumer:
         return None
 
     def close(self):
-        self.executor.shutdown()
-        self.thread.join(timeout=5.0)
+        self.spinning.stop()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 
