@@ -10,27 +10,18 @@ latched crossing, and get its deadline-missed event within three periods of the 
 import os
 import pathlib
 import signal
-import threading
 import time
 
-from conftest import ROS_DOMAIN_ID
+from heartbeat_consumer import Consumer, PERIOD, safe_now
 from node_process import Client, NodeProcess
 from parameter_files import write_parameter_file
 import pytest
-import rclpy
-from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
-from robots import CLEAR_POSE, paper_robot
-from spinning import SpinningThread
-from std_msgs.msg import Bool
+from robots import paper_robot
 from std_srvs.srv import Trigger
 
-from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.ros.node import safe_qos
 
-PERIOD = 0.05
 #: Scheduling and delivery on a loaded 2-core machine, on top of the periods promised.
 SLACK = 0.03
 FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
@@ -38,59 +29,6 @@ FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
 ON_LINE = ((0.8609781226714412, -0.9642649105136578, 0.0), FIG1)
 #: Two clear poses on either side of that line, close enough to be bridged: a crossing.
 BEFORE, AFTER = ((1.02, -0.53, 0.0), FIG1), ((1.16, -0.64, 0.0), FIG1)
-
-
-class Consumer:
-    """Subscribes ``~/safe`` as the README shows; records values and deadline events."""
-
-    def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=ROS_DOMAIN_ID)
-        self.node = Node('safety_consumer', context=self.context)
-        self.values, self.deadlines = [], []
-        self.lock = threading.Lock()
-        self.node.create_subscription(
-            Bool, f'/{NODE_NAME}/safe', self._on_safe, safe_qos(PERIOD),
-            event_callbacks=SubscriptionEventCallbacks(deadline=self._on_deadline))
-        self.reset = self.node.create_client(Trigger, f'/{NODE_NAME}/reset')
-        executor = SingleThreadedExecutor(context=self.context)
-        executor.add_node(self.node)
-        self.spinning = SpinningThread(executor)
-
-    def _on_safe(self, message):
-        with self.lock:
-            self.values.append((time.monotonic(), message.data))
-
-    def _on_deadline(self, event):
-        with self.lock:
-            self.deadlines.append(time.monotonic())
-
-    def first(self, value, since, timeout=5.0):
-        """Return the time of the first ``value`` received after ``since``, or None."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self.lock:
-                found = [t for t, v in self.values if t >= since and v is value]
-            if found:
-                return found[0]
-            time.sleep(0.005)
-        return None
-
-    def first_deadline(self, since, timeout=5.0):
-        """Return the time of the first deadline-missed event after ``since``, or None."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self.lock:
-                found = [t for t in self.deadlines if t >= since]
-            if found:
-                return found[0]
-            time.sleep(0.005)
-        return None
-
-    def close(self):
-        self.spinning.stop()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
 
 
 @pytest.fixture
@@ -108,17 +46,6 @@ def monitor(tmp_path):
         client.close()
         if node.alive():
             node.stop()
-
-
-def safe_now(client, consumer, pose=CLEAR_POSE, timeout=10.0):
-    """Send ``pose`` until the consumer hears ``true``; return when it was last sent, or None."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        sent = time.monotonic()
-        client.send('world', *pose)
-        if consumer.first(True, sent, timeout=0.1) is not None:
-            return sent
-    return None
 
 
 def test_false_within_one_period_of_a_pose_where_two_wires_meet(monitor):
