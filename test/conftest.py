@@ -12,8 +12,14 @@ CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config'
 # DDS stays on loopback, and each test run takes a domain of its own so that two runs on one
 # machine never see each other (../shared/ros-jazzy-from-pip.md). Subprocesses inherit both.
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-ROS_DOMAIN_ID = 1 + os.getpid() % 100
+_RUN = os.getpid() % 50
+ROS_DOMAIN_ID = 1 + _RUN
 os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN_ID)
+#: Domains of their own (51-200, three per run) for the nodes that tests kill or freeze: a
+#: node stopped in the middle of a write into Fast DDS's shared-memory ports can leave them
+#: damaged, and the test process crashed (SIGSEGV) tearing down a participant after one.
+SPARE_DOMAINS = dict(zip(('heartbeat SIGKILL', 'heartbeat SIGSTOP', 'drawing SIGKILL'),
+                         range(51 + 3 * _RUN, 54 + 3 * _RUN)))
 
 # No explain phase: it re-runs a failing example under sys.settrace, which for the tests that
 # loop over hundreds of poses takes many minutes and gigabytes before the failure is shown.

@@ -1,9 +1,17 @@
-"""A subscriber of ``~/safe`` with the QoS the README gives consumers, and its helpers."""
+"""
+A subscriber of ``~/safe`` with the QoS the README gives consumers, and its helpers.
 
+Run as a script, it watches a node that it then kills or freezes (``watch_a_freeze``).
+"""
+
+import json
+import os
+import sys
 import threading
 import time
 
 from conftest import ROS_DOMAIN_ID
+from node_process import Client
 import rclpy
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
@@ -23,9 +31,9 @@ PERIOD = 0.05
 class Consumer:
     """Subscribes ``~/safe`` as the README shows; records values and deadline events."""
 
-    def __init__(self):
+    def __init__(self, domain_id=ROS_DOMAIN_ID):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=ROS_DOMAIN_ID)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = Node('safety_consumer', context=self.context)
         self.values, self.deadlines = [], []
         self.lock = threading.Lock()
@@ -82,3 +90,36 @@ def safe_now(client, consumer, pose=CLEAR_POSE, timeout=10.0):
         if consumer.first(True, sent, timeout=0.1) is not None:
             return sent
     return None
+
+
+def watch_a_freeze(domain_id, pid, signal_number):
+    """
+    Make the node ``pid`` safe, kill or freeze it, and return what its consumer saw.
+
+    Returns a dict: ``safe`` (it heard ``true``), ``quiet`` (no deadline event in the 0.4 s
+    before the signal) and ``fired_after`` (seconds from the signal to the first deadline
+    event, or None).
+    """
+    client, consumer = Client(domain_id), Consumer(domain_id)
+    seen = {'safe': False, 'quiet': False, 'fired_after': None}
+    if consumer.first(False, 0.0, timeout=120.0) is None or safe_now(client, consumer) is None:
+        return seen
+    client.close()
+    seen['safe'] = True
+    time.sleep(0.5)  # a quiet time without events: only the heartbeat's own pace
+    with consumer.lock:
+        seen['quiet'] = not consumer.deadlines or consumer.deadlines[-1] < time.monotonic() - 0.4
+    stopped = time.monotonic()
+    os.kill(pid, signal_number)
+    fired = consumer.first_deadline(stopped)
+    seen['fired_after'] = None if fired is None else fired - stopped
+    return seen
+
+
+if __name__ == '__main__':
+    # Prints the result, then leaves without tearing the participant down: after a peer
+    # was killed or frozen in the middle of a write, Fast DDS 2.14's shared-memory
+    # transport crashed the process that tore its participant down (SIGSEGV in
+    # SharedMemChannelResource::release). The property under test is the deadline event.
+    print(json.dumps(watch_a_freeze(*map(int, sys.argv[1:4]))), flush=True)
+    os._exit(0)

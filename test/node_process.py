@@ -105,11 +105,11 @@ def resident_memory(pid):
 class Client:
     """Publishes poses, records /diagnostics and ~/min_margin; spins in a thread."""
 
-    def __init__(self):
+    def __init__(self, domain_id=ROS_DOMAIN_ID):
         sys.setswitchinterval(5e-5)  # let the spinning thread run while the main one publishes
         assert os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') == 'LOCALHOST'
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=ROS_DOMAIN_ID)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = Node('client', context=self.context)
         self.publisher = self.node.create_publisher(PoseStamped, '/pose', 10)
         self.diagnostics, self.margins, self.last_diagnostics = [], [], None
@@ -180,7 +180,8 @@ class Client:
         return future.result()
 
     def close(self):
-        """Stop spinning and shut the context down."""
-        self.spinning.stop()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        """Stop spinning and shut the context down (again: nothing)."""
+        if self.context.ok():
+            self.spinning.stop()
+            self.node.destroy_node()
+            rclpy.try_shutdown(context=self.context)

@@ -4,14 +4,19 @@ The ``~/safe`` heartbeat as a consumer sees it, with the QoS the README gives co
 The node runs as its own process (``node_process``), so that it can be killed and frozen:
 the consumer must hear ``false`` within one period of an unsafe pose, a stale stream or a
 latched crossing, and get its deadline-missed event within three periods of the node dying
-(SIGKILL) or hanging (SIGSTOP).
+(SIGKILL) or hanging (SIGSTOP). A node that is killed or frozen runs in a domain of its own
+(conftest.SPARE_DOMAINS), watched from a process of its own (heartbeat_consumer).
 """
 
+import json
 import os
 import pathlib
 import signal
+import subprocess
+import sys
 import time
 
+from conftest import SPARE_DOMAINS
 from heartbeat_consumer import Consumer, PERIOD, safe_now
 from node_process import Client, NodeProcess
 from parameter_files import write_parameter_file
@@ -29,14 +34,19 @@ FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
 ON_LINE = ((0.8609781226714412, -0.9642649105136578, 0.0), FIG1)
 #: Two clear poses on either side of that line, close enough to be bridged: a crossing.
 BEFORE, AFTER = ((1.02, -0.53, 0.0), FIG1), ((1.16, -0.64, 0.0), FIG1)
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def heartbeat_params(tmp_path):
+    """Write the paper's robot without its plate, with the heartbeat's period and no skew."""
+    return write_parameter_file(tmp_path / 'robot.yaml', paper_robot(bodies=False),
+                                safe_period=PERIOD, max_stamp_skew=0.0)
 
 
 @pytest.fixture
 def monitor(tmp_path):
     """Yield (node process, pose client, consumer) on the paper's robot without its plate."""
-    params = write_parameter_file(tmp_path / 'robot.yaml', paper_robot(bodies=False),
-                                  safe_period=PERIOD, max_stamp_skew=0.0)
-    node = NodeProcess(params, folder=tmp_path / 'node')
+    node = NodeProcess(heartbeat_params(tmp_path), folder=tmp_path / 'node')
     client, consumer = Client(), Consumer()
     try:
         assert consumer.first(False, 0.0, timeout=120.0) is not None, node.report()
@@ -84,26 +94,30 @@ def test_false_while_a_crossing_is_latched_until_reset(monitor):
 
 
 @pytest.mark.parametrize('freeze', [signal.SIGKILL, signal.SIGSTOP])
-def test_the_deadline_fires_within_three_periods_of_a_dead_or_frozen_node(monitor, freeze):
-    node, client, consumer = monitor
-    assert safe_now(client, consumer) is not None, node.report()
-    time.sleep(0.5)  # a quiet time without events: only the heartbeat's own pace
-    with consumer.lock:
-        assert not consumer.deadlines or consumer.deadlines[-1] < time.monotonic() - 0.4
-    stopped = time.monotonic()
-    os.kill(node.pid, freeze)
+def test_the_deadline_fires_within_three_periods_of_a_dead_or_frozen_node(tmp_path, freeze):
+    # The node and its consumer in a domain and a process of their own (heartbeat_consumer).
+    domain = SPARE_DOMAINS[f'heartbeat {freeze.name}']
+    node = NodeProcess(heartbeat_params(tmp_path), folder=tmp_path / 'node',
+                       environment={'ROS_DOMAIN_ID': str(domain)})
     try:
-        fired = consumer.first_deadline(stopped)
-        assert fired is not None and fired - stopped <= 3 * PERIOD + SLACK, fired
+        watcher = subprocess.run(
+            [sys.executable, str(HERE / 'heartbeat_consumer.py'), str(domain), str(node.pid),
+             str(int(freeze))], capture_output=True, text=True, timeout=300.0)
+        assert watcher.returncode == 0, watcher.stderr[-3000:]
+        seen = json.loads(watcher.stdout.splitlines()[-1])
+        assert seen['safe'], node.report()
+        assert seen['quiet'], 'deadline events while the node was running'
+        fired = seen['fired_after']
+        assert fired is not None and fired <= 3 * PERIOD + SLACK, fired
     finally:
         if freeze == signal.SIGSTOP:
             os.kill(node.pid, signal.SIGCONT)
-        else:
-            node.process.wait(timeout=10)
+        if node.alive():
+            node.stop()
 
 
 def test_the_readme_consumer_asks_for_the_qos_the_node_offers():
-    readme = (pathlib.Path(__file__).resolve().parents[1] / 'README.md').read_text()
+    readme = (HERE.parent / 'README.md').read_text()
     block = readme.split('### The heartbeat `~/safe`', 1)[1].split('\n\n    import rclpy', 1)[1]
     code = '\n'.join(line[4:] for line in block.split('\n\n')[1].split('\n')
                      if line.lstrip().startswith(('lease', 'qos', 'liveliness=')))

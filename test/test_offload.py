@@ -11,6 +11,7 @@ import signal
 import threading
 import time
 
+from conftest import ROS_DOMAIN_ID, SPARE_DOMAINS
 from node_process import Client
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE
@@ -115,24 +116,24 @@ def test_close_ends_a_call_that_waits_and_refuses_the_next(offload):
         offload.call('where')
 
 
-@pytest.fixture
-def client():
-    client = Client()
-    yield client
-    client.close()
-
-
 @pytest.mark.parametrize('how', ['SIGTERM', 'SIGINT to the group', 'SIGKILL',
                                  'SIGINT to the group at start-up'])
-def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, client, how):
-    node = node_process(PAPER_FILE, start_new_session=True)
+def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, how):
+    # A node to be killed gets a domain of its own (conftest.SPARE_DOMAINS).
+    domain = SPARE_DOMAINS['drawing SIGKILL'] if how == 'SIGKILL' else ROS_DOMAIN_ID
+    node = node_process(PAPER_FILE, start_new_session=True,
+                        environment={'ROS_DOMAIN_ID': str(domain)})
     # The node spawns the drawing process before it subscribes; at start-up, the signal
     # comes while the child still imports (a Ctrl-C right after launch).
     assert wait_until(lambda: children(node.pid), 60.0), node.report()
     drawing = children(node.pid)
     if not how.endswith('start-up'):
-        assert client.wait_for(client.connected, 60.0), node.report()
-        assert client.answer_time('world', *CLEAR_POSE) < 1.0, node.report()
+        client = Client(domain)
+        try:
+            assert client.wait_for(client.connected, 60.0), node.report()
+            assert client.answer_time('world', *CLEAR_POSE) < 1.0, node.report()
+        finally:
+            client.close()  # before the signal: no participant of ours sees the node end
     if how == 'SIGKILL':
         os.kill(node.pid, signal.SIGKILL)
         node.process.wait(5.0)
