@@ -71,7 +71,8 @@ def test_false_within_one_period_of_a_stale_stream(monitor):
     node, client, consumer = monitor
     stopped = safe_now(client, consumer)  # the last pose: stale after pose_timeout (0.5 s)
     assert stopped is not None, node.report()
-    heard = consumer.first(False, stopped)
+    # A false heard after that pose was sent but before it was taken is not the one sought.
+    heard = consumer.first(False, consumer.first(True, stopped))
     assert heard is not None and heard - stopped <= 0.5 + PERIOD + SLACK, heard - stopped
     assert heard - stopped >= 0.5 - SLACK, 'false before the stream went stale'
 
