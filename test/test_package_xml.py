@@ -15,6 +15,11 @@ PYTHON_KEYS = {'numpy': 'python3-numpy', 'numba': 'python3-numba',
 ROS_PACKAGES = {'rclpy', 'std_msgs', 'std_srvs', 'geometry_msgs', 'visualization_msgs',
                 'nav_msgs', 'diagnostic_msgs', 'rcl_interfaces', 'builtin_interfaces',
                 'launch', 'launch_ros', 'ament_index_python', 'ament_flake8', 'ament_pep257'}
+INSTALLED = sorted((ROOT / 'wire_interference').rglob('*.py')) + sorted(
+    (ROOT / 'launch').glob('*.py'))
+TESTS = sorted((ROOT / 'test').glob('*.py'))
+#: The tests' own helper modules, imported by their file names.
+LOCAL = {path.stem for path in TESTS}
 
 
 def imported(paths):
@@ -52,24 +57,18 @@ def key(module):
 
 
 def test_every_import_of_the_installed_files_is_an_exec_depend():
-    installed = sorted((ROOT / 'wire_interference').rglob('*.py')) + sorted(
-        (ROOT / 'launch').glob('*.py'))
     declared = dependencies('exec_depend', 'depend')
-    for module, path in third_party(imported(installed)).items():
+    for module, path in third_party(imported(INSTALLED)).items():
         assert key(module) in declared, f'{path} imports {module}: declare {key(module)}'
 
 
 def test_every_import_of_the_tests_is_declared():
-    tests = sorted((ROOT / 'test').glob('*.py'))
-    local = {path.stem for path in tests}
     declared = dependencies('exec_depend', 'depend', 'test_depend')
-    for module, path in third_party(imported(tests), local).items():
+    for module, path in third_party(imported(TESTS), LOCAL).items():
         assert key(module) in declared, f'{path} imports {module}: declare {key(module)}'
 
 
 def test_every_declared_dependency_is_imported():
-    used = {key(module) for module in third_party(imported(
-        sorted(ROOT.glob('wire_interference/**/*.py')) + sorted(ROOT.glob('launch/*.py'))
-        + sorted(ROOT.glob('test/*.py'))), {p.stem for p in (ROOT / 'test').glob('*.py')})}
+    used = {key(module) for module in third_party(imported(INSTALLED + TESTS), LOCAL)}
     declared = dependencies('exec_depend', 'depend', 'test_depend')
     assert declared - used == set(), 'declared but never imported'

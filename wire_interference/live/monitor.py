@@ -313,13 +313,12 @@ class Monitor:
         """
         Return what the ~/safe heartbeat says at ``now``.
 
-        True only when the newest pose was accepted and is fresh (within ``pose_timeout``),
-        every status is OK or WARN (every pair, wire and length clear or in warning), no
-        crossing is latched and no callback error happened since ``reset``.
+        True only when the newest pose was accepted and every status of ``levels(now)`` is
+        OK or WARN: the pose is fresh (within ``pose_timeout``), every pair, wire and length
+        is clear or in warning, no crossing is latched (an ERROR pair) and no callback error
+        happened since ``reset`` (an ERROR summary).
         """
-        if self._newest_refused or self.counters.errors_since_reset or self.stale(now):
-            return False
-        return not self.crossed.any() and max(self.last.levels.tolist()) <= Level.WARN
+        return not self._newest_refused and max(self.levels(now)) <= Level.WARN
 
     def levels(self, now):
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
