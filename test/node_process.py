@@ -145,6 +145,22 @@ class Client:
         return (self.publisher.get_subscription_count() > 0
                 and self._margin_subscription.get_publisher_count() > 0)
 
+    def answering(self, frame, position, quaternion, timeout=60.0):
+        """
+        Return whether the node answered one of the poses sent every 0.1 s meanwhile.
+
+        ``connected()`` sees our side of each match only. Until the node's side has matched
+        ours too, a pose or its answer is dropped: after ``connected()``, a single pose may
+        go unanswered.
+        """
+        self._answered.clear()
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            self.send(frame, position, quaternion)
+            if self._answered.wait(0.1):
+                return True
+        return False
+
     def send(self, frame, position, quaternion):
         """Publish a pose stamped now."""
         self.publisher.publish(pose_message(self.node.get_clock().now().to_msg(), frame,

@@ -130,8 +130,7 @@ def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, ho
     if not how.endswith('start-up'):
         client = Client(domain)
         try:
-            assert client.wait_for(client.connected, 60.0), node.report()
-            assert client.answer_time('world', *CLEAR_POSE) < 1.0, node.report()
+            assert client.answering('world', *CLEAR_POSE), node.report()
         finally:
             client.close()  # before the signal: no participant of ours sees the node end
     if how == 'SIGKILL':

@@ -49,7 +49,7 @@ def client():
 def test_an_unread_stderr_and_floods_of_refusals_neither_stall_the_node_nor_fill_its_log(
         node_process, client):
     node = node_process(PAPER_FILE, stderr=subprocess.PIPE)  # never read until it exits
-    assert client.wait_for(client.connected), node.report()
+    assert client.answering('world', *CLEAR_POSE), node.report()
     assert client.parameters.wait_for_services(timeout_sec=10.0)
     for _ in range(5000):
         refuse(client, 1)
@@ -159,7 +159,7 @@ def test_a_signal_during_the_kernels_compilation_ends_the_start_up_at_once(
 
 def test_sigusr1_dumps_every_thread_and_the_node_goes_on(node_process, client):
     node = node_process(PAPER_FILE)
-    assert client.wait_for(client.connected), node.report()
+    assert client.answering('world', *CLEAR_POSE), node.report()
     node.dump_stacks()
     log = node.tail(200)
     assert 'Thread 0x' in log and 'File "' in log and 'wire_interference' in log, log
