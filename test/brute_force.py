@@ -67,7 +67,9 @@ def wedge_distance(point, apex, first, second):
     Return the distance of a point to the closed planar cone apex + a first + b second.
 
     The coefficients of the projection come from Cramer's rule with cross products, which
-    stays accurate for thin wedges (nearly parallel edges).
+    stays accurate for thin wedges (nearly parallel edges). A point that projects inside
+    is as far as the cone's plane: for a wedge of nearly opposite edges the coefficients are
+    huge, and ``offset - a first - b second`` would lose the distance to cancellation.
     """
     offset = point - apex
     candidates = [ray_distance(point, apex, first), ray_distance(point, apex, second)]
@@ -77,5 +79,5 @@ def wedge_distance(point, apex, first, second):
         a = float(np.cross(offset, second) @ normal) / area
         b = float(np.cross(first, offset) @ normal) / area
         if a >= 0.0 and b >= 0.0:
-            candidates.append(float(np.linalg.norm(offset - a * first - b * second)))
+            candidates.append(abs(float(offset @ normal)) / np.sqrt(area))
     return min(candidates)

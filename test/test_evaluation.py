@@ -2,12 +2,13 @@
 
 from brute_force import (ray_distance, segment_distance as brute_segment_distance, wedge_distance,
                          wire_distance)
-from hypothesis import given, strategies as st
+from hypothesis import example, given, strategies as st
 import numpy as np
 import pytest
 from robots import box_frame_robot, random_robots, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.segments import segment_distance
 from wire_interference.wires.pair import PairKind, wire_pairs
 
@@ -29,7 +30,15 @@ def test_segment_distances_agree_with_brute_force(segments, shape):
     np.testing.assert_allclose(computed, expected, atol=1e-9)
 
 
+#: Two wires that cross at C, their region a wedge of nearly opposite edges (found by
+#: hypothesis): there the reference once lost 2e-9 of its distance to cancellation.
+FLAT_WEDGE = (WireRobot(np.array([[1.0, 1.192092896e-07, 0.0], [2.0, 0.0, 0.0]]),
+                        np.array([[0.5, 0.0, 0.0], [0.0, 0.0, 0.0]]), 0.2, 8.0),
+              np.eye(3), np.array([0.0, 2.0, 0.0]))
+
+
 @given(random_robots(max_wires=10), rotations(), points)
+@example(*FLAT_WEDGE)
 def test_translational_margins_are_the_distances_to_the_regions(robot, rotation, position):
     report = PoseEvaluator(robot).evaluate(position, rotation)
     for k, pair in enumerate(wire_pairs(robot, rotation)):
