@@ -1,11 +1,13 @@
 """Crossings between two poses: exact at constant orientation, chord model when it turns."""
 
 from brute_force import segment_distance, wedge_distance
-from hypothesis import assume, given, strategies as st
+from hypothesis import assume, example, given, strategies as st
 import numpy as np
 from reference_evaluation import segment_distances
 from robots import box_frame_robot, random_robots, rotations
 
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.wires.crossing import crossed
@@ -61,18 +63,26 @@ def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot
         elif not side_change or distance > 1e-6:
             # A pose where the wires touch is in the region, whatever the side of P a nearly
             # antiparallel pair's ill-conditioned plane puts it on: a contact is reported.
-            assert not found[k] or touching_at_an_end(robot, k, (start, end), rotation)
+            assert not found[k] or touching_at_an_end(robot, k, ((start, rotation),
+                                                                 (end, rotation)))
 
 
-def touching_at_an_end(robot, k, ends, rotation):
-    """Whether the wires of pair k touch at one end of the motion (brute-force distance)."""
+def touching_at_an_end(robot, k, ends):
+    """Whether the wires of pair k touch at an end (C, R) of the motion (brute-force distance)."""
     i, j = robot.pairs[k]
-    for c in ends:
+    for c, rotation in ends:
         points = robot.attachment_points(c, rotation)
         distance = segment_distance(robot.anchors[i], points[i], robot.anchors[j], points[j])
         if distance <= RELATIVE_TOLERANCE * robot.scale:
             return True
     return False
+
+
+def contact_reported_at_an_end(robot, k, ends):
+    """Whether the wires of pair k touch at an end (C, R) and that pose's check reports it."""
+    evaluator = PoseEvaluator(robot)
+    return any(touching_at_an_end(robot, k, [end]) and evaluator.evaluate(*end).pair_interfering[k]
+               for end in ends)
 
 
 def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
@@ -143,11 +153,26 @@ def slerp_positions(robot, start, end, rotation_start, rotation_end, steps):
         yield start + t * (end - start), rotation_start @ turn
 
 
+#: Wires that meet at the end pose (found by hypothesis): the rotation's 2e-38 entries put
+#: that pose 3e-40 past their plane, so the sampled determinant changes sign there.
+ENDING_IN_CONTACT = (WireRobot(np.array([[0.5, -0.10138300050275484, 0.0], [0.0, 0.0, 0.0]]),
+                               np.array([[0.5, 0.0, 0.0], [0.375, 0.25, 0.0]]), 0.2, 8.0),
+                     np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 2.350988701644575e-38],
+                               [0.0, 2.350988701644575e-38, 1.0]]),
+                     np.array([0.0, 0.0, 1.0]), np.zeros(3), (0.0, 0.0, 1.0), 0.0)
+
+
 @given(random_robots(max_wires=8), rotations(), positions, positions,
        st.tuples(*[st.floats(-1.0, 1.0)] * 3), st.floats(0.0, 0.05))
+@example(*ENDING_IN_CONTACT)
 def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         robot, rotation, start, end, axis, angle):
-    """The chord model finds the crossings of the true (turning) motion, bar borderline ones."""
+    """
+    The chord model finds the crossings of the true (turning) motion, bar borderline ones.
+
+    Wires that touch at an end pose are that pose's contact, whichever side of their plane
+    rounding puts it on: the pose's own check must report it.
+    """
     axis = np.array(axis)
     assume(np.linalg.norm(axis) > 0.1)
     axis /= np.linalg.norm(axis)
@@ -175,4 +200,6 @@ def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         if closest[k] > 10.0 * (chord_error + step) + 1e-9:
             assert not found[k], 'the true motion keeps the wires apart'
         if general[k] and clear_true_crossing(determinants, configurations, k):
-            assert found[k], 'the true motion carries the wires through each other'
+            assert found[k] or contact_reported_at_an_end(robot, k, ((start, rotation),
+                                                                     (end, rotation_end))), \
+                'the true motion carries the wires through each other'
