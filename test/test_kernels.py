@@ -12,7 +12,8 @@ import subprocess
 import sys
 
 from bodies import prism_parameters, SHAPES
-from hypothesis import assume, given, strategies as st
+from brute_force import wire_distance
+from hypothesis import assume, example, given, strategies as st
 import numpy as np
 import pytest
 from reference_evaluation import body_contact, crossed_pairs, ReferencePose
@@ -25,6 +26,7 @@ from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import COMPILED
 from wire_interference.geometry.rotation import matrix_to_quaternion
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.pair import PairKind
@@ -141,10 +143,25 @@ def test_a_zero_length_wire_is_the_references():
     assert_matches_reference(robot, position, rotation)
 
 
+#: A motion that ends with a wire's attachment point on the other wire (found by
+#: hypothesis): the coplanarity determinant's root is t = 1 exactly, which rounding put
+#: inside [0, 1] for the reference and outside for the kernel.
+ENDING_IN_CONTACT = (WireRobot(np.array([[0.0, 0.0, 0.5], [0.625, 0.0, 0.0]]),
+                               np.array([[0.0, 0.0, 0.5625], [0.0, 0.0, 0.46875]]), 0.2, 8.0),
+                     np.eye(3), np.array([0.0, 0.05736367246417462, 0.0]),
+                     np.array([0.0, 0.0, 1.0]), 0.0, (0.0, 0.0, 1.0))
+
+
 @given(random_robots(max_wires=8), rotations(), positions, positions,
        st.floats(0.0, 0.05), st.tuples(*[st.floats(-1.0, 1.0)] * 3))
+@example(*ENDING_IN_CONTACT)
 def test_the_monitors_crossings_are_the_references(robot, rotation, start, end, angle, axis):
-    """The candidate filter and the compiled check latch what the reference finds."""
+    """
+    The candidate filter and the compiled check latch what the reference finds.
+
+    Where the wires touch at an end of the motion, a root there falls on either side of it
+    by rounding: either answer is right, and that pose's own check must report the contact.
+    """
     axis = np.array(axis)
     assume(np.linalg.norm(axis) > 0.1)
     from wire_interference.geometry.rotation import quaternion_to_matrix
@@ -157,8 +174,11 @@ def test_the_monitors_crossings_are_the_references(robot, rotation, start, end, 
     assume(first is not None and second is not None)
     expected = crossed_pairs(robot, start, end, rotation, rotation_end)
     # The reference tests every pair; the monitor skips pairs whose distance rules it out.
-    assert np.array_equal(monitor.crossed, expected)
-    assert set(second.newly_crossed) == set(np.flatnonzero(expected))
+    ends = ((first, start, rotation), (second, end, rotation_end))
+    for k in np.flatnonzero(monitor.crossed != expected):
+        assert any(wire_distance(robot, r, c, *robot.pairs[k]) <= RELATIVE_TOLERANCE * robot.scale
+                   and update.report.pair_interfering[k] for update, c, r in ends), k
+    assert set(second.newly_crossed) == set(np.flatnonzero(monitor.crossed))
 
 
 WITHOUT_NUMBA = """
