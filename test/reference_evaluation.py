@@ -15,7 +15,8 @@ import numpy as np
 from wire_interference.bodies.planar_pieces import (edge_shadow_pieces, PlanarPieces,
                                                     triangle_pieces)
 from wire_interference.geometry.tolerances import (BARYCENTRIC_SLACK, FLAT_DETERMINANT, IN_PLANE,
-                                                   RELATIVE_TOLERANCE, TINY, UNDERFLOW)
+                                                   RELATIVE_TOLERANCE, ROOT_AT_A_POSE, TINY,
+                                                   UNDERFLOW)
 from wire_interference.wires.pair import PairKind
 
 
@@ -246,15 +247,15 @@ def _roots_in_unit_interval(c0, c1, c2, size):
                                np.where(quadratic, q / c2,
                                         np.where(touching, -c1 / (2.0 * c2), np.nan)))
         roots[:, 1] = np.where(quadratic & (q != 0.0), c0 / q, np.nan)
-    roots[~((roots >= 0.0) & (roots <= 1.0))] = np.nan
-    return roots
+    roots[~((roots >= -ROOT_AT_A_POSE) & (roots <= 1.0 + ROOT_AT_A_POSE))] = np.nan
+    return np.clip(roots, 0.0, 1.0)
 
 
 def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     d, e = a_j - a_i, p_j - p_i
     normal = np.cross(d, e)
     area = float(normal @ normal)
-    if area <= (FLAT_DETERMINANT * np.linalg.norm(d) * np.linalg.norm(e)) ** 2:
+    if area <= (RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e)) ** 2:
         if float(d @ e) < 0.0:
             return False
         return min(_segment_ray_distance(start, end, a_j - p_i, d),

@@ -6,7 +6,6 @@ import numpy as np
 from reference_evaluation import segment_distances
 from robots import box_frame_robot, random_robots, rotations
 
-from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
@@ -63,26 +62,18 @@ def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot
         elif not side_change or distance > 1e-6:
             # A pose where the wires touch is in the region, whatever the side of P a nearly
             # antiparallel pair's ill-conditioned plane puts it on: a contact is reported.
-            assert not found[k] or touching_at_an_end(robot, k, ((start, rotation),
-                                                                 (end, rotation)))
+            assert not found[k] or touching_at_an_end(robot, k, (start, end), rotation)
 
 
-def touching_at_an_end(robot, k, ends):
-    """Whether the wires of pair k touch at an end (C, R) of the motion (brute-force distance)."""
+def touching_at_an_end(robot, k, ends, rotation):
+    """Whether the wires of pair k touch at one end of the motion (brute-force distance)."""
     i, j = robot.pairs[k]
-    for c, rotation in ends:
+    for c in ends:
         points = robot.attachment_points(c, rotation)
         distance = segment_distance(robot.anchors[i], points[i], robot.anchors[j], points[j])
         if distance <= RELATIVE_TOLERANCE * robot.scale:
             return True
     return False
-
-
-def contact_reported_at_an_end(robot, k, ends):
-    """Whether the wires of pair k touch at an end (C, R) and that pose's check reports it."""
-    evaluator = PoseEvaluator(robot)
-    return any(touching_at_an_end(robot, k, [end]) and evaluator.evaluate(*end).pair_interfering[k]
-               for end in ends)
 
 
 def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
@@ -98,6 +89,47 @@ def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
     assert crossings(robot, start, end, rotation)[k]
     beside = wedge.apex - 0.5 * wedge.first - 0.5 * wedge.second - 5.0 * across
     assert not crossings(robot, beside, beside + 0.1 * across, rotation)[k]
+
+
+@given(random_robots(min_wires=2, max_wires=2), rotations(), st.floats(0.2, 0.8),
+       st.floats(0.2, 0.8), st.floats(1e-3, 0.1))
+def test_wires_that_meet_exactly_at_a_pose_are_found_there(robot, rotation, a, b, step):
+    """
+    C on the region at a pose: the crossing through it, and the touch there, are latched.
+
+    A crossing exactly at a pose is in one of the two motions that share it, whichever side
+    of the pose rounding puts the determinant's root; a touch from one side and back too.
+    """
+    pair = wire_pairs(robot, rotation)[0]
+    assume(pair.kind is PairKind.GENERAL)
+    wedge = pair.region.wedges[0]
+    on = wedge.apex + a * wedge.first + b * wedge.second
+    across = step * pair.plane.normal / np.linalg.norm(pair.plane.normal)
+    before, after = on - across, on + across
+    assume(segment_distance(robot.anchors[0], robot.attachment_points(before, rotation)[0],
+                            robot.anchors[1], robot.attachment_points(before, rotation)[1])
+           > 1e3 * RELATIVE_TOLERANCE * robot.scale)
+    assert crossings(robot, before, on, rotation)[0] or crossings(robot, on, after, rotation)[0]
+    assert crossings(robot, before, on, rotation)[0] or crossings(robot, on, before, rotation)[0]
+
+
+def test_wires_2e_12_rad_from_parallel_apart_at_rest_have_not_crossed():
+    """
+    Pairs within the pair's parallel rule but beyond the flat determinant's (found by hypothesis).
+
+    Their determinant is tiny everywhere, so the motion was tested within a plane P that
+    rounding tilts, with C 1 m off it: the wires were latched as crossed 0.45 m apart.
+    """
+    robot = WireRobot(np.array([[0.0, 0.0, z] for z in (0.0, 1.0, 0.5, 0.75, 0.25, 0.375)]),
+                      np.array([[0.0, 0.0, z] for z in (0.0, 0.5, 0.5625, 0.25, 0.375, 0.4375)]),
+                      0.2, 8.0)
+    rotation = np.array([[-1.0, 0.0, 2e-12], [0.0, -1.0, 0.0], [2e-12, 0.0, 1.0]])
+    at_rest = np.array([0.0, 1.0, 1.0])
+    found = crossings(robot, at_rest, at_rest, rotation)
+    apart = [segment_distance(robot.anchors[i], points[i], robot.anchors[j], points[j])
+             > RELATIVE_TOLERANCE * robot.scale for i, j in robot.pairs
+             for points in [robot.attachment_points(at_rest, rotation)]]
+    assert sum(apart) >= 10 and not np.any(found & np.array(apart))
 
 
 def test_a_parallel_pair_crosses_only_through_its_collinear_rays():
@@ -154,7 +186,7 @@ def slerp_positions(robot, start, end, rotation_start, rotation_end, steps):
 
 
 #: Wires that meet at the end pose (found by hypothesis): the rotation's 2e-38 entries put
-#: that pose 3e-40 past their plane, so the sampled determinant changes sign there.
+#: that pose 3e-40 past their plane, so the root is within rounding of t = 1.
 ENDING_IN_CONTACT = (WireRobot(np.array([[0.5, -0.10138300050275484, 0.0], [0.0, 0.0, 0.0]]),
                                np.array([[0.5, 0.0, 0.0], [0.375, 0.25, 0.0]]), 0.2, 8.0),
                      np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 2.350988701644575e-38],
@@ -167,12 +199,7 @@ ENDING_IN_CONTACT = (WireRobot(np.array([[0.5, -0.10138300050275484, 0.0], [0.0,
 @example(*ENDING_IN_CONTACT)
 def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         robot, rotation, start, end, axis, angle):
-    """
-    The chord model finds the crossings of the true (turning) motion, bar borderline ones.
-
-    Wires that touch at an end pose are that pose's contact, whichever side of their plane
-    rounding puts it on: the pose's own check must report it.
-    """
+    """The chord model finds the crossings of the true (turning) motion, bar borderline ones."""
     axis = np.array(axis)
     assume(np.linalg.norm(axis) > 0.1)
     axis /= np.linalg.norm(axis)
@@ -200,6 +227,4 @@ def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         if closest[k] > 10.0 * (chord_error + step) + 1e-9:
             assert not found[k], 'the true motion keeps the wires apart'
         if general[k] and clear_true_crossing(determinants, configurations, k):
-            assert found[k] or contact_reported_at_an_end(robot, k, ((start, rotation),
-                                                                     (end, rotation_end))), \
-                'the true motion carries the wires through each other'
+            assert found[k], 'the true motion carries the wires through each other'

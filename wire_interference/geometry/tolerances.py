@@ -26,6 +26,11 @@ LEVEL_SLOPE = 1e-13
 #: zero below this fraction of their size: a pair that stays coplanar, a root lost to rounding.
 FLAT_DETERMINANT = 1e-12
 
+#: A root of that determinant within this of an end of the motion (t in [0, 1]) is at that
+#: pose, and is tested there: rounding puts a crossing exactly at a pose outside both of the
+#: motions that share it, or a touch there inside one of them.
+ROOT_AT_A_POSE = 1e-9
+
 #: Barycentric slack of the segment-triangle test, so that a wire through a mesh edge or
 #: vertex hits at least one of the triangles that share it.
 BARYCENTRIC_SLACK = 1e-12

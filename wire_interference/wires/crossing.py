@@ -9,6 +9,11 @@ crossed when, at one of its roots in [0, 1], the two segments actually meet (dis
 the threshold). This is "the motion meets the region", not "the poses lie on both sides of
 P", which also counts motions that pass P beside the region.
 
+- A root within ``ROOT_AT_A_POSE`` of 0 or 1 is tested at that pose. Rounding would
+  otherwise decide whether a crossing exactly at a pose falls inside either of the two
+  motions that share it (it fell outside both in 16 % of such crossings), and whether a
+  touch there is latched. Now both latch: the wires meet at that pose.
+
 - At constant orientation the chord is the exact motion (B_i = C + R b_i with C linear), so
   the test is exact: it finds exactly the motions whose segment C0 C1 meets the region.
 - When the orientation changes, B_i really moves on an arc; the chord deviates from it by at
@@ -24,7 +29,8 @@ import math
 
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.segments import offset_segment_distance, segment_ray_distance
-from wire_interference.geometry.tolerances import FLAT_DETERMINANT
+from wire_interference.geometry.tolerances import (FLAT_DETERMINANT, RELATIVE_TOLERANCE,
+                                                   ROOT_AT_A_POSE)
 from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
 
 
@@ -87,12 +93,16 @@ def _roots_in_unit_interval(c0, c1, c2, size):
                 second = c0 / q
         elif discriminant >= -FLAT_DETERMINANT * c1 * c1:
             first = -c1 / (2.0 * c2)  # a tangency lost to rounding: the parabola's vertex
+    return _within_the_motion(first), _within_the_motion(second)
+
+
+@kernel(inline=True)
+def _within_the_motion(t):
+    """Return root ``t`` clamped to [0, 1] if within ROOT_AT_A_POSE of it, else nan."""
     # A root that overflows lies far outside [0, 1] and is dropped like any other.
-    if not (first >= 0.0 and first <= 1.0):
-        first = math.nan
-    if not (second >= 0.0 and second <= 1.0):
-        second = math.nan
-    return first, second
+    if not (t >= -ROOT_AT_A_POSE and t <= 1.0 + ROOT_AT_A_POSE):
+        return math.nan
+    return min(max(t, 0.0), 1.0)
 
 
 @kernel
@@ -105,7 +115,9 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     area = dot(normal, normal)
     near_apex = difference(vector(a_j), vector(p_i))
     far_apex = difference(vector(a_i), vector(p_j))
-    if area <= (FLAT_DETERMINANT * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))) ** 2:
+    # Parallel by the rule that classifies the pair (``wires.pair``): closer to parallel,
+    # d x e is rounding, and its plane P would take C a metre off it for C on it.
+    if area <= (RELATIVE_TOLERANCE * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))) ** 2:
         if dot(d, e) < 0.0:
             return False
         motion = difference(end, start)
