@@ -84,16 +84,18 @@ def assert_matches_reference(robot, position, rotation):
     np.testing.assert_allclose(report.pair_distances, reference.pair_distances, rtol=1e-9,
                                atol=1e-12 * scale)
     assert np.array_equal(report.pair_kinds, reference.pair_kinds)
-    # The distance to a region loses accuracy as 1 / sin(angle(d, e)) (docs/analysis.md).
+    # The distance to a region loses accuracy as 1 / sin(angle(d, e)) and as the robot's
+    # size over the shorter of d and e, differences of points (docs/analysis.md).
     pairs = np.array(robot.pairs)
     d = robot.anchors[pairs[:, 1]] - robot.anchors[pairs[:, 0]]
     rotated = robot.attachments @ rotation.T
     e = rotated[pairs[:, 1]] - rotated[pairs[:, 0]]
-    sine = np.linalg.norm(np.cross(d, e), axis=1) / (np.linalg.norm(d, axis=1)
-                                                     * np.linalg.norm(e, axis=1))
+    lengths = np.linalg.norm(d, axis=1), np.linalg.norm(e, axis=1)
+    sine = np.linalg.norm(np.cross(d, e), axis=1) / (lengths[0] * lengths[1])
+    shortest = np.maximum(np.minimum(*lengths), 1e-300)
     general = reference.pair_kinds == PairKind.GENERAL.code
-    conditioning = 1e-12 * scale + np.where(general, 1e-14 * scale / np.maximum(sine, 1e-300),
-                                            0.0)
+    conditioning = 1e-12 * scale + np.where(
+        general, 1e-14 * scale * (scale / shortest) / np.maximum(sine, 1e-300), 0.0)
     assert np.all(np.abs(report.pair_margins - reference.pair_margins)
                   <= 1e-9 * np.abs(reference.pair_margins) + conditioning)
     border = np.minimum(report.body_margins, reference.body_margins)
@@ -114,7 +116,19 @@ def robot_bodies(robot):
         o.body for o in robot.obstacles]
 
 
+#: Two attachment points 33 nm apart (found by hypothesis): e is that short, and the
+#: margin of its pair differs by 3e-10 between the kernel and the reference.
+CLOSE_ATTACHMENTS = (
+    WireRobot(np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 2.0],
+                        [0.0, 0.0, 1.5], [0.0, 0.0, 0.5]]),
+              np.array([[0.0, 3.311369154188368e-08, 0.3125], [0.0, 0.0, 0.3125],
+                        [0.0, 0.0, -0.3125], [0.0, 0.25, 0.0], [0.0, 0.25, 0.25],
+                        [0.25, 0.0, 0.0]]), 0.2, 8.0),
+    np.array([[-1.0, -4.0, 8.0], [4.0, 7.0, 4.0], [-8.0, 4.0, 1.0]]) / 9.0, np.zeros(3))
+
+
 @given(robots_with_bodies(), rotations(), positions)
+@example(*CLOSE_ATTACHMENTS)
 def test_every_figure_of_a_pose_is_the_references(robot, rotation, position):
     assert_matches_reference(robot, position, rotation)
 
@@ -145,7 +159,7 @@ def test_a_zero_length_wire_is_the_references():
 
 #: A motion that ends with a wire's attachment point on the other wire (found by
 #: hypothesis): the coplanarity determinant's root is t = 1 exactly, which rounding put
-#: inside [0, 1] for the reference and outside for the kernel.
+#: inside [0, 1] for the reference and outside for the kernel before ROOT_AT_A_POSE.
 ENDING_IN_CONTACT = (WireRobot(np.array([[0.0, 0.0, 0.5], [0.625, 0.0, 0.0]]),
                                np.array([[0.0, 0.0, 0.5625], [0.0, 0.0, 0.46875]]), 0.2, 8.0),
                      np.eye(3), np.array([0.0, 0.05736367246417462, 0.0]),
@@ -159,8 +173,9 @@ def test_the_monitors_crossings_are_the_references(robot, rotation, start, end, 
     """
     The candidate filter and the compiled check latch what the reference finds.
 
-    Where the wires touch at an end of the motion, a root there falls on either side of it
-    by rounding: either answer is right, and that pose's own check must report the contact.
+    Where the wires touch at an end of the motion, rounding decides (the monitor turns by the
+    quaternion, the reference by the matrix): either answer is right, and that pose's own
+    check must report the contact.
     """
     axis = np.array(axis)
     assume(np.linalg.norm(axis) > 0.1)
