@@ -149,16 +149,18 @@ def clear_true_crossing(determinants, configurations, k):
     Tell whether the true motion carries the wires of pair k clearly through each other.
 
     That is: between two samples the coplanarity determinant changes sign while the wires
-    meet well inside both segments (parameters in [0.1, 0.9]). A zero-length wire, or wires
+    meet well inside both segments (parameters in [0.1, 0.9]), no farther apart than their
+    tips moved meanwhile. A zero-length wire, which flips the sign as it turns over, or wires
     that stay coplanar, never cross clearly.
     """
-    previous = 0.0  # the last non-zero determinant: a zero is no side (wires that stay
-    # coplanar, collinear ones, never change side)
+    previous, last = 0.0, None  # the last non-zero determinant and its sample: a zero is
+    # no side (wires that stay coplanar, collinear ones, never change side)
     for step in range(len(determinants)):
         current = determinants[step][k]
         if current == 0.0:
             continue
-        changed, previous = previous * current < 0.0, current
+        changed, previous, before = previous * current < 0.0, current, last
+        last = step
         if not changed:
             continue
         u, v, offset = (a[k] for a in configurations[step])
@@ -167,7 +169,10 @@ def clear_true_crossing(determinants, configurations, k):
         if abs(np.linalg.det(gram)) <= 1e-6 * (u @ u) * (v @ v):
             continue
         s, t = np.linalg.solve(gram, [u @ offset, v @ offset])
-        if 0.1 <= s <= 0.9 and 0.1 <= t <= 0.9:
+        u_before, v_before, _ = (a[k] for a in configurations[before])
+        moved = np.linalg.norm(u - u_before) + np.linalg.norm(v - v_before)
+        if (0.1 <= s <= 0.9 and 0.1 <= t <= 0.9
+                and np.linalg.norm(s * u - offset - t * v) <= moved):
             return True
     return False
 
@@ -194,9 +199,18 @@ ENDING_IN_CONTACT = (WireRobot(np.array([[0.5, -0.10138300050275484, 0.0], [0.0,
                      np.array([0.0, 0.0, 1.0]), np.zeros(3), (0.0, 0.0, 1.0), 0.0)
 
 
+#: A wire that shrinks to zero length on the way and turns over (found by hypothesis): the
+#: determinant changes sign with the other wire 0.5 m away, which is no crossing.
+TURNING_OVER = (WireRobot(np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]),
+                          np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]), 0.2, 8.0),
+                np.diag([-1.0, 1.0, -1.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]),
+                (0.0, 0.0, 1.0), 0.0)
+
+
 @given(random_robots(max_wires=8), rotations(), positions, positions,
        st.tuples(*[st.floats(-1.0, 1.0)] * 3), st.floats(0.0, 0.05))
 @example(*ENDING_IN_CONTACT)
+@example(*TURNING_OVER)
 def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         robot, rotation, start, end, axis, angle):
     """The chord model finds the crossings of the true (turning) motion, bar borderline ones."""
