@@ -27,8 +27,8 @@ LEVEL_SLOPE = 1e-13
 FLAT_DETERMINANT = 1e-12
 
 #: A root of that determinant within this of an end of the motion (t in [0, 1]) is at that
-#: pose, and is tested there: rounding puts a crossing exactly at a pose outside both of the
-#: motions that share it, or a touch there inside one of them.
+#: pose, and is tested there: rounding could put a crossing exactly at a pose outside both
+#: of the motions that share it, and a touch there inside one of them or not.
 ROOT_AT_A_POSE = 1e-9
 
 #: Barycentric slack of the segment-triangle test, so that a wire through a mesh edge or

@@ -116,7 +116,7 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     near_apex = difference(vector(a_j), vector(p_i))
     far_apex = difference(vector(a_i), vector(p_j))
     # Parallel by the rule that classifies the pair (``wires.pair``): closer to parallel,
-    # d x e is rounding, and its plane P would take C a metre off it for C on it.
+    # d x e is rounding, and its plane P would take C far off it for C on it.
     if area <= (RELATIVE_TOLERANCE * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))) ** 2:
         if dot(d, e) < 0.0:
             return False
