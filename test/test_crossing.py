@@ -144,15 +144,20 @@ def test_a_parallel_pair_crosses_only_through_its_collinear_rays():
     assert not crossings(robot, on_ray + 0.1 * side, on_ray + 0.3 * side, np.eye(3))[k]
 
 
-def clear_true_crossing(determinants, configurations, k):
+def clear_true_crossing(determinants, times, wires_at, k):
     """
     Tell whether the true motion carries the wires of pair k clearly through each other.
 
-    That is: between two samples the coplanarity determinant changes sign while the wires
-    meet well inside both segments (parameters in [0.1, 0.9]), no farther apart than their
-    tips moved meanwhile. A zero-length wire, which flips the sign as it turns over, or wires
-    that stay coplanar, never cross clearly.
+    That is: between two samples (at ``times``) the coplanarity determinant changes sign,
+    and where it is zero (bisected on ``wires_at(time)``, which gives (u, v, offset) per
+    pair) the wires meet, well inside both segments (parameters in [0.1, 0.9]). Wires that
+    pass each other beside the region, a wire that shrinks to zero length and turns over,
+    and wires that stay coplanar never cross clearly.
     """
+    def determinant(time):
+        u, v, offset = (a[k] for a in wires_at(time))
+        return offset @ np.cross(u, v + offset)
+
     previous, last = 0.0, None  # the last non-zero determinant and its sample: a zero is
     # no side (wires that stay coplanar, collinear ones, never change side)
     for step in range(len(determinants)):
@@ -163,31 +168,36 @@ def clear_true_crossing(determinants, configurations, k):
         last = step
         if not changed:
             continue
-        u, v, offset = (a[k] for a in configurations[step])
+        low, high = times[before], times[step]
+        for _ in range(60):
+            middle = 0.5 * (low + high)
+            if determinant(middle) * current > 0.0:
+                high = middle
+            else:
+                low = middle
+        u, v, offset = (a[k] for a in wires_at(0.5 * (low + high)))
         # Closest points of A_i + s u and A_j + t v: offset = A_j - A_i.
         gram = np.array([[u @ u, -(u @ v)], [u @ v, -(v @ v)]])
         if abs(np.linalg.det(gram)) <= 1e-6 * (u @ u) * (v @ v):
             continue
         s, t = np.linalg.solve(gram, [u @ offset, v @ offset])
-        u_before, v_before, _ = (a[k] for a in configurations[before])
-        moved = np.linalg.norm(u - u_before) + np.linalg.norm(v - v_before)
+        scale = max(np.linalg.norm(u), np.linalg.norm(v), np.linalg.norm(offset))
         if (0.1 <= s <= 0.9 and 0.1 <= t <= 0.9
-                and np.linalg.norm(s * u - offset - t * v) <= moved):
+                and segment_distance(np.zeros(3), u, offset, offset + v) <= 1e-7 * scale):
             return True
     return False
 
 
-def slerp_positions(robot, start, end, rotation_start, rotation_end, steps):
-    """Yield the true motion: C linear, R turning at constant rate (axis-angle)."""
+def true_pose(start, end, rotation_start, rotation_end, time):
+    """Return C and R of the true motion at ``time``: C linear, R turning at constant rate."""
     relative = rotation_start.T @ rotation_end
     angle = np.arccos(np.clip((np.trace(relative) - 1.0) / 2.0, -1.0, 1.0))
     axis = np.array([relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
                      relative[1, 0] - relative[0, 1]])
     axis = axis / np.linalg.norm(axis) if np.linalg.norm(axis) > 0 else np.array([0, 0, 1.0])
     skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    for t in np.linspace(0.0, 1.0, steps):
-        turn = np.eye(3) + np.sin(t * angle) * skew + (1 - np.cos(t * angle)) * skew @ skew
-        yield start + t * (end - start), rotation_start @ turn
+    turn = np.eye(3) + np.sin(time * angle) * skew + (1 - np.cos(time * angle)) * skew @ skew
+    return start + time * (end - start), rotation_start @ turn
 
 
 #: Wires that meet at the end pose (found by hypothesis): the rotation's 2e-38 entries put
@@ -199,18 +209,28 @@ ENDING_IN_CONTACT = (WireRobot(np.array([[0.5, -0.10138300050275484, 0.0], [0.0,
                      np.array([0.0, 0.0, 1.0]), np.zeros(3), (0.0, 0.0, 1.0), 0.0)
 
 
-#: A wire that shrinks to zero length on the way and turns over (found by hypothesis): the
-#: determinant changes sign with the other wire 0.5 m away, which is no crossing.
-TURNING_OVER = (WireRobot(np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]),
-                          np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]), 0.2, 8.0),
-                np.diag([-1.0, 1.0, -1.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]),
-                (0.0, 0.0, 1.0), 0.0)
+#: Wires that shrink to zero length on the way and turn over, or pass 1 mm beside each
+#: other (found by hypothesis): the determinant changes sign, with no crossing.
+TURNING_OVER = [(WireRobot(np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]),
+                           np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.25]]), 0.2, 8.0),
+                 np.diag([-1.0, 1.0, -1.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]),
+                 (0.0, 0.0, 1.0), 0.0),
+                (WireRobot(np.array([[0.0, 0.5, 0.0], [0.0, 0.0, 0.25]]),
+                           np.array([[0.0078125, 0.5, 0.0], [0.0, 0.0, 0.25]]), 0.2, 8.0),
+                 np.diag([1.0, -1.0, -1.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]),
+                 (0.0, 0.0, 1.0), 0.0),
+                (WireRobot(np.array([[0.0, 0.25, 0.5], [0.0, 0.0, 0.25]]),
+                           np.array([[0.001953125, 0.25, 0.5], [0.0, 0.0, 0.25]]), 0.2, 8.0),
+                 np.diag([1.0, -1.0, -1.0]), np.zeros(3), np.array([0.0, -1.5, 0.0]),
+                 (0.0, 0.0, 1.0), 0.0)]
 
 
 @given(random_robots(max_wires=8), rotations(), positions, positions,
        st.tuples(*[st.floats(-1.0, 1.0)] * 3), st.floats(0.0, 0.05))
 @example(*ENDING_IN_CONTACT)
-@example(*TURNING_OVER)
+@example(*TURNING_OVER[0])
+@example(*TURNING_OVER[1])
+@example(*TURNING_OVER[2])
 def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
         robot, rotation, start, end, axis, angle):
     """The chord model finds the crossings of the true (turning) motion, bar borderline ones."""
@@ -224,21 +244,26 @@ def test_turning_motions_agree_with_the_true_motion_within_the_chord_error(
     steps = 400
     step = float(np.linalg.norm(end - start)) / steps + 0.6 * angle / steps
     pairs = np.array(robot.pairs)
+    offset = robot.anchors[pairs[:, 1]] - robot.anchors[pairs[:, 0]]
+
+    def wires_at(time):
+        wires = robot.attachment_points(
+            *true_pose(start, end, rotation, rotation_end, time)) - robot.anchors
+        return wires[pairs[:, 0]], wires[pairs[:, 1]], offset
+
+    times = np.linspace(0.0, 1.0, steps)
     closest = np.full(len(pairs), np.inf)
-    determinants, configurations = [], []
-    for c, r in slerp_positions(robot, start, end, rotation, rotation_end, steps):
-        wires = robot.attachment_points(c, r) - robot.anchors
-        u, v = wires[pairs[:, 0]], wires[pairs[:, 1]]
-        offset = robot.anchors[pairs[:, 1]] - robot.anchors[pairs[:, 0]]
+    determinants = []
+    for time in times:
+        u, v, _ = wires_at(time)
         closest = np.minimum(closest, segment_distances(
             robot.anchors[pairs[:, 0]], u, robot.anchors[pairs[:, 1]], v))
         determinants.append(np.einsum('ij,ij->i', offset, np.cross(u, v + offset)))
-        configurations.append((u, v, offset))
     # Antiparallel pairs cross at every pose and are reported as interfering, not crossed.
     general = [all(pair.kind is PairKind.GENERAL for pair in pairs_at)
                for pairs_at in zip(wire_pairs(robot, rotation), wire_pairs(robot, rotation_end))]
     for k in range(len(pairs)):
         if closest[k] > 10.0 * (chord_error + step) + 1e-9:
             assert not found[k], 'the true motion keeps the wires apart'
-        if general[k] and clear_true_crossing(determinants, configurations, k):
+        if general[k] and clear_true_crossing(determinants, times, wires_at, k):
             assert found[k], 'the true motion carries the wires through each other'
