@@ -67,12 +67,25 @@ def test_margins_of_parallel_and_antiparallel_pairs():
                 assert report.pair_margins[k] == 0.0 and report.pair_interfering[k]
 
 
+#: A wire of zero length, b on the axis of R (found by hypothesis on numba 0.58): the kernel gave
+#: 0, numpy 1.4e-17, which no relative tolerance accepts.
+ZERO_LENGTH = (WireRobot(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.5], [0.5, 0.375, 0.0]]),
+                         np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.5625], [0.5, 0.375, 0.0]]),
+                         0.2, 8.0),
+               np.array([[0.797752808988764, 0.26966292134831465, 0.5393258426966293],
+                         [0.26966292134831465, 0.6404494382022472, -0.7191011235955057],
+                         [-0.5393258426966293, 0.7191011235955057, 0.4382022471910112]]),
+               np.zeros(3))
+
+
 @given(random_robots(max_wires=8), rotations(), points)
+@example(*ZERO_LENGTH)
 def test_lengths_and_their_margins(robot, rotation, position):
     report = PoseEvaluator(robot).evaluate(position, rotation)
     lengths = np.linalg.norm(robot.attachment_points(position, rotation) - robot.anchors, axis=1)
-    np.testing.assert_allclose(report.lengths, lengths)
+    rounding = 1e-12 * robot.scale  # of differences of points that far apart
+    np.testing.assert_allclose(report.lengths, lengths, atol=rounding)
     np.testing.assert_allclose(report.length_margins, np.minimum(
-        lengths - robot.min_lengths, robot.max_lengths - lengths))
+        lengths - robot.min_lengths, robot.max_lengths - lengths), atol=rounding)
     assert report.within_limits.tolist() == ((lengths >= robot.min_lengths)
                                              & (lengths <= robot.max_lengths)).tolist()
