@@ -15,8 +15,7 @@ import numpy as np
 from wire_interference.bodies.planar_pieces import (edge_shadow_pieces, PlanarPieces,
                                                     triangle_pieces)
 from wire_interference.geometry.tolerances import (BARYCENTRIC_SLACK, FLAT_DETERMINANT, IN_PLANE,
-                                                   RELATIVE_TOLERANCE, ROOT_AT_A_POSE, TINY,
-                                                   UNDERFLOW)
+                                                   RELATIVE_TOLERANCE, TINY, UNDERFLOW)
 from wire_interference.wires.pair import PairKind
 
 
@@ -216,14 +215,20 @@ def crossed_pairs(robot, start, end, rotation_start, rotation_end):
     size = np.sqrt(dot(d, d)) * robot.scale * robot.scale
     flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT_DETERMINANT * size
     roots = _roots_in_unit_interval(c0, c1, c2, size)
+    # An end of the motion where the determinant is zero to rounding is a root there too.
+    zero = FLAT_DETERMINANT * size
+    roots = np.column_stack([roots, np.where(np.abs(c0) <= zero, 0.0, np.nan),
+                             np.where(np.abs(c0 + c1 + c2) <= zero, 1.0, np.nan)])
     valid = np.isfinite(roots) & ~flat[:, None]
     crossed = np.zeros(len(first), dtype=bool)
     if valid.any():
         t = np.where(valid, roots, 0.0).reshape(-1, 1)
-        tip_i = np.repeat(u0, 2, axis=0) + t * np.repeat(du, 2, axis=0)
-        tip_j = np.repeat(w0 - d, 2, axis=0) + t * np.repeat(dw, 2, axis=0)
-        meet = segment_distances(np.repeat(a_i, 2, axis=0), tip_i, np.repeat(a_j, 2, axis=0),
-                                 tip_j).reshape(-1, 2) <= threshold
+        count = roots.shape[1]
+        tip_i = np.repeat(u0, count, axis=0) + t * np.repeat(du, count, axis=0)
+        tip_j = np.repeat(w0 - d, count, axis=0) + t * np.repeat(dw, count, axis=0)
+        meet = segment_distances(np.repeat(a_i, count, axis=0), tip_i,
+                                 np.repeat(a_j, count, axis=0),
+                                 tip_j).reshape(-1, count) <= threshold
         crossed = (valid & meet).any(axis=1)
     for k in np.flatnonzero(flat):
         i, j = first[k], second[k]
@@ -247,8 +252,8 @@ def _roots_in_unit_interval(c0, c1, c2, size):
                                np.where(quadratic, q / c2,
                                         np.where(touching, -c1 / (2.0 * c2), np.nan)))
         roots[:, 1] = np.where(quadratic & (q != 0.0), c0 / q, np.nan)
-    roots[~((roots >= -ROOT_AT_A_POSE) & (roots <= 1.0 + ROOT_AT_A_POSE))] = np.nan
-    return np.clip(roots, 0.0, 1.0)
+    roots[~((roots >= 0.0) & (roots <= 1.0))] = np.nan
+    return roots
 
 
 def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):

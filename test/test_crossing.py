@@ -91,8 +91,20 @@ def test_a_motion_in_the_plane_of_a_pair_is_tested_against_its_region():
     assert not crossings(robot, beside, beside + 0.1 * across, rotation)[k]
 
 
+#: A pair 1e-7 rad from parallel (found by hypothesis): its root at the pose is off by more
+#: than 1e-9 of the motion, so a window in t around the pose missed it.
+NEARLY_PARALLEL = (WireRobot(np.array([[0.5, 0.5, 0.5], [0.0, 0.0, 5.960464477539063e-08]]),
+                             np.array([[0.5, 0.5, 0.5], [0.0, 0.0, 5.960464477539063e-08]]),
+                             0.2, 8.0),
+                   np.array([[-0.18647259033963381, 0.23173292780070975, 0.9547396625389241],
+                             [0.9547396625389241, -0.18647259033963381, 0.23173292780070975],
+                             [0.23173292780070975, 0.9547396625389241, -0.18647259033963381]]),
+                   0.5, 0.5, 0.03125)
+
+
 @given(random_robots(min_wires=2, max_wires=2), rotations(), st.floats(0.2, 0.8),
        st.floats(0.2, 0.8), st.floats(1e-3, 0.1))
+@example(*NEARLY_PARALLEL)
 def test_wires_that_meet_exactly_at_a_pose_are_found_there(robot, rotation, a, b, step):
     """
     C on the region at a pose: the crossing through it, and the touch there, are latched.

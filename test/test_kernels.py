@@ -159,7 +159,7 @@ def test_a_zero_length_wire_is_the_references():
 
 #: A motion that ends with a wire's attachment point on the other wire (found by
 #: hypothesis): the coplanarity determinant's root is t = 1 exactly, which rounding put
-#: inside [0, 1] for the reference and outside for the kernel before ROOT_AT_A_POSE.
+#: inside [0, 1] for the reference and outside for the kernel, before ends were tested.
 ENDING_IN_CONTACT = (WireRobot(np.array([[0.0, 0.0, 0.5], [0.625, 0.0, 0.0]]),
                                np.array([[0.0, 0.0, 0.5625], [0.0, 0.0, 0.46875]]), 0.2, 8.0),
                      np.eye(3), np.array([0.0, 0.05736367246417462, 0.0]),

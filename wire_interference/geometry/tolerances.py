@@ -23,13 +23,9 @@ MESH_TOLERANCE = 1e-6
 LEVEL_SLOPE = 1e-13
 
 #: The coefficients of the coplanarity determinant in time, and its discriminant, count as
-#: zero below this fraction of their size: a pair that stays coplanar, a root lost to rounding.
+#: zero below this fraction of their size: a pair that stays coplanar, a root lost to rounding,
+#: a root at a pose of the motion.
 FLAT_DETERMINANT = 1e-12
-
-#: A root of that determinant within this of an end of the motion (t in [0, 1]) is at that
-#: pose, and is tested there: rounding could put a crossing exactly at a pose outside both
-#: of the motions that share it, and a touch there inside one of them or not.
-ROOT_AT_A_POSE = 1e-9
 
 #: Barycentric slack of the segment-triangle test, so that a wire through a mesh edge or
 #: vertex hits at least one of the triangles that share it.

@@ -9,10 +9,11 @@ crossed when, at one of its roots in [0, 1], the two segments actually meet (dis
 the threshold). This is "the motion meets the region", not "the poses lie on both sides of
 P", which also counts motions that pass P beside the region.
 
-- A root within ``ROOT_AT_A_POSE`` of 0 or 1 is tested at that pose. Rounding would
-  otherwise decide whether a crossing exactly at a pose falls inside either of the two
-  motions that share it (it fell outside both in 16 % of such crossings), and whether a
-  touch there is latched. Now both latch: the wires meet at that pose.
+- A pose of the motion at which the determinant is zero to rounding (``FLAT_DETERMINANT``)
+  is tested as a root. Rounding would otherwise decide whether a crossing exactly at a pose
+  falls inside either of the two motions that share it (it fell outside both in 16 % of
+  such crossings), and whether a touch there is latched. Now both latch: the wires meet at
+  that pose.
 
 - At constant orientation the chord is the exact motion (B_i = C + R b_i with C linear), so
   the test is exact: it finds exactly the motions whose segment C0 C1 meets the region.
@@ -29,8 +30,7 @@ import math
 
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.segments import offset_segment_distance, segment_ray_distance
-from wire_interference.geometry.tolerances import (FLAT_DETERMINANT, RELATIVE_TOLERANCE,
-                                                   ROOT_AT_A_POSE)
+from wire_interference.geometry.tolerances import FLAT_DETERMINANT, RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
 
 
@@ -60,7 +60,11 @@ def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rota
     if abs(c0) + abs(c1) + abs(c2) <= FLAT_DETERMINANT * size:
         return _motion_meets_region(start, end, a_i, a_j, rotated_i, rotated_j, threshold)
     first, second = _roots_in_unit_interval(c0, c1, c2, size)
-    for t in (first, second):
+    # An end of the motion where the determinant is zero to rounding is a root there.
+    zero = FLAT_DETERMINANT * size
+    at_start = 0.0 if abs(c0) <= zero else math.nan
+    at_end = 1.0 if abs(c0 + c1 + c2) <= zero else math.nan
+    for t in (first, second, at_start, at_end):
         if math.isnan(t):
             continue
         # Wire i from A_i to its tip, wire j from A_j: the offset of the starts is -d.
@@ -93,16 +97,12 @@ def _roots_in_unit_interval(c0, c1, c2, size):
                 second = c0 / q
         elif discriminant >= -FLAT_DETERMINANT * c1 * c1:
             first = -c1 / (2.0 * c2)  # a tangency lost to rounding: the parabola's vertex
-    return _within_the_motion(first), _within_the_motion(second)
-
-
-@kernel(inline=True)
-def _within_the_motion(t):
-    """Return root ``t`` clamped to [0, 1] if within ROOT_AT_A_POSE of it, else nan."""
     # A root that overflows lies far outside [0, 1] and is dropped like any other.
-    if not (t >= -ROOT_AT_A_POSE and t <= 1.0 + ROOT_AT_A_POSE):
-        return math.nan
-    return min(max(t, 0.0), 1.0)
+    if not (first >= 0.0 and first <= 1.0):
+        first = math.nan
+    if not (second >= 0.0 and second <= 1.0):
+        second = math.nan
+    return first, second
 
 
 @kernel
