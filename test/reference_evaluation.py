@@ -265,8 +265,16 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
             return False
         return min(_segment_ray_distance(start, end, a_j - p_i, d),
                    _segment_ray_distance(start, end, a_i - p_j, -d)) <= threshold
+    # Only the part of the motion within the threshold of P can meet the region.
+    heights = [float(normal @ (c - (a_j - p_i))) / np.sqrt(area) for c in (start, end)]
+    if heights[0] == heights[1]:
+        within = (0.0, 1.0) if abs(heights[0]) <= threshold else (1.0, 0.0)
+    else:
+        ends = sorted((sign * threshold - heights[0]) / (heights[1] - heights[0])
+                      for sign in (-1.0, 1.0))
+        within = (max(0.0, ends[0]), min(1.0, ends[1]))
     for apex, first, second in ((a_j - p_i, d, e), (a_i - p_j, -d, -e)):
-        low, high = 0.0, 1.0
+        low, high = within
         for edge, other in ((first, second), (second, first)):
             tolerance = threshold / np.linalg.norm(edge)
             side = np.cross(other, normal) * np.sign(float(np.cross(other, normal) @ edge))

@@ -47,7 +47,18 @@ def motion_meets_region(pair, plane_offset, start, end):
                      for w in pair.region.wedges)
 
 
+#: Wires 1e-6 apart and 3e-6 rad from parallel, at rest (found by hypothesis): their
+#: determinant is flat, yet C is off P; the motion was tested within P and found crossed.
+BESIDE_A_FLAT_PLANE = (WireRobot(np.array([[0.0, 0.0, 0.0], [0.5, 1e-6, 0.0]]),
+                                 np.array([[0.0, 0.0, 0.0], [0.5, 1e-6, 0.0]]), 0.2, 8.0),
+                       np.array([[1.0, 0.0, 0.0],
+                                 [0.0, 2.220446049250313e-16, -0.9999999999999998],
+                                 [0.0, 0.9999999999999998, 2.220446049250313e-16]]),
+                       np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+
+
 @given(random_robots(max_wires=10), rotations(), positions, positions)
+@example(*BESIDE_A_FLAT_PLANE)
 def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot, rotation,
                                                                            start, end):
     found = crossings(robot, start, end, rotation)

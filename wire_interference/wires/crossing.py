@@ -123,10 +123,19 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
         motion = difference(end, start)
         return min(segment_ray_distance(start, motion, near_apex, d),
                    segment_ray_distance(start, motion, far_apex, scaled(d, -1.0))) <= threshold
+    # A flat determinant is no proof that C stays on P when d x e is small: only the part
+    # of the motion within the contact threshold of P (both apexes lie on it) can meet.
+    unit = scaled(normal, 1.0 / math.sqrt(area))
+    h0, h1 = dot(unit, difference(start, near_apex)), dot(unit, difference(end, near_apex))
+    if h0 == h1:
+        on_low, on_high = (0.0, 1.0) if abs(h0) <= threshold else (1.0, 0.0)
+    else:
+        a, b = (-threshold - h0) / (h1 - h0), (threshold - h0) / (h1 - h0)
+        on_low, on_high = max(0.0, min(a, b)), min(1.0, max(a, b))
     for sign in (1.0, -1.0):
         apex = near_apex if sign > 0.0 else far_apex
         first, second = scaled(d, sign), scaled(e, sign)
-        low, high = 0.0, 1.0
+        low, high = on_low, on_high
         for flip in range(2):
             edge, other = (first, second) if flip == 0 else (second, first)
             # The coordinate of C along ``edge`` in the wedge's basis, at both ends.
