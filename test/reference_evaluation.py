@@ -213,10 +213,10 @@ def crossed_pairs(robot, start, end, rotation_start, rotation_end):
     c1 = dot(d, cross(u0, dw) + cross(du, w0))
     c2 = dot(d, cross(du, dw))
     size = np.sqrt(dot(d, d)) * robot.scale * robot.scale
-    flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= FLAT_DETERMINANT * size
+    zero = FLAT_DETERMINANT * size
+    flat = np.abs(c0) + np.abs(c1) + np.abs(c2) <= zero
     roots = _roots_in_unit_interval(c0, c1, c2, size)
     # An end of the motion where the determinant is zero to rounding is a root there too.
-    zero = FLAT_DETERMINANT * size
     roots = np.column_stack([roots, np.where(np.abs(c0) <= zero, 0.0, np.nan),
                              np.where(np.abs(c0 + c1 + c2) <= zero, 1.0, np.nan)])
     valid = np.isfinite(roots) & ~flat[:, None]

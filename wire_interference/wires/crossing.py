@@ -57,11 +57,11 @@ def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rota
           + _triple(dx, dy, dz, mux, muy, muz, wx, wy, wz))
     c2 = _triple(dx, dy, dz, mux, muy, muz, mwx, mwy, mwz)
     size = math.sqrt(dx * dx + dy * dy + dz * dz) * scale * scale
-    if abs(c0) + abs(c1) + abs(c2) <= FLAT_DETERMINANT * size:
+    zero = FLAT_DETERMINANT * size  # the determinant's rounding
+    if abs(c0) + abs(c1) + abs(c2) <= zero:
         return _motion_meets_region(start, end, a_i, a_j, rotated_i, rotated_j, threshold)
     first, second = _roots_in_unit_interval(c0, c1, c2, size)
     # An end of the motion where the determinant is zero to rounding is a root there.
-    zero = FLAT_DETERMINANT * size
     at_start = 0.0 if abs(c0) <= zero else math.nan
     at_end = 1.0 if abs(c0 + c1 + c2) <= zero else math.nan
     for t in (first, second, at_start, at_end):
