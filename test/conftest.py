@@ -21,6 +21,11 @@ os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN_ID)
 SPARE_DOMAINS = dict(zip(('heartbeat SIGKILL', 'heartbeat SIGSTOP', 'drawing SIGKILL'),
                          range(51 + 3 * _RUN, 54 + 3 * _RUN)))
 
+#: Seconds a test gives a process it starts (a node, the CLI) to finish or to be ready: a
+#: hang guard, not a speed bound. A first start compiles the kernels, 10-30 s on an idle
+#: machine and several times that on a loaded one.
+PROCESS_TIMEOUT = 600.0
+
 # No explain phase: it re-runs a failing example under sys.settrace, which for the tests that
 # loop over hundreds of poses takes many minutes and gigabytes before the failure is shown.
 PHASES = [Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink]
@@ -62,15 +67,18 @@ def node_process(request, tmp_path):
     """
     Yield a function that starts the node as its own process (``node_process.NodeProcess``).
 
-    Every node started is stopped at the end; when the test failed, the last lines of each
+    It returns once the node says it is monitoring (``ready=False``: at once). Every node
+    started is stopped at the end; when the test failed, the last lines of each
     node's log are printed with the failure.
     """
     from node_process import NodeProcess
     started = []
 
-    def start(params_file, overrides=(), **options):
+    def start(params_file, overrides=(), ready=True, **options):
         node = NodeProcess(params_file, overrides, tmp_path / f'node{len(started)}', **options)
         started.append(node)
+        if ready:
+            assert node.ready(), node.report()
         return node
 
     yield start

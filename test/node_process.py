@@ -9,7 +9,7 @@ import tempfile
 import threading
 import time
 
-from conftest import ROS_DOMAIN_ID
+from conftest import PROCESS_TIMEOUT, ROS_DOMAIN_ID
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from pose_messages import pose_message
@@ -22,6 +22,26 @@ from std_msgs.msg import Float64
 
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
 from wire_interference.ros.node import STACK_DUMP_SIGNAL
+
+
+#: Seconds within which a node "stops at once" on SIGTERM or SIGINT: its worker's and its
+#: console relay's waits (1 s each) and rclpy's teardown on a loaded machine. ``stop`` gives
+#: up, and fails, after 10 s.
+STOP_ALLOWANCE = 5.0
+#: What the node logs once it has subscribed and serves its topics.
+READY = b']: monitoring '
+#: What faulthandler writes before the stack of each thread.
+DUMP_HEADER = b'(most recent call first)'
+
+
+def wait_until(condition, timeout):
+    """Return whether ``condition()`` became true within ``timeout`` seconds (polled)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.01)
+    return bool(condition())
 
 
 class NodeProcess:
@@ -55,16 +75,39 @@ class NodeProcess:
         """Return whether the node is still running."""
         return self.process.poll() is None
 
+    def ready(self, timeout=PROCESS_TIMEOUT):
+        """
+        Return whether the node said it is monitoring (its kernels ready, its topics made).
+
+        False when it ended first, or after ``timeout`` seconds (a first start compiles the
+        kernels: seconds to minutes, by the machine's load).
+        """
+        return wait_until(lambda: READY in self.logged() or not self.alive(),
+                          timeout) and self.alive()
+
+    def logged(self):
+        """Return what the node wrote so far: its output file, then its ROS log files."""
+        files = [self.log_path] + sorted(p for p in self.ros_log.rglob('*') if p.is_file())
+        return b''.join(path.read_bytes() for path in files if path.exists())
+
     def tail(self, lines=40):
         """Return the last lines the node wrote."""
         text = self.log_path.read_text(errors='replace').splitlines()
         return '\n'.join(text[-lines:])
 
-    def dump_stacks(self, wait=1.0):
-        """Have a running node write the Python stack of each thread (SIGUSR1) to its log."""
-        if self.alive():
-            os.kill(self.pid, STACK_DUMP_SIGNAL)
-            time.sleep(wait)
+    def dump_stacks(self, timeout=10.0):
+        """
+        Have a running node write the Python stack of each thread (SIGUSR1) to its log.
+
+        Return whether the dump arrived within ``timeout`` seconds: faulthandler writes a
+        ``(most recent call first)`` header per thread.
+        """
+        if not self.alive():
+            return False
+        before = self.log_path.read_bytes().count(DUMP_HEADER)
+        os.kill(self.pid, STACK_DUMP_SIGNAL)
+        return wait_until(lambda: self.log_path.read_bytes().count(DUMP_HEADER) > before,
+                          timeout)
 
     def report(self, stacks=False):
         """Return the node's last log lines for an assertion message, stacks first if asked."""
@@ -133,12 +176,7 @@ class Client:
 
     def wait_for(self, condition, timeout=30.0):
         """Return whether ``condition()`` became true within the timeout."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if condition():
-                return True
-            time.sleep(0.01)
-        return bool(condition())
+        return wait_until(condition, timeout)
 
     def connected(self):
         """Whether the node's pose subscription and margin publisher are matched with ours."""

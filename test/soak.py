@@ -77,7 +77,8 @@ def _soak(node, client, seconds, seed):
     # The updates have a generator of their own: their sequence does not depend on how many
     # poses the timing let through between two of them.
     pose_rng, update_rng = random.Random(seed), random.Random(seed + 1)
-    assert client.wait_for(client.connected), 'the node did not come up'
+    assert node.ready(), 'the node did not come up'
+    assert client.wait_for(client.connected), 'the node did not connect'
     assert client.parameters.wait_for_services(timeout_sec=10.0)
     values, report = initial_values(), {'seed': seed, 'poses': 0, 'updates': 0, 'refused': 0}
     start = time.monotonic()

@@ -6,6 +6,7 @@ import re
 import subprocess
 import sys
 
+from conftest import PROCESS_TIMEOUT
 import numpy as np
 from robots import PAPER_FILE
 
@@ -57,7 +58,7 @@ def test_the_readme_python_example_runs():
     code = '\n'.join(line[4:] for line in section.split('\n\n')[1].split('\n'))
     assert len(code.strip().split('\n')) == 5, 'five lines'
     result = subprocess.run([sys.executable, '-c', code], cwd=ROOT, capture_output=True,
-                            text=True, timeout=120)
+                            text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 0, result.stderr
     cells, interference, margin = result.stdout.split()
     assert int(cells) >= 1 and interference == 'False' and float(margin) > 0.0

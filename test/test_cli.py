@@ -5,6 +5,7 @@ import pathlib
 import subprocess
 import sys
 
+from conftest import PROCESS_TIMEOUT
 from matplotlib.figure import Figure
 import pytest
 from robots import PAPER_FILE
@@ -204,6 +205,6 @@ def test_the_installed_console_script_reports_errors_without_traceback(tmp_path)
     assert script.exists(), 'run the tests with `make test`, which installs the package'
     result = subprocess.run([str(script), 'section', '--params-file', str(tmp_path / 'no.yaml'),
                              '--z', '0', '--euler', '0', '0', '0'],
-                            capture_output=True, text=True, timeout=60)
+                            capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert '--params-file: cannot read' in result.stderr and 'Traceback' not in result.stderr

@@ -17,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 
+from conftest import PROCESS_TIMEOUT
 import pytest
 from robots import PAPER_FILE
 
@@ -78,7 +79,7 @@ def _run(site, home, **environment):
             env.pop(name, None)
     result = subprocess.run([sys.executable, '-c', PROGRAM, str(site / 'robot.yaml')],
                             env=env, cwd=str(site),
-                            capture_output=True, text=True, timeout=600,
+                            capture_output=True, text=True, timeout=PROCESS_TIMEOUT,
                             preexec_fn=_as_unprivileged)
     assert result.returncode == 0, result.stderr[-3000:]
     return json.loads(result.stdout)

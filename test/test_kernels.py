@@ -13,6 +13,7 @@ import sys
 
 from bodies import prism_parameters, SHAPES
 from brute_force import wire_distance
+from conftest import PROCESS_TIMEOUT
 from hypothesis import assume, example, given, strategies as st
 import numpy as np
 import pytest
@@ -216,7 +217,7 @@ print(json.dumps([COMPILED, update.report.values.tolist(), update.report.pair_ma
 def test_without_numba_the_kernels_run_as_python_with_the_same_results():
     from robots import CLEAR_POSE
     result = subprocess.run([sys.executable, '-c', WITHOUT_NUMBA], capture_output=True,
-                            text=True, timeout=300)
+                            text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 0, result.stderr
     compiled, values, margins = json.loads(result.stdout)
     assert COMPILED and not compiled

@@ -11,6 +11,7 @@ import pathlib
 import subprocess
 import sys
 
+from conftest import PROCESS_TIMEOUT
 import pytest
 
 PACKAGE = pathlib.Path(__file__).resolve().parents[1] / 'wire_interference'
@@ -119,7 +120,7 @@ def test_nothing_outside_the_ros_room_imports_rclpy_or_a_message_package():
     names = [name for name, _ in modules() if room(name) != 'ros']
     script = WITHOUT_ROS.format(blocked=ROS_PACKAGES, names=names)
     result = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
-                            timeout=120)
+                            timeout=PROCESS_TIMEOUT)
     assert result.returncode == 0, result.stderr
     assert 'blocked:' in result.stdout, 'the blocker blocks rclpy and the messages'
     assert len(names) > 30

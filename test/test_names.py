@@ -1,5 +1,7 @@
 """Two monitors in one graph: each names its statuses after itself, and they never mix."""
 
+import time
+
 from node_process import Client, NodeProcess
 from robots import CLEAR_POSE, PAPER_FILE
 from ros_harness import LEVELS
@@ -21,6 +23,8 @@ def test_two_monitors_publish_distinct_statuses_that_never_mix(tmp_path):
              for k, arguments in enumerate(MONITORS)]
     client = Client()
     try:
+        assert all(node.ready() for node in nodes), [node.report() for node in nodes]
+
         def seen():
             return {prefix(s.name) for array in client.diagnostics for s in array.status}
 
@@ -34,10 +38,12 @@ def test_two_monitors_publish_distinct_statuses_that_never_mix(tmp_path):
             return any(prefix(s.name) == 'left_monitor: ' and LEVELS[s.level] != 'STALE'
                        for array in client.diagnostics for s in array.status)
 
-        for _ in range(300):  # poses until left_monitor's statuses are live
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline:  # poses until left_monitor's statuses are live
             client.send('world', *CLEAR_POSE)
             if client.wait_for(left_live, 0.1):
                 break
+        assert left_live(), nodes[0].report()
         by_monitor = {}
         for array in client.diagnostics:
             prefixes = {prefix(s.name) for s in array.status}

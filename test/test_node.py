@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+from conftest import PROCESS_TIMEOUT
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
@@ -215,7 +216,7 @@ def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):
     path.write_text(PAPER_FILE.read_text().replace('wire_diameter: 0.0', 'wire_diameter: 1'))
     result = subprocess.run(
         [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
-         str(path)], capture_output=True, text=True, timeout=60)
+         str(path)], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert 'wire_diameter: expected a double, got the integer 1 (write 1.0)' in result.stderr
     assert 'Traceback' not in result.stderr

@@ -11,8 +11,8 @@ import signal
 import threading
 import time
 
-from conftest import ROS_DOMAIN_ID, SPARE_DOMAINS
-from node_process import Client
+from conftest import PROCESS_TIMEOUT, ROS_DOMAIN_ID, SPARE_DOMAINS
+from node_process import Client, STOP_ALLOWANCE, wait_until
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE
 
@@ -64,15 +64,6 @@ def alive(pid):
         return False
 
 
-def wait_until(condition, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(0.02)
-    return condition()
-
-
 def test_the_child_answers_at_a_lower_priority_in_a_session_of_its_own(offload):
     pid, policy, session = offload.call('where')
     assert pid != os.getpid() and pid == offload.pid()
@@ -107,11 +98,12 @@ def test_close_ends_a_call_that_waits_and_refuses_the_next(offload):
             errors.append(error)
     thread = threading.Thread(target=waiting)
     thread.start()
-    time.sleep(0.2)
+    assert wait_until(offload._lock.locked, 10.0), 'the call is under way'
     start = time.monotonic()
     offload.close()
-    thread.join(5.0)
-    assert time.monotonic() - start < 2.0 and errors and not alive(pid)
+    thread.join(30.0)
+    # Well before the 30 s the call would take: close kills the child at once.
+    assert time.monotonic() - start < 10.0 and errors and not alive(pid)
     with pytest.raises(OffloadError, match='closed'):
         offload.call('where')
 
@@ -121,11 +113,11 @@ def test_close_ends_a_call_that_waits_and_refuses_the_next(offload):
 def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, how):
     # A node to be killed gets a domain of its own (conftest.SPARE_DOMAINS).
     domain = SPARE_DOMAINS['drawing SIGKILL'] if how == 'SIGKILL' else ROS_DOMAIN_ID
-    node = node_process(PAPER_FILE, start_new_session=True,
+    node = node_process(PAPER_FILE, ready=False, start_new_session=True,
                         environment={'ROS_DOMAIN_ID': str(domain)})
     # The node spawns the drawing process before it subscribes; at start-up, the signal
     # comes while the child still imports (a Ctrl-C right after launch).
-    assert wait_until(lambda: children(node.pid), 60.0), node.report()
+    assert wait_until(lambda: children(node.pid), PROCESS_TIMEOUT), node.report()
     drawing = children(node.pid)
     if not how.endswith('start-up'):
         client = Client(domain)
@@ -135,13 +127,13 @@ def test_the_drawing_process_ends_with_the_node_however_it_ends(node_process, ho
             client.close()  # before the signal: no participant of ours sees the node end
     if how == 'SIGKILL':
         os.kill(node.pid, signal.SIGKILL)
-        node.process.wait(5.0)
+        node.process.wait(PROCESS_TIMEOUT)
     elif how == 'SIGTERM':
-        assert node.stop() <= 2.0, node.report()
+        assert node.stop() <= STOP_ALLOWANCE, node.report()
         assert node.process.returncode == 0, node.report()
     else:  # a terminal's Ctrl-C reaches the node and its children
         os.killpg(node.pid, signal.SIGINT)
-        node.process.wait(5.0)
+        node.process.wait(STOP_ALLOWANCE)
         assert node.process.returncode == 0, node.report()
-    assert wait_until(lambda: not any(map(alive, drawing)), 2.0), (drawing, node.report())
+    assert wait_until(lambda: not any(map(alive, drawing)), 10.0), (drawing, node.report())
     assert 'Traceback' not in node.tail(200), node.report()

@@ -15,7 +15,7 @@ import subprocess
 import sys
 import time
 
-from conftest import ROS_DOMAIN_ID
+from conftest import PROCESS_TIMEOUT, ROS_DOMAIN_ID
 from hypothesis import settings, strategies as st
 from hypothesis.stateful import invariant, rule, RuleBasedStateMachine
 import numpy as np
@@ -199,7 +199,7 @@ def test_a_start_up_mesh_of_a_million_facets_exits_with_the_reason(tmp_path):
         'platform_facets: [', f'platform_facets: [{facets}, ', 1))
     result = subprocess.run(
         [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
-         str(path)], capture_output=True, text=True, timeout=120)
+         str(path)], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert ('platform_facets: 1000044 values in ' in result.stderr
             and 'more than the 12288 any parameter accepts' in result.stderr)

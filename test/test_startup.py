@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+from conftest import PROCESS_TIMEOUT
 import pytest
 from robots import PAPER_FILE
 
@@ -16,7 +17,7 @@ def start(tmp_path, *arguments, text=None):
     params.write_text(PAPER_FILE.read_text() if text is None else text)
     arguments = [str(params) if a == 'PARAMS' else a for a in arguments]
     result = subprocess.run([sys.executable, '-m', 'wire_interference.ros.node', '--ros-args',
-                             *arguments], capture_output=True, text=True, timeout=120)
+                             *arguments], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     return result.returncode, [line for line in result.stderr.splitlines() if line.strip()]
 
 
