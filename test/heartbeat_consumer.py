@@ -81,6 +81,27 @@ class Consumer:
         rclpy.try_shutdown(context=self.context)
 
 
+def delivery_slack(client, consumer, pose=CLEAR_POSE, quiet=0.5):
+    """
+    Return how late this machine delivers, now: the floor a heartbeat bound adds to periods.
+
+    The longest of five round trips of a pose to the node's answer (a message each way, as a
+    heartbeat's cause and its ``false``), plus how much later than ``PERIOD`` the heartbeats
+    came over the last ``quiet`` seconds (the lateness of the node's timer and of the
+    consumer's thread). Measured in the test that uses it, on whatever the machine is
+    doing then.
+    """
+    round_trip = max(client.answer_time('world', *pose) for _ in range(5))
+    since = time.monotonic()
+    while time.monotonic() - since < quiet:  # the stream goes on: no STALE meanwhile
+        client.send('world', *pose)
+        time.sleep(0.02)
+    with consumer.lock:
+        times = [t for t, _ in consumer.values if t >= since]
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    return round_trip + max([gap - PERIOD for gap in gaps] + [0.0])
+
+
 def safe_now(client, consumer, pose=CLEAR_POSE, timeout=10.0):
     """Send ``pose`` until the consumer hears ``true``; return when it was last sent, or None."""
     deadline = time.monotonic() + timeout
@@ -96,19 +117,20 @@ def watch_a_freeze(domain_id, pid, signal_number):
     """
     Make the node ``pid`` safe, kill or freeze it, and return what its consumer saw.
 
-    Returns a dict: ``safe`` (it heard ``true``), ``quiet`` (no deadline event in the 0.4 s
-    before the signal) and ``fired_after`` (seconds from the signal to the first deadline
-    event, or None).
+    Returns a dict: ``safe`` (it heard ``true``), ``quiet`` (no deadline event while it
+    measured the machine's ``slack``, ``delivery_slack``, just before the signal) and
+    ``fired_after`` (seconds from the signal to the first deadline event, or None).
     """
     client, consumer = Client(domain_id), Consumer(domain_id)
-    seen = {'safe': False, 'quiet': False, 'fired_after': None}
+    seen = {'safe': False, 'quiet': False, 'fired_after': None, 'slack': None}
     if consumer.first(False, 0.0, timeout=120.0) is None or safe_now(client, consumer) is None:
         return seen
-    client.close()
     seen['safe'] = True
-    time.sleep(0.5)  # a quiet time without events: only the heartbeat's own pace
+    since = time.monotonic()
+    seen['slack'] = delivery_slack(client, consumer)
+    client.close()
     with consumer.lock:
-        seen['quiet'] = not consumer.deadlines or consumer.deadlines[-1] < time.monotonic() - 0.4
+        seen['quiet'] = not consumer.deadlines or consumer.deadlines[-1] < since
     stopped = time.monotonic()
     os.kill(pid, signal_number)
     fired = consumer.first_deadline(stopped)
