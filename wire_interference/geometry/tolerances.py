@@ -42,6 +42,11 @@ TINY = 1e-300
 #: The smallest normal double: a product of lengths below it has underflowed.
 UNDERFLOW = sys.float_info.min
 
+#: Shewchuk's error bound of the 2-D orientation determinant ``(3 + 16 eps) eps``, relative
+#: to the sum of its two products: beyond it the floating-point sign is exact (ear clipping
+#: decides the rest in rationals).
+TURN_BOUND = (3.0 + 16.0 * sys.float_info.epsilon / 2.0) * sys.float_info.epsilon / 2.0
+
 #: A pose quaternion whose norm differs from 1 by more than this is garbage, not rounding;
 #: one within it is normalised.
 QUATERNION_NORM_TOLERANCE = 0.01
