@@ -4,7 +4,7 @@ from fractions import Fraction
 import math
 
 from bodies import prism, SHAPES
-from hypothesis import example, given, strategies as st
+from hypothesis import assume, example, given, strategies as st
 import numpy as np
 import pytest
 import shapely
@@ -15,17 +15,76 @@ from wire_interference.geometry.triangulation import ear_clipping, polygon_trian
 
 
 @st.composite
-def star_polygons(draw):
-    """Draw a simple polygon: corners at increasing angles around the origin, random radii."""
+def simple_polygons(draw):
+    """
+    Draw any simple polygon: distinct corners in any order, untangled by 2-opt moves.
+
+    While two edges cross, the corners between them are reversed, which shortens the
+    perimeter, so the loop ends, with a simple polygon; a drawn order that is simple
+    already is kept as it is, so every simple polygon on the corners can be drawn, not
+    only star-shaped ones. Orders with collinear corners that touch are left out.
+    """
     count = draw(st.integers(3, 24))
-    angles = sorted(draw(st.lists(st.floats(0.0, 2.0 * math.pi, exclude_max=True),
-                                  min_size=count, max_size=count, unique=True)))
-    radii = draw(st.lists(st.floats(0.1, 2.0), min_size=count, max_size=count))
-    corners = [(r * math.cos(a), r * math.sin(a)) for a, r in zip(angles, radii)]
-    polygon = Polygon(corners)
-    if draw(st.booleans()):
-        corners.reverse()
-    return corners, polygon
+    coordinate = st.floats(-2.0, 2.0, allow_nan=False, allow_subnormal=False)
+    corners = draw(st.lists(st.tuples(coordinate, coordinate), min_size=count,
+                            max_size=count, unique=True))
+    order = list(range(count))
+    untangled = False
+    while not untangled:
+        untangled = True
+        for k in range(count):
+            for m in range(k + 2, count if k else count - 1):
+                p, q = corners[order[k]], corners[order[k + 1]]
+                r, s = corners[order[m]], corners[order[(m + 1) % count]]
+                if crosses(p, q, r, s):
+                    order[k + 1:m + 1] = reversed(order[k + 1:m + 1])
+                    untangled = False
+    corners = [corners[k] for k in order]
+    assume(simple(corners))
+    return corners, Polygon(corners)
+
+
+def simple(corners):
+    """Whether the closed ring of corners is simple: edges meet only at shared corners."""
+    count = len(corners)
+    for k in range(count):
+        p, q = corners[k], corners[(k + 1) % count]
+        following = corners[(k + 2) % count]
+        # Two consecutive edges share a corner and must not fold back onto each other.
+        if orientation(p, q, following) == 0 and folds_back(p, q, following):
+            return False
+        for m in range(k + 2, count if k else count - 1):
+            if touches(p, q, corners[m], corners[(m + 1) % count]):
+                return False
+    return ring_area(corners) != 0
+
+
+def folds_back(a, b, c):
+    """For collinear a, b, c: whether c lies on the side of b where a is."""
+    return ((Fraction(a[0]) - Fraction(b[0])) * (Fraction(c[0]) - Fraction(b[0]))
+            + (Fraction(a[1]) - Fraction(b[1])) * (Fraction(c[1]) - Fraction(b[1]))) > 0
+
+
+def touches(p, q, r, s):
+    """Whether closed segments pq and rs share a point (exact)."""
+    d1, d2 = orientation(p, q, r), orientation(p, q, s)
+    d3, d4 = orientation(r, s, p), orientation(r, s, q)
+    if d1 * d2 < 0 and d3 * d4 < 0:
+        return True
+    return any(d == 0 and on_segment(a, b, c) for d, a, b, c in (
+        (d1, p, q, r), (d2, p, q, s), (d3, r, s, p), (d4, r, s, q)))
+
+
+def on_segment(a, b, c):
+    """For c collinear with ab: whether c lies on the closed segment ab."""
+    return (min(a[0], b[0]) <= c[0] <= max(a[0], b[0])
+            and min(a[1], b[1]) <= c[1] <= max(a[1], b[1]))
+
+
+def ring_area(corners):
+    """Return twice the signed area of the ring, exactly."""
+    return sum(Fraction(x0) * Fraction(y1) - Fraction(x1) * Fraction(y0)
+               for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1]))
 
 
 def orientation(a, b, c):
@@ -95,12 +154,26 @@ SLIVER = [(2.0, 0.0), (1.0, 3.384206197498804e-207), (1.0, 2.998845345862215e-13
           (0.28366218546322625, -0.9589242746631385)]
 
 
-@given(star_polygons())
+#: Simple polygons with collinear corners 1e-233 and 1e-270 from an axis (found by
+#: hypothesis): in floating point a turn's products underflow, and ear clipping found no
+#: ear in the first and cut a clockwise triangle in the second.
+UNDERFLOWING = (
+    [(0.0, 2.0), (1.0, 2.0), (0.0, 0.75), (0.0, 0.5), (0.0, 4.167046794143121e-233),
+     (1.0, 1.0), (1.0, 0.0), (0.0, -1.0), (0.0, -0.5), (0.5, 0.0), (0.0, 0.0), (0.0, -0.25),
+     (-4.531364375159118e-270, 0.0), (-0.5, 0.0), (-1.0, -0.5), (0.0, 1.0), (0.0, 1.5),
+     (-1.0, 0.0)],
+    [(0.0, 0.0), (-4.531364375159118e-270, 0.0), (-0.5, 0.0), (-1.0, -1.0), (0.0, -0.25),
+     (0.25, 0.0), (0.0, -0.5), (0.0, -1.0), (1.0, 0.0), (1.0, 1.0), (1.0, 2.0), (0.5, 1.0),
+     (0.0, 0.75), (0.0, 1.0), (0.0, 2.0), (-1.0, 0.0), (0.0, 0.5),
+     (0.0, 4.167046794143121e-233)])
+
+
+@given(simple_polygons())
 @example((SLIVER, Polygon(SLIVER)))
+@example((UNDERFLOWING[0], Polygon(UNDERFLOWING[0])))
+@example((UNDERFLOWING[1], Polygon(UNDERFLOWING[1])))
 def test_ear_clipping_tiles_any_simple_polygon(case):
     corners, polygon = case
-    if not polygon.is_valid or polygon.area < 1e-3:
-        return
     assert_tiles(corners, ear_clipping(corners), polygon)
 
 
