@@ -79,6 +79,45 @@ def brute_contact(apex, query, parts, slack, exclusion):
     return None
 
 
+def region_distance(apex, query, parts):
+    """
+    Return the distance from ``query`` to the region T of a wire fixed at ``apex``.
+
+    T, the free ends for which the wire [apex, q] touches the union of boxes ``parts`` at a
+    point other than the apex, is closed up the union over the boxes of
+    ``{apex + s (x - apex) : x in the box, s >= 1}``, each a convex set. Its distance to the
+    query: for a given s the point ranges over the box ``apex + s (box - apex)``, so the
+    nearest is a clamp per axis, and the squared distance is a sum of squared positive parts
+    of affine functions of s: convex in s. A golden-section search
+    over s in [1, 1e9] finds its minimum, box by box. Shares nothing with the package.
+    """
+    apex, query = (np.asarray(v, dtype=float) for v in (apex, query))
+    offset = query - apex
+
+    def squared(s, low, high):
+        # Per axis, how far q - apex lies outside s (box - apex): no cancellation at large s.
+        gap = np.maximum(0.0, np.maximum(s * (low - apex) - offset, offset - s * (high - apex)))
+        return float(gap @ gap)
+
+    ratio = (np.sqrt(5.0) - 1.0) / 2.0
+    best = np.inf
+    for low, high in parts:
+        a, b = 1.0, 1e9
+        c, d = b - ratio * (b - a), a + ratio * (b - a)
+        fc, fd = squared(c, low, high), squared(d, low, high)
+        for _ in range(200):
+            if fc <= fd:
+                b, d, fd = d, c, fc
+                c = b - ratio * (b - a)
+                fc = squared(c, low, high)
+            else:
+                a, c, fc = c, d, fd
+                d = a + ratio * (b - a)
+                fd = squared(d, low, high)
+        best = min(best, fc, fd, squared(1.0, low, high))
+    return float(np.sqrt(best))
+
+
 def sphere_parameters(segments, rings, radius):
     """
     Return flat vertices and -1 separated facets of a polyhedral sphere.

@@ -1,6 +1,6 @@
 """§4: a wire against a polyhedral body, checked against a brute-force segment test."""
 
-from bodies import brute_contact, prism
+from bodies import brute_contact, prism, region_distance
 from hypothesis import assume, given, strategies as st
 import numpy as np
 import pytest
@@ -68,6 +68,18 @@ def test_the_margin_is_a_distance_the_free_end_can_move_safely(case, direction):
     assume(not interfering[0] and margin[0] > 1e-3 and np.linalg.norm(direction) > 0.1)
     moved = query + 0.999 * margin[0] * direction / np.linalg.norm(direction)
     assert brute_contact(apex, moved, parts, slack(body), EXCLUSION) != 'hit'
+
+
+@given(cases())
+def test_the_margin_is_the_distance_to_the_region(case):
+    """Not only safe to move by, but no smaller: the distance to T by brute force."""
+    _, body, parts, _, apex, query = case
+    interfering, margin = body_interference(body, apex[None]).evaluate(query[None])
+    expected = region_distance(apex, query, parts)
+    if interfering[0]:
+        assert margin[0] == 0.0 and expected <= slack(body)
+    else:
+        assert margin[0] == pytest.approx(expected, rel=1e-7, abs=1e-9 * body.diagonal)
 
 
 @pytest.fixture
