@@ -100,15 +100,25 @@ def assert_matches_reference(robot, position, rotation):
     assert np.all(np.abs(report.pair_margins - reference.pair_margins)
                   <= 1e-9 * np.abs(reference.pair_margins) + conditioning)
     border = np.minimum(report.body_margins, reference.body_margins)
-    for row, body in enumerate(robot_bodies(robot)):
-        tolerance = 2.0 * body.tolerance
+    body_tolerances = np.array([2.0 * body.tolerance for body in robot_bodies(robot)])
+    for row, tolerance in enumerate(body_tolerances):
         differ = report.body_interfering[row] != reference.body_interfering[row]
         assert np.all(border[row][differ] <= tolerance), 'a verdict away from the border'
         np.testing.assert_allclose(report.body_margins[row], reference.body_margins[row],
                                    rtol=1e-9, atol=tolerance)
-    expected = min(reference.length_margins.min(), reference.pair_distances.min(),
-                   reference.body_margins.min(initial=np.inf))
-    assert report.min_margin == pytest.approx(expected, rel=1e-9, abs=2e-6 * scale)
+    # The smallest margin is the minimum of the figures above: it may differ from the
+    # reference's by no more than the allowance of the figure that is the minimum in either.
+    ours = np.concatenate([report.length_margins, report.pair_distances,
+                           report.body_margins.ravel()])
+    theirs = np.concatenate([reference.length_margins, reference.pair_distances,
+                             reference.body_margins.ravel()])
+    allowance = np.concatenate([
+        1e-12 * np.abs(theirs[:robot.wire_count]) + 1e-12 * scale,
+        1e-9 * np.abs(reference.pair_distances) + 1e-12 * scale,
+        (1e-9 * np.abs(reference.body_margins) + body_tolerances[:, None]).ravel()])
+    assert report.min_margin == ours.min()
+    assert abs(ours.min() - theirs.min()) <= max(allowance[ours.argmin()],
+                                                 allowance[theirs.argmin()])
 
 
 def robot_bodies(robot):
