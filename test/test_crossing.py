@@ -1,6 +1,8 @@
 """Crossings between two poses: exact at constant orientation, chord model when it turns."""
 
-from brute_force import segment_distance, wedge_distance
+import sys
+
+from brute_force import segment_distance
 from hypothesis import assume, example, given, strategies as st
 import numpy as np
 from reference_evaluation import segment_distances
@@ -13,6 +15,7 @@ from wire_interference.wires.crossing import crossed
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
+EPSILON = sys.float_info.epsilon
 
 
 def crossings(robot, start, end, rotation_start, rotation_end=None):
@@ -28,23 +31,36 @@ def crossings(robot, start, end, rotation_start, rotation_end=None):
                      for i, j in robot.pairs])
 
 
-def motion_meets_region(pair, plane_offset, start, end):
+def wires_where_the_motion_crosses_p(robot, k, rotation, start, end):
     """
-    Return where the segment start-end crosses P and how far that is from the region.
+    Return how the motion start-end meets the plane P of pair k, at constant orientation.
 
-    Returns (crosses P, distance of the crossing point to the region), or (None, None) when
-    an end lies within rounding of P (then the answer depends on rounding).
+    Returns (crosses P, the wires' distance where it does (brute force), how much that
+    distance is uncertain by), or (None, None, None) when an end lies within rounding of P
+    (the answer then depends on rounding, and a touch there is that pose's). The distance is
+    uncertain because the instant is: the kernel's determinant and this plane's distance
+    carry rounding of the robot's size squared over |d x e|, and the wires move by at most
+    twice the motion per unit of time.
     """
-    normal = pair.plane.normal
-    s0, s1 = normal @ start - plane_offset, normal @ end - plane_offset
+    i, j = robot.pairs[k]
+    rotated = robot.attachments @ rotation.T
+    d, e = robot.anchors[j] - robot.anchors[i], rotated[j] - rotated[i]
+    normal = np.cross(d, e)
+    area = float(np.linalg.norm(normal))
+    normal = normal / area
+    offset = float(normal @ (robot.anchors[i] - rotated[i]))
+    s0, s1 = float(normal @ start) - offset, float(normal @ end) - offset
     if min(abs(s0), abs(s1)) <= 1e-9:
-        return None, None
+        return None, None, None
     if s0 * s1 > 0.0:
-        return False, np.inf
+        return False, np.inf, 0.0
     t = s0 / (s0 - s1)
-    point = start + t * (end - start)
-    return True, min(wedge_distance(point, w.apex, w.first, w.second)
-                     for w in pair.region.wedges)
+    points = robot.attachment_points(start + t * (end - start), rotation)
+    distance = segment_distance(robot.anchors[i], points[i], robot.anchors[j], points[j])
+    scale = max(robot.scale, float(np.abs(start).max()), float(np.abs(end).max()))
+    instant = 64.0 * EPSILON * scale * (scale * float(np.linalg.norm(d)) / area + 1.0) / abs(
+        s0 - s1)
+    return True, distance, 2.0 * float(np.linalg.norm(end - start)) * instant + 1e-12 * scale
 
 
 #: Wires 1e-6 apart and 3e-6 rad from parallel, at rest (found by hypothesis): their
@@ -62,15 +78,19 @@ BESIDE_A_FLAT_PLANE = (WireRobot(np.array([[0.0, 0.0, 0.0], [0.5, 1e-6, 0.0]]),
 def test_at_constant_orientation_crossed_means_the_motion_meets_the_region(robot, rotation,
                                                                            start, end):
     found = crossings(robot, start, end, rotation)
+    threshold = RELATIVE_TOLERANCE * robot.scale
     for k, pair in enumerate(wire_pairs(robot, rotation)):
         if pair.kind is not PairKind.GENERAL:
             continue
-        side_change, distance = motion_meets_region(pair, pair.plane.offset, start, end)
+        side_change, distance, uncertain = wires_where_the_motion_crosses_p(
+            robot, k, rotation, start, end)
         if side_change is None:
             continue
-        if side_change and distance <= 1e-12:
+        # The wires cross where the motion passes P with the wires touching there: every
+        # distance is decided, but within its uncertainty of the contact threshold.
+        if side_change and distance <= threshold - uncertain:
             assert found[k]
-        elif not side_change or distance > 1e-6:
+        elif not side_change or distance > threshold + uncertain:
             # A pose where the wires touch is in the region, whatever the side of P a nearly
             # antiparallel pair's ill-conditioned plane puts it on: a contact is reported.
             assert not found[k] or touching_at_an_end(robot, k, (start, end), rotation)
