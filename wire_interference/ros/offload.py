@@ -17,10 +17,8 @@ A child that dies is started again at the next call, which raises OffloadError m
 an exception in the child is raised in the caller as OffloadError with the child's message.
 """
 
-import ctypes
 import multiprocessing.connection
 import os
-import signal
 import subprocess
 import sys
 import threading
@@ -30,9 +28,20 @@ import threading
 OFFLOAD_NICENESS = 19
 #: prctl's option that signals a process when its parent ends (linux/prctl.h).
 _PR_SET_PDEATHSIG = 1
-#: What the child runs: ``serve`` on the descriptor and parent given as arguments.
-_CHILD = ('import sys; from wire_interference.ros.offload import serve; '
-          'serve(int(sys.argv[1]), int(sys.argv[2]))')
+#: What the child runs, with the descriptor and the parent's pid as arguments: it asks to die
+#: with its parent before it imports anything of the package (a second or more on a loaded
+#: machine, through which it would outlive a node killed meanwhile), leaves if the parent
+#: has already gone, then ``serve``s.
+_CHILD = f"""
+import ctypes, os, signal, sys
+try:
+    ctypes.CDLL(None, use_errno=True).prctl({_PR_SET_PDEATHSIG}, signal.SIGKILL)
+except (AttributeError, OSError):  # not linux: the pipe's end still ends it
+    pass
+if os.getppid() == int(sys.argv[2]):
+    from wire_interference.ros.offload import serve
+    serve(int(sys.argv[1]))
+"""
 
 
 class OffloadError(RuntimeError):
@@ -113,14 +122,8 @@ class Offload:
         return process.returncode
 
 
-def serve(descriptor, parent):
+def serve(descriptor):
     """Run in the child: make the object, answer (method, args) calls until the pipe ends."""
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
-    except (AttributeError, OSError):  # pragma: no cover (not linux; the pipe still ends it)
-        pass
-    if os.getppid() != parent:  # the node ended before the line above
-        return
     try:
         os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
     except (AttributeError, OSError):  # pragma: no cover (not linux)
