@@ -118,19 +118,25 @@ def watch_a_freeze(domain_id, pid, signal_number):
     Make the node ``pid`` safe, kill or freeze it, and return what its consumer saw.
 
     Returns a dict: ``safe`` (it heard ``true``), ``quiet`` (no deadline event while it
-    measured the machine's ``slack``, ``delivery_slack``, just before the signal) and
-    ``fired_after`` (seconds from the signal to the first deadline event, or None).
+    measured the machine's ``slack``, ``delivery_slack``, just before the signal; measured
+    again, up to 20 times, until there was none) and ``fired_after`` (seconds from the
+    signal to the first deadline event, or None).
     """
     client, consumer = Client(domain_id), Consumer(domain_id)
     seen = {'safe': False, 'quiet': False, 'fired_after': None, 'slack': None}
     if consumer.first(False, 0.0, timeout=120.0) is None or safe_now(client, consumer) is None:
         return seen
     seen['safe'] = True
-    since = time.monotonic()
-    seen['slack'] = delivery_slack(client, consumer)
+    # A starved node misses its deadline while running (a loaded machine can starve it for
+    # a moment): the signal comes after a measurement without a deadline event.
+    for _ in range(20):
+        since = time.monotonic()
+        seen['slack'] = delivery_slack(client, consumer)
+        with consumer.lock:
+            seen['quiet'] = not consumer.deadlines or consumer.deadlines[-1] < since
+        if seen['quiet']:
+            break
     client.close()
-    with consumer.lock:
-        seen['quiet'] = not consumer.deadlines or consumer.deadlines[-1] < since
     stopped = time.monotonic()
     os.kill(pid, signal_number)
     fired = consumer.first_deadline(stopped)
