@@ -4,8 +4,9 @@
 The node runs as its own process, its output in a log file; this one publishes poses at
 about 200 Hz (a few of them broken) and, between them, sends a random parameter update every
 0.1 s (``updates.py``: valid and invalid). At the end the node must be alive, its memory
-within ``RSS_BOUND`` of what it used after the warm-up, no callback may have failed, and its
-diagnostics must count every refused update. A failure shows the node's last log lines and,
+within ``RSS_SLACK`` plus a few KiB per update and a few hundred bytes per pose of what it
+used after the warm-up, no callback may have failed, and its diagnostics must count every
+refused update. A failure shows the node's last log lines and,
 when it stopped answering, the stack of each of its threads. ``make soak`` runs several
 seeds in turn; ``test_soak.py`` runs the short form in ``make test``.
 """
@@ -28,8 +29,11 @@ from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.settings import MONITOR_PARAMETERS
 
-#: Growth of the node's resident memory after the warm-up that counts as a leak.
-RSS_BOUND = 30 * 2 ** 20
+#: Growth of the node's resident memory after the warm-up that counts as a leak: the
+#: allocator's slack, plus this much per parameter update and per pose since the warm-up
+#: (a monitor rebuilt per update and never freed is tens of KiB; the node keeps nothing
+#: per pose).
+RSS_SLACK, RSS_PER_UPDATE, RSS_PER_POSE = 8 * 2 ** 20, 8 * 2 ** 10, 256
 
 
 def initial_values():
@@ -92,9 +96,13 @@ def _soak(node, client, seconds, seed):
             next_update = time.monotonic() + 0.1
         if memory_after_warm_up is None and time.monotonic() >= warm:
             memory_after_warm_up = resident_memory(node.pid)
+            events_at_warm_up = report['poses'], report['updates']
         time.sleep(0.005)
     assert node.alive(), 'the node died'
     report['rss_growth_mib'] = (resident_memory(node.pid) - memory_after_warm_up) / 2 ** 20
+    report['rss_bound_mib'] = (RSS_SLACK + RSS_PER_POSE * (report['poses'] - events_at_warm_up[0])
+                               + RSS_PER_UPDATE * (report['updates'] - events_at_warm_up[1])
+                               ) / 2 ** 20
     # An accepted update publishes the diagnostics at once: they then count the refusals.
     _set(client, [Parameter('diagnostic_period', value=0.2)], values, report)
     assert client.wait_for(lambda: client.summary().get('updates_rejected') == str(
@@ -103,7 +111,7 @@ def _soak(node, client, seconds, seed):
     assert summary['callback_errors'] == '0', summary['last_error']
     report.update(seconds=seconds, poses_accepted=int(summary['poses_accepted']),
                   poses_rejected=int(summary['poses_rejected']))
-    assert report['rss_growth_mib'] * 2 ** 20 < RSS_BOUND, report
+    assert report['rss_growth_mib'] < report['rss_bound_mib'], report
     return report
 
 
