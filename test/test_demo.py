@@ -5,7 +5,10 @@ import sys
 
 from conftest import PROCESS_TIMEOUT
 from node_process import NodeProcess
+import pytest
 from robots import PAPER_FILE
+
+pytestmark = pytest.mark.ros
 
 
 def test_the_demo_pose_source_shows_the_monitor_latching_a_crossing(tmp_path):

@@ -8,6 +8,8 @@ from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE
 from ros_harness import every_level, Harness
 
+pytestmark = pytest.mark.ros
+
 SUMMARY = 'wire_interference: summary'
 
 

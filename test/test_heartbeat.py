@@ -30,6 +30,8 @@ from std_srvs.srv import Trigger
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.ros.node import safe_qos
 
+pytestmark = pytest.mark.ros
+
 FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
 #: On the interference line of wires 1-3 at Fig. 1's orientation: the wires meet.
 ON_LINE = ((0.8609781226714412, -0.9642649105136578, 0.0), FIG1)

@@ -24,7 +24,8 @@ from robots import PAPER_FILE
 import wire_interference
 from wire_interference.geometry.jit import COMPILED
 
-pytestmark = pytest.mark.skipif(not COMPILED, reason='numba is not installed')
+pytestmark = [pytest.mark.skipif(not COMPILED, reason='numba is not installed'),
+              pytest.mark.slow]
 
 #: prctl's option that removes a capability from the bounding set (linux/prctl.h), and
 #: capset's version 3 (linux/capability.h).
@@ -34,6 +35,7 @@ import json, sys
 from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry import jit
 from wire_interference.live.monitor import Monitor, monitor_step
+
 monitor = Monitor(load_robot(sys.argv[1]))
 monitor.warm_up()
 update = monitor.pose('world', 1.0, 1.0, (0.1, 0.2, 0.3), (0.0, 0.0, 0.0, 1.0))

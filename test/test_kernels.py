@@ -16,7 +16,6 @@ from brute_force import wire_distance
 from conftest import PROCESS_TIMEOUT
 from hypothesis import assume, example, given, strategies as st
 import numpy as np
-import pytest
 from reference_evaluation import body_contact, crossed_pairs, ReferencePose
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 

@@ -14,6 +14,8 @@ import sys
 from conftest import PROCESS_TIMEOUT
 import pytest
 
+pytestmark = pytest.mark.ros
+
 PACKAGE = pathlib.Path(__file__).resolve().parents[1] / 'wire_interference'
 #: The rooms each room may import, besides itself and ``errors``.
 ALLOWED = {
@@ -97,6 +99,7 @@ def test_the_modules_import_one_another_without_a_cycle():
 
 WITHOUT_ROS = """
 import importlib, sys
+
 blocked = {blocked!r}
 
 class NoRos:

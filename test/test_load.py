@@ -9,6 +9,8 @@ from robots import CLEAR_POSE, PAPER_FILE, paper_robot
 
 from wire_interference.live.monitor import Monitor
 
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
 QUATERNION = CLEAR_POSE[1]
 DIAGNOSTIC_PERIOD = 0.25
 #: Growth of the node's resident memory over a flood that counts as a leak.

@@ -3,8 +3,11 @@
 import time
 
 from node_process import Client, NodeProcess
+import pytest
 from robots import CLEAR_POSE, PAPER_FILE
 from ros_harness import LEVELS
+
+pytestmark = pytest.mark.ros
 
 #: The node name each start gives, and the prefix its statuses must carry.
 MONITORS = {('-r', '__node:=left_monitor'): 'left_monitor: ',

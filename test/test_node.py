@@ -14,6 +14,8 @@ from visualization_msgs.msg import Marker
 from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
+pytestmark = pytest.mark.ros
+
 ROBOT = paper_robot()
 TILTED = matrix_to_quaternion(euler_zxz_to_matrix(0, 45, 0))
 _, START, END = crossing_path(ROBOT, euler_zxz_to_matrix(0, 45, 0), 1.0)

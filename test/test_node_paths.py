@@ -21,6 +21,8 @@ from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.ros.path_report import MAX_PATH_POSES
 
+pytestmark = pytest.mark.ros
+
 FIG1 = matrix_to_quaternion(euler_zxz_to_matrix(70.0, 30.0, 0.0))
 #: The README's example: the second segment crosses the interference line of wires 1-3.
 CROSSING = [(0.0, 0.0, 0.0), (0.6, -0.2, 0.0), (1.3, -0.75, 0.0), (1.0, -1.3, 0.0)]

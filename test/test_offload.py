@@ -18,6 +18,8 @@ from robots import CLEAR_POSE, PAPER_FILE
 
 from wire_interference.ros.offload import Offload, OffloadError
 
+pytestmark = pytest.mark.ros
+
 
 class Probe:
     """What the tests' child runs."""

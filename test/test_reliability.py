@@ -33,6 +33,8 @@ from wire_interference.live.settings import MONITOR_PARAMETERS, monitor_settings
 from wire_interference.ros import parameters as ros_parameters
 from wire_interference.ros.node import InterferenceMonitor
 
+pytestmark = pytest.mark.ros
+
 PARAMETER_NAMES = tuple(spec.name for spec in GEOMETRY_PARAMETERS + MONITOR_PARAMETERS)
 #: Reasons of the refusals that rclpy's descriptors make before the node's validation.
 RCLPY_REFUSALS = ('Trying to set a read-only parameter', 'Parameter ')
@@ -174,7 +176,7 @@ class RandomUpdates(RuleBasedStateMachine):
 RandomUpdates.TestCase.settings = settings(
     max_examples=int(os.environ.get('WIRE_INTERFERENCE_UPDATE_RUNS', '100')),
     stateful_step_count=50, deadline=None)
-TestRandomUpdates = RandomUpdates.TestCase
+TestRandomUpdates = pytest.mark.slow(RandomUpdates.TestCase)
 
 
 @pytest.mark.parametrize('argument, reason', [

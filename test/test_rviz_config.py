@@ -9,6 +9,8 @@ from ros_harness import Harness
 from wire_interference.analysis.parameter_file import load_robot
 import yaml
 
+pytestmark = pytest.mark.ros
+
 DURABILITY = {'Volatile': DurabilityPolicy.VOLATILE,
               'Transient Local': DurabilityPolicy.TRANSIENT_LOCAL}
 RELIABILITY = {'Reliable': ReliabilityPolicy.RELIABLE,

@@ -24,6 +24,8 @@ from robots import CLEAR_POSE, PAPER_FILE, sphere_robot
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.log_throttle import LOG_PERIOD, MAX_MESSAGE_LENGTH
 
+pytestmark = pytest.mark.ros
+
 #: What a log line adds to its message (at most MAX_MESSAGE_LENGTH characters): rcutils'
 #: severity, stamp and node name, the throttle's count of the lines it left out.
 LINE_OVERHEAD = 200
@@ -77,6 +79,7 @@ def assert_throttled(text, causes, seconds):
     assert len(others) <= OTHER_LINES, others
 
 
+@pytest.mark.slow
 def test_an_unread_stderr_and_floods_of_refusals_neither_stall_the_node_nor_fill_its_log(
         node_process, client):
     started = time.monotonic()

@@ -7,6 +7,8 @@ from conftest import PROCESS_TIMEOUT
 import pytest
 from robots import PAPER_FILE
 
+pytestmark = pytest.mark.ros
+
 RCL_REFUSES = "wire_interference:\n  ros__parameters:\n    anchors: [1.0, 'a']\n"
 NOT_YAML = 'wire_interference:\n  ros__parameters:\n    anchors: [1.0, 2.0\n  bad: : :\n'
 
