@@ -9,7 +9,7 @@ from robots import box_frame_robot, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.tolerances import LEVEL_SLOPE, RELATIVE_TOLERANCE
-from wire_interference.wires.interference_lines import pair_section
+from wire_interference.wires.interference_lines import pair_section, pair_sections
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 
@@ -149,3 +149,28 @@ def test_parallel_pairs_cross_a_section_at_points_and_antiparallel_ones_everywhe
     everywhere = [pair_section(p, 0.3, crossed.scale) for p in wire_pairs(crossed, np.eye(3))
                   if p.kind is PairKind.ANTIPARALLEL]
     assert len(everywhere) == 4 and all(s.everywhere for s in everywhere)
+
+
+@given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0))
+def test_the_compiled_sections_of_all_pairs_are_those_of_the_pair_objects(robot, rotation, z):
+    """The kernels (``regions_into``, ``sections_into``) against the pair objects."""
+    compiled = pair_sections(robot, rotation, z)
+    for pair, fast in zip(wire_pairs(robot, rotation), compiled):
+        slow = pair_section(pair, z, robot.scale)
+        assert (fast.i, fast.j, fast.kind, fast.everywhere) == (
+            slow.i, slow.j, slow.kind, slow.everywhere)
+        assert (len(fast.pieces), len(fast.points), len(fast.regions)) == (
+            len(slow.pieces), len(slow.points), len(slow.regions))
+        accuracy = tolerance(robot, pair, robot.scale) if pair.kind is PairKind.GENERAL else (
+            1e-12 * robot.scale)
+        for one, other in zip(fast.pieces, slow.pieces):
+            assert np.allclose(one.point, other.point, rtol=0, atol=accuracy)
+            assert np.allclose(one.direction, other.direction, rtol=0, atol=1e-9)
+            assert one.t_min == other.t_min
+            assert one.t_max == other.t_max or abs(one.t_max - other.t_max) <= accuracy
+        for one, other in zip(fast.points, slow.points):
+            assert np.allclose(one, other, rtol=0, atol=accuracy)
+        for one, other in zip(fast.regions, slow.regions):
+            for a, b in ((one.apex, other.apex), (one.first, other.first),
+                         (one.second, other.second)):
+                assert np.allclose(a, b, rtol=1e-9, atol=accuracy)

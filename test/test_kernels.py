@@ -21,13 +21,15 @@ from robots import box_frame_robot, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.analysis.states import (interference_states, length_states, LengthState,
+                                               Level, State)
 from wire_interference.bodies.interference import body_interference, CONES
 from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import COMPILED
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.live.monitor import Monitor
+from wire_interference.live.monitor import Monitor, states_into, WARNING_DISTANCE
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.pair import PairKind
 
@@ -266,3 +268,42 @@ def test_tangent_cone_bodies_agree_with_the_general_test(case, queries, lift):
             assert np.all((interfering == expected) | near)
             np.testing.assert_allclose(margins, expected_margins, rtol=1e-9,
                                        atol=2.0 * body.tolerance)
+
+
+#: The level of a status of each state (the diagnostics' rule): warning WARN, worse ERROR.
+STATE_LEVEL = {State.CLEAR: Level.OK, State.WARNING: Level.WARN, State.INTERFERING: Level.ERROR,
+               State.CROSSED: Level.ERROR}
+LENGTH_LEVEL = {LengthState.WITHIN: Level.OK, LengthState.NEAR_LIMIT: Level.WARN,
+                LengthState.OUTSIDE: Level.ERROR}
+
+
+@given(robots_with_bodies(), rotations(), positions, st.data())
+def test_the_compiled_states_and_levels_are_the_state_rules_of_analysis_states(
+        robot, rotation, position, data):
+    """The kernel's states and levels against ``analysis.states`` on random figures."""
+    report = PoseEvaluator(robot).evaluate(position, rotation)
+    n, p, b = robot.wire_count, len(robot.pairs), len(robot_bodies(robot))
+    figures = np.concatenate([report.length_margins, report.pair_distances,
+                              report.body_margins.ravel()])
+    # A warning distance anywhere, or exactly at a figure (a state changes at it).
+    warning = data.draw(st.one_of(st.floats(0.0, 1.0), st.sampled_from(figures.tolist())))
+    latched = np.array(data.draw(st.lists(st.booleans(), min_size=p, max_size=p)), dtype=np.int8)
+    errors = data.draw(st.booleans())
+    levels_count = p + (n if b else 0) + 2
+    marks = np.zeros(p + b * n + p + levels_count, dtype=np.int8)
+    marks[:p + b * n] = report.flags[:p + b * n]
+    limits = np.zeros(WARNING_DISTANCE + 1)
+    limits[WARNING_DISTANCE] = warning
+    evaluator = PoseEvaluator(robot)
+    states_into(evaluator.floats, evaluator.ints, limits, latched, report.values, marks, errors)
+    pair_states = np.where(latched != 0, State.CROSSED, interference_states(
+        report.pair_interfering, report.pair_distances, warning))
+    assert marks[p + b * n:p + b * n + p].tolist() == pair_states.tolist()
+    expected = [STATE_LEVEL[State(s)] for s in pair_states]
+    if b:
+        bodies = interference_states(report.body_interfering, report.body_margins, warning)
+        expected += [max(STATE_LEVEL[State(s)] for s in bodies[:, k]) for k in range(n)]
+    expected.append(max(LENGTH_LEVEL[LengthState(s)]
+                        for s in length_states(report.length_margins, warning)))
+    expected.append(Level.ERROR if errors else max(expected))
+    assert marks[p + b * n + p:].tolist() == [int(level) for level in expected]
