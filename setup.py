@@ -28,7 +28,7 @@ setup(
     entry_points={
         'console_scripts': [
             'wire-interference = wire_interference.cli.main:main',
-            'interference_monitor = wire_interference.ros.node:main',
+            'interference_monitor = wire_interference.ros.process:main',
             'demo_pose_source = wire_interference.ros.pose_source:main',
         ],
     },

@@ -20,7 +20,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool, Float64
 
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
-from wire_interference.ros.node import SWITCH_INTERVAL
+from wire_interference.ros.process import SWITCH_INTERVAL
 
 
 class FloorNode(Node):

@@ -222,7 +222,7 @@ class NodeUnderTest:
         self.env = env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                               ROS_DOMAIN_ID=str(domain_id), ROS_PYTHON_CHECK_FIELDS='0',
                               ROS_LOG_DIR=str(folder / 'ros_log'))
-        module = (['-m', 'wire_interference.ros.node'] if kind == 'monitor'
+        module = (['-m', 'wire_interference.ros.process'] if kind == 'monitor'
                   else [str(HERE / 'floor_node.py')])
         # Its output goes to a file: a pipe that nobody reads would stall it once full.
         with open(self.log, 'wb') as log:

@@ -21,7 +21,7 @@ from spinning import SpinningThread
 from std_msgs.msg import Float64
 
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME as NODE_NAME
-from wire_interference.ros.node import STACK_DUMP_SIGNAL
+from wire_interference.ros.process import STACK_DUMP_SIGNAL
 
 
 #: Seconds within which a node "stops at once" on SIGTERM or SIGINT: its worker's and its
@@ -46,7 +46,7 @@ def wait_until(condition, timeout):
 
 class NodeProcess:
     """
-    ``python -m wire_interference.ros.node`` on a params file, its output in a log file.
+    ``python -m wire_interference.ros.process`` on a params file, its output in a log file.
 
     Standard output and, unless ``stderr`` says otherwise, standard error go to
     ``<folder>/node.log``, and ROS's own log files to ``<folder>/ros_log``: nothing of the
@@ -59,7 +59,7 @@ class NodeProcess:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.log_path = self.folder / 'node.log'
         self.ros_log = self.folder / 'ros_log'
-        args = [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args',
+        args = [sys.executable, '-m', 'wire_interference.ros.process', '--ros-args',
                 '--params-file', str(params_file)]
         for name, value in overrides:
             args += ['-p', f'{name}:={value}']

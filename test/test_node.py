@@ -217,7 +217,7 @@ def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):
     path = tmp_path / 'bad.yaml'
     path.write_text(PAPER_FILE.read_text().replace('wire_diameter: 0.0', 'wire_diameter: 1'))
     result = subprocess.run(
-        [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
+        [sys.executable, '-m', 'wire_interference.ros.process', '--ros-args', '--params-file',
          str(path)], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert 'wire_diameter: expected a double, got the integer 1 (write 1.0)' in result.stderr

@@ -200,7 +200,7 @@ def test_a_start_up_mesh_of_a_million_facets_exits_with_the_reason(tmp_path):
     path.write_text(PAPER_FILE.read_text().replace(
         'platform_facets: [', f'platform_facets: [{facets}, ', 1))
     result = subprocess.run(
-        [sys.executable, '-m', 'wire_interference.ros.node', '--ros-args', '--params-file',
+        [sys.executable, '-m', 'wire_interference.ros.process', '--ros-args', '--params-file',
          str(path)], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert ('platform_facets: 1000044 values in ' in result.stderr

@@ -18,7 +18,7 @@ def start(tmp_path, *arguments, text=None):
     params = tmp_path / 'robot.yaml'
     params.write_text(PAPER_FILE.read_text() if text is None else text)
     arguments = [str(params) if a == 'PARAMS' else a for a in arguments]
-    result = subprocess.run([sys.executable, '-m', 'wire_interference.ros.node', '--ros-args',
+    result = subprocess.run([sys.executable, '-m', 'wire_interference.ros.process', '--ros-args',
                              *arguments], capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     return result.returncode, [line for line in result.stderr.splitlines() if line.strip()]
 

@@ -7,10 +7,6 @@ subscribes ``pose``; publishes ``/diagnostics``, ``~/interference``, ``~/min_mar
 ``~/markers`` and ``~/section_markers``; serves ``~/reset``.
 """
 
-import faulthandler
-import os
-import signal
-import sys
 import threading
 import time
 
@@ -18,9 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
@@ -38,21 +32,15 @@ from wire_interference.live.monitor import Monitor
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
-from wire_interference.ros.console import ConsoleRelay
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
 from wire_interference.ros.path_report import PathChecker
-from wire_interference.ros.startup import check_params_files, held_stderr, init_problem
 from wire_interference.ros.worker import Worker
 
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
-#: The signal on which the node writes the Python stack of every thread to its stderr.
-STACK_DUMP_SIGNAL = signal.SIGUSR1
 #: The most paths that wait for their check (each is answered, in order); beyond, refused.
 MAX_WAITING_PATHS = 10
-#: The interpreter's switch interval in the node (s; Python's default is 5 ms).
-SWITCH_INTERVAL = 1e-4
 
 
 def safe_qos(period):
@@ -382,100 +370,3 @@ def _obstacle_parameter(name):
 
 def _rejected(reason):
     return SetParametersResult(successful=False, reason=reason)
-
-
-class Terminated(BaseException):
-    """SIGTERM arrived: unwinds whatever runs, as KeyboardInterrupt does for SIGINT."""
-
-
-def _terminate(signal_number, frame):
-    raise Terminated()
-
-
-#: The signals that stop the node, and what they raise once it runs.
-STOP_SIGNALS = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: _terminate}
-
-
-class _StartUpSignals:
-    """
-    Ends the process at once when a stop signal comes during start-up.
-
-    Start-up is mostly the kernels' compilation or load, seconds on an empty cache, where an
-    exception raised inside one of numba's ctypes callbacks is printed and dropped, and
-    start-up would go on into a context that rclpy has already shut down. Nothing has been
-    published yet and nothing needs undoing (numba writes each cache file whole, the drawing
-    process dies with the node): the console is flushed and the process exits with 0.
-    """
-
-    def __init__(self, relay):
-        self._relay = relay
-        for number in STOP_SIGNALS:
-            signal.signal(number, self._stop)
-
-    def _stop(self, signal_number, frame):
-        sys.stderr.flush()
-        self._relay.close(timeout=0.2)
-        os._exit(0)
-
-    def done(self):
-        """Start-up is over: from now on the stop signals raise (``STOP_SIGNALS``)."""
-        for number, handler in STOP_SIGNALS.items():
-            signal.signal(number, handler)
-
-
-def spin_until_shutdown(node):
-    """
-    Spin ``node`` until its context is shut down (SIGINT, SIGTERM).
-
-    A signal shuts the context down while a callback may still run; rclpy's own code after
-    it (the parameter event of an update, a service response) then raises on the invalid
-    context. That only says the node is stopping: it ends the spin quietly.
-    """
-    try:
-        rclpy.spin(node)
-    except Exception:  # noqa: B902 (re-raised unless the context was shut down)
-        if node.context.ok():
-            raise
-
-
-def main(args=None):
-    """Run the node until shut down; return 2 when the robot description is invalid."""
-    relay = ConsoleRelay()
-    stacks = open(relay.original(2), 'w', closefd=False)
-    faulthandler.enable(stacks)
-    faulthandler.register(STACK_DUMP_SIGNAL, stacks, all_threads=True)
-    # rclpy's handler shuts the context down and then calls the one set here: during start-up
-    # it ends the process, then it ends a long callback at its next Python instruction.
-    start_up = _StartUpSignals(relay)
-    # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
-    sys.setswitchinterval(SWITCH_INTERVAL)
-    node = None
-    try:
-        check_params_files(sys.argv if args is None else args)
-        try:
-            with held_stderr():
-                rclpy.init(args=args)
-        except RuntimeError as error:  # rcl's errors: RCLError, UnknownROSArgsError
-            problem = init_problem(error)
-            if problem is None:
-                raise
-            raise problem from None
-        node = InterferenceMonitor()
-        start_up.done()
-        spin_until_shutdown(node)
-    except InputError as error:
-        print(f'interference_monitor: error: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, Terminated, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-        sys.stderr.flush()
-        relay.close()
-    return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

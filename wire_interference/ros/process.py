@@ -1,0 +1,123 @@
+"""
+The ``interference_monitor`` process: its start-up, its signals, its spin and its end.
+
+``main`` runs the node (``ros.node.InterferenceMonitor``) in a process of its own, as
+``ros2 run`` starts it: the console through a relay that never blocks (``ros.console``),
+stack dumps on SIGUSR1, the command line checked before rcl reads it (``ros.startup``), and
+SIGINT and SIGTERM ending the process at once during start-up and the spin afterwards.
+"""
+
+import faulthandler
+import os
+import signal
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+
+from wire_interference.errors import InputError
+from wire_interference.ros.console import ConsoleRelay
+from wire_interference.ros.node import InterferenceMonitor
+from wire_interference.ros.startup import check_params_files, held_stderr, init_problem
+
+#: The signal on which the node writes the Python stack of every thread to its stderr.
+STACK_DUMP_SIGNAL = signal.SIGUSR1
+#: The interpreter's switch interval in the node (s; Python's default is 5 ms).
+SWITCH_INTERVAL = 1e-4
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds whatever runs, as KeyboardInterrupt does for SIGINT."""
+
+
+def _terminate(signal_number, frame):
+    raise Terminated()
+
+
+#: The signals that stop the node, and what they raise once it runs.
+STOP_SIGNALS = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: _terminate}
+
+
+class _StartUpSignals:
+    """
+    Ends the process at once when a stop signal comes during start-up.
+
+    Start-up is mostly the kernels' compilation or load, seconds on an empty cache, where an
+    exception raised inside one of numba's ctypes callbacks is printed and dropped, and
+    start-up would go on into a context that rclpy has already shut down. Nothing has been
+    published yet and nothing needs undoing (numba writes each cache file whole, the drawing
+    process dies with the node): the console is flushed and the process exits with 0.
+    """
+
+    def __init__(self, relay):
+        self._relay = relay
+        for number in STOP_SIGNALS:
+            signal.signal(number, self._stop)
+
+    def _stop(self, signal_number, frame):
+        sys.stderr.flush()
+        self._relay.close(timeout=0.2)
+        os._exit(0)
+
+    def done(self):
+        """Start-up is over: from now on the stop signals raise (``STOP_SIGNALS``)."""
+        for number, handler in STOP_SIGNALS.items():
+            signal.signal(number, handler)
+
+
+def spin_until_shutdown(node):
+    """
+    Spin ``node`` until its context is shut down (SIGINT, SIGTERM).
+
+    A signal shuts the context down while a callback may still run; rclpy's own code after
+    it (the parameter event of an update, a service response) then raises on the invalid
+    context. That only says the node is stopping: it ends the spin quietly.
+    """
+    try:
+        rclpy.spin(node)
+    except Exception:  # noqa: B902 (re-raised unless the context was shut down)
+        if node.context.ok():
+            raise
+
+
+def main(args=None):
+    """Run the node until shut down; return 2 when the robot description is invalid."""
+    relay = ConsoleRelay()
+    stacks = open(relay.original(2), 'w', closefd=False)
+    faulthandler.enable(stacks)
+    faulthandler.register(STACK_DUMP_SIGNAL, stacks, all_threads=True)
+    # rclpy's handler shuts the context down and then calls the one set here: during start-up
+    # it ends the process, then it ends a long callback at its next Python instruction.
+    start_up = _StartUpSignals(relay)
+    # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    node = None
+    try:
+        check_params_files(sys.argv if args is None else args)
+        try:
+            with held_stderr():
+                rclpy.init(args=args)
+        except RuntimeError as error:  # rcl's errors: RCLError, UnknownROSArgsError
+            problem = init_problem(error)
+            if problem is None:
+                raise
+            raise problem from None
+        node = InterferenceMonitor()
+        start_up.done()
+        spin_until_shutdown(node)
+    except InputError as error:
+        print(f'interference_monitor: error: {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, Terminated, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        sys.stderr.flush()
+        relay.close()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
