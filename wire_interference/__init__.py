@@ -10,18 +10,45 @@ imports rclpy) and ``cli`` sit on top. The names below are the Python API::
     robot = load_robot('config/merlet2004_6wire.yaml')
     section = analyse_section(robot, rotation, z=0.0)
     update = Monitor(robot).pose('world', 1.0, 1.0, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])
+
+Each name is imported from its module when first used: importing the package itself costs
+nothing, so that the node's process can set its signal handlers before numba and the
+kernels load (a second or more).
 """
 
-from wire_interference.analysis.evaluation import PoseEvaluator, PoseReport
-from wire_interference.analysis.parameter_file import load_robot
-from wire_interference.analysis.path_check import check_path, PathReport, PathViolation
-from wire_interference.analysis.robot import WireRobot
-from wire_interference.analysis.section import analyse_section, SectionAnalysis
-from wire_interference.errors import InputError
-from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
-from wire_interference.live.monitor import Monitor, PoseUpdate
-from wire_interference.live.settings import MonitorSettings
+import importlib
 
-__all__ = ['analyse_section', 'check_path', 'euler_zxz_to_matrix', 'InputError', 'load_robot',
-           'Monitor', 'MonitorSettings', 'PathReport', 'PathViolation', 'PoseEvaluator',
-           'PoseReport', 'PoseUpdate', 'quaternion_to_matrix', 'SectionAnalysis', 'WireRobot']
+#: The Python API: each name and the module that defines it.
+_API = {
+    'analyse_section': 'wire_interference.analysis.section',
+    'check_path': 'wire_interference.analysis.path_check',
+    'euler_zxz_to_matrix': 'wire_interference.geometry.rotation',
+    'InputError': 'wire_interference.errors',
+    'load_robot': 'wire_interference.analysis.parameter_file',
+    'Monitor': 'wire_interference.live.monitor',
+    'MonitorSettings': 'wire_interference.live.settings',
+    'PathReport': 'wire_interference.analysis.path_check',
+    'PathViolation': 'wire_interference.analysis.path_check',
+    'PoseEvaluator': 'wire_interference.analysis.evaluation',
+    'PoseReport': 'wire_interference.analysis.evaluation',
+    'PoseUpdate': 'wire_interference.live.monitor',
+    'quaternion_to_matrix': 'wire_interference.geometry.rotation',
+    'SectionAnalysis': 'wire_interference.analysis.section',
+    'WireRobot': 'wire_interference.analysis.robot',
+}
+
+__all__ = sorted(_API, key=str.lower)
+
+
+def __getattr__(name):
+    """Return an API name, importing its module on first use."""
+    if name not in _API:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    value = getattr(importlib.import_module(_API[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    """Return the module's names, the API's among them."""
+    return sorted(set(globals()) | set(__all__))
