@@ -1,9 +1,14 @@
-"""Start-up failures of the node: exit code 2 and one line naming what and why, never more."""
+"""Start-up of the node: failures exit 2 with one line naming what and why; a Ctrl-C, quietly."""
 
+import os
+import pathlib
+import signal
 import subprocess
 import sys
+import time
 
 from conftest import PROCESS_TIMEOUT
+from node_process import STOP_ALLOWANCE, wait_until
 import pytest
 from robots import PAPER_FILE
 
@@ -40,3 +45,49 @@ def test_a_bad_start_exits_2_with_one_line(tmp_path, arguments, text, expected):
     assert code == 2, lines
     assert len(lines) == 1, lines
     assert lines[0].startswith('interference_monitor: error: ') and expected in lines[0], lines
+
+
+def bootstrapped(pid):
+    """Whether the ROS wheels' .pth file has re-executed the interpreter (its guard is set)."""
+    try:
+        return b'_ROS_WHEELS_BOOTSTRAP_COMPLETE=1' in pathlib.Path(
+            f'/proc/{pid}/environ').read_bytes()
+    except OSError:
+        return False
+
+
+def test_the_process_module_imports_nothing_heavy_before_its_signal_handlers():
+    """The console script imports ros.process: neither rclpy nor numba comes with it."""
+    code = ('import sys, wire_interference.ros.process; '
+            'print(sorted(m for m in ("rclpy", "numba", "numpy") if m in sys.modules))')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            timeout=PROCESS_TIMEOUT)
+    assert result.stdout.strip() == '[]', result.stdout + result.stderr
+
+
+@pytest.mark.parametrize('delay', [0.1, 0.2, 0.3, 0.45])
+def test_a_sigint_soon_after_launch_ends_the_start_up_without_a_traceback(tmp_path, delay):
+    """
+    A Ctrl-C right after ``interference_monitor`` starts, while it imports its package.
+
+    The imports of rclpy and numba and the kernels' load take the better part of a second,
+    and a signal then used to end in a KeyboardInterrupt traceback. The delay counts from
+    the re-execution by the ROS wheels' .pth file: before it, and for some milliseconds
+    after, the interpreter itself starts up (a signal there is Python's own doing).
+    """
+    log = tmp_path / 'node.log'
+    executable = pathlib.Path(sys.executable).parent / 'interference_monitor'
+    with open(log, 'wb') as output:
+        node = subprocess.Popen([str(executable), '--ros-args', '--params-file',
+                                 str(PAPER_FILE)], stdout=output, stderr=output)
+    try:
+        assert wait_until(lambda: bootstrapped(node.pid) or node.poll() is not None,
+                          PROCESS_TIMEOUT)
+        time.sleep(delay)  # when the signal comes: the stimulus, not a wait for a result
+        node.send_signal(signal.SIGINT)
+        assert node.wait(STOP_ALLOWANCE) == 0, log.read_text()
+    finally:
+        node.kill()
+        node.wait()
+    text = log.read_text()
+    assert 'Traceback' not in text and 'KeyboardInterrupt' not in text, text

@@ -4,7 +4,9 @@ The ``interference_monitor`` process: its start-up, its signals, its spin and it
 ``main`` runs the node (``ros.node.InterferenceMonitor``) in a process of its own, as
 ``ros2 run`` starts it: the console through a relay that never blocks (``ros.console``),
 stack dumps on SIGUSR1, the command line checked before rcl reads it (``ros.startup``), and
-SIGINT and SIGTERM ending the process at once during start-up and the spin afterwards.
+SIGINT and SIGTERM ending the process at once during start-up and the spin afterwards. The
+module imports nothing heavy: ``main`` sets the signal handlers first, then imports rclpy
+and the node, so that a Ctrl-C right after launch ends the start-up without a traceback.
 """
 
 import faulthandler
@@ -12,13 +14,8 @@ import os
 import signal
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
-
 from wire_interference.errors import InputError
 from wire_interference.ros.console import ConsoleRelay
-from wire_interference.ros.node import InterferenceMonitor
-from wire_interference.ros.startup import check_params_files, held_stderr, init_problem
 
 #: The signal on which the node writes the Python stack of every thread to its stderr.
 STACK_DUMP_SIGNAL = signal.SIGUSR1
@@ -73,6 +70,7 @@ def spin_until_shutdown(node):
     it (the parameter event of an update, a service response) then raises on the invalid
     context. That only says the node is stopping: it ends the spin quietly.
     """
+    import rclpy
     try:
         rclpy.spin(node)
     except Exception:  # noqa: B902 (re-raised unless the context was shut down)
@@ -91,6 +89,12 @@ def main(args=None):
     start_up = _StartUpSignals(relay)
     # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
     sys.setswitchinterval(SWITCH_INTERVAL)
+    # Imported only now, when a stop signal ends the start-up quietly: rclpy, numba and the
+    # rest of the package take the better part of a second to import.
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from wire_interference.ros.node import InterferenceMonitor
+    from wire_interference.ros.startup import check_params_files, held_stderr, init_problem
     node = None
     try:
         check_params_files(sys.argv if args is None else args)
