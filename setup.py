@@ -27,7 +27,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'wire-interference = wire_interference.cli.main:main',
+            'wire-interference = wire_interference.cli.main:console',
             'interference_monitor = wire_interference.ros.process:main',
             'demo_pose_source = wire_interference.ros.pose_source:main',
         ],

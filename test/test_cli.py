@@ -2,6 +2,7 @@
 
 import json
 import pathlib
+import signal
 import subprocess
 import sys
 
@@ -208,3 +209,17 @@ def test_the_installed_console_script_reports_errors_without_traceback(tmp_path)
                             capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
     assert result.returncode == 2
     assert '--params-file: cannot read' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_a_reader_that_goes_away_ends_the_program_quietly_as_for_any_shell_tool():
+    """``wire-interference section ... --json - | head -n 1``: SIGPIPE, no traceback."""
+    script = VENV_BIN / 'wire-interference'
+    program = subprocess.Popen(
+        [str(script), 'section', '--params-file', str(PAPER_FILE), '--z', '0',
+         '--euler', '70', '30', '0', '--arc-segments', '4096', '--json', '-'],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert program.stdout.readline().strip() == b'{'
+    program.stdout.close()  # the document (180 kB) outgrows a pipe (64 KiB): a write fails
+    stderr = program.stderr.read()
+    assert program.wait(PROCESS_TIMEOUT) == -signal.SIGPIPE, stderr
+    assert stderr == b'', stderr

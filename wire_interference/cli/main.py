@@ -18,6 +18,7 @@ import dataclasses
 import json
 import math
 import pathlib
+import signal
 import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
@@ -28,6 +29,17 @@ from wire_interference.cli.documents import check_document, path_document, secti
 from wire_interference.cli.path_file import read_path
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
+
+
+def console():
+    """
+    Run ``wire-interference`` as a program: ``main``, ending as a shell tool ends.
+
+    A reader that goes away (``... | head``) ends it as it ends ``cat``: by SIGPIPE, quietly
+    (the shell sees 141), instead of a BrokenPipeError traceback.
+    """
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    sys.exit(main())
 
 
 def main(argv=None):
@@ -300,4 +312,4 @@ def _check_table(document):
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    console()
