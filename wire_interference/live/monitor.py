@@ -13,7 +13,7 @@ results to messages; everything that decides something is here and tested withou
   A rejected pose is never used for a state.
 - An accepted pose is evaluated (``analysis.evaluation.PoseEvaluator``); the motion from the
   previous accepted pose, if it came within ``pose_timeout``, is checked for crossings
-  (``wires.crossing.crossed_pairs``), which stay latched until ``reset``.
+  (``wires.crossing.crossed``, pair by pair), which stay latched until ``reset``.
 - Without an accepted pose for ``pose_timeout`` every status is STALE.
 - An exception caught by the node in a callback is counted and keeps the summary at ERROR
   until ``reset``, like a crossing.

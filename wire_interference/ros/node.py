@@ -3,8 +3,9 @@
 
 Thin by design: it turns ROS parameters into a ``WireRobot`` and ``MonitorSettings``, pose
 messages into ``Monitor.pose`` calls, and the results into messages. Interface (README):
-subscribes ``pose``; publishes ``/diagnostics``, ``~/interference``, ``~/min_margin``,
-``~/markers`` and ``~/section_markers``; serves ``~/reset``.
+subscribes ``pose`` and ``~/check_path``; publishes ``/diagnostics``, ``~/interference``,
+``~/min_margin``, ``~/safe``, ``~/markers``, ``~/section_markers``, ``~/path_report`` and
+``~/path_markers``; serves ``~/reset``. Its process (start-up, signals): ``ros.process``.
 """
 
 import threading

@@ -5,8 +5,8 @@ Every parameter is declared with ``dynamic_typing`` and checked by the core
 (``analysis.parameters.check_kind``), so that a wrong type is refused with a reason that names the
 parameter, as the CLI does (rclpy's own type check does not name it). Descriptors carry the
 description, the type (in ``additional_constraints``), ranges for scalars, and
-``read_only`` for ``lock_geometry``, ``reliable_pose`` and, when ``lock_geometry`` is true,
-every geometry parameter.
+``read_only`` for the parameters whose spec says so (``safe_period``, ``lock_geometry``,
+``reliable_pose``) and, when ``lock_geometry`` is true, every geometry parameter.
 """
 
 import sys
