@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
            $(wildcard config/*.yaml config/*.csv config/*.rviz) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test test-numba-oldest lint bench bench-smoke soak clean
+.PHONY: venv demo test test-core test-numba-oldest lint bench bench-smoke soak clean
 
 venv: $(VENV)/.package
 
@@ -51,6 +51,10 @@ demo: venv
 
 test: venv
 	$(BIN)/python -m pytest test
+
+# The pure core's tests alone: neither a node nor a slow run (markers in setup.cfg).
+test-core: venv
+	$(BIN)/python -m pytest -q -m 'not ros and not slow' test
 
 # The core's tests (no ROS) on the oldest numba and numpy the project supports, in a venv of
 # their own (requirements/numba-oldest.txt) with a kernel cache of its own.

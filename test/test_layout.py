@@ -8,27 +8,35 @@ root's ``__init__`` (the Python API) sits on the core rooms, not on the shells.
 
 import ast
 import pathlib
+import re
 import subprocess
 import sys
 
 from conftest import PROCESS_TIMEOUT
 import pytest
 
+import wire_interference
+
 pytestmark = pytest.mark.ros
 
 PACKAGE = pathlib.Path(__file__).resolve().parents[1] / 'wire_interference'
-#: The rooms each room may import, besides itself and ``errors``.
-ALLOWED = {
-    'geometry': set(),
-    'wires': {'geometry'},
-    'bodies': {'geometry'},
-    'analysis': {'wires', 'bodies', 'geometry'},
-    'live': {'analysis', 'wires', 'bodies', 'geometry'},
-    'cli': {'analysis', 'wires', 'bodies', 'geometry'},
-    'ros': {'live', 'analysis', 'wires', 'bodies', 'geometry'},
-    '__init__': {'analysis', 'live', 'wires', 'bodies', 'geometry'},
-    'errors': set(),
-}
+README = PACKAGE.parent / 'README.md'
+
+
+def layers():
+    """Return {room: layer} from the table of the README's Layout section."""
+    section = README.read_text().split('\n## Layout\n', 1)[1].split('\n## ', 1)[0]
+    rows = re.findall(r'^\| (\d+) \| `(\w+)/` \|', section, flags=re.MULTILINE)
+    return {name: int(layer) for layer, name in rows}
+
+
+#: The rooms each room may import, besides itself and ``errors``: those of a lower layer
+#: (the README). The package root names the API of the core, not of the shells.
+LAYERS = layers()
+ALLOWED = {name: {other for other, below in LAYERS.items() if below < layer}
+           for name, layer in LAYERS.items()}
+ALLOWED['__init__'] = {name for name, layer in LAYERS.items() if layer <= 3} - {'cli'}
+ALLOWED['errors'] = set()
 #: Top-level names of ROS: rclpy, the interface packages and the launch system.
 ROS_PACKAGES = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'rosidl_runtime_py',
                 'rosidl_parser', 'launch', 'launch_ros', 'ament_index_python')
@@ -52,7 +60,14 @@ def room(module):
 
 
 def imported(path):
-    """Yield the package modules a file imports (dotted names), from its syntax tree."""
+    """
+    Yield the package modules a file imports (dotted names), from its syntax tree.
+
+    The package root imports its API's modules by name when a name is first used: those
+    names count as its imports.
+    """
+    if path == PACKAGE / '__init__.py':
+        yield from set(wire_interference._API.values())
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.ImportFrom) and node.module:
             if node.module == 'wire_interference':
@@ -62,6 +77,11 @@ def imported(path):
                 yield node.module
         elif isinstance(node, ast.Import):
             yield from (a.name for a in node.names if a.name.startswith('wire_interference'))
+
+
+def test_the_readme_puts_geometry_at_the_bottom_and_the_ros_shell_on_top():
+    assert LAYERS['geometry'] == 0 and LAYERS['ros'] > max(
+        layer for name, layer in LAYERS.items() if name != 'ros')
 
 
 def test_every_module_is_in_a_room_of_the_table():
