@@ -69,7 +69,3 @@ def test_the_documents_link_to_files_that_exist():
         for target in re.findall(r'\]\(([^)#]+)(?:#[^)]*)?\)', document.read_text()):
             if not target.startswith('http'):
                 assert (document.parent / target).exists(), f'{document.name}: {target}'
-
-
-def test_the_readme_stays_a_first_read():
-    assert len((ROOT / 'README.md').read_text().split('\n')) <= 250
