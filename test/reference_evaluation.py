@@ -4,9 +4,10 @@ The per-pose figures computed the slow, obvious way: numpy, pair by pair, body b
 It began as the numpy code the package ran before its compiled kernels (issue 12) and is
 changed with every rule the kernels change (the crossing check's end test and flat branch,
 for instance): the obvious form of the same rules, which the kernels are tested against. It
-shares only the robot's and the bodies' construction with them. The body test is the general one for every wire (segment against
-every triangle, winding number, distance to every triangle and edge shadow), without the
-tangent-cone shortcut the kernels take for convex bodies.
+shares only the robot's and the bodies' construction with them. The body test is the general
+one for every wire (segment against every triangle, winding number, distance to every
+triangle and edge shadow), without the tangent-cone shortcut the kernels take for convex
+bodies.
 """
 
 import math

@@ -122,7 +122,7 @@ QUOTED = [
     ('docs/node.md', f'meshes of at most {MAX_FACETS} facets, {MAX_VERTICES} vertices and '
                      f'{MAX_FACET_INDICES} facet indices'),
     ('docs/node.md', f'{MAX_SECTION_HEIGHTS} section heights'),
-    ('docs/node.md', f'farther than {MAX_REACH:g} × (the longest wire + the robot\'s size)'),
+    ('docs/node.md', f"farther than {MAX_REACH:g} × (the longest wire + the robot's size)"),
     ('docs/node.md', f'more than {QUATERNION_NORM_TOLERANCE:g} from 1'),
     ('docs/node.md', f'reaches {MAX_PIECES:,} pieces'.replace(',', ' ')),
     ('docs/robot-description.md', f'more than {MAX_FACETS} facets'),

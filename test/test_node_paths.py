@@ -6,6 +6,7 @@ in one executor with a probe (``ros_harness``); bad paths are refused whole, cou
 the node goes on monitoring.
 """
 
+from conftest import PROCESS_TIMEOUT
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -63,8 +64,13 @@ def path_message(positions, quaternions, frame='world', stamp=(7, 42)):
     return path
 
 
-def send(harness, path, timeout=30.0):
-    """Publish a path; return the report that answers it (statuses by name) and its array."""
+def send(harness, path, timeout=PROCESS_TIMEOUT):
+    """
+    Publish a path; return the report that answers it (statuses by name) and its array.
+
+    The path process checks it at idle priority, in whatever time a loaded machine leaves
+    it: the timeout is a hang guard.
+    """
     count = len(harness.reports)
     harness.path_publisher.publish(path)
     assert harness.spin_until(lambda: len(harness.reports) > count, timeout), 'no report'
@@ -120,7 +126,7 @@ def test_a_bad_path_is_refused_whole_with_the_pose_and_reason(paths, change, rea
 def test_a_path_of_too_many_poses_is_refused(paths):
     count = MAX_PATH_POSES + 1
     path = path_message(np.zeros((count, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (count, 1)))
-    statuses, _ = send(paths, path, timeout=60.0)
+    statuses, _ = send(paths, path)
     assert f'more than the {MAX_PATH_POSES}' in values(statuses[f'{NODE_NAME}: path'])['refused']
 
 

@@ -1,6 +1,5 @@
 """Start-up of the node: failures exit 2 with one line naming what and why; a Ctrl-C, quietly."""
 
-import os
 import pathlib
 import signal
 import subprocess
