@@ -44,23 +44,40 @@ def box_frame_robot(crossed=False):
 
 
 @st.composite
+def nearly_coincident(draw, points):
+    """Return ``points`` (n, 3), one of them moved to within 1e-7 to 1e-3 of another, or not."""
+    points = np.array(points, dtype=float)
+    if len(points) < 2 or not draw(st.booleans()):
+        return points
+    moved, near = draw(st.lists(st.integers(0, len(points) - 1), min_size=2, max_size=2,
+                                unique=True))
+    direction = np.array(draw(st.tuples(*[st.floats(-1.0, 1.0)] * 3)))
+    assume(np.linalg.norm(direction) > 0.1)
+    distance = 10.0 ** draw(st.floats(-7.0, -3.0))
+    points[moved] = points[near] + distance * direction / np.linalg.norm(direction)
+    return points
+
+
+@st.composite
 def random_robots(draw, min_wires=6, max_wires=16):
-    """Draw a valid robot: anchors in a 6 m box, attachments within 0.6 m of C."""
+    """
+    Draw a valid robot: anchors in a 6 m box, attachments within 0.6 m of C.
+
+    Half the time two anchors, and half the time two attachment points, lie within 1e-7 to
+    1e-3 of each other (the robot refuses closer than 1e-9 of its size): near-coincident
+    points, whose pairs are ill-conditioned, are drawn as often as any.
+    """
     n = draw(st.integers(min_wires, max_wires))
     coordinate = st.floats(-3.0, 3.0, allow_nan=False)
     small = st.floats(-0.6, 0.6, allow_nan=False)
-    anchors = draw(st.lists(st.tuples(coordinate, coordinate, coordinate),
-                            min_size=n, max_size=n))
-    attachments = draw(st.lists(st.tuples(small, small, small), min_size=n, max_size=n))
+    anchors = draw(nearly_coincident(draw(st.lists(
+        st.tuples(coordinate, coordinate, coordinate), min_size=n, max_size=n))))
+    attachments = draw(nearly_coincident(draw(st.lists(
+        st.tuples(small, small, small), min_size=n, max_size=n))))
     try:
-        robot = WireRobot(np.array(anchors), np.array(attachments), 0.2, 8.0)
+        return WireRobot(anchors, attachments, 0.2, 8.0)
     except InputError:
         assume(False)
-    distances = np.linalg.norm(robot.anchors[:, None] - robot.anchors[None], axis=2)
-    assume(np.min(distances[np.triu_indices(n, 1)]) > 1e-3)
-    spread = np.linalg.norm(robot.attachments[:, None] - robot.attachments[None], axis=2)
-    assume(np.min(spread[np.triu_indices(n, 1)]) > 1e-3)
-    return robot
 
 
 @st.composite
@@ -88,3 +105,16 @@ def sphere_robot(n, segments, rings):
                                   0.4 * np.sign(heights)])
     nearest = np.argmax(directions @ sphere.vertices.T, axis=1)
     return WireRobot(anchors, sphere.vertices[nearest], 0.5, 6.0, platform=sphere)
+
+
+def conditioning(d, e, size):
+    """
+    Return how much a pair's construction amplifies rounding, for d = A_iA_j and e = R b_ij.
+
+    The plane normal d x e loses relative accuracy as eps / sin(angle(d, e)), and d and e
+    are differences of points of the robot's ``size``, accurate to eps x size: both show in
+    every figure of the pair (docs/analysis.md).
+    """
+    lengths = np.linalg.norm(d), np.linalg.norm(e)
+    sine = np.linalg.norm(np.cross(d, e)) / (lengths[0] * lengths[1])
+    return (size / min(lengths)) / sine

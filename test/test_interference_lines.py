@@ -5,7 +5,7 @@ import math
 from brute_force import wedge_distance, wire_distance
 from hypothesis import assume, given, strategies as st
 import numpy as np
-from robots import box_frame_robot, paper_robot, random_robots, rotations
+from robots import box_frame_robot, conditioning, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.tolerances import LEVEL_SLOPE, RELATIVE_TOLERANCE
@@ -27,15 +27,16 @@ def tolerance(robot, pair, scale):
     Return the accuracy to expect of the interference lines of a pair.
 
     The lines include the region's border within RELATIVE_TOLERANCE x the robot's scale (a
-    section running along a border keeps it); n = d x e loses accuracy for near-parallel d,
-    e; and the crossing of Z = z with a nearly level wedge edge is ill-conditioned by the
-    inverse of the edge's slope.
+    section running along a border keeps it); the pair's construction loses accuracy by its
+    conditioning (``robots.conditioning``: near-parallel d and e, nearly coincident points);
+    and the crossing of Z = z with a nearly level wedge edge is ill-conditioned by the inverse
+    of the edge's slope.
     """
     slopes = [abs(w[2]) / np.linalg.norm(w) for wedge in pair.region.wedges
               for w in (wedge.first, wedge.second)]
     slope = min([s for s in slopes if s > LEVEL_SLOPE] or [1.0])
     return (RELATIVE_TOLERANCE * robot.scale + 1e-9 * scale
-            + 1e-14 * scale / np.sin(pair.angle) + 1e-15 * scale / slope)
+            + 1e-14 * scale * conditioning(pair.d, pair.e, robot.scale) + 1e-15 * scale / slope)
 
 
 @given(random_robots(max_wires=10), rotations(), st.floats(-2.0, 2.0))

@@ -4,7 +4,7 @@ from brute_force import segment_distance, wedge_distance, wire_distance
 from hypothesis import assume, given, strategies as st
 import numpy as np
 import pytest
-from robots import box_frame_robot, paper_robot, random_robots, rotations
+from robots import box_frame_robot, conditioning, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.arrangement import line_from_coefficients, region_border
@@ -29,10 +29,11 @@ def accuracy(pair, scale):
     """
     Return the accuracy to expect of the §3 construction for a pair, as a length.
 
-    The plane normal n = d x e loses relative accuracy as eps / sin(angle(d, e)), so
-    near-parallel pairs (the construction is used down to 1e-9 rad) get a wider tolerance.
+    Rounding grows with the pair's conditioning (``robots.conditioning``): near-parallel
+    pairs (the construction is used down to 1e-9 rad) and pairs of nearly coincident
+    anchors or attachments get a wider tolerance.
     """
-    return 1e-9 * scale + 1e-14 * scale / np.sin(pair.angle)
+    return 1e-9 * scale + 1e-14 * scale * conditioning(pair.d, pair.e, scale)
 
 
 @given(random_robots(), rotations())
@@ -62,9 +63,10 @@ def test_positions_where_the_wires_meet_by_definition_are_in_the_region(robot, r
         assert wire_distance(robot, rotation, position, pair.i, pair.j) <= 1e-9 * scale
         assert abs(pair.plane.signed_distance(position)) <= tolerance
         assert region_distance(pair, position) <= tolerance
-        # l_i, l_j are ill-conditioned by 1 / sin(angle(d, e)) too.
+        # l_i, l_j are as ill-conditioned, and without a unit.
         l_i, l_j = pair.constraint_planes.wire_parameters(position)
-        assert (l_i, l_j) == (pytest.approx(t, abs=tolerance), pytest.approx(s, abs=tolerance))
+        ratio = 1e-9 + 1e-14 * conditioning(pair.d, pair.e, scale)
+        assert (l_i, l_j) == (pytest.approx(t, abs=ratio), pytest.approx(s, abs=ratio))
 
 
 @given(random_robots(), rotations(), st.floats(-4.0, 4.0), st.floats(-4.0, 4.0))
@@ -222,4 +224,5 @@ def test_in_the_affine_coordinates_of_p_every_pair_has_the_same_five_planes(robo
         squared = float(np.cross(pair.d, pair.e) @ np.cross(pair.d, pair.e))
         for f, g in zip(pair.constraint_planes.functions(), AFFINE_CONSTRAINT_PLANES.functions()):
             got = np.array([f.gradient @ pair.d, f.gradient @ pair.e, f(origin)]) / squared
-            np.testing.assert_allclose(got, [*g.gradient, g.offset], atol=1e-6)
+            np.testing.assert_allclose(got, [*g.gradient, g.offset], rtol=0, atol=1e-12 + 1e-14 * (
+                conditioning(pair.d, pair.e, robot.scale)))
