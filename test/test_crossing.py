@@ -11,7 +11,7 @@ from robots import box_frame_robot, random_robots, rotations
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.wires.crossing import crossed
+from wire_interference.wires.crossing import pair_crossed
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
@@ -24,10 +24,8 @@ def crossings(robot, start, end, rotation_start, rotation_end=None):
     first = robot.attachment_points(start, rotation_start)
     second = robot.attachment_points(end, rotation_end)
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-    a = robot.anchors
-    return np.array([crossed(a[i], a[j], first[i], first[j], second[i], second[j], start, end,
-                             second[i] - end, second[j] - end,
-                             RELATIVE_TOLERANCE * robot.scale, robot.scale)
+    return np.array([pair_crossed(robot.anchors, first, second, start, end, i, j,
+                                  RELATIVE_TOLERANCE * robot.scale, robot.scale)
                      for i, j in robot.pairs])
 
 

@@ -21,15 +21,16 @@ from robots import box_frame_robot, paper_robot, random_robots, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.robot import Obstacle, WireRobot
-from wire_interference.analysis.states import (interference_states, length_states, LengthState,
-                                               Level, State)
+from wire_interference.analysis.states import (contact_state, interference_states, length_level,
+                                               length_state, length_states, LengthState, Level,
+                                               State, state_level)
 from wire_interference.bodies.interference import body_interference, CONES
 from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import COMPILED
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.live.monitor import Monitor, states_into, WARNING_DISTANCE
+from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.pair import PairKind
 
@@ -280,30 +281,41 @@ LENGTH_LEVEL = {LengthState.WITHIN: Level.OK, LengthState.NEAR_LIMIT: Level.WARN
 @given(robots_with_bodies(), rotations(), positions, st.data())
 def test_the_compiled_states_and_levels_are_the_state_rules_of_analysis_states(
         robot, rotation, position, data):
-    """The kernel's states and levels against ``analysis.states`` on random figures."""
+    """The monitor kernel's states and levels against ``analysis.states`` on random figures."""
     report = PoseEvaluator(robot).evaluate(position, rotation)
     n, p, b = robot.wire_count, len(robot.pairs), len(robot_bodies(robot))
     figures = np.concatenate([report.length_margins, report.pair_distances,
                               report.body_margins.ravel()])
     # A warning distance anywhere, or exactly at a figure (a state changes at it).
     warning = data.draw(st.one_of(st.floats(0.0, 1.0), st.sampled_from(figures.tolist())))
-    latched = np.array(data.draw(st.lists(st.booleans(), min_size=p, max_size=p)), dtype=np.int8)
+    latched = np.array(data.draw(st.lists(st.booleans(), min_size=p, max_size=p)))
+    monitor = Monitor(robot, MonitorSettings(warning_distance=warning, max_stamp_skew=0.0))
+    monitor.crossed[:] = latched
     errors = data.draw(st.booleans())
-    levels_count = p + (n if b else 0) + 2
-    marks = np.zeros(p + b * n + p + levels_count, dtype=np.int8)
-    marks[:p + b * n] = report.flags[:p + b * n]
-    limits = np.zeros(WARNING_DISTANCE + 1)
-    limits[WARNING_DISTANCE] = warning
-    evaluator = PoseEvaluator(robot)
-    states_into(evaluator.floats, evaluator.ints, limits, latched, report.values, marks, errors)
-    pair_states = np.where(latched != 0, State.CROSSED, interference_states(
-        report.pair_interfering, report.pair_distances, warning))
-    assert marks[p + b * n:p + b * n + p].tolist() == pair_states.tolist()
+    if errors:
+        monitor.record_error('pose', RuntimeError('drawn'))
+    update = monitor.pose('world', 1.0, 1.0, position, matrix_to_quaternion(rotation))
+    pair_states = np.where(latched, State.CROSSED, interference_states(
+        update.report.pair_interfering, update.report.pair_distances, warning))
+    assert update.pair_states.tolist() == pair_states.tolist()
     expected = [STATE_LEVEL[State(s)] for s in pair_states]
     if b:
-        bodies = interference_states(report.body_interfering, report.body_margins, warning)
+        bodies = interference_states(update.report.body_interfering,
+                                     update.report.body_margins, warning)
         expected += [max(STATE_LEVEL[State(s)] for s in bodies[:, k]) for k in range(n)]
     expected.append(max(LENGTH_LEVEL[LengthState(s)]
-                        for s in length_states(report.length_margins, warning)))
+                        for s in length_states(update.report.length_margins, warning)))
     expected.append(Level.ERROR if errors else max(expected))
-    assert marks[p + b * n + p:].tolist() == [int(level) for level in expected]
+    assert update.levels.tolist() == [int(level) for level in expected]
+
+
+@given(st.booleans(), st.floats(allow_nan=False), st.floats(allow_nan=False))
+def test_the_compiled_state_rules_are_the_numpy_ones(interfering, margin, warning):
+    """``analysis.states``: each compiled rule and the array function beside it agree."""
+    assert contact_state(interfering, margin, warning) == int(
+        interference_states(interfering, margin, warning))
+    assert length_state(margin, warning) == int(length_states(margin, warning))
+    for state in State:
+        assert state_level(int(state)) == STATE_LEVEL[state]
+    for state in LengthState:
+        assert length_level(int(state)) == LENGTH_LEVEL[state]

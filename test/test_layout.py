@@ -7,6 +7,7 @@ root's ``__init__`` (the Python API) sits on the core rooms, not on the shells.
 """
 
 import ast
+import importlib
 import pathlib
 import re
 import subprocess
@@ -147,3 +148,33 @@ def test_nothing_outside_the_ros_room_imports_rclpy_or_a_message_package():
     assert result.returncode == 0, result.stderr
     assert 'blocked:' in result.stdout, 'the blocker blocks rclpy and the messages'
     assert len(names) > 30
+
+
+def defined_layouts(path):
+    """Yield the names of the layouts a module defines: ``NAME = Layout(...)`` at its top."""
+    for node in ast.parse(path.read_text()).body:
+        if (isinstance(node, ast.Assign) and isinstance(node.value, ast.Call)
+                and getattr(node.value.func, 'id', None) == 'Layout'):
+            yield node.targets[0].id
+
+
+def test_every_layout_names_the_index_of_each_field_after_it():
+    """``NAME = Layout(field=...)``: its module defines FIELD as the field's index."""
+    found = 0
+    for name, path in modules():
+        for layout_name in defined_layouts(path):
+            module = importlib.import_module(name)
+            layout = getattr(module, layout_name)
+            found += 1
+            for index, field in enumerate(layout.names):
+                assert getattr(module, field.upper(), None) == index, (name, field)
+    assert found >= 8
+
+
+def test_the_analysis_of_wires_and_bodies_knows_no_robot_of_analysis():
+    """wires/ and bodies/ take arrays, or a protocol of their own (wires.pair.WireSet)."""
+    for name, path in modules():
+        if room(name) in ('wires', 'bodies', 'geometry'):
+            names = {node.id for node in ast.walk(ast.parse(path.read_text()))
+                     if isinstance(node, ast.Name)}
+            assert 'WireRobot' not in names, name

@@ -2,8 +2,10 @@
 Everything about one pose, for all wires and pairs at once: lengths, distances, margins.
 
 ``PoseEvaluator`` packs what depends on the geometry only, once (``geometry.jit.pack``); a
-compiled kernel then computes a whole pose in one call, writing into one float and one flag
-array per pose (the per-pose path of the monitor and of ``wire-interference check``).
+compiled kernel then computes a whole pose in one call, writing into the pose's two arrays,
+its figures (laid out by ``POSE``) and its verdicts (``VERDICTS``): the per-pose path of the
+monitor, of the path check and of ``wire-interference check``. Whoever evaluates owns the
+arrays; ``PoseReport`` reads them by the layouts' names.
 
 Figures, all in the frame's units:
 
@@ -27,17 +29,30 @@ import numpy as np
 
 from wire_interference.bodies.interference import body_interference, wire_body_contact
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
+from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
-from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, PARALLEL_CODE
+from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, pair_kind
+
+#: A pose's figures (float64): C and R (row-major) as given, then what ``evaluate_into``
+#: computes from them; the smallest margin last. Each field's index is named below it.
+POSE = Layout(position=3, rotation=(3, 3), attachment_points=('n', 3), lengths='n',
+              length_margins='n', pair_distances='p', body_margins=('b', 'n'), min_margin=1)
+(POSITION, ROTATION, ATTACHMENT_POINTS, LENGTHS, LENGTH_MARGINS, PAIR_DISTANCES, BODY_MARGINS,
+ MIN_MARGIN) = range(len(POSE.names))
+#: A pose's verdicts (int8, 0 or 1): a pair in contact, a wire in a body (row by row).
+VERDICTS = Layout(pair_interfering='p', body_interfering=('b', 'n'))
+PAIR_INTERFERING, BODY_INTERFERING = range(len(VERDICTS.names))
 
 #: Float tables of the evaluator's pack ...
 (ANCHORS, ATTACHMENTS, MIN_LENGTHS, MAX_LENGTHS, CONSTANTS, APEXES, TRIANGLES, TRIANGLE_PIECES,
  SHADOW_PIECES, CONE_NORMALS, TOLERANCES) = range(11)
 #: ... and its int tables: sizes (n, p, b), pairs (p, 2), the frame of each body row, each
-#: row's offsets into the body tables, each wire's ranges in its row (bodies.interference).
-SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED = range(11, 18)
+#: row's offsets into the body tables, each wire's ranges in its row (bodies.interference),
+#: and the field offsets of the two per-pose layouts for this robot.
+(SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED, POSE_FIELDS,
+ VERDICT_FIELDS) = range(11, 20)
 #: CONSTANTS: the contact distance, the wire diameter, the robot's scale.
 CONTACT, DIAMETER, SCALE = range(3)
 #: A body row's frame: the end-effector's (free end ``R^T (A_j - C)``), or the base frame.
@@ -45,27 +60,6 @@ PLATFORM_FRAME, BASE_FRAME = 0, 1
 #: Row offsets: pairs (start, end) into triangles (and their pieces), shadows, cone normals,
 #: triangle lists and excluded triangles.
 ROW_WIDTH = 10
-#: Offsets of the per-pose float array: C, R (row-major), then tables sized by the robot.
-POSITION, ROTATION, POINTS = 0, 3, 12
-
-
-@kernel(inline=True)
-def output_layout(n, p, b):
-    """
-    Return the offsets of a pose's float array for n wires, p pairs and b bodies.
-
-    (points, lengths, length margins, pair distances, body margins, moves, min margin,
-    total): ``moves`` is how far each attachment point moved since the monitor's previous
-    pose (0 without one); the flag array holds pair_interfering (p), then body_interfering
-    (b n).
-    """
-    lengths = POINTS + 3 * n
-    margins = lengths + n
-    distances = margins + n
-    bodies = distances + p
-    moves = bodies + b * n
-    minimum = moves + n
-    return POINTS, lengths, margins, distances, bodies, moves, minimum, minimum + 1
 
 
 @dataclass(frozen=True)
@@ -81,52 +75,41 @@ class BodyRow:
     obstacle: str = None
 
 
+def _field_property(name, doc):
+    return property(lambda report: report.fields[name], doc=doc)
+
+
 class PoseReport:
     """
     The figures of one pose, for n wires, p pairs (in ``robot.pairs`` order) and b bodies.
 
-    ``attachment_points`` (n, 3); ``lengths`` and ``length_margins`` (n,); ``pair_distances``
-    and ``pair_interfering`` (p,); ``body_interfering`` and ``body_margins`` (b, n), row k
-    for ``body_rows[k]`` (the end-effector first, then the obstacles). ``pair_margins`` and
-    ``pair_kinds`` (p,; kinds as PairKind codes) are computed when first read. All are views
-    of the pose's two arrays (``values``; ``flags``, int8, whose first p + b n entries are
-    the verdicts), made when first read.
+    Views of the pose's two arrays (``values``, laid out by POSE; ``verdicts``, by VERDICTS),
+    by the layouts' names: ``attachment_points`` (n, 3); ``lengths`` and ``length_margins``
+    (n,); ``pair_distances`` and ``pair_interfering`` (p,); ``body_interfering`` and
+    ``body_margins`` (b, n), row k for ``body_rows[k]`` (the end-effector first, then the
+    obstacles). ``pair_margins`` and ``pair_kinds`` (p,; kinds as PairKind codes) are
+    computed when first read.
     """
 
-    __slots__ = ('_evaluator', 'values', 'flags', '_views', '_translational')
+    __slots__ = ('_evaluator', 'values', 'verdicts', 'fields', '_translational')
 
-    def __init__(self, evaluator, values, flags):
-        self._evaluator, self.values, self.flags = evaluator, values, flags
-        self._views = self._translational = None
+    def __init__(self, evaluator, values, verdicts):
+        self._evaluator, self.values, self.verdicts = evaluator, values, verdicts
+        sizes = evaluator.sizes
+        #: Every field of the two arrays by name, in its shape (verdicts as booleans).
+        self.fields = {**POSE.views(values, sizes),
+                       **VERDICTS.views(verdicts.view(np.bool_), sizes)}
+        self._translational = None
 
-    def _view(self, index):
-        if self._views is None:
-            n, p, b = self._evaluator.sizes
-            points, lengths, margins, distances, bodies, _, _, _ = output_layout(n, p, b)
-            values, flags = self.values, self.flags[:p + b * n].view(np.bool_)
-            self._views = (
-                values[points:lengths].reshape(n, 3), values[lengths:margins],
-                values[margins:distances], values[distances:bodies],
-                values[bodies:bodies + b * n].reshape(b, n), flags[:p], flags[p:].reshape(b, n))
-        return self._views[index]
-
-    attachment_points = property(lambda self: self._view(0), doc='B_i (n, 3).')
-    lengths = property(lambda self: self._view(1), doc='Wire lengths (n,).')
-    length_margins = property(lambda self: self._view(2), doc='Length margins (n,).')
-    pair_distances = property(lambda self: self._view(3), doc='Wire distances (p,).')
-    body_margins = property(lambda self: self._view(4), doc='Body margins (b, n).')
-    pair_interfering = property(lambda self: self._view(5), doc='Pairs in contact (p,).')
-    body_interfering = property(lambda self: self._view(6), doc='Wires in bodies (b, n).')
-
-    @property
-    def position(self):
-        """Return C (3,)."""
-        return self.values[POSITION:ROTATION]
-
-    @property
-    def rotation(self):
-        """Return R (3, 3)."""
-        return self.values[ROTATION:POINTS].reshape(3, 3)
+    position = _field_property('position', 'C (3,).')
+    rotation = _field_property('rotation', 'R (3, 3).')
+    attachment_points = _field_property('attachment_points', 'B_i (n, 3).')
+    lengths = _field_property('lengths', 'Wire lengths (n,).')
+    length_margins = _field_property('length_margins', 'Length margins (n,).')
+    pair_distances = _field_property('pair_distances', 'Wire distances (p,).')
+    body_margins = _field_property('body_margins', 'Body margins (b, n).')
+    pair_interfering = _field_property('pair_interfering', 'Pairs in contact (p,).')
+    body_interfering = _field_property('body_interfering', 'Wires in bodies (b, n).')
 
     @property
     def body_rows(self):
@@ -136,7 +119,7 @@ class PoseReport:
     def translational_margins(self):
         """Return (margins, kinds) of the pairs (``pair_margins``, ``pair_kinds``), once."""
         if self._translational is None:
-            p = self._evaluator.sizes[1]
+            p = self._evaluator.sizes['p']
             margins, kinds = np.empty(p), np.empty(p, dtype=np.int64)
             pair_margins_into(self._evaluator.floats, self._evaluator.ints, self.values,
                               margins, kinds)
@@ -161,7 +144,7 @@ class PoseReport:
     @property
     def interfering(self):
         """Return True when any pair, or any wire with the end-effector or an obstacle, is."""
-        return bool(self.pair_interfering.any() or self.body_interfering.any())
+        return bool(self.verdicts.any())
 
     @property
     def min_margin(self):
@@ -170,7 +153,7 @@ class PoseReport:
 
         Translational margins of pairs are never below their wire distances and are left out.
         """
-        return float(self.values[-1])
+        return float(self.fields['min_margin'][0])
 
 
 class PoseEvaluator:
@@ -189,36 +172,35 @@ class PoseEvaluator:
         self.body_rows = (((BodyRow('end_effector'),) if robot.platform is not None else ())
                           + tuple(BodyRow(f'obstacle.{o.name}', o.name)
                                   for o in robot.obstacles))
-        self.sizes = (n, p, len(regions))
+        #: The robot's sizes by the layouts' names: wires, pairs, bodies.
+        self.sizes = {'n': n, 'p': p, 'b': len(regions)}
         self.contact = RELATIVE_TOLERANCE * robot.scale
-        self.floats, self.ints = pack(
-            [robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
-             [self.contact, robot.wire_diameter, robot.scale],
-             _stacked([r.apexes for r in regions], (0, 3)),
-             _stacked([r.triangles for r in regions], (0, 9)),
-             _stacked([r.triangle_pieces for r in regions], (0, 39)),
-             _stacked([r.shadow_pieces for r in regions], (0, 39)),
-             _stacked([r.cone_normals for r in regions], (0, 3)),
-             [r.tolerance for r in regions]],
-            [[n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
-             frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
-             _stacked([r.triangle_list for r in regions], (0,)),
-             _stacked([r.excluded for r in regions], (0,))])
-        #: The length of a pose's float array.
-        self.value_count = output_layout(n, p, len(regions))[-1]
+        #: The tables of the pack (``geometry.jit.pack``), for a kernel that adds its own.
+        self.float_tables = [
+            robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
+            [self.contact, robot.wire_diameter, robot.scale],
+            _stacked([r.apexes for r in regions], (0, 3)),
+            _stacked([r.triangles for r in regions], (0, 9)),
+            _stacked([r.triangle_pieces for r in regions], (0, 39)),
+            _stacked([r.shadow_pieces for r in regions], (0, 39)),
+            _stacked([r.cone_normals for r in regions], (0, 3)),
+            [r.tolerance for r in regions]]
+        self.int_tables = [
+            [n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
+            frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
+            _stacked([r.triangle_list for r in regions], (0,)),
+            _stacked([r.excluded for r in regions], (0,)),
+            POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes)]
+        self.floats, self.ints = pack(self.float_tables, self.int_tables)
 
     def evaluate(self, position, rotation):
         """Return the PoseReport of C = ``position`` (3,) at orientation ``rotation`` (3, 3)."""
-        values = np.empty(self.value_count)
-        values[POSITION:ROTATION] = position
-        values[ROTATION:POINTS] = np.asarray(rotation, dtype=float).ravel()
-        flags = np.empty(self.sizes[1] + self.sizes[2] * self.sizes[0], dtype=np.int8)
-        evaluate_into(self.floats, self.ints, values, flags)
-        return PoseReport(self, values, flags)
-
-    def report(self, values, flags):
-        """Return the PoseReport of arrays that a kernel filled (``evaluate_into``)."""
-        return PoseReport(self, values, flags)
+        report = PoseReport(self, np.empty(POSE.size(self.sizes)),
+                            np.empty(VERDICTS.size(self.sizes), dtype=np.int8))
+        report.position[:] = position
+        report.rotation[:] = rotation
+        evaluate_into(self.floats, self.ints, report.values, report.verdicts)
+        return report
 
 
 def _stacked(arrays, empty_shape):
@@ -240,13 +222,13 @@ def _row_offsets(regions):
 
 
 @kernel
-def evaluate_into(floats, ints, values, flags):
+def evaluate_into(floats, ints, values, verdicts):
     """
     Fill a pose's arrays from C and R already in ``values``; return whether it interferes.
 
-    ``flags`` (int8, at least p + b n) gets the pairs' and the bodies' verdicts (0 or 1).
-    Lengths and their margins, every pair's wire distance, every wire against every body
-    (``bodies.interference.wire_body_contact``), and the smallest margin.
+    ``values`` laid out by POSE, ``verdicts`` by VERDICTS (the field offsets are tables of
+    the pack): lengths and their margins, every pair's wire distance and contact, every wire
+    against every body (``bodies.interference.wire_body_contact``), the smallest margin.
     """
     n, p, b = ints_table(ints, SIZES)
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
@@ -255,26 +237,25 @@ def evaluate_into(floats, ints, values, flags):
     max_lengths = floats_table(floats, ints, MAX_LENGTHS)
     constants = floats_table(floats, ints, CONSTANTS)
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
-    o_points, o_lengths, o_margins, o_distances, o_bodies, o_moves, o_minimum, _ = \
-        output_layout(n, p, b)
-    cx, cy, cz = values[POSITION], values[POSITION + 1], values[POSITION + 2]
-    r = values[ROTATION:POINTS]
+    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
+    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    lengths, margins = field(values, fields, LENGTHS), field(values, fields, LENGTH_MARGINS)
+    distances = field(values, fields, PAIR_DISTANCES)
+    contacts = field(verdicts, marks, PAIR_INTERFERING)
+    cx, cy, cz = position[0], position[1], position[2]
     minimum = math.inf
     for k in range(n):
         bx, by, bz = attachments[k, 0], attachments[k, 1], attachments[k, 2]
         px = cx + r[0] * bx + r[1] * by + r[2] * bz
         py = cy + r[3] * bx + r[4] * by + r[5] * bz
         pz = cz + r[6] * bx + r[7] * by + r[8] * bz
-        values[o_points + 3 * k], values[o_points + 3 * k + 1] = px, py
-        values[o_points + 3 * k + 2] = pz
+        points[k, 0], points[k, 1], points[k, 2] = px, py, pz
         ux, uy, uz = px - anchors[k, 0], py - anchors[k, 1], pz - anchors[k, 2]
         length = math.sqrt(ux * ux + uy * uy + uz * uz)
-        values[o_lengths + k] = length
-        margin = min(length - min_lengths[k], max_lengths[k] - length)
-        values[o_margins + k] = margin
-        values[o_moves + k] = 0.0
-        minimum = min(minimum, margin)
-    points = values[o_points:o_lengths].reshape((n, 3))
+        lengths[k] = length
+        margins[k] = min(length - min_lengths[k], max_lengths[k] - length)
+        minimum = min(minimum, margins[k])
     interfering = False
     for k in range(p):
         i, j = pairs[k, 0], pairs[k, 1]
@@ -284,20 +265,20 @@ def evaluate_into(floats, ints, values, flags):
             points[i, 1] - anchors[i, 1], points[i, 2] - anchors[i, 2],
             points[j, 0] - anchors[j, 0], points[j, 1] - anchors[j, 1],
             points[j, 2] - anchors[j, 2]) - constants[DIAMETER]
-        values[o_distances + k] = distance
-        flags[k] = distance <= constants[CONTACT]
-        interfering = interfering or flags[k] != 0
+        distances[k] = distance
+        contacts[k] = distance <= constants[CONTACT]
+        interfering = interfering or contacts[k] != 0
         minimum = min(minimum, distance)
-    minimum = min(minimum, _bodies_into(floats, ints, values, flags, n, p, b, o_bodies))
-    for k in range(p, p + b * n):
-        interfering = interfering or flags[k] != 0
-    values[o_minimum] = minimum
-    return interfering
+    bodies_minimum, bodies_interfering = _bodies_into(
+        floats, ints, values, field(values, fields, BODY_MARGINS),
+        field(verdicts, marks, BODY_INTERFERING), n, b)
+    field(values, fields, MIN_MARGIN)[0] = min(minimum, bodies_minimum)
+    return interfering or bodies_interfering
 
 
 @kernel
-def _bodies_into(floats, ints, values, flags, n, p, b, o_bodies):
-    """Fill the body rows of a pose; return their smallest margin."""
+def _bodies_into(floats, ints, values, margins, contacts, n, b):
+    """Fill the body rows of a pose (margins and contacts (b n,)); return (min, any contact)."""
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     apexes = floats_table(floats, ints, APEXES).reshape((b * n, 3))
     triangles = floats_table(floats, ints, TRIANGLES).reshape((-1, 9))
@@ -310,10 +291,11 @@ def _bodies_into(floats, ints, values, flags, n, p, b, o_bodies):
     ranges = ints_table(ints, RANGES).reshape((b * n, 8))
     lists = ints_table(ints, TRIANGLE_LISTS)
     excluded = ints_table(ints, EXCLUDED)
-    cx, cy, cz = values[POSITION], values[POSITION + 1], values[POSITION + 2]
-    r = values[ROTATION:POINTS]
-    points = values[POINTS:POINTS + 3 * n].reshape((n, 3))
-    minimum = math.inf
+    fields = ints_table(ints, POSE_FIELDS)
+    position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
+    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    cx, cy, cz = position[0], position[1], position[2]
+    minimum, touching = math.inf, False
     for row in range(b):
         o = rows[row]
         row_triangles, row_pieces = triangles[o[0]:o[1]], triangle_pieces[o[0]:o[1]]
@@ -333,10 +315,11 @@ def _bodies_into(floats, ints, values, flags, n, p, b, o_bodies):
             hit, margin = wire_body_contact(
                 row_apexes, k, qx, qy, qz, tolerances[row], row_triangles, row_pieces,
                 row_shadows, row_cones, row_lists, row_excluded, row_ranges)
-            values[o_bodies + row * n + k] = margin
-            flags[p + row * n + k] = hit
+            margins[row * n + k] = margin
+            contacts[row * n + k] = hit
             minimum = min(minimum, margin)
-    return minimum
+            touching = touching or hit
+    return minimum, touching
 
 
 @kernel
@@ -350,22 +333,21 @@ def pair_margins_into(floats, ints, values, margins, kinds):
     n, p, b = ints_table(ints, SIZES)
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
-    position = vector(values[POSITION:ROTATION])
-    points = values[POINTS:POINTS + 3 * n].reshape((n, 3))
+    fields = ints_table(ints, POSE_FIELDS)
+    position = vector(field(values, fields, POSITION))
+    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
     for k in range(p):
         i, j = pairs[k, 0], pairs[k, 1]
         a_i, a_j, b_i, b_j = (vector(anchors[i]), vector(anchors[j]), vector(points[i]),
                               vector(points[j]))
         d, e = difference(a_j, a_i), difference(b_j, b_i)
-        normal = cross(d, e)
-        area = dot(normal, normal)
-        degenerate = area <= (RELATIVE_TOLERANCE * math.sqrt(dot(d, d))
-                              * math.sqrt(dot(e, e))) ** 2
-        if degenerate and dot(d, e) < 0.0:
-            margins[k], kinds[k] = 0.0, ANTIPARALLEL_CODE
+        kinds[k] = pair_kind(d, e)
+        if kinds[k] == ANTIPARALLEL_CODE:
+            margins[k] = 0.0
             continue
-        kinds[k] = PARALLEL_CODE if degenerate else GENERAL_CODE
-        safe = 1.0 if degenerate else area
+        degenerate = kinds[k] != GENERAL_CODE
+        normal = cross(d, e)
+        safe = 1.0 if degenerate else dot(normal, normal)
         # C relative to the apexes A_j - p_i and A_i - p_j, with p = B - C.
         near = difference(position, difference(a_j, difference(b_i, position)))
         far = difference(position, difference(a_i, difference(b_j, position)))

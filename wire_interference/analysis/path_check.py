@@ -40,18 +40,22 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, CONSTANTS, CONTACT,
-                                                   DIAMETER, evaluate_into, MIN_LENGTHS,
-                                                   output_layout, PAIRS, PLATFORM_FRAME,
-                                                   POINTS, PoseEvaluator, POSITION, ROTATION,
-                                                   ROW_FRAMES, SCALE, SIZES, TOLERANCES)
+from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, ATTACHMENTS,
+                                                   BODY_INTERFERING, BODY_MARGINS, CONSTANTS,
+                                                   CONTACT, DIAMETER, evaluate_into,
+                                                   LENGTH_MARGINS, LENGTHS, MIN_LENGTHS,
+                                                   PAIR_DISTANCES, PAIR_INTERFERING, PAIRS,
+                                                   PLATFORM_FRAME, POSE_FIELDS, PoseEvaluator,
+                                                   POSITION, ROTATION, ROW_FRAMES, SCALE, SIZES,
+                                                   TOLERANCES, VERDICT_FIELDS)
 from wire_interference.analysis.states import Labelled
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
-from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
-from wire_interference.geometry.vectors import difference, vector
-from wire_interference.wires.crossing import crossed
+from wire_interference.geometry.tolerances import (LINEAR_SLERP_COSINE,
+                                                   QUATERNION_NORM_TOLERANCE, TINY)
+from wire_interference.wires.crossing import pair_crossed
 
 #: Default resolution: the largest motion (frame units, metres for the example robot) of a
 #: piece that the check still subdivides to certify it.
@@ -62,8 +66,17 @@ MAX_PIECES = 2_000_000
 MAX_VIOLATIONS = 1000
 #: Halvings of one segment at most (2^-60 of a segment is below any resolution).
 _DEPTH = 60
-#: A record of the kernel: segment, start and end fraction, kind, item, value.
-_RECORD = 6
+#: A record of the check (float64, a row per violation): its segment, the start and end
+#: fraction of its piece, its ViolationKind, its item (a pair, a body row's wire, a length,
+#: as ``check_path_into`` numbers them) and its value.
+RECORD = Layout(segment=1, start=1, end=1, kind=1, item=1, value=1)
+SEGMENT, START, END, KIND, ITEM, VALUE = range(len(RECORD.names))
+#: The check's summary (float64): the smallest margin at an evaluated pose, its segment and
+#: fraction, and how many unresolved intervals were found.
+SUMMARY = Layout(min_margin_found=1, min_margin_segment=1, min_margin_fraction=1,
+                 unresolved_count=1)
+MIN_MARGIN_FOUND, MIN_MARGIN_SEGMENT, MIN_MARGIN_FRACTION, UNRESOLVED_COUNT = range(
+    len(SUMMARY.names))
 
 
 class ViolationKind(Labelled):
@@ -185,22 +198,22 @@ def check_path(robot, positions, quaternions, resolution=DEFAULT_RESOLUTION,
         raise InputError('resolution', f'{resolution!r} is not a positive number')
     positions, quaternions = path_poses(positions, quaternions, labels)
     evaluator = PoseEvaluator(robot)
-    records = np.zeros((MAX_VIOLATIONS, _RECORD))
-    summary, speeds = np.zeros(4), np.zeros(len(positions) - 1)
+    records = np.zeros((MAX_VIOLATIONS, RECORD.size({})))
+    summary, speeds = np.zeros(SUMMARY.size({})), np.zeros(len(positions) - 1)
     waypoints = np.zeros(len(positions))
     violated = np.zeros(len(positions), dtype=np.bool_)
     listed, total, pieces = check_path_into(
         evaluator.floats, evaluator.ints, positions, quaternions, float(resolution),
         int(max_pieces), records, summary, speeds, waypoints, violated)
     kept = _absorbed(records[:listed], speeds, resolution)
-    unresolved = int(summary[3]) - (listed - len(kept))
+    unresolved = int(summary[UNRESOLVED_COUNT]) - (listed - len(kept))
     violations = tuple(_violation(robot, evaluator, positions, quaternions, row)
                        for row in kept)
     total -= listed - len(kept)
     return PathReport(
         valid=unresolved == 0 and total == 0, certified=unresolved == 0,
-        violations=violations, min_margin=float(summary[0]),
-        min_margin_at=(int(summary[1]), float(summary[2])),
+        violations=violations, min_margin=float(summary[MIN_MARGIN_FOUND]),
+        min_margin_at=(int(summary[MIN_MARGIN_SEGMENT]), float(summary[MIN_MARGIN_FRACTION])),
         segments_checked=len(positions) - 1, pieces=int(pieces),
         waypoint_margins=waypoints, waypoint_violated=violated,
         violations_left_out=int(total - len(kept)))
@@ -216,17 +229,17 @@ def _absorbed(records, speeds, resolution):
     such a violation on its segment is part of that violation's location, not a separate
     unknown.
     """
-    found = records[records[:, 3] != UNRESOLVED]
+    found = records[records[:, KIND] != UNRESOLVED]
     keep = []
     for row in records:
-        segment, start, end, kind, item = row[:5]
-        if kind == UNRESOLVED:
-            near = found[(found[:, 0] == segment) & (found[:, 4] == item)]
-            reach = resolution / max(speeds[int(segment)], 1e-300)
-            if len(near) and np.any((near[:, 1] <= end + reach) & (near[:, 2] >= start - reach)):
+        if row[KIND] == UNRESOLVED:
+            near = found[(found[:, SEGMENT] == row[SEGMENT]) & (found[:, ITEM] == row[ITEM])]
+            reach = resolution / max(speeds[int(row[SEGMENT])], TINY)
+            if len(near) and np.any((near[:, START] <= row[END] + reach)
+                                    & (near[:, END] >= row[START] - reach)):
                 continue
         keep.append(row)
-    return np.array(keep).reshape(-1, _RECORD)
+    return np.array(keep).reshape(-1, RECORD.size({}))
 
 
 def describe(robot, violation):
@@ -261,7 +274,7 @@ def path_margins(robot, positions, quaternions, samples_per_segment=20):
     """
     positions, quaternions = path_poses(positions, quaternions)
     evaluator = PoseEvaluator(robot)
-    n, p, b = evaluator.sizes
+    p, b = evaluator.sizes['p'], evaluator.sizes['b']
     rows = []
     for segment in range(len(positions) - 1):
         last = segment == len(positions) - 2
@@ -277,10 +290,11 @@ def path_margins(robot, positions, quaternions, samples_per_segment=20):
 
 def _violation(robot, evaluator, positions, quaternions, row):
     """Return the PathViolation of a kernel record."""
-    segment, fraction, end, kind, item, value = row
-    segment, kind, item = int(segment), ViolationKind(int(kind)), int(item)
+    segment, fraction, end, value = int(row[SEGMENT]), row[START], row[END], row[VALUE]
+    kind, item = ViolationKind(int(row[KIND])), int(row[ITEM])
     position, quaternion = pose_along(positions, quaternions, segment, fraction)
-    n, p, b = evaluator.sizes
+    n, p = evaluator.sizes['n'], evaluator.sizes['p']
+    b = evaluator.sizes['b']
     details = {}
     if item < p:
         details['subject'] = 'pair'
@@ -306,7 +320,7 @@ def slerp_into(ax, ay, az, aw, bx, by, bz, bw, s, out):
     cosine = ax * bx + ay * by + az * bz + aw * bw
     if cosine < 0.0:
         bx, by, bz, bw, cosine = -bx, -by, -bz, -bw, -cosine
-    if cosine > 0.9995:
+    if cosine > LINEAR_SLERP_COSINE:
         wa, wb = 1.0 - s, s
     else:
         half = math.acos(min(cosine, 1.0))
@@ -318,37 +332,45 @@ def slerp_into(ax, ay, az, aw, bx, by, bz, bw, s, out):
 
 
 @kernel
-def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, flags, quaternion):
-    """Evaluate the pose at s of a segment into ``values`` and ``flags``."""
+def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, verdicts,
+                 quaternion):
+    """Evaluate the pose at s of a segment into ``values`` (POSE) and ``verdicts``."""
+    fields = ints_table(ints, POSE_FIELDS)
+    position = field(values, fields, POSITION)
     for axis in range(3):
-        values[POSITION + axis] = (positions[segment, axis] + s * (
+        position[axis] = (positions[segment, axis] + s * (
             positions[segment + 1, axis] - positions[segment, axis]))
     a, c = quaternions[segment], quaternions[segment + 1]
     slerp_into(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3], s, quaternion)
     quaternion_matrix_into(quaternion[0], quaternion[1], quaternion[2], quaternion[3],
-                           values[ROTATION:POINTS])
-    evaluate_into(floats, ints, values, flags)
+                           field(values, fields, ROTATION))
+    evaluate_into(floats, ints, values, verdicts)
 
 
 @kernel
-def _margins_into(values, flags, limits, min_lengths, margins, bad, below, n, p, b):
+def _margins_into(ints, values, verdicts, limits, min_lengths, margins, bad, below):
     """
     Copy a pose's margins item by item (pairs, body rows, lengths) and their verdicts.
 
     ``bad`` marks an item in violation at this pose (``limits``: what a length margin must
     not go below); ``below`` a wire shorter than its minimum.
     """
-    _, o_lengths, o_margins, o_distances, o_bodies, _, _, _ = output_layout(n, p, b)
+    n, p, b = ints_table(ints, SIZES)
+    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    distances, contacts = field(values, fields, PAIR_DISTANCES), field(verdicts, marks,
+                                                                       PAIR_INTERFERING)
     for k in range(p):
-        margins[k] = values[o_distances + k]
-        bad[k] = flags[k] != 0
+        margins[k], bad[k] = distances[k], contacts[k] != 0
+    body_margins = field(values, fields, BODY_MARGINS)
+    body_contacts = field(verdicts, marks, BODY_INTERFERING)
     for k in range(b * n):
-        margins[p + k] = values[o_bodies + k]
-        bad[p + k] = flags[p + k] != 0
+        margins[p + k], bad[p + k] = body_margins[k], body_contacts[k] != 0
+    lengths, length_margins = field(values, fields, LENGTHS), field(values, fields,
+                                                                    LENGTH_MARGINS)
     for k in range(n):
-        margins[p + b * n + k] = values[o_margins + k]
-        bad[p + b * n + k] = values[o_margins + k] < limits[p + b * n + k]
-        below[k] = values[o_lengths + k] < min_lengths[k]
+        margins[p + b * n + k] = length_margins[k]
+        bad[p + b * n + k] = length_margins[k] < limits[p + b * n + k]
+        below[k] = lengths[k] < min_lengths[k]
 
 
 @kernel
@@ -374,7 +396,7 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     tolerances = floats_table(floats, ints, TOLERANCES)
     frames = ints_table(ints, ROW_FRAMES)
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
-    size = output_layout(n, p, b)[-1]
+    size, verdict_size = ints_table(ints, POSE_FIELDS)[-1], ints_table(ints, VERDICT_FIELDS)[-1]
     items = p + b * n + n
     # What each item's margin must stay above: the contact distance for pairs, the body's
     # tolerance for body rows, 0 for lengths; and each item's kind when a pose violates it.
@@ -389,10 +411,10 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     for k in range(n):
         reach[k] = math.sqrt(attachments[k, 0] ** 2 + attachments[k, 1] ** 2
                              + attachments[k, 2] ** 2)
-    left_values, left_flags = np.empty(size), np.zeros(items, dtype=np.int8)
+    left_values, left_flags = np.empty(size), np.zeros(verdict_size, dtype=np.int8)
     stack_s = np.empty(_DEPTH + 1)
     stack_values = np.empty((_DEPTH + 1, size))
-    stack_flags = np.zeros((_DEPTH + 1, items), dtype=np.int8)
+    stack_flags = np.zeros((_DEPTH + 1, verdict_size), dtype=np.int8)
     left_margins, right_margins = np.empty(items), np.empty(items)
     left_bad, right_bad = np.zeros(items, dtype=np.bool_), np.zeros(items, dtype=np.bool_)
     below = np.zeros(n, dtype=np.bool_)
@@ -402,11 +424,12 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     # (-1: none), so that adjacent unresolved pieces make one interval.
     open_interval = np.full(items, -1)
     listed = total = pieces = 0
-    summary[0], summary[1], summary[2], summary[3] = math.inf, 0.0, 0.0, 0.0
+    summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = math.inf, 0.0
+    summary[MIN_MARGIN_FRACTION], summary[UNRESOLVED_COUNT] = 0.0, 0.0
     _evaluate_at(floats, ints, positions, quaternions, 0, 0.0, left_values, left_flags,
                  quaternion)
-    _margins_into(left_values, left_flags, limits, min_lengths, left_margins, left_bad,
-                  below, n, p, b)
+    _margins_into(ints, left_values, left_flags, limits, min_lengths, left_margins, left_bad,
+                  below)
     listed, total = _sample_into(records, listed, total, active, left_bad, left_margins,
                                  below, kinds, 0, 0.0, summary, p, b, n)
     waypoints[0], violated[0] = _waypoint(left_margins, left_bad)
@@ -422,8 +445,8 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
         while depth >= 0:
             right_s = stack_s[depth]
             right_values, right_flags = stack_values[depth], stack_flags[depth]
-            _margins_into(right_values, right_flags, limits, min_lengths, right_margins,
-                          right_bad, below, n, p, b)
+            _margins_into(ints, right_values, right_flags, limits, min_lengths, right_margins,
+                          right_bad, below)
             h = right_s - left_s
             pieces += 1
             fine = fastest * h <= resolution or depth == _DEPTH or pieces >= max_pieces
@@ -456,14 +479,16 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                                             PAIR_CROSSING, k, min(left_margins[k],
                                                                   right_margins[k]))
                     # The wires meet on the piece: their distance is zero there.
-                    if summary[0] > 0.0:
-                        summary[0], summary[1], summary[2] = 0.0, segment, left_s
+                    if summary[MIN_MARGIN_FOUND] > 0.0:
+                        summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = 0.0, segment
+                        summary[MIN_MARGIN_FRACTION] = left_s
                 elif open_interval[k] >= 0:
-                    records[open_interval[k], 2] = right_s
-                    records[open_interval[k], 5] = min(records[open_interval[k], 5], bound)
+                    records[open_interval[k], END] = right_s
+                    records[open_interval[k], VALUE] = min(records[open_interval[k], VALUE],
+                                                           bound)
                 else:
                     open_interval[k] = listed if listed < len(records) else -1
-                    summary[3] += 1
+                    summary[UNRESOLVED_COUNT] += 1
                     listed, total = _record(records, listed, total, segment, left_s, right_s,
                                             UNRESOLVED, k, bound)
             listed, total = _sample_into(records, listed, total, active, right_bad,
@@ -542,22 +567,21 @@ def _crossed_on_chord(floats, ints, left, right, k, n, p):
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
     constants = floats_table(floats, ints, CONSTANTS)
-    i, j = pairs[k, 0], pairs[k, 1]
-    before = left[POINTS:POINTS + 3 * n].reshape((n, 3))
-    after = right[POINTS:POINTS + 3 * n].reshape((n, 3))
-    end = right[POSITION:ROTATION]
-    return crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j],
-                   left[POSITION:ROTATION], end, difference(vector(after[i]), vector(end)),
-                   difference(vector(after[j]), vector(end)),
-                   constants[CONTACT] + constants[DIAMETER], constants[SCALE])
+    fields = ints_table(ints, POSE_FIELDS)
+    return pair_crossed(anchors, field(left, fields, ATTACHMENT_POINTS).reshape((n, 3)),
+                        field(right, fields, ATTACHMENT_POINTS).reshape((n, 3)),
+                        field(left, fields, POSITION), field(right, fields, POSITION),
+                        pairs[k, 0], pairs[k, 1], constants[CONTACT] + constants[DIAMETER],
+                        constants[SCALE])
 
 
 @kernel(inline=True)
 def _record(records, listed, total, segment, start, end, kind, item, value):
     """Append a record (if there is room); return the new (listed, total)."""
     if listed < len(records):
-        records[listed, 0], records[listed, 1], records[listed, 2] = segment, start, end
-        records[listed, 3], records[listed, 4], records[listed, 5] = kind, item, value
+        records[listed, SEGMENT], records[listed, START], records[listed, END] = (
+            segment, start, end)
+        records[listed, KIND], records[listed, ITEM], records[listed, VALUE] = kind, item, value
         listed += 1
     return listed, total + 1
 
@@ -567,8 +591,9 @@ def _sample_into(records, listed, total, active, bad, margins, below, kinds, seg
                  summary, p, b, n):
     """Record the violations that start at an evaluated pose; track the smallest margin."""
     for k in range(len(margins)):
-        if margins[k] < summary[0]:
-            summary[0], summary[1], summary[2] = margins[k], segment, s
+        if margins[k] < summary[MIN_MARGIN_FOUND]:
+            summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = margins[k], segment
+            summary[MIN_MARGIN_FRACTION] = s
         if bad[k] and not active[k]:
             kind = kinds[k]
             if k >= p + b * n:

@@ -15,7 +15,7 @@ import numpy as np
 
 from wire_interference.bodies.interference import surface_distances
 from wire_interference.errors import InputError
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE, TINY
 
 #: Largest accepted number of wires: the per-pose work grows with the n(n-1)/2 pairs.
 MAX_WIRES = 64
@@ -130,7 +130,7 @@ def _points(values, parameter, letter):
 def _scale(anchors, attachments):
     span = float(np.ptp(anchors, axis=0).max())
     reach = float(np.linalg.norm(attachments, axis=1).max())
-    return max(span + 2.0 * reach, 1e-300)
+    return max(span + 2.0 * reach, TINY)
 
 
 def _reject_coincident(points, parameter, letter, scale):

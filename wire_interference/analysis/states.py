@@ -10,6 +10,8 @@ import enum
 
 import numpy as np
 
+from wire_interference.geometry.jit import kernel
+
 
 class Labelled(enum.IntEnum):
     """Codes whose ``label``, their name in lower case, is their text in documents."""
@@ -54,22 +56,55 @@ class Level(enum.IntEnum):
 
 #: The codes as plain ints, for the compiled kernels (numba types an IntEnum apart from int).
 CLEAR_CODE, WARNING_CODE, INTERFERING_CODE, CROSSED_CODE = (int(state) for state in State)
-OK_LEVEL, WARN_LEVEL, ERROR_LEVEL, STALE_LEVEL = (int(level) for level in Level)
+WITHIN_CODE, NEAR_LIMIT_CODE, OUTSIDE_CODE = (int(state) for state in LengthState)
+OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = (int(level) for level in (Level.OK, Level.WARN, Level.ERROR))
 
-#: Level of each State (indexed by code), and of each LengthState.
-STATE_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR, Level.ERROR])
-LENGTH_LEVELS = np.array([Level.OK, Level.WARN, Level.ERROR])
+
+# The rules, once: compiled for the per-pose kernels; the numpy functions below them apply
+# the same rules to arrays (a test holds the two together on random inputs).
+
+
+@kernel(inline=True)
+def contact_state(interfering, margin, warning_distance):
+    """Return the State code of a pair or a wire against a body: contact, warning, clear."""
+    if interfering:
+        return INTERFERING_CODE
+    if margin < warning_distance:
+        return WARNING_CODE
+    return CLEAR_CODE
+
+
+@kernel(inline=True)
+def length_state(margin, warning_distance):
+    """Return the LengthState code of a wire's length margin (negative outside the limits)."""
+    if margin < 0.0:
+        return OUTSIDE_CODE
+    if margin < warning_distance:
+        return NEAR_LIMIT_CODE
+    return WITHIN_CODE
+
+
+@kernel(inline=True)
+def state_level(state):
+    """Return the Level of a status of a State code: WARN in warning, ERROR worse."""
+    return min(state, ERROR_LEVEL)
+
+
+@kernel(inline=True)
+def length_level(state):
+    """Return the Level of a status of a LengthState code: WARN near a limit, ERROR outside."""
+    return state
 
 
 def interference_states(interfering, margins, warning_distance):
-    """Return codes: INTERFERING, else WARNING when a margin is below ``warning_distance``."""
+    """Return ``contact_state`` of arrays: INTERFERING, else WARNING below the distance."""
     margins = np.asarray(margins)
     return np.where(interfering, State.INTERFERING,
                     np.where(margins < warning_distance, State.WARNING, State.CLEAR))
 
 
 def length_states(length_margins, warning_distance):
-    """Return OUTSIDE for a length beyond its limits, NEAR_LIMIT within the warning distance."""
+    """Return ``length_state`` of arrays: OUTSIDE beyond a limit, NEAR_LIMIT near one."""
     length_margins = np.asarray(length_margins)
     return np.where(length_margins < 0.0, LengthState.OUTSIDE,
                     np.where(length_margins < warning_distance, LengthState.NEAR_LIMIT,

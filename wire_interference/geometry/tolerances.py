@@ -51,6 +51,14 @@ TURN_BOUND = (3.0 + 16.0 * sys.float_info.epsilon / 2.0) * sys.float_info.epsilo
 #: one within it is normalised.
 QUATERNION_NORM_TOLERANCE = 0.01
 
+#: A pose whose C lies farther than this many (longest wire + the robot's size) from the
+#: anchors' centre is garbage: no wire reaches there (the monitor refuses it).
+MAX_REACH = 100.0
+
+#: Slerp between quaternions whose cosine exceeds this is computed as normalised lerp, where
+#: the sine of the half angle loses its digits.
+LINEAR_SLERP_COSINE = 0.9995
+
 #: The section markers are recomputed when the orientation turns by more than this (rad)...
 SECTION_REFRESH_ANGLE = 1e-3
 #: ... or the current Z moves by more than this (frame units): a display tolerance, margins

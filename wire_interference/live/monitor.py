@@ -1,22 +1,28 @@
 """
-The live monitor's logic, without ROS: pose checks, states, latching, staleness, diagnostics.
+The live monitor's per-pose pipeline, without ROS: checks, evaluation, crossings, states.
 
 The node (``wire_interference.ros.node``) converts messages to calls of ``Monitor`` and its
 results to messages; everything that decides something is here and tested without rclpy.
 
 - A pose is *rejected* (counted, with the reason kept) when its frame is not the robot's
-  ``frame_id``, a value is not finite, C lies more than ``MAX_REACH`` times the longest wire
-  from the anchors (a pose no wire could reach: garbage, not a robot outside its limits), its
-  quaternion's norm differs from 1 by more than ``QUATERNION_NORM_TOLERANCE`` (it is
-  normalised otherwise), its stamp is zero or not finite, or its stamp differs from the
-  monitor's clock by more than ``max_stamp_skew`` (0 disables that check).
-  A rejected pose is never used for a state.
-- An accepted pose is evaluated (``analysis.evaluation.PoseEvaluator``); the motion from the
-  previous accepted pose, if it came within ``pose_timeout``, is checked for crossings
-  (``wires.crossing.crossed``, pair by pair), which stay latched until ``reset``.
+  ``frame_id``, a value is not finite, C lies farther than ``MAX_REACH`` times (the longest
+  wire + the robot's size) from the anchors' centre (a pose no wire could reach: garbage,
+  not a robot outside its limits), its quaternion's norm differs from 1 by more than
+  ``QUATERNION_NORM_TOLERANCE`` (it is normalised otherwise), its stamp is zero or not
+  finite, or its stamp differs from the monitor's clock by more than ``max_stamp_skew`` (0
+  disables that check). A rejected pose is never used for a state.
+- An accepted pose is evaluated (``analysis.evaluation``); the motion from the previous
+  accepted pose, if it came within ``pose_timeout``, is checked for crossings
+  (``wires.crossing.pair_crossed``), which stay latched until ``reset``; then every pair's
+  State and every status's Level (``analysis.states``: the rules).
 - Without an accepted pose for ``pose_timeout`` every status is STALE.
 - An exception caught by the node in a callback is counted and keeps the summary at ERROR
   until ``reset``, like a crossing.
+
+One compiled kernel (``monitor_step``) does all of it per pose, in the monitor's own arrays:
+two buffers for the poses, the newest and the one before it (POSE and VERDICTS of the
+evaluation, and this module's JUDGEMENT), taken in turn, and the MEMORY kept from pose to
+pose. Nothing is allocated per pose. The statuses' text is ``live.statuses``.
 """
 
 from dataclasses import dataclass
@@ -24,87 +30,115 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ANCHORS, CONSTANTS, CONTACT, DIAMETER,
-                                                   evaluate_into, output_layout, PAIRS, POINTS,
-                                                   PoseEvaluator, POSITION, ROTATION, SCALE, SIZES)
+from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, BODY_INTERFERING,
+                                                   BODY_MARGINS, CONSTANTS, CONTACT, DIAMETER,
+                                                   evaluate_into, LENGTH_MARGINS, PAIR_DISTANCES,
+                                                   PAIR_INTERFERING, PAIRS, POSE, POSE_FIELDS,
+                                                   PoseEvaluator, PoseReport, POSITION, ROTATION,
+                                                   SCALE, SIZES, VERDICT_FIELDS, VERDICTS)
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
-from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.robot import WireRobot
-from wire_interference.analysis.states import (CLEAR_CODE, CROSSED_CODE, ERROR_LEVEL,
-                                               interference_states, INTERFERING_CODE,
-                                               length_states, LengthState, Level, OK_LEVEL, State,
-                                               WARN_LEVEL, WARNING_CODE)
-from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.analysis.states import (contact_state, CROSSED_CODE, ERROR_LEVEL,
+                                               length_level, length_state, Level, State,
+                                               state_level)
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
+from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import (quaternion_matrix_into, quaternion_message,
                                                  QUATERNION_OK, quaternion_problem)
-from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
-from wire_interference.geometry.vectors import difference, vector
+from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
 from wire_interference.live.log_throttle import shortened
-from wire_interference.live.scene import section_scene
 from wire_interference.live.settings import MonitorSettings
-from wire_interference.wires.crossing import crossed
-from wire_interference.wires.pair import PAIR_KINDS
+from wire_interference.live.statuses import monitor_statuses
+from wire_interference.wires.crossing import pair_crossed
 
-#: A pose whose C lies further than this many longest wires (plus the robot's size) from the
-#: anchors' centre is rejected: no wire could reach it.
-MAX_REACH = 100.0
+#: The monitor's limits (float64): the anchors' centre, the reach, the quaternion tolerance,
+#: the stamp skew, the warning distance.
+LIMITS = Layout(centre=3, reach=1, norm_tolerance=1, skew=1, warning_distance=1)
+CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE = range(len(LIMITS.names))
+#: A pose's judgement (int8): the pairs' States (latched crossings included), then the
+#: Levels of the statuses: each pair's, each wire's bodies' (``w`` = n when the robot has
+#: bodies, else none), the lengths' and the summary's, in the statuses' order.
+JUDGEMENT = Layout(pair_states='p', pair_levels='p', body_levels='w', length_level=1,
+                   summary_level=1)
+PAIR_STATES, PAIR_LEVELS, BODY_LEVELS, LENGTH_LEVEL, SUMMARY_LEVEL = range(len(JUDGEMENT.names))
+#: What the monitor keeps from pose to pose (int8): the latched crossings, and the Levels of
+#: the statuses last published (STALE_PUBLISHED when they were stale, NOTHING_PUBLISHED
+#: before the first).
+MEMORY = Layout(latched='p', published='levels')
+LATCHED, PUBLISHED = range(len(MEMORY.names))
+STALE_PUBLISHED, NOTHING_PUBLISHED = -1, -2
+#: The monitor's two arrays, as the kernel takes them: the floats (its limits, each wire's
+#: move since the pose before, two pose buffers) and the bytes (its memory, then two buffers
+#: of verdicts and of judgements); buffer k is the newest pose or the one before it, in turn.
+FLOATS = Layout(limit_values=LIMITS.size({}), moves='n', poses=(2, 'pose'))
+BYTES = Layout(memory_bytes='memory', verdict_buffers=(2, 'verdicts'),
+               judgement_buffers=(2, 'judgement'))
+LIMIT_VALUES, MOVES, POSES = range(len(FLOATS.names))
+MEMORY_BYTES, VERDICT_BUFFERS, JUDGEMENT_BUFFERS = range(len(BYTES.names))
+#: The monitor's own int tables, after the evaluator's in its pack.
+FLOAT_FIELDS, BYTE_FIELDS, JUDGEMENT_FIELDS, MEMORY_FIELDS = range(20, 24)
+_LIMIT_OFFSETS = LIMITS.offsets({})
+
 #: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
-#: in the order it checks.
+#: in the order it checks; an accepted pose's code carries the flags below.
 (ACCEPTED, POSITION_NOT_FINITE, POSITION_UNREACHABLE, STAMP_NOT_FINITE, STAMP_ZERO,
  STAMP_SKEWED) = range(6)
 QUATERNION_BASE = 10
-
-
-@dataclass(frozen=True)
-class Status:
-    """One diagnostic status, as plain data: level, name, message and key-value pairs."""
-
-    level: Level
-    name: str
-    message: str
-    values: tuple = ()
+#: Flags of an accepted pose's code: it interferes (or a crossing is latched), its levels
+#: differ from those published, a crossing was latched at it.
+INTERFERENCE, LEVELS_CHANGED, NEWLY_CROSSED = 1 << 8, 1 << 9, 1 << 10
+REFUSAL = (1 << 8) - 1
 
 
 class PoseUpdate:
     """
     The outcome of an accepted pose: its report, the pairs' State codes, its verdict.
 
-    ``position`` (3,) and ``rotation`` (3, 3) are C and R; ``pair_states`` (p,) the States
-    with latched crossings; ``levels`` the Levels of the statuses (pairs, then the wires'
-    bodies when there are bodies, then the lengths and the summary); ``newly_crossed`` the
-    pairs whose wires passed through each other since the previous pose;
-    ``levels_changed`` that the levels differ from the statuses last published. States and
-    levels are views of the pose's marks, made when first read.
+    ``report`` (``analysis.evaluation.PoseReport``) has every figure of the pose;
+    ``pair_states`` (p,) the States with latched crossings; ``pair_levels``, ``body_levels``,
+    ``length_level`` and ``summary_level`` the Levels of the statuses; ``newly_crossed`` the
+    pairs whose wires passed through each other since the previous pose; ``levels_changed``
+    that the levels differ from the statuses last published.
+
+    An update is a view of one of the monitor's two buffers: it holds until the monitor's
+    next pose, which may reuse its buffer; ``copy()`` keeps one for longer.
     """
 
-    __slots__ = ('report', '_marks', '_start', '_pairs', 'interference', 'min_margin',
-                 'newly_crossed', 'levels_changed')
+    __slots__ = ('report', 'judgement', 'fields', 'sizes', 'code', 'newly_crossed')
 
-    def __init__(self, report, marks, start, pairs, interference, newly_crossed=(),
-                 levels_changed=True):
-        self.report, self._marks, self._start, self._pairs = report, marks, start, pairs
-        self.interference, self.min_margin = interference, report.min_margin
-        self.newly_crossed, self.levels_changed = newly_crossed, levels_changed
+    def __init__(self, report, judgement, sizes):
+        self.report, self.judgement, self.sizes = report, judgement, sizes
+        self.fields = JUDGEMENT.views(judgement, sizes)
+        self.code, self.newly_crossed = 0, ()
 
-    @property
-    def pair_states(self):
-        """Return the pairs' State codes (p,)."""
-        return self._marks[self._start:self._start + self._pairs]
+    interference = property(lambda self: bool(self.code & INTERFERENCE),
+                            doc='Any pair or wire interfering, or a crossing latched.')
+    levels_changed = property(lambda self: bool(self.code & LEVELS_CHANGED),
+                              doc='The levels differ from the statuses last published.')
+    min_margin = property(lambda self: self.report.min_margin, doc='The smallest margin.')
+    position = property(lambda self: self.report.position, doc='C (3,).')
+    rotation = property(lambda self: self.report.rotation, doc='R (3, 3).')
+    pair_states = property(lambda self: self.fields['pair_states'], doc='States (p,).')
+    pair_levels = property(lambda self: self.fields['pair_levels'], doc='Levels (p,).')
+    body_levels = property(lambda self: self.fields['body_levels'], doc='Levels (w,).')
+    length_level = property(lambda self: int(self.fields['length_level'][0]),
+                            doc='The level of the lengths.')
+    summary_level = property(lambda self: int(self.fields['summary_level'][0]),
+                             doc='The level of the summary.')
 
     @property
     def levels(self):
-        """Return the statuses' Levels."""
-        return self._marks[self._start + self._pairs:]
+        """Return the Levels of the statuses, in their order (a view)."""
+        return self.judgement[len(self.pair_states):]
 
-    @property
-    def position(self):
-        """Return C (3,)."""
-        return self.report.position
-
-    @property
-    def rotation(self):
-        """Return R (3, 3)."""
-        return self.report.rotation
+    def copy(self):
+        """Return an update of the same pose with arrays of its own."""
+        report = self.report
+        update = PoseUpdate(PoseReport(report._evaluator, report.values.copy(),
+                                       report.verdicts.copy()),
+                            self.judgement.copy(), self.sizes)
+        update.code, update.newly_crossed = self.code, self.newly_crossed
+        return update
 
 
 @dataclass
@@ -134,55 +168,60 @@ class Monitor:
         #: ``<name>: <task>``, as diagnostic_updater names them.
         self.name = name
         self.prefix = f'{name}: '
-        self._evaluator = PoseEvaluator(robot)
-        n, p, b = self._evaluator.sizes
-        self._has_bodies = b > 0
-        #: Per pose: the bodies' verdicts and the pairs' (flags), States, Levels.
-        self._flag_count = p + b * n
-        self._level_count = p + (n if b else 0) + 2
+        evaluator = PoseEvaluator(robot)
+        #: The bodies of the reports' body rows (``PoseReport.body_rows``).
+        self.body_rows = evaluator.body_rows
+        n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
+        sizes = dict(evaluator.sizes, w=n if b else 0)
+        sizes.update(levels=JUDGEMENT.size(sizes) - p, pose=POSE.size(sizes),
+                     verdicts=VERDICTS.size(sizes), judgement=JUDGEMENT.size(sizes))
+        sizes['memory'] = MEMORY.size(sizes)
+        self._floats, self._ints = pack(evaluator.float_tables, evaluator.int_tables + [
+            FLOATS.offsets(sizes), BYTES.offsets(sizes), JUDGEMENT.offsets(sizes),
+            MEMORY.offsets(sizes)])
+        self._state = np.zeros(FLOATS.size(sizes))
+        self._bytes = np.zeros(BYTES.size(sizes), dtype=np.int8)
+        floats, marks = FLOATS.views(self._state, sizes), BYTES.views(self._bytes, sizes)
+        limits = LIMITS.views(floats['limit_values'], {})
+        limits['centre'][:] = robot.anchors.mean(axis=0)
         self._reach = MAX_REACH * (float(robot.max_lengths.max()) + robot.scale)
-        self._limits = np.array([*robot.anchors.mean(axis=0), self._reach,
-                                 QUATERNION_NORM_TOLERANCE, self.settings.max_stamp_skew,
-                                 self.settings.warning_distance])
-        # Kept between poses: the latched crossings, then the levels last published.
-        self._memory = np.zeros(p + self._level_count, dtype=np.int8)
-        self._memory[p:] = -1
+        limits['reach'][0] = self._reach
+        limits['norm_tolerance'][0] = QUATERNION_NORM_TOLERANCE
+        limits['skew'][0] = self.settings.max_stamp_skew
+        limits['warning_distance'][0] = self.settings.warning_distance
+        self._memory = MEMORY.views(marks['memory_bytes'], sizes)
+        self._memory['published'][:] = NOTHING_PUBLISHED
+        #: The two pose buffers' updates; ``last`` is one of them, the newest accepted pose.
+        self._updates = tuple(
+            PoseUpdate(PoseReport(evaluator, floats['poses'][k], marks['verdict_buffers'][k]),
+                       marks['judgement_buffers'][k], sizes) for k in range(2))
+        self._current = 0
         self.counters = _Counters()
         self.last = None
-        self._last_time = None
+        self.last_time = None
         self._newest_refused = False
-        self._published_levels = ()
-        self._no_previous = np.zeros(self._evaluator.value_count)
-        # Read at every pose.
         self._timeout = self.settings.pose_timeout
-        self._value_count = self._evaluator.value_count
-        self._mark_count = self._flag_count + len(self._memory)
 
     def warm_up(self):
         """
-        Compile, or load from the cache, every kernel of the monitor, markers and path checks.
+        Compile, or load from the cache, every kernel of the monitor's poses and statuses.
 
-        On scratch arrays, at the anchors' centre: nothing of the monitor changes. The node
-        calls it before it subscribes, so that its first pose is as fast as the thousandth.
+        On copies of the monitor's arrays, at the anchors' centre: nothing of the monitor
+        changes. The node calls it before it subscribes, so that its first pose is as fast as
+        the thousandth; its helper processes warm up their own kernels.
         """
-        memory, values = self._memory.copy(), np.empty(self._value_count)
-        marks = np.empty(self._mark_count, dtype=np.int8)
-        x, y, z = self._limits[CENTRE:CENTRE + 3]
+        state, marks = self._state.copy(), self._bytes.copy()
+        x, y, z = self.robot.anchors.mean(axis=0)
         for bridged in (False, True):
-            monitor_step(self._evaluator.floats, self._evaluator.ints, self._limits, memory,
-                         values, marks, values.copy(), bridged, x, y, z, 0.0, 0.0, 0.0, 1.0,
-                         1.0, 1.0, False)
-        self._evaluator.report(values, marks).translational_margins()
-        states_into(self._evaluator.floats, self._evaluator.ints, self._limits, memory, values,
-                    marks, False)
-        section_scene(self.robot, np.eye(3), (z,))
-        check_path(self.robot, [[x, y, z], [x, y, z + self.robot.scale]],
-                   [[0.0, 0.0, 0.0, 1.0]] * 2)
+            monitor_step(self._floats, self._ints, state, marks, 1, bridged, False, x, y, z,
+                         0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
+        states_into(self._floats, self._ints, state, marks, 1, False)
+        self._updates[1].copy().report.translational_margins()
 
     @property
     def crossed(self):
         """Return, per pair, whether a crossing is latched (until ``reset``)."""
-        return self._memory[:len(self.robot.pairs)].view(np.bool_)
+        return self._memory['latched'].view(np.bool_)
 
     def replace(self, robot, settings):
         """
@@ -232,52 +271,44 @@ class Monitor:
         ``stamp`` and ``now`` are in seconds (the pose's header stamp, the monitor's clock);
         ``position`` is C (3 numbers) and ``quaternion`` (x, y, z, w) the orientation. One
         compiled kernel checks the numbers, evaluates the pose, checks the motion from the
-        previous accepted pose for crossings and computes the states and levels.
+        previous accepted pose for crossings and computes the states and levels. The update
+        holds until the next pose (``PoseUpdate.copy`` keeps one).
         """
         if frame_id != self.robot.frame_id:
             self.reject(f'frame: pose in {frame_id!r}, expected {self.robot.frame_id!r}')
             return None
         x, y, z = position
         qx, qy, qz, qw = quaternion
-        evaluator, last = self._evaluator, self.last
-        bridged = last is not None and now - self._last_time <= self._timeout
-        values = np.empty(self._value_count)
-        marks = np.empty(self._mark_count, dtype=np.int8)
-        code, newly, interference, changed = monitor_step(
-            evaluator.floats, evaluator.ints, self._limits, self._memory, values, marks,
-            last.report.values if bridged else self._no_previous, bridged, float(x),
-            float(y), float(z), float(qx), float(qy), float(qz), float(qw), float(stamp),
-            float(now), self.counters.errors_since_reset > 0)
-        if code != ACCEPTED:
-            self.reject(self._rejection(code, (x, y, z), (qx, qy, qz, qw), stamp, now))
+        spare = 1 - self._current
+        bridged = self.last is not None and now - self.last_time <= self._timeout
+        code = monitor_step(self._floats, self._ints, self._state, self._bytes, spare, bridged,
+                            self.counters.errors_since_reset > 0, float(x), float(y), float(z),
+                            float(qx), float(qy), float(qz), float(qw), float(stamp),
+                            float(now))
+        if code & REFUSAL != ACCEPTED:
+            self.reject(self._rejection(code & REFUSAL, (x, y, z), (qx, qy, qz, qw), stamp,
+                                        now))
             return None
+        update = self._updates[spare]
+        update.code = code
+        if code & NEWLY_CROSSED:  # only after an accepted pose: the previous buffer
+            update.newly_crossed = tuple(int(k) for k in np.flatnonzero(
+                (update.pair_states == State.CROSSED) & (self.last.pair_states != State.CROSSED)))
+        elif update.newly_crossed:
+            update.newly_crossed = ()
         self.counters.accepted += 1
         self._newest_refused = False
-        self.last = self._update(values, marks, interference, changed, last if newly else None)
-        self._last_time = now
-        return self.last
-
-    def _update(self, values, marks, interference, changed, before=None):
-        """
-        Return the PoseUpdate of a pose's arrays as a kernel filled them.
-
-        ``before``, the previous update when the pose latched crossings, tells which pairs
-        it latched: crossed now, not then.
-        """
-        update = PoseUpdate(self._evaluator.report(values, marks), marks, self._flag_count,
-                            len(self._memory) - self._level_count, interference, (), changed)
-        if before is not None:
-            update.newly_crossed = tuple(int(k) for k in np.flatnonzero(
-                (update.pair_states == State.CROSSED) & (before.pair_states != State.CROSSED)))
+        self._current, self.last, self.last_time = spare, update, now
         return update
 
     def _rejection(self, code, position, quaternion, stamp, now):
         """Return the reason for a pose that ``monitor_step`` refused with ``code``."""
         position = [float(v) for v in position]
+        centre = self.robot.anchors.mean(axis=0)
         if code == POSITION_NOT_FINITE:
             return f'position: non-finite coordinate in {position}'
         if code == POSITION_UNREACHABLE:
-            distance = math.dist(position, self._limits[CENTRE:CENTRE + 3])
+            distance = math.dist(position, centre)
             return (f"position: {position} is {distance:.3g} from the anchors' centre: no wire "
                     f'reaches beyond {self._reach:.4g}')
         if code >= QUATERNION_BASE:
@@ -297,17 +328,14 @@ class Monitor:
         self.counters.errors_since_reset = 0
         last = self.last
         if last is not None:
-            report = last.report
-            marks = np.empty(self._flag_count + len(self._memory), dtype=np.int8)
-            marks[:self._flag_count] = report.flags[:self._flag_count]
-            states_into(self._evaluator.floats, self._evaluator.ints, self._limits,
-                        self._memory, report.values, marks, False)
-            self.last = self._update(report.values, marks, report.interfering, True)
+            states_into(self._floats, self._ints, self._state, self._bytes, self._current, False)
+            interfering = INTERFERENCE if last.report.interfering else 0
+            last.code = (last.code & ~INTERFERENCE) | interfering | LEVELS_CHANGED
         return count
 
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
-        return self._last_time is None or now - self._last_time > self.settings.pose_timeout
+        return self.last_time is None or now - self.last_time > self.settings.pose_timeout
 
     def safe(self, now):
         """
@@ -330,274 +358,178 @@ class Monitor:
         return tuple(levels)
 
     def levels_changed(self, now):
-        """Return whether the levels differ from those of the statuses last returned."""
-        return self.levels(now) != self._published_levels
+        """Return whether the levels differ from those of the statuses last published."""
+        published = tuple(self._memory['published'].tolist())
+        levels = self.levels(now)
+        return levels != published if len(levels) > 1 else published[0] != STALE_PUBLISHED
 
     def statuses(self, now):
+        """Return the diagnostic statuses at ``now`` (``live.statuses``): nothing changes."""
+        return monitor_statuses(self, now)
+
+    def published(self, now):
         """
-        Return the diagnostic statuses: see docs/node.md for names, levels and values.
+        Record that the statuses of ``now`` were published: the next level change is news.
 
-        Their levels are remembered: ``levels_changed`` and the next poses compare with them.
+        Whoever publishes the statuses calls it; ``levels_changed`` and the next poses
+        compare with what it records (stale statuses record none).
         """
-        pairs, bodies, lengths = self._levels()
-        statuses = (self._pair_statuses(pairs) + self._body_statuses(bodies)
-                    + [self._length_status(lengths)])
-        if self.stale(now):
-            age = ('no pose accepted yet' if self._last_time is None
-                   else f'no pose accepted for {now - self._last_time:.3g} s')
-            statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values)
-                        for s in statuses]
-        statuses.append(self._summary_status(statuses))
-        self._published_levels = self.levels(now)
-        published = self._memory[len(self.robot.pairs):]
-        published[:] = self._published_levels if len(self._published_levels) > 1 else -1
-        return statuses
-
-    def _levels(self):
-        """Return the levels of the pair statuses, the body statuses and the length status."""
-        last, p = self.last, len(self.crossed)
-        if last is None:
-            return (np.zeros(p, dtype=int),
-                    np.zeros(self.robot.wire_count if self._has_bodies else 0, dtype=int),
-                    Level.OK)
-        return last.levels[:p], last.levels[p:-2], Level(last.levels[-2])
-
-    def _body_states(self, report):
-        """Return the State codes (bodies, n) of every wire against every body."""
-        return interference_states(report.body_interfering, report.body_margins,
-                                   self.settings.warning_distance)
-
-    def _pair_statuses(self, levels):
-        statuses = []
-        for k, (i, j) in enumerate(self.robot.pairs):
-            name = f'{self.prefix}wires {self.robot.pair_name(i, j)}'
-            if self.last is None:
-                statuses.append(Status(Level.OK, name, 'no pose yet'))
-                continue
-            report, state = self.last.report, State(self.last.pair_states[k])
-            distance, margin = report.pair_distances[k], report.pair_margins[k]
-            message = {State.CROSSED: 'crossed (latched until ~/reset)',
-                       State.INTERFERING: 'interfering',
-                       State.WARNING: f'warning: {min(distance, margin):.4g} from '
-                                      'interference'}.get(state, 'clear')
-            statuses.append(Status(Level(levels[k]), name, message, (
-                ('state', state.label), ('distance', status_number(distance)),
-                ('translational_margin', status_number(margin)),
-                ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
-                ('crossed', str(bool(self.crossed[k])).lower()))))
-        return statuses
-
-    def _body_statuses(self, levels):
-        if not len(levels):
-            return []
-        labels = [row.label for row in self._evaluator.body_rows]
-        statuses = []
-        for k, wire in enumerate(self.robot.wire_names):
-            name = f'{self.prefix}wire {wire} bodies'
-            if self.last is None:
-                statuses.append(Status(Level.OK, name, 'no pose yet'))
-                continue
-            report = self.last.report
-            states = [State(code) for code in self._body_states(report)[:, k]]
-            values = []
-            for label, state, margin in zip(labels, states, report.body_margins[:, k]):
-                values += [(f'{label}.state', state.label),
-                           (f'{label}.margin', status_number(margin))]
-            touching = [label.replace('.', ' ') for label, state in zip(labels, states)
-                        if state == State.INTERFERING]
-            message = ('touching ' + ', '.join(touching) if touching else
-                       'warning: near a body' if State.WARNING in states else 'clear')
-            statuses.append(Status(Level(levels[k]), name, message, tuple(values)))
-        return statuses
-
-    def _length_status(self, level):
-        name = f'{self.prefix}wire lengths'
-        if self.last is None:
-            return Status(Level.OK, name, 'no pose yet')
-        margins = self.last.report.length_margins
-        states = [LengthState(code)
-                  for code in length_states(margins, self.settings.warning_distance)]
-        values = []
-        for k, wire in enumerate(self.robot.wire_names):
-            values += [(f'{wire}.length', status_number(self.last.report.lengths[k])),
-                       (f'{wire}.margin', status_number(margins[k])),
-                       (f'{wire}.state', states[k].label)]
-        outside = [w for w, s in zip(self.robot.wire_names, states) if s == LengthState.OUTSIDE]
-        message = (f'outside limits: {", ".join(outside)}' if outside else
-                   'near a limit' if level == Level.WARN else 'within limits')
-        return Status(level, name, message, tuple(values))
-
-    def _summary_status(self, statuses):
-        counters = self.counters
-        level = max((s.level for s in statuses), default=Level.OK)
-        if counters.errors_since_reset:
-            level = max(level, Level.ERROR)
-        last = self.last
-        values = (
-            ('interference', str(bool(last and last.interference)).lower()),
-            ('min_margin', status_number(last.min_margin if last else math.nan)),
-            ('crossed_pairs', ', '.join(self.robot.pair_name(i, j) for k, (i, j)
-                                        in enumerate(self.robot.pairs) if self.crossed[k])),
-            ('poses_accepted', str(counters.accepted)),
-            ('poses_rejected', str(counters.rejected)),
-            ('last_rejection', counters.last_rejection),
-            ('callback_errors', str(counters.errors)),
-            ('last_error', counters.last_error),
-            ('updates_accepted', str(counters.updates_accepted)),
-            ('updates_rejected', str(counters.updates_rejected)),
-            ('last_update_rejection', counters.last_update_rejection),
-            ('paths_checked', str(counters.paths_checked)),
-            ('paths_refused', str(counters.paths_refused)),
-            ('last_path_refusal', counters.last_path_refusal),
-        )
-        if level == Level.STALE:
-            message = 'stale: no valid pose'
-        elif last and last.interference:
-            message = 'INTERFERENCE'
-        elif counters.errors_since_reset:
-            message = f'internal error: {counters.last_error}'
-        else:
-            message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
-        return Status(level, f'{self.prefix}summary', message, values)
-
-
-def status_number(value):
-    """Return a number as the statuses write it (9 significant digits)."""
-    return f'{float(value):.9g}'
-
-
-#: The monitor's limits (``Monitor._limits``): the anchors' centre (3), the reach, the
-#: quaternion tolerance, the stamp skew, the warning distance.
-CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE = 0, 3, 4, 5, 6
+        levels = self.levels(now)
+        self._memory['published'][:] = levels if len(levels) > 1 else STALE_PUBLISHED
 
 
 @kernel
-def monitor_step(floats, ints, limits, memory, values, marks, previous, bridged, x, y, z, qx,
-                 qy, qz, qw, stamp, now, errors):
+def monitor_step(floats, ints, state, marks, spare, bridged, errors, x, y, z, qx, qy, qz, qw,
+                 stamp, now):
     """
-    Check, evaluate and judge one pose: return (code, newly crossed, interference, changed).
+    Check, evaluate and judge one pose into buffer ``spare``; return its code.
 
-    ``code`` is ACCEPTED, or why the pose is refused (checked in this order, and then
-    nothing else is done). For an accepted pose the pose's arrays are filled: ``values``
-    (``evaluation.evaluate_into``), and ``marks``: its flags, then the pairs' States, then
-    the statuses' Levels (``states_into``). The motion from the ``previous`` pose's values,
-    when ``bridged``, is checked for crossings, which stay latched in ``memory`` (its first
-    p entries; the rest are the Levels last published). ``changed``: the Levels differ from
-    those published.
+    The code is ACCEPTED with the flags INTERFERENCE, LEVELS_CHANGED and NEWLY_CROSSED, or
+    why the pose is refused (checked in this order; then nothing else is done). For an
+    accepted pose the buffer gets the pose's figures and verdicts (``evaluate_into``) and
+    its judgement (``states_into``); the motion from the other buffer's pose, when
+    ``bridged``, is checked for crossings, which stay latched in the memory.
     """
+    limit_fields = _LIMIT_OFFSETS
+    state_fields = ints_table(ints, FLOAT_FIELDS)
+    limits = field(state, state_fields, LIMIT_VALUES)
+    cx, cy, cz = (limits[limit_fields[CENTRE]], limits[limit_fields[CENTRE] + 1],
+                  limits[limit_fields[CENTRE] + 2])
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-        return POSITION_NOT_FINITE, 0, False, False
-    if math.sqrt((x - limits[CENTRE]) ** 2 + (y - limits[CENTRE + 1]) ** 2
-                 + (z - limits[CENTRE + 2]) ** 2) > limits[REACH]:
-        return POSITION_UNREACHABLE, 0, False, False
-    problem = quaternion_problem(qx, qy, qz, qw, limits[NORM_TOLERANCE])
+        return POSITION_NOT_FINITE
+    if math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) > limits[limit_fields[REACH]]:
+        return POSITION_UNREACHABLE
+    problem = quaternion_problem(qx, qy, qz, qw, limits[limit_fields[NORM_TOLERANCE]])
     if problem != QUATERNION_OK:
-        return QUATERNION_BASE + problem, 0, False, False
+        return QUATERNION_BASE + problem
     if not math.isfinite(stamp):
-        return STAMP_NOT_FINITE, 0, False, False
+        return STAMP_NOT_FINITE
     if stamp == 0.0:
-        return STAMP_ZERO, 0, False, False
-    if limits[SKEW] > 0.0 and abs(now - stamp) > limits[SKEW]:
-        return STAMP_SKEWED, 0, False, False
-    values[POSITION], values[POSITION + 1], values[POSITION + 2] = x, y, z
-    quaternion_matrix_into(qx, qy, qz, qw, values[ROTATION:POINTS])
-    interfering = evaluate_into(floats, ints, values, marks)
-    newly = _crossings_into(floats, ints, previous, values, memory) if bridged else 0
-    any_latched = states_into(floats, ints, limits, memory, values, marks, errors)
+        return STAMP_ZERO
+    skew = limits[limit_fields[SKEW]]
+    if skew > 0.0 and abs(now - stamp) > skew:
+        return STAMP_SKEWED
     n, p, b = ints_table(ints, SIZES)
-    start = p + b * n + p
-    changed = False
-    for k in range(len(memory) - p):
-        changed = changed or memory[p + k] != marks[start + k]
-    return ACCEPTED, newly, interfering or any_latched, changed
+    pose_size = ints_table(ints, POSE_FIELDS)[-1]
+    poses = field(state, state_fields, POSES).reshape((2, pose_size))
+    values = poses[spare]
+    fields = ints_table(ints, POSE_FIELDS)
+    position = field(values, fields, POSITION)
+    position[0], position[1], position[2] = x, y, z
+    quaternion_matrix_into(qx, qy, qz, qw, field(values, fields, ROTATION))
+    verdicts = _buffer(marks, ints, VERDICT_BUFFERS, spare)
+    interfering = evaluate_into(floats, ints, values, verdicts)
+    code = ACCEPTED
+    if bridged and _crossings_into(floats, ints, poses[1 - spare], values,
+                                   field(state, state_fields, MOVES), marks):
+        code |= NEWLY_CROSSED
+    if states_into(floats, ints, state, marks, spare, errors) or interfering:
+        code |= INTERFERENCE
+    judgement = _buffer(marks, ints, JUDGEMENT_BUFFERS, spare)
+    levels = judgement[p:]
+    published = field(_memory(marks, ints), ints_table(ints, MEMORY_FIELDS), PUBLISHED)
+    for k in range(len(levels)):
+        if published[k] != levels[k]:
+            return code | LEVELS_CHANGED
+    return code
+
+
+@kernel(inline=True)
+def _buffer(marks, ints, which, k):
+    """Return buffer k (0 or 1) of the monitor's verdicts or judgements (``which``)."""
+    buffers = field(marks, ints_table(ints, BYTE_FIELDS), which)
+    size = len(buffers) // 2
+    return buffers[k * size:(k + 1) * size]
+
+
+@kernel(inline=True)
+def _memory(marks, ints):
+    """Return the monitor's memory (MEMORY) in its bytes."""
+    return field(marks, ints_table(ints, BYTE_FIELDS), MEMORY_BYTES)
 
 
 @kernel
-def _crossings_into(floats, ints, previous, values, latched):
+def _crossings_into(floats, ints, previous, values, moves, marks):
     """
-    Latch (``latched[k] = 1``) the pairs whose wires passed through each other.
+    Latch the pairs whose wires passed through each other; return whether one was.
 
-    Each wire point moves by at most its attachment point's displacement, so only a pair
-    whose previous distance is within the two displacements (and the contact) of touching
-    can have met on the way (``wires.crossing.crossed``). Return the number newly latched.
+    Each wire point moves by at most its attachment point's displacement (``moves``, filled
+    here), so only a pair whose previous distance is within the two displacements (and the
+    contact) of touching can have met on the way (``wires.crossing.pair_crossed``).
     """
     n, p, b = ints_table(ints, SIZES)
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     pairs = ints_table(ints, PAIRS).reshape((p, 2))
     constants = floats_table(floats, ints, CONSTANTS)
     touch = constants[CONTACT]
-    _, _, _, o_distances, _, o_moves, _, _ = output_layout(n, p, b)
-    before = previous[POINTS:POINTS + 3 * n].reshape((n, 3))
-    after = values[POINTS:POINTS + 3 * n].reshape((n, 3))
-    start, end = previous[POSITION:ROTATION], values[POSITION:ROTATION]
+    fields = ints_table(ints, POSE_FIELDS)
+    before = field(previous, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    after = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    start, end = field(previous, fields, POSITION), field(values, fields, POSITION)
+    distances = field(previous, fields, PAIR_DISTANCES)
+    latched = field(_memory(marks, ints), ints_table(ints, MEMORY_FIELDS), LATCHED)
     for k in range(n):
-        values[o_moves + k] = math.sqrt((after[k, 0] - before[k, 0]) ** 2
-                                        + (after[k, 1] - before[k, 1]) ** 2
-                                        + (after[k, 2] - before[k, 2]) ** 2)
-    moves = values[o_moves:o_moves + n]
-    newly = 0
+        moves[k] = math.sqrt((after[k, 0] - before[k, 0]) ** 2
+                             + (after[k, 1] - before[k, 1]) ** 2
+                             + (after[k, 2] - before[k, 2]) ** 2)
+    newly = False
     for k in range(p):
         i, j = pairs[k, 0], pairs[k, 1]
-        if previous[o_distances + k] - moves[i] - moves[j] > touch:
+        if latched[k] or distances[k] - moves[i] - moves[j] > touch:
             continue
-        if crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j], start,
-                   end, difference(vector(after[i]), vector(end)),
-                   difference(vector(after[j]), vector(end)), touch + constants[DIAMETER],
-                   constants[SCALE]) and not latched[k]:
+        if pair_crossed(anchors, before, after, start, end, i, j, touch + constants[DIAMETER],
+                        constants[SCALE]):
             latched[k] = True
-            newly += 1
+            newly = True
     return newly
 
 
 @kernel
-def states_into(floats, ints, limits, latched, values, marks, errors):
+def states_into(floats, ints, state, marks, k, errors):
     """
-    Write the pairs' States, then the statuses' Levels, into ``marks`` after its flags.
+    Write the judgement of the pose in buffer k: the pairs' States, the statuses' Levels.
 
-    Levels: one per pair, one per wire for its bodies (when there are bodies), the lengths',
-    the summary's (the worst, ERROR while ``errors`` are latched). ``latched`` starts with
-    the pairs' latched crossings. Return whether a crossing is latched.
+    The rules are ``analysis.states``'; a latched crossing (the memory) makes its pair
+    CROSSED, ``errors`` the summary ERROR. Return whether a crossing is latched.
     """
     n, p, b = ints_table(ints, SIZES)
-    warning = limits[WARNING_DISTANCE]
-    flags = marks
-    states = marks[p + b * n:]
-    _, _, o_margins, o_distances, o_bodies, _, _, _ = output_layout(n, p, b)
-    worst = 0
-    any_latched = False
-    for k in range(p):
-        if latched[k]:
-            state = CROSSED_CODE
-        elif flags[k]:
-            state = INTERFERING_CODE
-        elif values[o_distances + k] < warning:
-            state = WARNING_CODE
-        else:
-            state = CLEAR_CODE
-        states[k] = state
-        level = min(state, ERROR_LEVEL)
-        states[p + k] = level
-        worst = max(worst, level)
-        any_latched = any_latched or latched[k] != 0
-    at = 2 * p
+    state_fields = ints_table(ints, FLOAT_FIELDS)
+    limits = field(state, state_fields, LIMIT_VALUES)
+    warning = limits[_LIMIT_OFFSETS[WARNING_DISTANCE]]
+    pose_size = ints_table(ints, POSE_FIELDS)[-1]
+    values = field(state, state_fields, POSES).reshape((2, pose_size))[k]
+    fields, marks_fields = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    verdicts = _buffer(marks, ints, VERDICT_BUFFERS, k)
+    judgement = _buffer(marks, ints, JUDGEMENT_BUFFERS, k)
+    judged = ints_table(ints, JUDGEMENT_FIELDS)
+    latched = field(_memory(marks, ints), ints_table(ints, MEMORY_FIELDS), LATCHED)
+    contacts = field(verdicts, marks_fields, PAIR_INTERFERING)
+    distances = field(values, fields, PAIR_DISTANCES)
+    states = field(judgement, judged, PAIR_STATES)
+    pair_levels = field(judgement, judged, PAIR_LEVELS)
+    worst, any_latched = 0, False
+    for m in range(p):
+        state_code = (CROSSED_CODE if latched[m]
+                      else contact_state(contacts[m], distances[m], warning))
+        states[m] = state_code
+        pair_levels[m] = state_level(state_code)
+        worst = max(worst, pair_levels[m])
+        any_latched = any_latched or latched[m] != 0
     if b:
-        for k in range(n):
+        body_levels = field(judgement, judged, BODY_LEVELS)
+        body_contacts = field(verdicts, marks_fields, BODY_INTERFERING)
+        body_margins = field(values, fields, BODY_MARGINS)
+        for w in range(n):
             level = 0
             for row in range(b):
-                if flags[p + row * n + k]:
-                    level = ERROR_LEVEL
-                elif values[o_bodies + row * n + k] < warning:
-                    level = max(level, WARN_LEVEL)
-            states[at + k] = level
+                level = max(level, state_level(contact_state(
+                    body_contacts[row * n + w], body_margins[row * n + w], warning)))
+            body_levels[w] = level
             worst = max(worst, level)
-        at += n
-    level = OK_LEVEL
-    for k in range(n):
-        if values[o_margins + k] < 0.0:
-            level = ERROR_LEVEL
-        elif values[o_margins + k] < warning:
-            level = max(level, WARN_LEVEL)
-    states[at] = level
-    worst = max(worst, level)
-    states[at + 1] = ERROR_LEVEL if errors else worst
+    margins = field(values, fields, LENGTH_MARGINS)
+    level = 0
+    for w in range(n):
+        level = max(level, length_level(length_state(margins[w], warning)))
+    field(judgement, judged, LENGTH_LEVEL)[0] = level
+    field(judgement, judged, SUMMARY_LEVEL)[0] = ERROR_LEVEL if errors else max(worst, level)
     return any_latched

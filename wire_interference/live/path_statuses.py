@@ -13,7 +13,7 @@ interval, with ``kind``, ``subject``, ``segment``, ``fraction`` (``fraction_end`
 
 from wire_interference.analysis.path_check import describe, ViolationKind
 from wire_interference.analysis.states import Level
-from wire_interference.live.monitor import Status, status_number
+from wire_interference.live.statuses import Status, status_number
 
 #: The most violations a path report lists as statuses of their own.
 MAX_VIOLATION_STATUSES = 100

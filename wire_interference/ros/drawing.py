@@ -8,6 +8,7 @@ The section itself is computed here too.
 """
 
 from builtin_interfaces.msg import Time
+import numpy as np
 from rclpy.serialization import serialize_message
 
 from wire_interference.live.scene import section_scene
@@ -26,6 +27,10 @@ class Drawing:
         self._robot = robot
         for builder in self._builders.values():
             builder.configure(robot)
+
+    def warm_up(self):
+        """Compile, or load from the cache, the kernels of a section (nothing is drawn)."""
+        section_scene(self._robot, np.eye(3), (float(self._robot.anchors[:, 2].mean()),))
 
     def pose(self, scene, stamp):
         """Return the serialised markers of a ``live.scene.PoseScene`` (stamp in ns)."""

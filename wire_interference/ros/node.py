@@ -75,7 +75,6 @@ class InterferenceMonitor(Node):
         self._pending = None
         self._section_key = None
         self._pose_dirty = False
-        # Started after the warm-up, so that the child loads the kernels from their cache.
         self._offload = Offload(Drawing, 'wire_interference markers')
         self._offload.start()
         self._drawing = None  # the robot the drawing process has, with its pid
@@ -83,6 +82,10 @@ class InterferenceMonitor(Node):
         # Path checks take their own process and thread: a long one delays no marker.
         self._paths = Offload(PathChecker, 'wire_interference paths')
         self._path_worker = Worker('paths', lambda: not self.context.ok())
+        # Each helper process compiles, or loads, its own kernels before its first job.
+        robot = self.monitor.robot
+        self._worker.submit('warm up', lambda: self._draw(robot, 'warm_up'))
+        self._path_worker.submit('warm up', lambda: self._paths.call('warm_up', robot))
         self._paths_received = 0
         self._path_lock = threading.Lock()
         self._create_interfaces(settings)
@@ -225,12 +228,14 @@ class InterferenceMonitor(Node):
         statuses = self.monitor.statuses(now)
         self._diagnostics.publish(ros_messages.diagnostic_array(
             statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
+        self.monitor.published(now)
 
     def _publish_markers(self):
         """Hand the markers of the newest pose, and of its section when outdated, to the worker."""
         last, robot, settings = self.monitor.last, self.monitor.robot, self.monitor.settings
         if last is None:
             return
+        last = last.copy()  # the worker draws it while the next poses come
         stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
             self._worker.submit('pose markers', lambda: self._markers.publish(self._draw(
@@ -295,7 +300,12 @@ class InterferenceMonitor(Node):
 
         The parameter services call this for every remote update, so each refusal is
         counted whatever refused it: rclpy's read-only and range checks, or the validation
-        of ``_check_parameters``.
+        of ``_check_parameters``. No public callback would do: rclpy applies the descriptors
+        (read-only, ranges) before any on-set callback and returns without calling one, the
+        pre-set callback cannot know the outcome, and the post-set one sees successes only;
+        counting those refusals through callbacks would mean re-deriving rclpy's rules and
+        its reason. test_faults refuses updates of each kind through the services and
+        checks the counts, so that a release whose services stop calling this would fail.
         """
         result = super().set_parameters_atomically(parameter_list)
         if not self.context.ok():

@@ -38,6 +38,12 @@ class PathChecker:
     def __init__(self):
         self._builder = None
 
+    def warm_up(self, robot):
+        """Compile, or load from the cache, the kernels of a path check (on a short path)."""
+        centre = robot.anchors.mean(axis=0)
+        check_path(robot, [centre, centre + [0.0, 0.0, 1e-3 * robot.scale]],
+                   [[0.0, 0.0, 0.0, 1.0]] * 2)
+
     def check(self, robot, raw, prefix, hardware_id, resolution, warning_distance):
         """
         Return (report bytes, marker bytes, refusal): refusal is None for a checked path.

@@ -30,20 +30,33 @@ import math
 
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.segments import offset_segment_distance, segment_ray_distance
-from wire_interference.geometry.tolerances import FLAT_DETERMINANT, RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import FLAT_DETERMINANT
 from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
+from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, pair_kind
 
 
 @kernel
-def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rotated_i,
-            rotated_j, threshold, scale):
+def pair_crossed(anchors, before, after, start, end, i, j, threshold, scale):
+    """
+    Return whether wires i and j passed through each other between two poses (see above).
+
+    ``anchors`` A (n, 3), ``before`` and ``after`` the attachment points B (n, 3) at the two
+    poses, ``start`` and ``end`` C at them (3,); ``threshold`` the distance at which wires
+    touch (contact tolerance plus diameter), ``scale`` the robot's size. The live monitor and
+    the path check both ask it.
+    """
+    return crossed(anchors[i], anchors[j], before[i], before[j], after[i], after[j], start, end,
+                   threshold, scale)
+
+
+@kernel
+def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, threshold, scale):
     """
     Return whether wires i and j passed through each other between two poses (see above).
 
     ``a_*`` are the anchors, ``previous_*`` and ``point_*`` the attachment points at the two
-    poses, ``start`` and ``end`` C at them, ``rotated_*`` R b at the second (all (3,));
-    ``threshold`` the distance at which wires touch (contact tolerance plus diameter),
-    ``scale`` the robot's size.
+    poses, ``start`` and ``end`` C at them (all (3,)); ``threshold`` and ``scale`` as for
+    ``pair_crossed``.
     """
     dx, dy, dz = a_j[0] - a_i[0], a_j[1] - a_i[1], a_j[2] - a_i[2]
     ux, uy, uz = previous_i[0] - a_i[0], previous_i[1] - a_i[1], previous_i[2] - a_i[2]
@@ -59,7 +72,9 @@ def crossed(a_i, a_j, previous_i, previous_j, point_i, point_j, start, end, rota
     size = math.sqrt(dx * dx + dy * dy + dz * dz) * scale * scale
     zero = FLAT_DETERMINANT * size  # the determinant's rounding
     if abs(c0) + abs(c1) + abs(c2) <= zero:
-        return _motion_meets_region(start, end, a_i, a_j, rotated_i, rotated_j, threshold)
+        # At the second pose R b = B - C.
+        return _motion_meets_region(start, end, a_i, a_j, difference(vector(point_i), vector(end)),
+                                    difference(vector(point_j), vector(end)), threshold)
     first, second = _roots_in_unit_interval(c0, c1, c2, size)
     # An end of the motion where the determinant is zero to rounding is a root there.
     at_start = 0.0 if abs(c0) <= zero else math.nan
@@ -115,10 +130,11 @@ def _motion_meets_region(start, end, a_i, a_j, p_i, p_j, threshold):
     area = dot(normal, normal)
     near_apex = difference(vector(a_j), vector(p_i))
     far_apex = difference(vector(a_i), vector(p_j))
-    # Parallel by the rule that classifies the pair (``wires.pair``): closer to parallel,
-    # d x e is rounding, and its plane P would take C far off it for C on it.
-    if area <= (RELATIVE_TOLERANCE * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))) ** 2:
-        if dot(d, e) < 0.0:
+    # Parallel by the rule that classifies the pair (``wires.pair.pair_kind``): closer to
+    # parallel, d x e is rounding, and its plane P would take C far off it for C on it.
+    kind = pair_kind(d, e)
+    if kind != GENERAL_CODE:
+        if kind == ANTIPARALLEL_CODE:
             return False
         motion = difference(end, start)
         return min(segment_ray_distance(start, motion, near_apex, d),

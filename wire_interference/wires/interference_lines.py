@@ -18,9 +18,9 @@ import numpy as np
 
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import LEVEL_SLOPE, RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import cross, difference, dot, scaled, sum_of
+from wire_interference.geometry.vectors import difference, dot, scaled, sum_of
 from wire_interference.wires.pair import (ANTIPARALLEL_CODE, PAIR_KINDS, PairKind,
-                                          regions_into, Wedge)
+                                          PARALLEL_CODE, regions_into, Wedge, WireSet)
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,7 +66,7 @@ class PairSection:
 NO_SECTION, PIECE, POINT, REGION = range(4)
 
 
-def pair_sections(robot, rotation, z):
+def pair_sections(robot: WireSet, rotation, z):
     """
     Return the PairSection of every pair of a robot at orientation ``rotation``, height z.
 
@@ -89,12 +89,9 @@ def pair_section(pair, z, scale):
     """Return the PairSection of a WirePair at height z (``scale``: the robot's size)."""
     if pair.kind is PairKind.ANTIPARALLEL:
         return PairSection(pair.i, pair.j, pair.kind, everywhere=True)
-    if pair.kind is PairKind.GENERAL:
-        level = pair.plane.height is not None
-    else:
-        level = abs(pair.d[2]) <= RELATIVE_TOLERANCE * np.linalg.norm(pair.d)
     cut = np.array([section_of_wedge(np.concatenate([w.apex, w.first, w.second]), z,
-                                     RELATIVE_TOLERANCE * scale, level)
+                                     RELATIVE_TOLERANCE * scale, pair.level,
+                                     pair.kind is PairKind.PARALLEL)
                     for w in pair.region.wedges])
     return _pair_section(pair.i, pair.j, pair.kind, cut)
 
@@ -122,20 +119,22 @@ def sections_into(kinds, levels, wedges, z, tolerance, cuts):
             if kinds[k] == ANTIPARALLEL_CODE:
                 cuts[k, w, 0] = NO_SECTION
                 continue
-            code, a, b, c, d, e, f = section_of_wedge(wedges[k, w], z, tolerance, levels[k])
+            code, a, b, c, d, e, f = section_of_wedge(wedges[k, w], z, tolerance, levels[k],
+                                                      kinds[k] == PARALLEL_CODE)
             cuts[k, w, 0], cuts[k, w, 1], cuts[k, w, 2], cuts[k, w, 3] = code, a, b, c
             cuts[k, w, 4], cuts[k, w, 5], cuts[k, w, 6] = d, e, f
 
 
 @kernel(inline=True)
-def section_of_wedge(wedge, z, tolerance, level):
+def section_of_wedge(wedge, z, tolerance, level, ray):
     """
     Return the section of a closed wedge (apex, first, second: (9,)) by Z = z.
 
     As (code, six numbers): PIECE (x, y, unit direction, t_max: ``point + t direction``
     for t in [0, t_max], inf for a ray, then 0), POINT (x, y, then zeros), REGION (the wedge
     in x, y: apex, first, second) or NO_SECTION. ``level`` tells that the wedge lies in a
-    horizontal plane (eq. (2)); it is then the section if within ``tolerance`` of Z = z.
+    horizontal plane (eq. (2)); it is then the section if within ``tolerance`` of Z = z,
+    the ray itself when ``ray`` (a PARALLEL pair's wedge is a ray).
     Otherwise the cut is exact; an edge whose slope is below LEVEL_SLOPE is level (its
     slope is rounding noise, as from a rotation matrix), and a plane within ``tolerance``
     of touching the wedge (at its apex, or along an edge) counts as touching it, so that a
@@ -147,9 +146,7 @@ def section_of_wedge(wedge, z, tolerance, level):
     if level:
         if abs(height) > tolerance:
             return NO_SECTION, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        normal = cross(first, second)
-        if math.sqrt(dot(normal, normal)) <= RELATIVE_TOLERANCE * math.sqrt(
-                dot(first, first)) * math.sqrt(dot(second, second)):
+        if ray:
             return _ray(apex, first)
         return REGION, apex[0], apex[1], first[0], first[1], second[0], second[1]
     p = 0.0 if abs(first[2]) <= LEVEL_SLOPE * math.sqrt(dot(first, first)) else first[2]

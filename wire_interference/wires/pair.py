@@ -20,6 +20,7 @@ orientation of the plane P.
 from dataclasses import dataclass
 import enum
 import math
+import typing
 
 import numpy as np
 
@@ -57,6 +58,52 @@ class PairKind(enum.Enum):
 PAIR_KINDS = tuple(PairKind)
 GENERAL_CODE, PARALLEL_CODE, ANTIPARALLEL_CODE = (
     kind.code for kind in (PairKind.GENERAL, PairKind.PARALLEL, PairKind.ANTIPARALLEL))
+
+
+class WireSet(typing.Protocol):
+    """
+    What the analysis of wire pairs needs of a robot (``analysis.robot.WireRobot`` has it).
+
+    ``anchors`` A_i (n, 3) in the base frame, ``attachments`` b_i (n, 3) in the platform
+    frame, ``pairs`` the (i, j) with i < j, and ``scale`` a length that sizes the robot.
+    """
+
+    anchors: np.ndarray
+    attachments: np.ndarray
+    pairs: tuple
+    scale: float
+
+
+@kernel(inline=True)
+def pair_kind(d, e):
+    """
+    Return the PairKind code of a pair from d = A_j - A_i and e = R (b_j - b_i) (3-vectors).
+
+    The one rule, for every analysis: d and e are parallel when |d x e| <= RELATIVE_TOLERANCE
+    |d| |e| (the sine of their angle below it), antiparallel when parallel and d . e < 0.
+    """
+    normal = cross(d, e)
+    limit = RELATIVE_TOLERANCE * math.sqrt(dot(d, d)) * math.sqrt(dot(e, e))
+    if dot(normal, normal) > limit * limit:
+        return GENERAL_CODE
+    return ANTIPARALLEL_CODE if dot(d, e) < 0.0 else PARALLEL_CODE
+
+
+@kernel(inline=True)
+def region_is_level(d, e, kind):
+    """
+    Return whether a pair's region lies in a horizontal plane, from d, e and its kind code.
+
+    The paper's eq. (2) for a GENERAL pair (P's normal within RELATIVE_TOLERANCE of vertical),
+    d within it of horizontal for a PARALLEL one (its rays are level); never ANTIPARALLEL.
+    """
+    if kind == GENERAL_CODE:
+        normal = cross(d, e)
+        return math.hypot(normal[0], normal[1]) <= RELATIVE_TOLERANCE * math.sqrt(
+            dot(normal, normal))
+    if kind == PARALLEL_CODE:
+        return abs(d[2]) <= RELATIVE_TOLERANCE * math.sqrt(dot(d, d))
+    return False
 
 
 @dataclass(frozen=True, eq=False)
@@ -210,8 +257,13 @@ class WirePair:
         """Return the angle in radians between d = A_iA_j and e = R(b_j - b_i)."""
         return math.atan2(np.linalg.norm(np.cross(self.d, self.e)), float(self.d @ self.e))
 
+    @property
+    def level(self):
+        """Return whether the region lies in a horizontal plane (``region_is_level``)."""
+        return bool(region_is_level(self.d, self.e, self.kind.code))
 
-def wire_pairs(robot, rotation):
+
+def wire_pairs(robot: WireSet, rotation):
     """Return the WirePair of every pair (i < j) of a robot at orientation ``rotation``."""
     rotated = robot.attachments @ np.asarray(rotation, dtype=float).T
     return [wire_pair(robot.anchors, rotated, i, j) for i, j in robot.pairs]
@@ -222,23 +274,23 @@ def wire_pair(anchors, rotated_attachments, i, j):
     a_i, a_j = anchors[i], anchors[j]
     p_i, p_j = rotated_attachments[i], rotated_attachments[j]
     d, e = a_j - a_i, p_j - p_i
-    normal = np.cross(d, e)
-    norm = float(np.linalg.norm(normal))
-    if norm <= RELATIVE_TOLERANCE * np.linalg.norm(d) * np.linalg.norm(e):
-        return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e)
+    kind = PAIR_KINDS[pair_kind(d, e)]
+    if kind is not PairKind.GENERAL:
+        return _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e, kind)
     constraint = pair_constraint_planes(a_i, a_j, p_i, p_j)
     separating = separating_planes(constraint)
-    plane = interference_plane(a_i, p_i, normal)
+    plane = interference_plane(a_i, p_i, d, e)
     region = interference_region(a_i - p_i, d, e)
     return WirePair(i, j, PairKind.GENERAL, d, e, region, plane, constraint, separating)
 
 
-def interference_plane(a_i, p_i, normal):
+def interference_plane(a_i, p_i, d, e):
     """Return P: C such that det(A_j - A_i, B_i - A_i, B_j - A_i) = 0, through A_i - p_i."""
+    normal = np.cross(d, e)
     unit = normal / np.linalg.norm(normal)
     offset = float(unit @ (a_i - p_i))
-    horizontal = math.hypot(unit[0], unit[1]) <= RELATIVE_TOLERANCE
-    return InterferencePlane(unit, offset, offset / unit[2] if horizontal else None)
+    level = region_is_level(d, e, GENERAL_CODE)
+    return InterferencePlane(unit, offset, offset / unit[2] if level else None)
 
 
 def pair_constraint_planes(a_i, a_j, p_i, p_j):
@@ -338,21 +390,15 @@ def regions_into(anchors, rotated, pairs, kinds, levels, wedges):
         a_i, a_j = vector(anchors[i]), vector(anchors[j])
         p_i, p_j = vector(rotated[i]), vector(rotated[j])
         d, e = difference(a_j, a_i), difference(p_j, p_i)
-        normal = cross(d, e)
-        norm = math.sqrt(dot(normal, normal))
-        length_d = math.sqrt(dot(d, d))
+        kinds[k] = pair_kind(d, e)
+        levels[k] = region_is_level(d, e, kinds[k])
         wedges[k] = 0.0
-        if norm <= RELATIVE_TOLERANCE * length_d * math.sqrt(dot(e, e)):
-            if dot(d, e) < 0.0:
-                kinds[k], levels[k] = ANTIPARALLEL_CODE, False
-                continue
-            kinds[k] = PARALLEL_CODE
-            levels[k] = abs(d[2]) <= RELATIVE_TOLERANCE * length_d
+        if kinds[k] == ANTIPARALLEL_CODE:
+            continue
+        if kinds[k] == PARALLEL_CODE:
             _put(wedges[k, 0], difference(a_j, p_i), d, d)
             _put(wedges[k, 1], difference(a_i, p_j), scaled(d, -1.0), scaled(d, -1.0))
             continue
-        kinds[k] = GENERAL_CODE
-        levels[k] = math.hypot(normal[0] / norm, normal[1] / norm) <= RELATIVE_TOLERANCE
         origin = difference(a_i, p_i)
         for w in range(2):
             a, b, fa, fb, sa, sb = AFFINE_WEDGES[w]
@@ -367,7 +413,7 @@ def _put(row, apex, first, second):
         row[axis], row[3 + axis], row[6 + axis] = apex[axis], first[axis], second[axis]
 
 
-def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
+def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e, kind):
     """
     Return the WirePair of a pair with d parallel to e (P undefined: always coplanar).
 
@@ -375,7 +421,7 @@ def _parallel_pair(i, j, a_i, a_j, p_i, p_j, d, e):
     meet only when B_i lies on the line A_iA_j at ``C = A_i - p_i + t d`` with t >= 1 or
     t <= -s, the rays from ``A_j - p_i`` along d and from ``A_i - p_j`` along -d.
     """
-    if float(d @ e) < 0.0:
+    if kind is PairKind.ANTIPARALLEL:
         return WirePair(i, j, PairKind.ANTIPARALLEL, d, e, InterferenceRegion(everywhere=True))
     rays = (Wedge(a_j - p_i, d, d), Wedge(a_i - p_j, -d, -d))
     return WirePair(i, j, PairKind.PARALLEL, d, e, InterferenceRegion(rays))

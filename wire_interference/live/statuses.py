@@ -1,0 +1,147 @@
+"""
+The monitor's diagnostic statuses as plain data: their names, levels, messages and values.
+
+``monitor_statuses(monitor, now)`` is a pure function of the monitor's state and the time:
+building the statuses changes nothing; whoever publishes them tells the monitor so
+(``Monitor.published``). Names, levels and key-values are the contract of docs/node.md.
+"""
+
+from dataclasses import dataclass
+import math
+
+from wire_interference.analysis.states import (interference_states, length_states, LengthState,
+                                               Level, State)
+from wire_interference.wires.pair import PAIR_KINDS
+
+
+@dataclass(frozen=True)
+class Status:
+    """One diagnostic status, as plain data: level, name, message and key-value pairs."""
+
+    level: Level
+    name: str
+    message: str
+    values: tuple = ()
+
+
+def status_number(value):
+    """Return a number as the statuses write it (9 significant digits)."""
+    return f'{float(value):.9g}'
+
+
+def monitor_statuses(monitor, now):
+    """
+    Return the monitor's statuses at ``now``: pairs, wires against bodies, lengths, summary.
+
+    Without an accepted pose within ``pose_timeout`` every status is STALE.
+    """
+    last = monitor.last
+    statuses = (_pair_statuses(monitor, last) + _body_statuses(monitor, last)
+                + [_length_status(monitor, last)])
+    if monitor.stale(now):
+        age = ('no pose accepted yet' if monitor.last_time is None
+               else f'no pose accepted for {now - monitor.last_time:.3g} s')
+        statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values) for s in statuses]
+    statuses.append(_summary_status(monitor, statuses))
+    return statuses
+
+
+def _pair_statuses(monitor, last):
+    robot, statuses = monitor.robot, []
+    for k, (i, j) in enumerate(robot.pairs):
+        name = f'{monitor.prefix}wires {robot.pair_name(i, j)}'
+        if last is None:
+            statuses.append(Status(Level.OK, name, 'no pose yet'))
+            continue
+        report, state = last.report, State(last.pair_states[k])
+        distance, margin = report.pair_distances[k], report.pair_margins[k]
+        message = {State.CROSSED: 'crossed (latched until ~/reset)',
+                   State.INTERFERING: 'interfering',
+                   State.WARNING: f'warning: {min(distance, margin):.4g} from '
+                                  'interference'}.get(state, 'clear')
+        statuses.append(Status(Level(last.pair_levels[k]), name, message, (
+            ('state', state.label), ('distance', status_number(distance)),
+            ('translational_margin', status_number(margin)),
+            ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
+            ('crossed', str(bool(monitor.crossed[k])).lower()))))
+    return statuses
+
+
+def _body_statuses(monitor, last):
+    robot, rows = monitor.robot, monitor.body_rows
+    if not rows:
+        return []
+    labels = [row.label for row in rows]
+    statuses = []
+    for k, wire in enumerate(robot.wire_names):
+        name = f'{monitor.prefix}wire {wire} bodies'
+        if last is None:
+            statuses.append(Status(Level.OK, name, 'no pose yet'))
+            continue
+        report = last.report
+        states = [State(code) for code in interference_states(
+            report.body_interfering[:, k], report.body_margins[:, k],
+            monitor.settings.warning_distance)]
+        values = []
+        for label, state, margin in zip(labels, states, report.body_margins[:, k]):
+            values += [(f'{label}.state', state.label),
+                       (f'{label}.margin', status_number(margin))]
+        touching = [label.replace('.', ' ') for label, state in zip(labels, states)
+                    if state == State.INTERFERING]
+        message = ('touching ' + ', '.join(touching) if touching else
+                   'warning: near a body' if State.WARNING in states else 'clear')
+        statuses.append(Status(Level(last.body_levels[k]), name, message, tuple(values)))
+    return statuses
+
+
+def _length_status(monitor, last):
+    robot = monitor.robot
+    name = f'{monitor.prefix}wire lengths'
+    if last is None:
+        return Status(Level.OK, name, 'no pose yet')
+    margins = last.report.length_margins
+    states = [LengthState(code)
+              for code in length_states(margins, monitor.settings.warning_distance)]
+    values = []
+    for k, wire in enumerate(robot.wire_names):
+        values += [(f'{wire}.length', status_number(last.report.lengths[k])),
+                   (f'{wire}.margin', status_number(margins[k])),
+                   (f'{wire}.state', states[k].label)]
+    outside = [w for w, s in zip(robot.wire_names, states) if s == LengthState.OUTSIDE]
+    level = Level(last.length_level)
+    message = (f'outside limits: {", ".join(outside)}' if outside else
+               'near a limit' if level == Level.WARN else 'within limits')
+    return Status(level, name, message, tuple(values))
+
+
+def _summary_status(monitor, statuses):
+    robot, counters, last = monitor.robot, monitor.counters, monitor.last
+    level = max((s.level for s in statuses), default=Level.OK)
+    if counters.errors_since_reset:
+        level = max(level, Level.ERROR)
+    values = (
+        ('interference', str(bool(last and last.interference)).lower()),
+        ('min_margin', status_number(last.min_margin if last else math.nan)),
+        ('crossed_pairs', ', '.join(robot.pair_name(i, j) for k, (i, j)
+                                    in enumerate(robot.pairs) if monitor.crossed[k])),
+        ('poses_accepted', str(counters.accepted)),
+        ('poses_rejected', str(counters.rejected)),
+        ('last_rejection', counters.last_rejection),
+        ('callback_errors', str(counters.errors)),
+        ('last_error', counters.last_error),
+        ('updates_accepted', str(counters.updates_accepted)),
+        ('updates_rejected', str(counters.updates_rejected)),
+        ('last_update_rejection', counters.last_update_rejection),
+        ('paths_checked', str(counters.paths_checked)),
+        ('paths_refused', str(counters.paths_refused)),
+        ('last_path_refusal', counters.last_path_refusal),
+    )
+    if level == Level.STALE:
+        message = 'stale: no valid pose'
+    elif last and last.interference:
+        message = 'INTERFERENCE'
+    elif counters.errors_since_reset:
+        message = f'internal error: {counters.last_error}'
+    else:
+        message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
+    return Status(level, f'{monitor.prefix}summary', message, values)
