@@ -9,7 +9,7 @@ from robots import box_frame_robot, random_robots, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.robot import WireRobot
-from wire_interference.geometry.segments import segment_distance
+from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.wires.pair import PairKind, wire_pairs
 
 points = st.tuples(*[st.floats(-3.0, 3.0)] * 3).map(np.array)
@@ -25,7 +25,8 @@ def test_segment_distances_agree_with_brute_force(segments, shape):
         elif shape == 'degenerate':
             p1 = p0.copy()
         rows.append((p0, p1, q0, q1))
-    computed = [segment_distance(p0, p1 - p0, q0, q1 - q0) for p0, p1, q0, q1 in rows]
+    computed = [offset_segment_distance(*(p0 - q0), *(p1 - p0), *(q1 - q0))
+                for p0, p1, q0, q1 in rows]
     expected = [brute_segment_distance(*row) for row in rows]
     np.testing.assert_allclose(computed, expected, atol=1e-9)
 

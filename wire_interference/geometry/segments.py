@@ -17,14 +17,6 @@ def _clip(value, low, high):
 
 
 @kernel(inline=True)
-def segment_distance(start_a, vector_a, start_b, vector_b):
-    """Return the distance between two segments (each start and vector: (3,))."""
-    return offset_segment_distance(
-        start_a[0] - start_b[0], start_a[1] - start_b[1], start_a[2] - start_b[2],
-        vector_a[0], vector_a[1], vector_a[2], vector_b[0], vector_b[1], vector_b[2])
-
-
-@kernel(inline=True)
 def offset_segment_distance(rx, ry, rz, ux, uy, uz, vx, vy, vz):
     """
     Return the distance between segments ``start_a + s u`` and ``start_b + t v``.

@@ -26,7 +26,6 @@ class Worker:
         self._errors = []
         self._condition = threading.Condition()
         self._stopped = False
-        self._busy = False
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
         self._thread.start()
 
@@ -47,11 +46,6 @@ class Worker:
         with self._condition:
             return len(self._jobs)
 
-    def idle(self):
-        """Return whether no job runs or waits."""
-        with self._condition:
-            return not self._jobs and not self._busy
-
     def stop(self, timeout=1.0):
         """Stop taking jobs; wait up to ``timeout`` seconds for the one that runs."""
         with self._condition:
@@ -63,13 +57,11 @@ class Worker:
     def _run(self):
         while True:
             with self._condition:
-                self._busy = False
                 while not self._jobs and not self._stopped:
                     self._condition.wait()
                 if self._stopped:
                     return
                 key, job = self._jobs.popitem(last=False)
-                self._busy = True
             try:
                 job()
             except Exception as error:  # noqa: B902 (reported to the node, which counts it)
