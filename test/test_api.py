@@ -69,3 +69,23 @@ def test_the_documents_link_to_files_that_exist():
         for target in re.findall(r'\]\(([^)#]+)(?:#[^)]*)?\)', document.read_text()):
             if not target.startswith('http'):
                 assert (document.parent / target).exists(), f'{document.name}: {target}'
+
+
+def test_the_pair_objects_of_the_api_carry_the_papers_section_3():
+    """wire_pairs: P, the constraint planes, S1-S3 and the region of each pair, by name."""
+    from wire_interference import euler_zxz_to_matrix, wire_pairs
+    robot = load_robot(PAPER_FILE)
+    rotation = euler_zxz_to_matrix(70, 30, 0)
+    pairs = wire_pairs(robot, rotation)
+    assert [(pair.i, pair.j) for pair in pairs] == list(robot.pairs)
+    pair = pairs[robot.pairs.index((0, 2))]
+    assert pair.kind.value == 'general' and len(pair.region.wedges) == 2
+    apex = pair.region.wedges[0].apex
+    assert abs(pair.plane.signed_distance(apex)) < 1e-12
+    assert len(pair.constraint_planes.functions()) == 5
+    assert len(pair.separating_planes.planes()) == 5
+    # A point of the region is one where the two wires meet.
+    wedge = pair.region.wedges[0]
+    point = wedge.apex + 0.3 * wedge.first + 0.2 * wedge.second
+    lengths = pair.constraint_planes.wire_parameters(point)
+    assert all(0.0 <= value <= 1.0 for value in lengths)

@@ -35,6 +35,7 @@ _API = {
     'quaternion_to_matrix': 'wire_interference.geometry.rotation',
     'SectionAnalysis': 'wire_interference.analysis.section',
     'WireRobot': 'wire_interference.analysis.robot',
+    'wire_pairs': 'wire_interference.wires.pair',
 }
 
 __all__ = sorted(_API, key=str.lower)
