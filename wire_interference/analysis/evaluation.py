@@ -75,20 +75,17 @@ class BodyRow:
     obstacle: str = None
 
 
-def _field_property(name, doc):
-    return property(lambda report: report.fields[name], doc=doc)
-
-
 class PoseReport:
     """
     The figures of one pose, for n wires, p pairs (in ``robot.pairs`` order) and b bodies.
 
-    Views of the pose's two arrays (``values``, laid out by POSE; ``verdicts``, by VERDICTS),
-    by the layouts' names: ``attachment_points`` (n, 3); ``lengths`` and ``length_margins``
-    (n,); ``pair_distances`` and ``pair_interfering`` (p,); ``body_interfering`` and
+    Each field of the pose's two arrays (``values``, laid out by POSE; ``verdicts``, by
+    VERDICTS) is a property of its name, a view in its shape: ``position`` (3,), ``rotation``
+    (3, 3), ``attachment_points`` (n, 3); ``lengths`` and ``length_margins`` (n,);
+    ``pair_distances`` and ``pair_interfering`` (p,); ``body_interfering`` and
     ``body_margins`` (b, n), row k for ``body_rows[k]`` (the end-effector first, then the
-    obstacles). ``pair_margins`` and ``pair_kinds`` (p,; kinds as PairKind codes) are
-    computed when first read.
+    obstacles); ``min_margin`` is a number. ``pair_margins`` and ``pair_kinds`` (p,; kinds as
+    PairKind codes) are computed when first read.
     """
 
     __slots__ = ('_evaluator', 'values', 'verdicts', 'fields', '_translational')
@@ -100,16 +97,6 @@ class PoseReport:
         self.fields = {**POSE.views(values, sizes),
                        **VERDICTS.views(verdicts.view(np.bool_), sizes)}
         self._translational = None
-
-    position = _field_property('position', 'C (3,).')
-    rotation = _field_property('rotation', 'R (3, 3).')
-    attachment_points = _field_property('attachment_points', 'B_i (n, 3).')
-    lengths = _field_property('lengths', 'Wire lengths (n,).')
-    length_margins = _field_property('length_margins', 'Length margins (n,).')
-    pair_distances = _field_property('pair_distances', 'Wire distances (p,).')
-    body_margins = _field_property('body_margins', 'Body margins (b, n).')
-    pair_interfering = _field_property('pair_interfering', 'Pairs in contact (p,).')
-    body_interfering = _field_property('body_interfering', 'Wires in bodies (b, n).')
 
     @property
     def body_rows(self):
@@ -154,6 +141,17 @@ class PoseReport:
         Translational margins of pairs are never below their wire distances and are left out.
         """
         return float(self.fields['min_margin'][0])
+
+
+def _field_property(name):
+    """Return the property of a report that reads field ``name`` of its arrays."""
+    return property(lambda report: report.fields[name],
+                    doc=f'The field {name!r} of the pose (a view, in its shape).')
+
+
+# Every other field of the two layouts is a property of its own name.
+for _name in POSE.names[:-1] + VERDICTS.names:
+    setattr(PoseReport, _name, _field_property(_name))
 
 
 class PoseEvaluator:
