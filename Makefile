@@ -52,9 +52,11 @@ demo: venv
 test: venv
 	$(BIN)/python -m pytest test
 
-# The pure core's tests alone: neither a node nor a slow run (markers in setup.cfg).
+# The pure core's tests alone, for quick feedback: neither a node nor a slow run (markers in
+# setup.cfg), 10 examples per property (make test draws 60).
 test-core: venv
-	$(BIN)/python -m pytest -q -m 'not ros and not slow' test
+	HYPOTHESIS_PROFILE=$${HYPOTHESIS_PROFILE:-quick} $(BIN)/python -m pytest -q \
+	    -m 'not ros and not slow' test
 
 # The core's tests (no ROS) on the oldest numba and numpy the project supports, in a venv of
 # their own (requirements/numba-oldest.txt) with a kernel cache of its own.

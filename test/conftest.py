@@ -33,6 +33,9 @@ settings.register_profile(
     'default', deadline=None, max_examples=60, phases=PHASES,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile(
+    'quick', deadline=None, max_examples=10, phases=PHASES,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+settings.register_profile(
     'thorough', deadline=None, max_examples=1000, phases=PHASES,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile(
