@@ -10,6 +10,7 @@ from conftest import PROCESS_TIMEOUT
 from node_process import STOP_ALLOWANCE, wait_until
 import pytest
 from robots import PAPER_FILE
+from wire_interference.ros import process
 
 pytestmark = pytest.mark.ros
 
@@ -90,3 +91,40 @@ def test_a_sigint_soon_after_launch_ends_the_start_up_without_a_traceback(tmp_pa
         node.wait()
     text = log.read_text()
     assert 'Traceback' not in text and 'KeyboardInterrupt' not in text, text
+
+
+class RunningNode:
+    """What spin_until_shutdown asks of a node: its context, still valid."""
+
+    class context:  # noqa: N801 (the attribute rclpy's Node has)
+        @staticmethod
+        def ok():
+            return True
+
+
+def spin_raising(monkeypatch, raise_error):
+    """Run spin_until_shutdown with an rclpy.spin that calls ``raise_error``."""
+    import rclpy
+    monkeypatch.setattr(rclpy, 'spin', lambda node: raise_error())
+    process.spin_until_shutdown(RunningNode())
+
+
+@pytest.mark.parametrize('stop', [KeyboardInterrupt, process.Terminated])
+def test_a_stop_that_rclpy_wraps_in_a_system_error_ends_the_spin_as_itself(monkeypatch, stop):
+    """A stop raised while rclpy's C code imports a message class comes back wrapped."""
+    def wrapped():
+        try:
+            raise stop()
+        except BaseException as cause:
+            raise SystemError('returned a result with an exception set') from cause
+
+    with pytest.raises(stop):
+        spin_raising(monkeypatch, wrapped)
+
+
+def test_an_error_of_a_running_node_is_not_taken_for_a_stop(monkeypatch):
+    def defect():
+        raise SystemError('a real defect')
+
+    with pytest.raises(SystemError, match='a real defect'):
+        spin_raising(monkeypatch, defect)

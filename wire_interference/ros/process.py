@@ -62,18 +62,32 @@ class _StartUpSignals:
             signal.signal(number, handler)
 
 
+def _stop_in(error):
+    """Return the stop (SIGINT, SIGTERM) that ``error`` wraps, or None."""
+    while error is not None:
+        if isinstance(error, (KeyboardInterrupt, Terminated)):
+            return error
+        error = error.__cause__ or error.__context__
+    return None
+
+
 def spin_until_shutdown(node):
     """
     Spin ``node`` until its context is shut down (SIGINT, SIGTERM).
 
     A signal shuts the context down while a callback may still run; rclpy's own code after
     it (the parameter event of an update, a service response) then raises on the invalid
-    context. That only says the node is stopping: it ends the spin quietly.
+    context. That only says the node is stopping: it ends the spin quietly. A stop raised
+    while rclpy's C code runs Python (a message class imported on a service's first request)
+    comes back as a ``SystemError`` caused by it: the stop is raised again, unwrapped.
     """
     import rclpy
     try:
         rclpy.spin(node)
-    except Exception:  # noqa: B902 (re-raised unless the context was shut down)
+    except Exception as error:  # noqa: B902 (re-raised unless the node is stopping)
+        stop = _stop_in(error)
+        if stop is not None:
+            raise stop from None
         if node.context.ok():
             raise
 
