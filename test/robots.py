@@ -1,6 +1,7 @@
 """Robots used by the tests: the paper's, a box-frame robot, and random ones (hypothesis)."""
 
 import dataclasses
+import functools
 
 from bodies import sphere_parameters
 from conftest import CONFIG
@@ -118,3 +119,28 @@ def conditioning(d, e, size):
     lengths = np.linalg.norm(d), np.linalg.norm(e)
     sine = np.linalg.norm(np.cross(d, e)) / (lengths[0] * lengths[1])
     return (size / min(lengths)) / sine
+
+
+@functools.cache
+def plate_thresholds(warning_distance):
+    """
+    Return (y at warning, y at contact): C at (0, y, 0) at CLEAR_POSE's orientation.
+
+    There wire 3 of the paper's robot is ``warning_distance`` from its plate, and 1e-4 from
+    touching it (the margin grows with y on [-0.95, -0.8]); nothing else of the robot is near
+    a threshold there. Two poses either side of one make a stream that flips its levels.
+    """
+    from wire_interference.live.monitor import Monitor
+    from wire_interference.live.settings import MonitorSettings
+    monitor = Monitor(paper_robot(), MonitorSettings(max_stamp_skew=0.0))
+
+    def y_where(margin):
+        low, high = -0.95, -0.8
+        for _ in range(60):
+            middle = 0.5 * (low + high)
+            update = monitor.pose('world', 1.0, 1.0, [0.0, middle, 0.0], CLEAR_POSE[1])
+            low, high = (middle, high) if update.report.body_margins[0, 2] < margin else (
+                low, middle)
+        return 0.5 * (low + high)
+
+    return y_where(warning_distance), y_where(1e-4)

@@ -19,7 +19,10 @@ Figures, all in the frame's units:
   move by at most the translation), so it decides no state and no minimum margin, and it is
   computed when first read (diagnostics, ``check``) rather than at every pose;
 - end-effector and obstacle margins of a wire: the distance the platform can translate before
-  the wire touches the body (``bodies.interference``), 0 when it does.
+  the wire touches the body (``bodies.interference``), 0 when it does. The live monitor has a
+  margin that cannot matter to the pose (a lower bound of it beyond the warning distance and
+  the pose's smaller margins: ``evaluate_into``'s ``needed_below``) left as minus that bound;
+  ``PoseReport.body_margins`` computes such margins when first read.
 """
 
 from dataclasses import dataclass
@@ -99,6 +102,14 @@ class PoseReport:
         self._translational = None
 
     @property
+    def body_margins(self):
+        """Return the body margins (b, n), computing those left as bounds (``evaluate_into``)."""
+        margins = self.fields['body_margins']
+        if margins.size and margins.min() < 0.0:
+            complete_body_margins(self._evaluator.floats, self._evaluator.ints, self.values)
+        return margins
+
+    @property
     def body_rows(self):
         """Return the BodyRow of each row of ``body_interfering`` and ``body_margins``."""
         return self._evaluator.body_rows
@@ -150,8 +161,9 @@ def _field_property(name):
 
 
 # Every other field of the two layouts is a property of its own name.
-for _name in POSE.names[:-1] + VERDICTS.names:
-    setattr(PoseReport, _name, _field_property(_name))
+for _name in POSE.names + VERDICTS.names:
+    if not hasattr(PoseReport, _name):
+        setattr(PoseReport, _name, _field_property(_name))
 
 
 class PoseEvaluator:
@@ -173,8 +185,9 @@ class PoseEvaluator:
         #: The robot's sizes by the layouts' names: wires, pairs, bodies.
         self.sizes = {'n': n, 'p': p, 'b': len(regions)}
         self.contact = RELATIVE_TOLERANCE * robot.scale
-        #: The tables of the pack (``geometry.jit.pack``), for a kernel that adds its own.
-        self.float_tables = [
+        #: The tables of the pack (``geometry.jit.pack``), numbered as the constants above;
+        #: a kernel that needs more packs them after these (the monitor does).
+        self.tables = [np.asarray(table, dtype=np.float64) for table in (
             robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
             [self.contact, robot.wire_diameter, robot.scale],
             _stacked([r.apexes for r in regions], (0, 3)),
@@ -182,14 +195,13 @@ class PoseEvaluator:
             _stacked([r.triangle_pieces for r in regions], (0, 39)),
             _stacked([r.shadow_pieces for r in regions], (0, 39)),
             _stacked([r.cone_normals for r in regions], (0, 3)),
-            [r.tolerance for r in regions]]
-        self.int_tables = [
-            [n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
-            frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
-            _stacked([r.triangle_list for r in regions], (0,)),
-            _stacked([r.excluded for r in regions], (0,)),
-            POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes)]
-        self.floats, self.ints = pack(self.float_tables, self.int_tables)
+            [r.tolerance for r in regions])] + [np.asarray(table, dtype=np.int64) for table in (
+                [n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
+                frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
+                _stacked([r.triangle_list for r in regions], (0,)),
+                _stacked([r.excluded for r in regions], (0,)),
+                POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
+        self.floats, self.ints = pack(self.tables)
 
     def evaluate(self, position, rotation):
         """Return the PoseReport of C = ``position`` (3,) at orientation ``rotation`` (3, 3)."""
@@ -197,7 +209,7 @@ class PoseEvaluator:
                             np.empty(VERDICTS.size(self.sizes), dtype=np.int8))
         report.position[:] = position
         report.rotation[:] = rotation
-        evaluate_into(self.floats, self.ints, report.values, report.verdicts)
+        evaluate_into(self.floats, self.ints, report.values, report.verdicts, math.inf)
         return report
 
 
@@ -220,13 +232,16 @@ def _row_offsets(regions):
 
 
 @kernel
-def evaluate_into(floats, ints, values, verdicts):
+def evaluate_into(floats, ints, values, verdicts, needed_below):
     """
     Fill a pose's arrays from C and R already in ``values``; return whether it interferes.
 
     ``values`` laid out by POSE, ``verdicts`` by VERDICTS (the field offsets are tables of
     the pack): lengths and their margins, every pair's wire distance and contact, every wire
-    against every body (``bodies.interference.wire_body_contact``), the smallest margin.
+    against every body (``bodies.interference.wire_body_contact``), the smallest margin. A
+    body margin whose lower bound exceeds ``needed_below`` and the smaller margins before it
+    decides nothing of the pose and is left as minus the bound (``inf``: every margin
+    computed; the monitor gives its warning distance).
     """
     n, p, b = ints_table(ints, SIZES)
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
@@ -267,16 +282,32 @@ def evaluate_into(floats, ints, values, verdicts):
         contacts[k] = distance <= constants[CONTACT]
         interfering = interfering or contacts[k] != 0
         minimum = min(minimum, distance)
-    bodies_minimum, bodies_interfering = _bodies_into(
+    minimum, bodies_interfering = _bodies_into(
         floats, ints, values, field(values, fields, BODY_MARGINS),
-        field(verdicts, marks, BODY_INTERFERING), n, b)
-    field(values, fields, MIN_MARGIN)[0] = min(minimum, bodies_minimum)
+        field(verdicts, marks, BODY_INTERFERING), n, b, needed_below, minimum, False)
+    field(values, fields, MIN_MARGIN)[0] = minimum
     return interfering or bodies_interfering
 
 
 @kernel
-def _bodies_into(floats, ints, values, margins, contacts, n, b):
-    """Fill the body rows of a pose (margins and contacts (b n,)); return (min, any contact)."""
+def complete_body_margins(floats, ints, values):
+    """Compute the body margins of a pose that ``evaluate_into`` left as bounds (negative)."""
+    n, p, b = ints_table(ints, SIZES)
+    fields = ints_table(ints, POSE_FIELDS)
+    _bodies_into(floats, ints, values, field(values, fields, BODY_MARGINS),
+                 np.zeros(b * n, dtype=np.int8), n, b, math.inf, math.inf, True)
+
+
+@kernel
+def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, minimum,
+                 only_bounds):
+    """
+    Fill the body rows of a pose (margins and contacts (b n,)); return (minimum, contact).
+
+    ``minimum`` is the pose's smallest margin so far; a margin is left as a bound where it
+    cannot be the smallest nor below ``needed_below`` (``wire_body_contact``). With
+    ``only_bounds``, only the margins left as bounds before are computed.
+    """
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     apexes = floats_table(floats, ints, APEXES).reshape((b * n, 3))
     triangles = floats_table(floats, ints, TRIANGLES).reshape((-1, 9))
@@ -293,7 +324,7 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b):
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
     points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
     cx, cy, cz = position[0], position[1], position[2]
-    minimum, touching = math.inf, False
+    touching = False
     for row in range(b):
         o = rows[row]
         row_triangles, row_pieces = triangles[o[0]:o[1]], triangle_pieces[o[0]:o[1]]
@@ -302,6 +333,8 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b):
         row_apexes = apexes[row * n:(row + 1) * n]
         row_ranges = ranges[row * n:(row + 1) * n]
         for k in range(n):
+            if only_bounds and margins[row * n + k] >= 0.0:
+                continue
             if frames[row] == PLATFORM_FRAME:
                 # The anchor seen from the platform: q = R^T (A_k - C).
                 ax, ay, az = anchors[k, 0] - cx, anchors[k, 1] - cy, anchors[k, 2] - cz
@@ -312,10 +345,12 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b):
                 qx, qy, qz = points[k, 0], points[k, 1], points[k, 2]
             hit, margin = wire_body_contact(
                 row_apexes, k, qx, qy, qz, tolerances[row], row_triangles, row_pieces,
-                row_shadows, row_cones, row_lists, row_excluded, row_ranges)
+                row_shadows, row_cones, row_lists, row_excluded, row_ranges,
+                max(needed_below, minimum))
             margins[row * n + k] = margin
             contacts[row * n + k] = hit
-            minimum = min(minimum, margin)
+            if margin >= 0.0:
+                minimum = min(minimum, margin)
             touching = touching or hit
     return minimum, touching
 

@@ -344,7 +344,7 @@ def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, verdi
     slerp_into(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3], s, quaternion)
     quaternion_matrix_into(quaternion[0], quaternion[1], quaternion[2], quaternion[3],
                            field(values, fields, ROTATION))
-    evaluate_into(floats, ints, values, verdicts)
+    evaluate_into(floats, ints, values, verdicts, math.inf)
 
 
 @kernel

@@ -133,7 +133,8 @@ def _csr(entries, row_shape):
 
 @kernel(inline=True)
 def wire_body_contact(apexes, wire, x, y, z, tolerance, triangles, triangle_pieces,
-                      shadow_pieces, cone_normals, triangle_list, excluded, ranges):
+                      shadow_pieces, cone_normals, triangle_list, excluded, ranges,
+                      needed_below):
     """
     Return (interfering, margin) of the wire [apex, q = (x, y, z)] against a body.
 
@@ -141,23 +142,30 @@ def wire_body_contact(apexes, wire, x, y, z, tolerance, triangles, triangle_piec
     tables (see BodyInterference); ``triangle_list`` and ``excluded`` hold indices into
     ``triangles`` and ``triangle_pieces``. Tables and rows are passed, never a row as an
     array, so that the per-pose path makes no array.
+
+    Where T is a tangent cone and q lies beyond one of its facets' planes by more than
+    ``needed_below`` (and the contact tolerance), that height is a lower bound of the margin
+    (the cone lies behind each of its facets), and the margin is not computed: it is
+    returned as minus the bound (``inf`` computes every margin).
     """
+    ax, ay, az = apexes[wire, 0], apexes[wire, 1], apexes[wire, 2]
+    cones = ranges[wire, CONES + 1] > ranges[wire, CONES]
+    if cones:
+        beyond = -math.inf
+        for k in range(ranges[wire, CONES], ranges[wire, CONES + 1]):
+            beyond = max(beyond, cone_normals[k, 0] * (x - ax) + cone_normals[k, 1] * (y - ay)
+                         + cone_normals[k, 2] * (z - az))
+        if beyond > needed_below and beyond > tolerance:
+            return False, -beyond
+        inside = beyond <= 0.0
+    else:
+        inside = _through_body(ax, ay, az, x, y, z, triangles, excluded,
+                               ranges[wire, EXCLUDED], ranges[wire, EXCLUDED + 1])
     near = math.inf
     for k in range(ranges[wire, TRIANGLES], ranges[wire, TRIANGLES + 1]):
         near = min(near, piece_distance(triangle_pieces, triangle_list[k], x, y, z))
     for k in range(ranges[wire, SHADOWS], ranges[wire, SHADOWS + 1]):
         near = min(near, piece_distance(shadow_pieces, k, x, y, z))
-    ax, ay, az = apexes[wire, 0], apexes[wire, 1], apexes[wire, 2]
-    if ranges[wire, CONES + 1] > ranges[wire, CONES]:
-        inside = True
-        for k in range(ranges[wire, CONES], ranges[wire, CONES + 1]):
-            if (cone_normals[k, 0] * (x - ax) + cone_normals[k, 1] * (y - ay)
-                    + cone_normals[k, 2] * (z - az)) > 0.0:
-                inside = False
-                break
-    else:
-        inside = _through_body(ax, ay, az, x, y, z, triangles, excluded,
-                               ranges[wire, EXCLUDED], ranges[wire, EXCLUDED + 1])
     interfering = inside or near <= tolerance
     return interfering, 0.0 if interfering else near
 
@@ -191,7 +199,7 @@ def _evaluate_queries(apexes, tolerance, triangles, triangle_pieces, shadow_piec
             interfering[m, k], margins[m, k] = wire_body_contact(
                 apexes, k, queries[m, k, 0], queries[m, k, 1], queries[m, k, 2], tolerance,
                 triangles, triangle_pieces, shadow_pieces, cone_normals, triangle_list,
-                excluded, ranges)
+                excluded, ranges, math.inf)
 
 
 @kernel(inline=True)

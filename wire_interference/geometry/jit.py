@@ -84,20 +84,24 @@ def kernels_note():
     return f'compiling the kernels (first start of this version; cached in {CACHE_DIRECTORY})'
 
 
-def kernel(function=None, *, inline=False):
+def kernel(function=None, *, inline=False, signature=None):
     """
     Return ``function`` compiled by numba (nopython, nogil, cached), or as it is.
 
     ``@kernel(inline=True)`` marks a small function that hot loops call: numba then copies
     its code into its callers instead of calling it, which saves the call and the reference
     counting of its array arguments (a tenfold difference for a few arithmetic lines).
+    ``@kernel(signature='...')`` compiles (or loads) it when it is defined, for those types
+    only: a caller's ints and bools are converted to the signature's, never compiled anew
+    on the way, and arrays of other types are refused.
     """
     if function is None:
-        return lambda decorated: kernel(decorated, inline=inline)
+        return lambda decorated: kernel(decorated, inline=inline, signature=signature)
     if not COMPILED:
         return function
-    decorate = numba.njit(cache=CACHE_DIRECTORY is not None, nogil=True,
-                          error_model='numpy', inline='always' if inline else 'never')
+    options = {'cache': CACHE_DIRECTORY is not None, 'nogil': True, 'error_model': 'numpy',
+               'inline': 'always' if inline else 'never'}
+    decorate = numba.njit(signature, **options) if signature else numba.njit(**options)
     if CACHE_DIRECTORY is None:
         return decorate(function)
     # The cache locator reads the directory when the function is decorated, so numba's
@@ -110,27 +114,33 @@ def kernel(function=None, *, inline=False):
         numba.config.CACHE_DIR = saved
 
 
-def pack(float_tables, int_tables):
+def pack(tables):
     """
-    Return (floats, ints): arrays packed into one float64 and one int64 array for a kernel.
+    Return (floats, ints): tables packed into one float64 and one int64 array for a kernel.
 
     Numba spends about 0.08 us per argument on every call, so a kernel that needs many
-    tables takes these two instead. Float table k is ``floats_table(floats, ints, k)``, int
-    table k ``ints_table(ints, len(float_tables) + k)``, both flattened; the first
-    ``2 * (len(float_tables) + len(int_tables))`` ints hold the bounds.
+    tables takes these two instead. ``tables`` are arrays (or lists), each of floats or of
+    integers by its dtype; table k is ``floats_table(floats, ints, k)`` for floats and
+    ``ints_table(ints, k)`` for integers, flattened; the first ``2 len(tables)`` ints hold
+    the bounds. Another user of the same tables packs them with its own after them: their
+    numbers stay the same.
     """
-    header = 2 * (len(float_tables) + len(int_tables))
-    floats = [np.ascontiguousarray(t, dtype=np.float64).ravel() for t in float_tables]
-    ints = [np.ascontiguousarray(t, dtype=np.int64).ravel() for t in int_tables]
+    arrays = [np.asarray(table) for table in tables]
+    kinds = [array.dtype.kind == 'f' for array in arrays]
+    floats = [np.ascontiguousarray(a, dtype=np.float64).ravel()
+              for a, is_float in zip(arrays, kinds) if is_float]
+    ints = [np.ascontiguousarray(a, dtype=np.int64).ravel()
+            for a, is_float in zip(arrays, kinds) if not is_float]
+    header = 2 * len(arrays)
     bounds = np.zeros(header, dtype=np.int64)
-    offset = 0
-    for k, table in enumerate(floats):
-        bounds[2 * k:2 * k + 2] = offset, offset + len(table)
-        offset += len(table)
-    offset = header
-    for k, table in enumerate(ints, start=len(floats)):
-        bounds[2 * k:2 * k + 2] = offset, offset + len(table)
-        offset += len(table)
+    float_offset, int_offset = 0, header
+    for k, (array, is_float) in enumerate(zip(arrays, kinds)):
+        if is_float:
+            bounds[2 * k:2 * k + 2] = float_offset, float_offset + array.size
+            float_offset += array.size
+        else:
+            bounds[2 * k:2 * k + 2] = int_offset, int_offset + array.size
+            int_offset += array.size
     return (np.concatenate(floats) if floats else np.zeros(0),
             np.concatenate([bounds] + ints))
 
@@ -143,5 +153,5 @@ def floats_table(floats, ints, slot):
 
 @kernel(inline=True)
 def ints_table(ints, slot):
-    """Return int table ``slot`` of a ``pack`` (numbered after the float tables), flat."""
+    """Return int table ``slot`` of a ``pack``, flat."""
     return ints[ints[2 * slot]:ints[2 * slot + 1]]

@@ -25,22 +25,24 @@ evaluation, and this module's JUDGEMENT), taken in turn, and the MEMORY kept fro
 pose. Nothing is allocated per pose. The statuses' text is ``live.statuses``.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import math
 
 import numpy as np
 
 from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, BODY_INTERFERING,
-                                                   BODY_MARGINS, CONSTANTS, CONTACT, DIAMETER,
-                                                   evaluate_into, LENGTH_MARGINS, PAIR_DISTANCES,
+                                                   BODY_MARGINS, complete_body_margins,
+                                                   CONSTANTS, CONTACT, DIAMETER, evaluate_into,
+                                                   LENGTH_MARGINS, PAIR_DISTANCES,
                                                    PAIR_INTERFERING, PAIRS, POSE, POSE_FIELDS,
                                                    PoseEvaluator, PoseReport, POSITION, ROTATION,
                                                    SCALE, SIZES, VERDICT_FIELDS, VERDICTS)
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import (contact_state, CROSSED_CODE, ERROR_LEVEL,
-                                               length_level, length_state, Level, State,
-                                               state_level)
+                                               length_level, length_state, Level, OK_LEVEL,
+                                               State, state_level)
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
 from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import (quaternion_matrix_into, quaternion_message,
@@ -61,11 +63,12 @@ CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE = range(len(LIMITS.names))
 JUDGEMENT = Layout(pair_states='p', pair_levels='p', body_levels='w', length_level=1,
                    summary_level=1)
 PAIR_STATES, PAIR_LEVELS, BODY_LEVELS, LENGTH_LEVEL, SUMMARY_LEVEL = range(len(JUDGEMENT.names))
-#: What the monitor keeps from pose to pose (int8): the latched crossings, and the Levels of
-#: the statuses last published (STALE_PUBLISHED when they were stale, NOTHING_PUBLISHED
-#: before the first).
-MEMORY = Layout(latched='p', published='levels')
-LATCHED, PUBLISHED = range(len(MEMORY.names))
+#: What the monitor keeps from pose to pose (int8): the latched crossings, the Levels of the
+#: statuses as last published (STALE_PUBLISHED when they went out stale, NOTHING_PUBLISHED
+#: before the first), and the worst Level of each status since the window of the status
+#: publication began (``live.publication``).
+MEMORY = Layout(latched='p', published='levels', worst='levels')
+LATCHED, PUBLISHED, WORST = range(len(MEMORY.names))
 STALE_PUBLISHED, NOTHING_PUBLISHED = -1, -2
 #: The monitor's two arrays, as the kernel takes them: the floats (its limits, each wire's
 #: move since the pose before, two pose buffers) and the bytes (its memory, then two buffers
@@ -75,9 +78,15 @@ BYTES = Layout(memory_bytes='memory', verdict_buffers=(2, 'verdicts'),
                judgement_buffers=(2, 'judgement'))
 LIMIT_VALUES, MOVES, POSES = range(len(FLOATS.names))
 MEMORY_BYTES, VERDICT_BUFFERS, JUDGEMENT_BUFFERS = range(len(BYTES.names))
-#: The monitor's own int tables, after the evaluator's in its pack.
-FLOAT_FIELDS, BYTE_FIELDS, JUDGEMENT_FIELDS, MEMORY_FIELDS = range(20, 24)
+#: The monitor's own tables, after the evaluator's in its pack: its floats (FLOATS), and the
+#: field offsets of its layouts.
+STATE, FLOAT_FIELDS, BYTE_FIELDS, JUDGEMENT_FIELDS, MEMORY_FIELDS = range(20, 25)
 _LIMIT_OFFSETS = LIMITS.offsets({})
+#: ``monitor_step``'s flags: the buffer to fill (the other holds the pose before), whether
+#: the motion from that pose is checked for crossings, whether a callback error is latched.
+SPARE, BRIDGED, ERRORS = 1, 2, 4
+#: Which falls of level ``Monitor.changes`` publishes.
+NONE, SETTLED, ALL = range(3)
 
 #: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
 #: in the order it checks; an accepted pose's code carries the flags below.
@@ -85,8 +94,9 @@ _LIMIT_OFFSETS = LIMITS.offsets({})
  STAMP_SKEWED) = range(6)
 QUATERNION_BASE = 10
 #: Flags of an accepted pose's code: it interferes (or a crossing is latched), its levels
-#: differ from those published, a crossing was latched at it.
-INTERFERENCE, LEVELS_CHANGED, NEWLY_CROSSED = 1 << 8, 1 << 9, 1 << 10
+#: differ from those published, a crossing was latched at it, and an escalation: a status
+#: above its published level at ERROR or worse, or the summary above a published OK.
+INTERFERENCE, LEVELS_CHANGED, NEWLY_CROSSED, ESCALATION = 1 << 8, 1 << 9, 1 << 10, 1 << 11
 REFUSAL = (1 << 8) - 1
 
 
@@ -141,6 +151,61 @@ class PoseUpdate:
         return update
 
 
+def _sizes(evaluator):
+    """Return the sizes of the monitor's layouts for an evaluator's robot."""
+    n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
+    sizes = dict(evaluator.sizes, w=n if b else 0)
+    sizes.update(levels=JUDGEMENT.size(sizes) - p, pose=POSE.size(sizes),
+                 verdicts=VERDICTS.size(sizes), judgement=JUDGEMENT.size(sizes))
+    sizes['memory'] = MEMORY.size(sizes)
+    return sizes
+
+
+@dataclass(frozen=True)
+class StatusSnapshot:
+    """
+    What the statuses of a moment ``now`` are built from, in arrays of its own.
+
+    Small and picklable (the robot is not in it), so that the statuses can be built in
+    another process (the node does so every ``diagnostic_period``): ``pose`` is the newest
+    pose's values, verdicts, judgement and code (None before one), ``levels`` the levels
+    that the statuses will have.
+    """
+
+    now: float
+    prefix: str
+    settings: MonitorSettings
+    last_time: float
+    pose: tuple
+    crossed: np.ndarray
+    counters: object
+    levels: tuple
+
+    def statuses(self, evaluator):
+        """Return the statuses, with ``evaluator`` the robot's (``PoseEvaluator``)."""
+        return monitor_statuses(_SnapshotView(self, evaluator), self.now)
+
+
+class _SnapshotView:
+    """A snapshot as ``monitor_statuses`` reads a monitor."""
+
+    def __init__(self, snapshot, evaluator):
+        self.robot, self.body_rows = evaluator.robot, evaluator.body_rows
+        self.prefix, self.settings = snapshot.prefix, snapshot.settings
+        self.last_time, self.crossed = snapshot.last_time, snapshot.crossed
+        self.counters, self.last = snapshot.counters, None
+        if snapshot.pose is not None:
+            values, verdicts, judgement, code = snapshot.pose
+            self.last = PoseUpdate(PoseReport(evaluator, values, verdicts), judgement,
+                                   _sizes(evaluator))
+            self.last.code = code
+
+    def stale(self, now):
+        """Return whether the snapshot's stream was stale at ``now``."""
+        return (self.last_time is None
+                or now - self.last_time > self.settings.pose_timeout)
+
+
 @dataclass
 class _Counters:
     accepted: int = 0
@@ -171,15 +236,12 @@ class Monitor:
         evaluator = PoseEvaluator(robot)
         #: The bodies of the reports' body rows (``PoseReport.body_rows``).
         self.body_rows = evaluator.body_rows
-        n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
-        sizes = dict(evaluator.sizes, w=n if b else 0)
-        sizes.update(levels=JUDGEMENT.size(sizes) - p, pose=POSE.size(sizes),
-                     verdicts=VERDICTS.size(sizes), judgement=JUDGEMENT.size(sizes))
-        sizes['memory'] = MEMORY.size(sizes)
-        self._floats, self._ints = pack(evaluator.float_tables, evaluator.int_tables + [
-            FLOATS.offsets(sizes), BYTES.offsets(sizes), JUDGEMENT.offsets(sizes),
-            MEMORY.offsets(sizes)])
-        self._state = np.zeros(FLOATS.size(sizes))
+        sizes = _sizes(evaluator)
+        self._floats, self._ints = pack(evaluator.tables + [
+            np.zeros(FLOATS.size(sizes))] + [offsets.astype(np.int64) for offsets in (
+                FLOATS.offsets(sizes), BYTES.offsets(sizes), JUDGEMENT.offsets(sizes),
+                MEMORY.offsets(sizes))])
+        self._state = self._floats[self._ints[2 * STATE]:self._ints[2 * STATE + 1]]
         self._bytes = np.zeros(BYTES.size(sizes), dtype=np.int8)
         floats, marks = FLOATS.views(self._state, sizes), BYTES.views(self._bytes, sizes)
         limits = LIMITS.views(floats['limit_values'], {})
@@ -191,6 +253,7 @@ class Monitor:
         limits['warning_distance'][0] = self.settings.warning_distance
         self._memory = MEMORY.views(marks['memory_bytes'], sizes)
         self._memory['published'][:] = NOTHING_PUBLISHED
+        self._memory['worst'][:] = NOTHING_PUBLISHED
         #: The two pose buffers' updates; ``last`` is one of them, the newest accepted pose.
         self._updates = tuple(
             PoseUpdate(PoseReport(evaluator, floats['poses'][k], marks['verdict_buffers'][k]),
@@ -201,6 +264,7 @@ class Monitor:
         self.last_time = None
         self._newest_refused = False
         self._timeout = self.settings.pose_timeout
+        self._frame_id = robot.frame_id
 
     def warm_up(self):
         """
@@ -210,13 +274,15 @@ class Monitor:
         changes. The node calls it before it subscribes, so that its first pose is as fast as
         the thousandth; its helper processes warm up their own kernels.
         """
-        state, marks = self._state.copy(), self._bytes.copy()
+        floats, marks = self._floats.copy(), self._bytes.copy()
         x, y, z = self.robot.anchors.mean(axis=0)
-        for bridged in (False, True):
-            monitor_step(self._floats, self._ints, state, marks, 1, bridged, False, x, y, z,
-                         0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
-        states_into(self._floats, self._ints, state, marks, 1, False)
-        self._updates[1].copy().report.translational_margins()
+        for flags in (SPARE, SPARE | BRIDGED):
+            monitor_step(floats, self._ints, marks, flags, x, y, z, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
+        states_into(floats, self._ints, marks, 1, False)
+        update = self._updates[1].copy()
+        update.report.translational_margins()
+        complete_body_margins(update.report._evaluator.floats, update.report._evaluator.ints,
+                              update.report.values)
 
     @property
     def crossed(self):
@@ -274,17 +340,19 @@ class Monitor:
         previous accepted pose for crossings and computes the states and levels. The update
         holds until the next pose (``PoseUpdate.copy`` keeps one).
         """
-        if frame_id != self.robot.frame_id:
-            self.reject(f'frame: pose in {frame_id!r}, expected {self.robot.frame_id!r}')
+        if frame_id != self._frame_id:
+            self.reject(f'frame: pose in {frame_id!r}, expected {self._frame_id!r}')
             return None
         x, y, z = position
         qx, qy, qz, qw = quaternion
         spare = 1 - self._current
-        bridged = self.last is not None and now - self.last_time <= self._timeout
-        code = monitor_step(self._floats, self._ints, self._state, self._bytes, spare, bridged,
-                            self.counters.errors_since_reset > 0, float(x), float(y), float(z),
-                            float(qx), float(qy), float(qz), float(qw), float(stamp),
-                            float(now))
+        flags = spare
+        if self.last is not None and now - self.last_time <= self._timeout:
+            flags |= BRIDGED
+        if self.counters.errors_since_reset:
+            flags |= ERRORS
+        code = monitor_step(self._floats, self._ints, self._bytes, flags, x, y, z, qx, qy, qz,
+                            qw, stamp, now)
         if code & REFUSAL != ACCEPTED:
             self.reject(self._rejection(code & REFUSAL, (x, y, z), (qx, qy, qz, qw), stamp,
                                         now))
@@ -328,7 +396,7 @@ class Monitor:
         self.counters.errors_since_reset = 0
         last = self.last
         if last is not None:
-            states_into(self._floats, self._ints, self._state, self._bytes, self._current, False)
+            states_into(self._floats, self._ints, self._bytes, self._current, False)
             interfering = INTERFERENCE if last.report.interfering else 0
             last.code = (last.code & ~INTERFERENCE) | interfering | LEVELS_CHANGED
         return count
@@ -363,75 +431,82 @@ class Monitor:
         levels = self.levels(now)
         return levels != published if len(levels) > 1 else published[0] != STALE_PUBLISHED
 
-    def statuses(self, now):
-        """Return the diagnostic statuses at ``now`` (``live.statuses``): nothing changes."""
-        return monitor_statuses(self, now)
-
-    def published(self, now):
+    def escalated(self, now):
         """
-        Record that the statuses of ``now`` were published: the next level change is news.
+        Return whether, at ``now``, statuses are worse than published for want of a pose.
 
-        Whoever publishes the statuses calls it; ``levels_changed`` and the next poses
-        compare with what it records (stale statuses record none).
+        The stream went stale while they were published live, or a callback error latched
+        the summary at ERROR above its published level (escalations of a pose come with its
+        code, ESCALATION).
+        """
+        published = self._memory['published']
+        if self.stale(now):
+            return published[0] != STALE_PUBLISHED
+        return bool(self.counters.errors_since_reset) and published[-1] < Level.ERROR
+
+    def changes(self, now, falls=SETTLED):
+        """
+        Return which statuses to publish at ``now`` for a change: a mask over all of them.
+
+        Those above their published level, and of those below it: none (``falls=NONE``: an
+        escalation brings only the rises), those whose worst level over the window was below
+        it too (SETTLED: a status flickering at a threshold keeps its worse level out), or
+        all (ALL). Stale statuses: all of them. The summary's entry (the last) is set with
+        any other, or for its own level.
+        """
+        published = self._memory['published']
+        if self.stale(now):
+            return np.full(len(published), published[0] != STALE_PUBLISHED)
+        levels = np.array(self.levels(now), dtype=np.int8)
+        mask = levels > published
+        if falls == SETTLED:
+            mask |= (levels < published) & (self._memory['worst'] < published)
+        elif falls == ALL:
+            mask |= levels < published
+        mask[-1] = mask.any()
+        return mask
+
+    def new_window(self):
+        """Begin a window of worst levels: from now on, each status's worst is its level."""
+        worst = self._memory['worst']
+        worst[:] = self.last.levels if self.last is not None else NOTHING_PUBLISHED
+
+    def statuses(self, now, only=None):
+        """
+        Return the diagnostic statuses at ``now`` (``live.statuses``): nothing changes.
+
+        ``only``, a mask over them (``changes``), keeps those it marks.
+        """
+        return monitor_statuses(self, now, only)
+
+    def published(self, now, only=None):
+        """
+        Record that the statuses of ``now`` went out (``only``: those the mask marks).
+
+        Whoever publishes the statuses calls it; the next poses compare with what it
+        records, stale statuses recording STALE_PUBLISHED.
         """
         levels = self.levels(now)
-        self._memory['published'][:] = levels if len(levels) > 1 else STALE_PUBLISHED
+        published = self._memory['published']
+        mask = slice(None) if only is None else only
+        published[mask] = (np.array(levels, dtype=np.int8)[mask] if len(levels) > 1
+                           else STALE_PUBLISHED)
 
+    def snapshot(self, now):
+        """Return what the statuses of ``now`` are built from, in arrays of its own."""
+        last = self.last
+        pose = None if last is None else (last.report.values.copy(),
+                                          last.report.verdicts.copy(), last.judgement.copy(),
+                                          last.code)
+        return StatusSnapshot(now, self.prefix, self.settings, self.last_time, pose,
+                              self.crossed.copy(), dataclasses.replace(self.counters),
+                              self.levels(now))
 
-@kernel
-def monitor_step(floats, ints, state, marks, spare, bridged, errors, x, y, z, qx, qy, qz, qw,
-                 stamp, now):
-    """
-    Check, evaluate and judge one pose into buffer ``spare``; return its code.
-
-    The code is ACCEPTED with the flags INTERFERENCE, LEVELS_CHANGED and NEWLY_CROSSED, or
-    why the pose is refused (checked in this order; then nothing else is done). For an
-    accepted pose the buffer gets the pose's figures and verdicts (``evaluate_into``) and
-    its judgement (``states_into``); the motion from the other buffer's pose, when
-    ``bridged``, is checked for crossings, which stay latched in the memory.
-    """
-    limit_fields = _LIMIT_OFFSETS
-    state_fields = ints_table(ints, FLOAT_FIELDS)
-    limits = field(state, state_fields, LIMIT_VALUES)
-    cx, cy, cz = (limits[limit_fields[CENTRE]], limits[limit_fields[CENTRE] + 1],
-                  limits[limit_fields[CENTRE] + 2])
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-        return POSITION_NOT_FINITE
-    if math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) > limits[limit_fields[REACH]]:
-        return POSITION_UNREACHABLE
-    problem = quaternion_problem(qx, qy, qz, qw, limits[limit_fields[NORM_TOLERANCE]])
-    if problem != QUATERNION_OK:
-        return QUATERNION_BASE + problem
-    if not math.isfinite(stamp):
-        return STAMP_NOT_FINITE
-    if stamp == 0.0:
-        return STAMP_ZERO
-    skew = limits[limit_fields[SKEW]]
-    if skew > 0.0 and abs(now - stamp) > skew:
-        return STAMP_SKEWED
-    n, p, b = ints_table(ints, SIZES)
-    pose_size = ints_table(ints, POSE_FIELDS)[-1]
-    poses = field(state, state_fields, POSES).reshape((2, pose_size))
-    values = poses[spare]
-    fields = ints_table(ints, POSE_FIELDS)
-    position = field(values, fields, POSITION)
-    position[0], position[1], position[2] = x, y, z
-    quaternion_matrix_into(qx, qy, qz, qw, field(values, fields, ROTATION))
-    verdicts = _buffer(marks, ints, VERDICT_BUFFERS, spare)
-    interfering = evaluate_into(floats, ints, values, verdicts)
-    code = ACCEPTED
-    if bridged and _crossings_into(floats, ints, poses[1 - spare], values,
-                                   field(state, state_fields, MOVES), marks):
-        code |= NEWLY_CROSSED
-    if states_into(floats, ints, state, marks, spare, errors) or interfering:
-        code |= INTERFERENCE
-    judgement = _buffer(marks, ints, JUDGEMENT_BUFFERS, spare)
-    levels = judgement[p:]
-    published = field(_memory(marks, ints), ints_table(ints, MEMORY_FIELDS), PUBLISHED)
-    for k in range(len(levels)):
-        if published[k] != levels[k]:
-            return code | LEVELS_CHANGED
-    return code
+    def published_snapshot(self, snapshot):
+        """Record that the statuses of a snapshot were published, all of them."""
+        levels = snapshot.levels
+        self._memory['published'][:] = (np.array(levels, dtype=np.int8) if len(levels) > 1
+                                        else STALE_PUBLISHED)
 
 
 @kernel(inline=True)
@@ -485,7 +560,7 @@ def _crossings_into(floats, ints, previous, values, moves, marks):
 
 
 @kernel
-def states_into(floats, ints, state, marks, k, errors):
+def states_into(floats, ints, marks, k, errors):
     """
     Write the judgement of the pose in buffer k: the pairs' States, the statuses' Levels.
 
@@ -493,6 +568,7 @@ def states_into(floats, ints, state, marks, k, errors):
     CROSSED, ``errors`` the summary ERROR. Return whether a crossing is latched.
     """
     n, p, b = ints_table(ints, SIZES)
+    state = floats_table(floats, ints, STATE)
     state_fields = ints_table(ints, FLOAT_FIELDS)
     limits = field(state, state_fields, LIMIT_VALUES)
     warning = limits[_LIMIT_OFFSETS[WARNING_DISTANCE]]
@@ -522,8 +598,9 @@ def states_into(floats, ints, state, marks, k, errors):
         for w in range(n):
             level = 0
             for row in range(b):
+                # A margin left as a bound (negative, see the evaluation) is beyond warning.
                 level = max(level, state_level(contact_state(
-                    body_contacts[row * n + w], body_margins[row * n + w], warning)))
+                    body_contacts[row * n + w], abs(body_margins[row * n + w]), warning)))
             body_levels[w] = level
             worst = max(worst, level)
     margins = field(values, fields, LENGTH_MARGINS)
@@ -533,3 +610,75 @@ def states_into(floats, ints, state, marks, k, errors):
     field(judgement, judged, LENGTH_LEVEL)[0] = level
     field(judgement, judged, SUMMARY_LEVEL)[0] = ERROR_LEVEL if errors else max(worst, level)
     return any_latched
+
+
+#: The types of ``monitor_step``, compiled when the module is imported (after the kernels
+#: it calls): the monitor's pack, its bytes, its flags, then the pose's numbers.
+STEP_SIGNATURE = ('int64(float64[::1], int64[::1], int8[::1], int64, float64, float64, '
+                  'float64, float64, float64, float64, float64, float64, float64)')
+
+
+@kernel(signature=STEP_SIGNATURE)
+def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now):
+    """
+    Check, evaluate and judge one pose into buffer ``flags & SPARE``; return its code.
+
+    The code is ACCEPTED with the flags INTERFERENCE, LEVELS_CHANGED and NEWLY_CROSSED, or
+    why the pose is refused (checked in this order; then nothing else is done). For an
+    accepted pose the buffer gets the pose's figures and verdicts (``evaluate_into``) and
+    its judgement (``states_into``); the motion from the other buffer's pose, with BRIDGED,
+    is checked for crossings, which stay latched in the memory. ``floats`` and ``ints`` are
+    the monitor's pack (its state among them), ``marks`` its bytes.
+    """
+    spare = flags & SPARE
+    limit_fields = _LIMIT_OFFSETS
+    state = floats_table(floats, ints, STATE)
+    state_fields = ints_table(ints, FLOAT_FIELDS)
+    limits = field(state, state_fields, LIMIT_VALUES)
+    cx, cy, cz = (limits[limit_fields[CENTRE]], limits[limit_fields[CENTRE] + 1],
+                  limits[limit_fields[CENTRE] + 2])
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        return POSITION_NOT_FINITE
+    if math.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) > limits[limit_fields[REACH]]:
+        return POSITION_UNREACHABLE
+    problem = quaternion_problem(qx, qy, qz, qw, limits[limit_fields[NORM_TOLERANCE]])
+    if problem != QUATERNION_OK:
+        return QUATERNION_BASE + problem
+    if not math.isfinite(stamp):
+        return STAMP_NOT_FINITE
+    if stamp == 0.0:
+        return STAMP_ZERO
+    skew = limits[limit_fields[SKEW]]
+    if skew > 0.0 and abs(now - stamp) > skew:
+        return STAMP_SKEWED
+    n, p, b = ints_table(ints, SIZES)
+    pose_size = ints_table(ints, POSE_FIELDS)[-1]
+    poses = field(state, state_fields, POSES).reshape((2, pose_size))
+    values = poses[spare]
+    fields = ints_table(ints, POSE_FIELDS)
+    position = field(values, fields, POSITION)
+    position[0], position[1], position[2] = x, y, z
+    quaternion_matrix_into(qx, qy, qz, qw, field(values, fields, ROTATION))
+    verdicts = _buffer(marks, ints, VERDICT_BUFFERS, spare)
+    interfering = evaluate_into(floats, ints, values, verdicts,
+                                limits[limit_fields[WARNING_DISTANCE]])
+    code = ACCEPTED
+    if flags & BRIDGED and _crossings_into(floats, ints, poses[1 - spare], values,
+                                           field(state, state_fields, MOVES), marks):
+        code |= NEWLY_CROSSED
+    if states_into(floats, ints, marks, spare, flags & ERRORS != 0) or interfering:
+        code |= INTERFERENCE
+    judgement = _buffer(marks, ints, JUDGEMENT_BUFFERS, spare)
+    levels = judgement[p:]
+    memory, memory_fields = _memory(marks, ints), ints_table(ints, MEMORY_FIELDS)
+    published, worst = field(memory, memory_fields, PUBLISHED), field(memory, memory_fields,
+                                                                      WORST)
+    summary = len(levels) - 1
+    for k in range(len(levels)):
+        worst[k] = max(worst[k], levels[k])
+        if levels[k] != published[k]:
+            code |= LEVELS_CHANGED
+            if levels[k] > published[k] and (levels[k] >= ERROR_LEVEL or (
+                    k == summary and published[k] <= OK_LEVEL)):
+                code |= ESCALATION
+    return code

@@ -31,8 +31,12 @@ MONITOR_PARAMETERS = (
                   'Poses stamped further than this (s) from the node clock are rejected; '
                   '0 disables the check.', 1.0, minimum=0.0),
     ParameterSpec('diagnostic_period', 'double',
-                  'Period of /diagnostics (s); a level change publishes at once.', 1.0,
-                  minimum=1e-2),
+                  'Period (s) of /diagnostics with every status; level changes come between.',
+                  1.0, minimum=1e-2),
+    ParameterSpec('status_min_interval', 'double',
+                  'Window (s) over which level changes other than escalations are gathered '
+                  'into one publication; an escalation is published at once.', 0.1,
+                  minimum=1e-3),
     ParameterSpec('marker_period', 'double', 'Period of the pose markers (s).', 0.1,
                   minimum=1e-3),
     ParameterSpec('section_period', 'double',
@@ -74,6 +78,7 @@ class MonitorSettings:
     pose_timeout: float = _default('pose_timeout')
     max_stamp_skew: float = _default('max_stamp_skew')
     diagnostic_period: float = _default('diagnostic_period')
+    status_min_interval: float = _default('status_min_interval')
     marker_period: float = _default('marker_period')
     section_period: float = _default('section_period')
     section_heights: tuple = _default('section_heights')

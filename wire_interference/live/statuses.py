@@ -9,6 +9,8 @@ building the statuses changes nothing; whoever publishes them tells the monitor 
 from dataclasses import dataclass
 import math
 
+import numpy as np
+
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                Level, State)
 from wire_interference.wires.pair import PAIR_KINDS
@@ -29,26 +31,33 @@ def status_number(value):
     return f'{float(value):.9g}'
 
 
-def monitor_statuses(monitor, now):
+def monitor_statuses(monitor, now, only=None):
     """
     Return the monitor's statuses at ``now``: pairs, wires against bodies, lengths, summary.
 
-    Without an accepted pose within ``pose_timeout`` every status is STALE.
+    Without an accepted pose within ``pose_timeout`` every status is STALE. ``only``, a mask
+    over the statuses, keeps those it marks (the summary always, last), and builds no other.
     """
     last = monitor.last
-    statuses = (_pair_statuses(monitor, last) + _body_statuses(monitor, last)
-                + [_length_status(monitor, last)])
+    robot = monitor.robot
+    n, p = robot.wire_count, len(robot.pairs)
+    w = n if monitor.body_rows else 0
+    keep = np.ones(p + w + 2, dtype=bool) if only is None else np.asarray(only, dtype=bool)
+    statuses = (_pair_statuses(monitor, last, keep[:p])
+                + _body_statuses(monitor, last, keep[p:p + w])
+                + ([_length_status(monitor, last)] if keep[p + w] else []))
     if monitor.stale(now):
         age = ('no pose accepted yet' if monitor.last_time is None
                else f'no pose accepted for {now - monitor.last_time:.3g} s')
         statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values) for s in statuses]
-    statuses.append(_summary_status(monitor, statuses))
+    statuses.append(_summary_status(monitor, statuses, now))
     return statuses
 
 
-def _pair_statuses(monitor, last):
-    robot, statuses = monitor.robot, []
-    for k, (i, j) in enumerate(robot.pairs):
+def _pair_statuses(monitor, last, keep):
+    robot, crossed, statuses = monitor.robot, monitor.crossed, []
+    for k in np.flatnonzero(keep):
+        i, j = robot.pairs[k]
         name = f'{monitor.prefix}wires {robot.pair_name(i, j)}'
         if last is None:
             statuses.append(Status(Level.OK, name, 'no pose yet'))
@@ -63,18 +72,18 @@ def _pair_statuses(monitor, last):
             ('state', state.label), ('distance', status_number(distance)),
             ('translational_margin', status_number(margin)),
             ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
-            ('crossed', str(bool(monitor.crossed[k])).lower()))))
+            ('crossed', str(bool(crossed[k])).lower()))))
     return statuses
 
 
-def _body_statuses(monitor, last):
+def _body_statuses(monitor, last, keep):
     robot, rows = monitor.robot, monitor.body_rows
     if not rows:
         return []
     labels = [row.label for row in rows]
     statuses = []
-    for k, wire in enumerate(robot.wire_names):
-        name = f'{monitor.prefix}wire {wire} bodies'
+    for k in np.flatnonzero(keep):
+        name = f'{monitor.prefix}wire {robot.wire_names[k]} bodies'
         if last is None:
             statuses.append(Status(Level.OK, name, 'no pose yet'))
             continue
@@ -114,16 +123,21 @@ def _length_status(monitor, last):
     return Status(level, name, message, tuple(values))
 
 
-def _summary_status(monitor, statuses):
+def _summary_status(monitor, statuses, now):
     robot, counters, last = monitor.robot, monitor.counters, monitor.last
-    level = max((s.level for s in statuses), default=Level.OK)
+    if monitor.stale(now):
+        level = Level.STALE
+    elif last is None:
+        level = Level.OK
+    else:
+        level = Level(last.summary_level)
     if counters.errors_since_reset:
         level = max(level, Level.ERROR)
     values = (
         ('interference', str(bool(last and last.interference)).lower()),
         ('min_margin', status_number(last.min_margin if last else math.nan)),
-        ('crossed_pairs', ', '.join(robot.pair_name(i, j) for k, (i, j)
-                                    in enumerate(robot.pairs) if monitor.crossed[k])),
+        ('crossed_pairs', ', '.join(robot.pair_name(*robot.pairs[k])
+                                    for k in np.flatnonzero(monitor.crossed))),
         ('poses_accepted', str(counters.accepted)),
         ('poses_rejected', str(counters.rejected)),
         ('last_rejection', counters.last_rejection),
