@@ -113,16 +113,20 @@ class Harness:
         return self.monitor.monitor.counters.accepted >= target
 
     def latest_levels(self):
-        """Return {status name: level name} of the last DiagnosticArray received."""
-        if not self.diagnostics:
-            return {}
-        return {s.name: LEVELS[s.level] for s in self.diagnostics[-1].status}
+        """
+        Return {status name: level name}: each status as last received, as an aggregator has it.
+
+        A publication on a level change carries the statuses that changed and the summary;
+        every ``diagnostic_period`` one carries all of them.
+        """
+        return {s.name: LEVELS[s.level] for array in self.diagnostics for s in array.status}
 
     def status(self, suffix):
         """Return the last received status whose name ends with ``suffix``."""
-        for status in self.diagnostics[-1].status:
-            if status.name.endswith(suffix):
-                return status
+        for array in reversed(self.diagnostics):
+            for status in array.status:
+                if status.name.endswith(suffix):
+                    return status
         raise KeyError(suffix)
 
     def values(self, suffix):

@@ -222,3 +222,53 @@ def test_an_invalid_robot_file_stops_the_node_with_the_reason(tmp_path):
     assert result.returncode == 2
     assert 'wire_diameter: expected a double, got the integer 1 (write 1.0)' in result.stderr
     assert 'Traceback' not in result.stderr
+
+
+def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatch):
+    """
+    Poses flipping at the contact of wire 3 and the plate: escalations at once, few changes.
+
+    1000 poses straight into the node's callback, WARN and ERROR in turn: every escalation is
+    published within its pose, changes at most once per window, and once the stream settles
+    what was published is the monitor's.
+    """
+    from pose_messages import pose_message
+    from robots import plate_thresholds
+    from wire_interference.live.monitor import ESCALATION
+    node = ros.monitor
+    at_warning, at_contact = plate_thresholds(node.monitor.settings.warning_distance)
+    interval = node.monitor.settings.status_min_interval
+    published, current = [], [None]
+    original = node._diagnostics.publish
+
+    def record(message):
+        published.append((current[0], isinstance(message, bytes)))
+        original(message)
+
+    monkeypatch.setattr(node._diagnostics, 'publish', record)
+    escalations = []
+    start = node.get_clock().now().nanoseconds * 1e-9
+    for k in range(1000):
+        current[0] = k
+        y = at_contact + (5e-4 if k % 2 else -5e-4)
+        node.on_pose(pose_message(node.get_clock().now().to_msg(), 'world', [0.0, y, 0.0],
+                                  CLEAR[1]))
+        if node.monitor.last.code & ESCALATION:
+            escalations.append(k)
+            assert published and published[-1][0] == k, 'the escalation went out at once'
+        if k % 10 == 0:
+            ros.executor.spin_once(timeout_sec=0.0)  # the timers: watchdog, full arrays
+    seconds = node.get_clock().now().nanoseconds * 1e-9 - start
+    changes = [pose for pose, full in published if not full]
+    assert len(changes) <= seconds / interval + 2 + len(escalations), (len(changes), seconds)
+    # Settled clear of the plate: the published statuses become the monitor's.
+    settled = [0.0, at_warning + 0.01, 0.0]
+    assert ros.send_until_accepted(settled, CLEAR[1])
+    ros.spin_for(3 * interval)
+    assert ros.send_until_accepted(settled, CLEAR[1])
+    expected = {s.name: LEVEL_NAMES[s.level] for s in node.monitor.statuses(node._now())}
+    assert ros.spin_until(lambda: ros.latest_levels() == expected), (ros.latest_levels(),
+                                                                     expected)
+
+
+LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}

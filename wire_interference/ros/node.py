@@ -8,6 +8,7 @@ subscribes ``pose`` and ``~/check_path``; publishes ``/diagnostics``, ``~/interf
 ``~/path_markers``; serves ``~/reset``. Its process (start-up, signals): ``ros.process``.
 """
 
+import collections
 import threading
 import time
 
@@ -30,18 +31,23 @@ from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
+from wire_interference.live.publication import StatusPublication
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
 from wire_interference.ros.path_report import PathChecker
+from wire_interference.ros.status_printer import StatusPrinter
 from wire_interference.ros.worker import Worker
 
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
 #: The most paths that wait for their check (each is answered, in order); beyond, refused.
 MAX_WAITING_PATHS = 10
+#: How much lower than the node's the status process's priority is (``nice`` steps): below
+#: the node, yet not idle, so that the full statuses go out when every core is busy.
+STATUS_NICENESS = 5
 
 
 def safe_qos(period):
@@ -77,14 +83,20 @@ class InterferenceMonitor(Node):
         self._pose_dirty = False
         self._offload = Offload(Drawing, 'wire_interference markers')
         self._offload.start()
-        self._drawing = None  # the robot the drawing process has, with its pid
         self._worker = Worker('markers', lambda: not self.context.ok())
         # Path checks take their own process and thread: a long one delays no marker.
         self._paths = Offload(PathChecker, 'wire_interference paths')
         self._path_worker = Worker('paths', lambda: not self.context.ok())
+        # The full status arrays too, a few steps below the node but not idle.
+        self._printer = Offload(StatusPrinter, 'wire_interference statuses', STATUS_NICENESS)
+        self._printer.start()
+        self._status_worker = Worker('statuses', lambda: not self.context.ok())
+        self._printed = collections.deque()  # (monitor, snapshot, bytes) to publish
+        self._publication = StatusPublication(self.monitor, settings.status_min_interval,
+                                              self._send_statuses)
         # Each helper process compiles, or loads, its own kernels before its first job.
         robot = self.monitor.robot
-        self._worker.submit('warm up', lambda: self._draw(robot, 'warm_up'))
+        self._worker.submit('warm up', lambda: self._offload.call_for(robot, 'warm_up'))
         self._path_worker.submit('warm up', lambda: self._paths.call('warm_up', robot))
         self._paths_received = 0
         self._path_lock = threading.Lock()
@@ -129,7 +141,7 @@ class InterferenceMonitor(Node):
             self.destroy_timer(timer)
         self._periodic = {
             'diagnostics': self.create_timer(settings.diagnostic_period,
-                                             self._guarded('diagnostics', self._publish_status)),
+                                             self._guarded('diagnostics', self._print_statuses)),
             'markers': self.create_timer(settings.marker_period,
                                          self._guarded('markers', self._publish_markers)),
         }
@@ -184,7 +196,7 @@ class InterferenceMonitor(Node):
         try:
             self._log('error', (where, type(error).__name__),
                       f'{where} callback failed: {type(error).__name__}: {error}')
-            self._publish_status()
+            self._publication.watch(self._now())  # the summary's escalation, at once
         except Exception:  # noqa: B902 (counted already; the next period publishes)
             pass
 
@@ -204,31 +216,40 @@ class InterferenceMonitor(Node):
         self._min_margin.publish(Float64(data=update.min_margin))
         self._pose_dirty = True
         if update.levels_changed:
-            self._publish_status()
+            self._publication.after_pose(update, self._now())
 
     def _on_reset(self, request, response):
         cleared = self.monitor.reset()
         response.success = True
         response.message = f'cleared {cleared} latched crossing(s) and the error latch'
         self._log('info', ('reset',), response.message)
-        self._publish_status()
+        self._publication.now(self._now())
         return response
 
     def _on_watchdog(self):
-        for key, error in self._worker.errors() + self._path_worker.errors():
+        for key, error in (self._worker.errors() + self._path_worker.errors()
+                           + self._status_worker.errors()):
             self._record_error(key, error)
-        self._publish_if_levels_changed()
+        self._publication.watch(self._now())
+        while self._printed:
+            monitor, snapshot, raw = self._printed.popleft()
+            if monitor is self.monitor:  # not of a geometry replaced meanwhile
+                self._diagnostics.publish(raw)
+                monitor.published_snapshot(snapshot)
 
-    def _publish_if_levels_changed(self):
-        if self.monitor.levels_changed(self._now()):
-            self._publish_status()
-
-    def _publish_status(self):
-        now = self._now()
-        statuses = self.monitor.statuses(now)
+    def _send_statuses(self, statuses):
+        """Publish statuses now, from the executor's thread (a change: a few of them)."""
         self._diagnostics.publish(ros_messages.diagnostic_array(
             statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
-        self.monitor.published(now)
+
+    def _print_statuses(self):
+        """Have every status built in the status process; the watchdog publishes them."""
+        monitor = self.monitor
+        snapshot, stamp = monitor.snapshot(self._now()), self.get_clock().now().nanoseconds
+        robot, hardware_id = monitor.robot, monitor.settings.hardware_id
+        self._status_worker.submit('statuses', lambda: self._printed.append((
+            monitor, snapshot, self._printer.call_for(robot, 'statuses', snapshot, stamp,
+                                                      hardware_id))))
 
     def _publish_markers(self):
         """Hand the markers of the newest pose, and of its section when outdated, to the worker."""
@@ -238,23 +259,16 @@ class InterferenceMonitor(Node):
         last = last.copy()  # the worker draws it while the next poses come
         stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
-            self._worker.submit('pose markers', lambda: self._markers.publish(self._draw(
-                robot, 'pose', pose_scene(robot, last, settings.warning_distance), stamp)))
+            self._worker.submit('pose markers', lambda: self._markers.publish(
+                self._offload.call_for(robot, 'pose', pose_scene(
+                    robot, last, settings.warning_distance), stamp)))
             self._pose_dirty = False
         z, now = float(last.position[2]), self._now()
         if section_outdated(self._section_key, last.rotation, z, now, settings.section_period):
             heights = (z,) + settings.section_heights
             self._section_key = SectionKey(last.rotation, z, now)
             self._worker.submit('section markers', lambda: self._section_markers.publish(
-                self._draw(robot, 'section', last.rotation, heights, stamp)))
-
-    def _draw(self, robot, method, *args):
-        """Return the drawing process's answer for ``robot`` (in the worker's thread)."""
-        pid = self._offload.pid()
-        if self._drawing is None or self._drawing[0] is not robot or self._drawing[1] != pid:
-            self._offload.call('configure', robot)
-            self._drawing = robot, self._offload.pid()
-        return self._offload.call(method, *args)
+                self._offload.call_for(robot, 'section', last.rotation, heights, stamp)))
 
     def _on_path(self, raw):
         """Queue a serialised nav_msgs/Path for the path worker (at most MAX_WAITING_PATHS)."""
@@ -288,9 +302,9 @@ class InterferenceMonitor(Node):
 
     def destroy_node(self):
         """End the helper processes and their workers, then destroy the node as rclpy does."""
-        for offload in (self._offload, self._paths):
+        for offload in (self._offload, self._paths, self._printer):
             offload.close()
-        for worker in (self._worker, self._path_worker):
+        for worker in (self._worker, self._path_worker, self._status_worker):
             worker.stop()
         return super().destroy_node()
 
@@ -363,6 +377,8 @@ class InterferenceMonitor(Node):
             settings.diagnostic_period != self.monitor.settings.diagnostic_period
             or settings.marker_period != self.monitor.settings.marker_period)
         self.monitor = self.monitor.replace(robot, settings)
+        self._publication.monitor = self.monitor
+        self._publication.min_interval = settings.status_min_interval
         if periods_changed:
             self._start_timers(settings)
         self._redraw()
@@ -370,7 +386,7 @@ class InterferenceMonitor(Node):
         self._log('info', ('update accepted',), f'parameters accepted: {names}' + (
             f' (geometry: {robot.wire_count} wires)' if geometry else ''))
         self._publish_markers()
-        self._publish_status()
+        self._publication.now(self._now())
 
 
 def _obstacle_parameter(name):

@@ -40,7 +40,7 @@ except (AttributeError, OSError):  # not linux: the pipe's end still ends it
     pass
 if os.getppid() == int(sys.argv[2]):
     from wire_interference.ros.offload import serve
-    serve(int(sys.argv[1]))
+    serve(int(sys.argv[1]), None if sys.argv[3] == 'idle' else int(sys.argv[3]))
 """
 
 
@@ -49,14 +49,20 @@ class OffloadError(RuntimeError):
 
 
 class Offload:
-    """An object made by ``factory()`` in a child process; ``call`` runs its methods."""
+    """
+    An object made by ``factory()`` in a child process; ``call`` runs its methods.
 
-    def __init__(self, factory, name):
-        self._factory, self._name = factory, name
+    The child runs in the idle scheduling class, or with ``niceness`` (``nice`` steps below
+    the node) for work that must go on when other processes take every core.
+    """
+
+    def __init__(self, factory, name, niceness=None):
+        self._factory, self._name, self._niceness = factory, name, niceness
         # _lock: one call at a time; _state: the child's start and end (close takes only it).
         self._lock, self._state = threading.Lock(), threading.Lock()
         self._process = self._connection = None
         self._closed = False
+        self._configured = None  # the robot the child has, with the child's pid
 
     def start(self):
         """Start the child now rather than at the first call (its imports take a second)."""
@@ -82,6 +88,18 @@ class Offload:
             raise OffloadError(f'{self._name}: {result}')
         return result
 
+    def call_for(self, robot, method, *args):
+        """
+        Return ``method(*args)`` of the child's object, configured for ``robot`` first.
+
+        The child's ``configure(robot)`` is called when the robot is not the one it has (or
+        the child is new): once per geometry, not with every call.
+        """
+        if self._configured != (robot, self.pid()) or self.pid() is None:
+            self.call('configure', robot)
+            self._configured = robot, self.pid()
+        return self.call(method, *args)
+
     def pid(self):
         """Return the child's process id, None when it is not running."""
         process = self._process
@@ -103,7 +121,8 @@ class Offload:
             self._connection, child = multiprocessing.connection.Pipe()
             try:
                 self._process = subprocess.Popen(
-                    [sys.executable, '-c', _CHILD, str(child.fileno()), str(os.getpid())],
+                    [sys.executable, '-c', _CHILD, str(child.fileno()), str(os.getpid()),
+                     'idle' if self._niceness is None else str(self._niceness)],
                     pass_fds=(child.fileno(),),
                     start_new_session=True,
                     env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
@@ -122,12 +141,19 @@ class Offload:
         return process.returncode
 
 
-def serve(descriptor):
-    """Run in the child: make the object, answer (method, args) calls until the pipe ends."""
-    try:
-        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
-    except (AttributeError, OSError):  # pragma: no cover (not linux)
-        os.nice(OFFLOAD_NICENESS)
+def serve(descriptor, niceness):
+    """
+    Run in the child: make the object, answer (method, args) calls until the pipe ends.
+
+    At idle priority (``niceness`` None), else ``niceness`` steps below the node.
+    """
+    if niceness is not None:
+        os.nice(niceness)
+    else:
+        try:
+            os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+        except (AttributeError, OSError):  # pragma: no cover (not linux)
+            os.nice(OFFLOAD_NICENESS)
     connection = multiprocessing.connection.Connection(descriptor)
     try:
         target = connection.recv()()
