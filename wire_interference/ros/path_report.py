@@ -2,7 +2,8 @@
 The node's path checks, run in a process of their own (``offload.Offload``).
 
 The node hands over a ``nav_msgs/Path`` as it arrived (serialised: converting ten thousand
-poses in the node would hold up live poses) with the robot; the child reads it, refuses it
+poses in the node would hold up live poses) with the robot; the child reads it as arrays
+(``ros.path_cdr``: 2 ms for 10 000 poses, where ``deserialize_message`` takes 150), refuses it
 whole when it is bad, checks it (``analysis.path_check``), and answers with the serialised
 DiagnosticArray for ``~/path_report`` (``live.path_statuses``; its stamp echoes the path's)
 and MarkerArray for ``~/path_markers``: ``path`` 0, the waypoints as a LINE_STRIP coloured by
@@ -16,15 +17,16 @@ pose's own when it is set), more than MAX_PATH_POSES poses, fewer than two, a no
 value, a quaternion whose norm is 0 or not within 0.01 of 1.
 """
 
-from nav_msgs.msg import Path
+from builtin_interfaces.msg import Time
 import numpy as np
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import serialize_message
 
 from wire_interference.analysis.path_check import check_path, ViolationKind
 from wire_interference.analysis.states import interference_states, State
 from wire_interference.errors import InputError
 from wire_interference.live.path_statuses import path_statuses, refused_statuses
 from wire_interference.ros import messages as ros_messages
+from wire_interference.ros.path_cdr import read_path
 
 #: The most poses a path may have.
 MAX_PATH_POSES = 100_000
@@ -50,11 +52,11 @@ class PathChecker:
 
         ``valid`` of the report is in its summary status; the node counts refusals.
         """
-        path = deserialize_message(raw, Path)
+        path = read_path(raw)
         if self._builder is None:
             self._builder = ros_messages.MarkerBuilder(robot)
         self._builder.configure(robot)
-        stamp = path.header.stamp
+        stamp = Time(sec=path.stamp[0], nanosec=path.stamp[1])
         try:
             positions, quaternions = _poses(robot, path)
             report = check_path(robot, positions, quaternions, resolution,
@@ -98,20 +100,15 @@ class PathChecker:
 
 
 def _poses(robot, path):
-    """Return the positions and quaternions of a Path, or raise InputError naming a pose."""
-    if path.header.frame_id != robot.frame_id:
-        raise InputError('path', f'frame {path.header.frame_id!r}, expected '
-                                 f'{robot.frame_id!r}')
-    if len(path.poses) > MAX_PATH_POSES:
-        raise InputError('path', f'{len(path.poses)} poses, more than the {MAX_PATH_POSES} '
-                                 'a path may have')
-    positions = np.empty((len(path.poses), 3))
-    quaternions = np.empty((len(path.poses), 4))
-    for k, stamped in enumerate(path.poses):
-        if stamped.header.frame_id not in ('', robot.frame_id):
-            raise InputError('path', f'poses[{k}]: frame {stamped.header.frame_id!r}, '
-                                     f'expected {robot.frame_id!r}')
-        p, q = stamped.pose.position, stamped.pose.orientation
-        positions[k] = p.x, p.y, p.z
-        quaternions[k] = q.x, q.y, q.z, q.w
-    return positions, quaternions
+    """Return the positions and quaternions of PathPoses, or raise InputError naming a pose."""
+    if path.frame_id != robot.frame_id:
+        raise InputError('path', f'frame {path.frame_id!r}, expected {robot.frame_id!r}')
+    if len(path.positions) > MAX_PATH_POSES:
+        raise InputError('path', f'{len(path.positions)} poses, more than the '
+                                 f'{MAX_PATH_POSES} a path may have')
+    allowed = ('', robot.frame_id)
+    wrong = next((k for k, frame in enumerate(path.pose_frames) if frame not in allowed), None)
+    if wrong is not None:
+        raise InputError('path', f'poses[{wrong}]: frame {path.pose_frames[wrong]!r}, '
+                                 f'expected {robot.frame_id!r}')
+    return path.positions, path.quaternions
