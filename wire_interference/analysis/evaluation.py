@@ -32,7 +32,7 @@ import numpy as np
 
 from wire_interference.bodies.interference import body_interference, wire_body_contact
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
-from wire_interference.geometry.layout import field, Layout
+from wire_interference.geometry.layout import field, FieldViews, Layout, places
 from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
@@ -95,10 +95,9 @@ class PoseReport:
 
     def __init__(self, evaluator, values, verdicts):
         self._evaluator, self.values, self.verdicts = evaluator, values, verdicts
-        sizes = evaluator.sizes
-        #: Every field of the two arrays by name, in its shape (verdicts as booleans).
-        self.fields = {**POSE.views(values, sizes),
-                       **VERDICTS.views(verdicts.view(np.bool_), sizes)}
+        #: Every field of the two arrays by name, in its shape (verdicts as booleans), each
+        #: view made when first read: a report per pose reads a few of them.
+        self.fields = FieldViews((values, verdicts.view(np.bool_)), evaluator.places)
         self._translational = None
 
     @property
@@ -184,6 +183,9 @@ class PoseEvaluator:
                                   for o in robot.obstacles))
         #: The robot's sizes by the layouts' names: wires, pairs, bodies.
         self.sizes = {'n': n, 'p': p, 'b': len(regions)}
+        #: Where each field of a report's two arrays lies (``layout.FieldViews``).
+        self.places = places((POSE, VERDICTS), self.sizes)
+        self._lengths = POSE.size(self.sizes), VERDICTS.size(self.sizes)
         self.contact = RELATIVE_TOLERANCE * robot.scale
         #: The tables of the pack (``geometry.jit.pack``), numbered as the constants above;
         #: a kernel that needs more packs them after these (the monitor does).
@@ -205,8 +207,8 @@ class PoseEvaluator:
 
     def evaluate(self, position, rotation):
         """Return the PoseReport of C = ``position`` (3,) at orientation ``rotation`` (3, 3)."""
-        report = PoseReport(self, np.empty(POSE.size(self.sizes)),
-                            np.empty(VERDICTS.size(self.sizes), dtype=np.int8))
+        report = PoseReport(self, np.empty(self._lengths[0]),
+                            np.empty(self._lengths[1], dtype=np.int8))
         report.position[:] = position
         report.rotation[:] = rotation
         evaluate_into(self.floats, self.ints, report.values, report.verdicts, math.inf)

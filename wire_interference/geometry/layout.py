@@ -35,6 +35,9 @@ class Layout:
                        for name, shape in fields.items()}
         #: The field names, in order; field k is ``names[k]``.
         self.names = tuple(self.shapes)
+        self._sizes = sorted({size for shape in self.shapes.values() for size in shape
+                              if isinstance(size, str)})
+        self._slices = {}  # by the values of the sizes it uses: see _fields
 
     def index(self, name):
         """Return the index of a field (what the kernels pass to ``field``)."""
@@ -52,13 +55,49 @@ class Layout:
 
     def size(self, sizes):
         """Return the length of an array of this layout for ``sizes``."""
-        return int(self.offsets(sizes)[-1])
+        return self._fields(sizes)[-1][2]
 
     def views(self, array, sizes):
         """Return {name: view of ``array`` in the field's shape} for an array of this layout."""
-        offsets = self.offsets(sizes)
-        return {name: array[offsets[k]:offsets[k + 1]].reshape(self.shape(name, sizes))
-                for k, name in enumerate(self.names)}
+        return {name: array[start:end].reshape(shape)
+                for name, start, end, shape in self._fields(sizes)}
+
+    def _fields(self, sizes):
+        """Return (name, start, end, shape) of each field, worked out once per geometry."""
+        key = tuple(sizes[size] for size in self._sizes)
+        fields = self._slices.get(key)
+        if fields is None:
+            offsets = self.offsets(sizes)
+            fields = self._slices[key] = [
+                (name, int(offsets[k]), int(offsets[k + 1]), self.shape(name, sizes))
+                for k, name in enumerate(self.names)]
+        return fields
+
+
+class FieldViews(dict):
+    """
+    {name: view} of the fields of some arrays, each view made when first read.
+
+    ``places`` maps a name to (k, start, end, shape): the field is
+    ``arrays[k][start:end].reshape(shape)`` (``Layout.places``).
+    """
+
+    __slots__ = ('_arrays', '_places')
+
+    def __init__(self, arrays, places):
+        super().__init__()
+        self._arrays, self._places = arrays, places
+
+    def __missing__(self, name):
+        k, start, end, shape = self._places[name]
+        view = self[name] = self._arrays[k][start:end].reshape(shape)
+        return view
+
+
+def places(layouts, sizes):
+    """Return the ``FieldViews`` places of arrays laid out by ``layouts``, for ``sizes``."""
+    return {name: (k, start, end, shape) for k, layout in enumerate(layouts)
+            for name, start, end, shape in layout._fields(sizes)}
 
 
 @kernel(inline=True)
