@@ -30,7 +30,7 @@ class NodeClient:
         self.received = []
         self.node.create_subscription(Float64, '/wire_interference/min_margin',
                                       self._on_margin, QoSProfile(depth=1000))
-        self.accepted, self.summary = 0, {}
+        self.accepted, self.summary, self.diagnostics = 0, {}, []
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       10)
         executor = SingleThreadedExecutor(context=self.context)
@@ -46,6 +46,7 @@ class NodeClient:
         self.received.append((message.data, time.perf_counter()))
 
     def _on_diagnostics(self, array):
+        self.diagnostics.append(time.perf_counter())
         for status in array.status:
             if status.name.endswith('summary'):
                 self.summary = {kv.key: kv.value for kv in status.values}
@@ -86,13 +87,16 @@ class NodeClient:
         cpu = (_cpu_seconds(pid) - cpu_before) / (time.perf_counter() - start)
         time.sleep(0.5)  # the last poses reach the node, its counters its diagnostics
         processed = self._accepted_now() - accepted_before
+        diagnostics = sum(1 for t in self.diagnostics if start <= t <= start + elapsed)
+        self.diagnostics.clear()
         latencies = np.array([received - sent[answers[value]] for value, received in
                               self.received if answers.get(value) is not None]) * 1e3
         identifiable = sum(1 for k in answers.values() if k is not None)
         return {
             'sent': count, 'processed_by_node': processed, 'dropped': count - processed,
             'answers_timed': len(latencies), 'answers_lost': identifiable - len(latencies),
-            'achieved_rate_hz': count / elapsed,
+            'achieved_rate_hz': count / elapsed, 'answered': len(self.received) / count,
+            'diagnostics_per_s': diagnostics / elapsed,
             'latency_p50_ms': float(np.median(latencies)) if len(latencies) else float('nan'),
             'latency_p99_ms': (float(np.percentile(latencies, 99)) if len(latencies)
                                else float('nan')),

@@ -10,10 +10,14 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
 2. The per-pose work of the monitor's core (``Monitor.pose``: checks, lengths, distances,
    end-effector, crossing check, states) without ROS, against a 12-facet end-effector; and
    the start-up: the kernels compiled on an empty cache, then loaded from it.
-3. The node end to end with the real rclpy on loopback, beside the floor (``floor_node.py``,
+3. The statuses: what a publication costs the node's executor thread (``StatusPublication``
+   on a stream flipping at the warning distance, and the snapshot of the full arrays) beside
+   building every status there, as the node did before.
+4. The node end to end with the real rclpy on loopback, beside the floor (``floor_node.py``,
    the same topics and QoS and no work) driven by the same client in the same run: poses at
    fixed rates, latency from publish to receipt of ``~/min_margin``, drops, CPU, the
-   highest rate without a drop; and the latency while the section markers are redrawn.
+   highest rate without a drop; the latency while the section markers are redrawn and while
+   paths are checked; and a stream flipping at the warning distance beside a steady one.
 
 ``--smoke`` runs a few seconds of each, for CI.
 """
@@ -30,11 +34,13 @@ import sys
 import tempfile
 import time
 
-from bench_robots import (box_frame_robot, path_robot, pose_robots, section_robots,
-                          sphere_robot, twelve_facet_box)
+from bench_robots import (box_frame_robot, path_robot, pose_robots, ring_robot,
+                          section_robots, sphere_robot, twelve_facet_box)
+from builtin_interfaces.msg import Time
 import numba
 import numpy as np
 from parameter_files import write_parameter_file
+from rclpy.serialization import serialize_message
 from sampling import sampled_crossings
 
 from visualization_msgs.msg import MarkerArray
@@ -43,7 +49,9 @@ from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section, clip_piece
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
+from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.ros.messages import diagnostic_array
 from wire_interference.wires.interference_lines import pair_sections
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
@@ -162,6 +170,95 @@ def bench_per_pose(smoke):
                      'facets': len(robot.platform.facets), 'median_us': 1e6 * median,
                      'p99_us': 1e6 * p99, 'evaluation_with_translational_margins_us': 1e6 * full,
                      'wirex_per_pose_us': WIREX['per_pose_us'].get(n)})
+    return rows
+
+
+#: How far either side of ``warning_distance`` the flipping stream's smallest margins lie (m).
+FLIP_OFFSET = 5e-4
+#: The flipping streams: wires of the ring robot (12-facet box) and the rate of the poses.
+FLIPPING = ((8, 1000.0), (32, 500.0))
+
+
+def flipping_poses(robot, offset=FLIP_OFFSET):
+    """
+    Return two poses of ``pose_path`` whose levels differ: (positions, quaternions).
+
+    Their smallest margins lie ``offset`` below and above the default ``warning_distance``,
+    as a margin hovering at the threshold under sensor noise: the path's nearest poses that
+    far either side of the first place where its smallest margin crosses the threshold.
+    """
+    positions, quaternions = pose_path(20000)
+    monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+    warning = monitor.settings.warning_distance
+    updates = [monitor.pose('world', 1.0, 1.0, p, q).copy()
+               for p, q in zip(positions, quaternions)]
+    margins = np.array([update.min_margin for update in updates]) - warning
+    for k in np.nonzero(margins[:-1] * margins[1:] < 0.0)[0]:
+        before = np.nonzero(np.abs(margins[:k + 1]) >= offset)[0]
+        after = k + 1 + np.nonzero(np.abs(margins[k + 1:]) >= offset)[0]
+        if not len(before) or not len(after):
+            continue
+        a, b = before[-1], after[0]
+        differ = not np.array_equal(updates[a].levels, updates[b].levels)
+        if margins[a] * margins[b] < 0.0 and differ:
+            return positions[[a, b]], [quaternions[a], quaternions[b]]
+    raise RuntimeError(f'no flipping poses on the path of {robot.wire_count} wires')
+
+
+def bench_statuses(smoke):
+    """
+    Time what publishing statuses costs the node's executor thread (ring robots).
+
+    Poses through ``StatusPublication`` with the node's own publish (the rendered statuses
+    made a DiagnosticArray and serialised, what rclpy's publish does with it): the bench's
+    moving path, whose levels change as it goes, then the stream flipping at the warning
+    distance; every period, the snapshot that the status process renders. Beside them,
+    every status rendered and serialised, as the node's executor did before. The publication
+    of the start (every status) is made before the timing, as the node makes it at start-up.
+    """
+    rows = []
+    count = 500 if smoke else 20000
+    path = pose_path(count)
+    for n, _ in FLIPPING:
+        robot = ring_robot(n, twelve_facet_box())
+        monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
+        monitor.warm_up()
+        flipping = flipping_poses(robot)
+        sent = []
+
+        def publish(statuses):
+            serialize_message(diagnostic_array(statuses, Time(), 'bench'))
+            sent.append(len(statuses))
+
+        publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish)
+        monitor.pose('world', 1.0, 1.0, path[0][0], path[1][0])
+        publication.now(1.0)
+        times = {'moving': [], 'flipping': []}
+        for k in range(1, 2 * count):
+            now = 1.0 + 1e-3 * k
+            stream = 'moving' if k < count else 'flipping'
+            position, quaternion = ((path[0][k], path[1][k]) if k < count else
+                                    (flipping[0][k % 2], flipping[1][k % 2]))
+            update = monitor.pose('world', now, now, position, quaternion)
+            start, published = time.perf_counter(), len(sent)
+            publication.after_pose(update, now)
+            if len(sent) > published:
+                times[stream].append((time.perf_counter() - start, sent[-1]))
+        now = 1.0 + 2e-3 * count
+        snapshot = median_and_p99(timed(lambda: monitor.snapshot(now), 20 if smoke else 200))
+        every = median_and_p99(timed(lambda: serialize_message(diagnostic_array(
+            monitor.statuses(now), Time(), 'bench')), 5 if smoke else 50))
+        row = {'wires': n, 'poses_per_stream': count, 'statuses': len(monitor.statuses(now)),
+               'snapshot_median_ms': 1e3 * snapshot[0], 'snapshot_p99_ms': 1e3 * snapshot[1],
+               'every_status_median_ms': 1e3 * every[0]}
+        for stream, timings in times.items():
+            seconds = [t for t, _ in timings] or [math.nan]
+            row[stream] = {'publications': len(timings),
+                           'statuses_per_publication': float(np.median(
+                               [size for _, size in timings])) if timings else math.nan,
+                           'median_ms': 1e3 * float(np.median(seconds)),
+                           'max_ms': 1e3 * float(np.max(seconds))}
+        rows.append(row)
     return rows
 
 
@@ -320,6 +417,40 @@ def bench_node(smoke):
                 node.close()
             results['section_markers'] = _section_runs(robot, 1000.0, duration, folder)
             results['path_check'] = _path_runs(1000.0, duration, folder)
+        results['flipping'] = _flipping_runs(duration, folder, rounds)
+    return results
+
+
+def _flipping_runs(duration, folder, rounds):
+    """
+    Run the monitor on a stream flipping at the warning distance, and on a steady stream.
+
+    Per FLIPPING robot and rate: the two ``flipping_poses`` in turn, as sensor noise gives a
+    margin at the threshold, and the first of them alone; ``rounds`` times each in turn, the
+    median of each figure. The answered fraction is of the poses sent.
+    """
+    results = {}
+    for offset, (n, rate) in enumerate(FLIPPING):
+        robot = ring_robot(n, twelve_facet_box())
+        positions, quaternions = flipping_poses(robot)
+        count = int(rate * duration)
+        turns = np.arange(count) % 2
+        streams = {'steady': (positions[np.zeros(count, int)], [quaternions[0]] * count),
+                   'flipping': (positions[turns], [quaternions[k] for k in turns])}
+        node = NodeUnderTest('monitor', robot, pathlib.Path(folder) / f'flipping_{n}',
+                             _domain_id(5 + offset))
+        runs = {name: [] for name in streams}
+        try:
+            for _ in range(rounds):
+                for name, stream in streams.items():
+                    runs[name].append(node.run(*stream, rate))
+        finally:
+            node.close()
+        medians = {name: _median_run(figures) for name, figures in runs.items()}
+        results[f'{n}_wires'] = {
+            'wires': n, 'facets': len(robot.platform.facets), 'rate_hz': rate,
+            'rounds': rounds, **medians,
+            'answered_ratio': medians['flipping']['answered'] / medians['steady']['answered']}
     return results
 
 
@@ -515,6 +646,32 @@ def table(results):
                      f'{run["dropped"]:.0f} | '
                      f'{run["latency_p50_ms"]:.2f} | {run["latency_p99_ms"]:.2f} | '
                      f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% |')
+    lines += ['', '| statuses, executor thread | poses | publications | statuses each '
+              '| median (ms) | max (ms) |', '|' + ' --- |' * 6]
+    for row in results['statuses']:
+        for stream in ('moving', 'flipping'):
+            figures = row[stream]
+            lines.append(f'| {row["wires"]} wires, {stream} stream | '
+                         f'{row["poses_per_stream"]} | {figures["publications"]} | '
+                         f'{figures["statuses_per_publication"]:.0f} | '
+                         f'{figures["median_ms"]:.3f} | {figures["max_ms"]:.3f} |')
+        lines.append(f'| {row["wires"]} wires, snapshot for the status process (every '
+                     f'period) | | | {row["statuses"]} | {row["snapshot_median_ms"]:.3f} | '
+                     f'{row["snapshot_p99_ms"]:.3f} (p99) |')
+        lines.append(f'| {row["wires"]} wires, every status in the executor (before) | | | '
+                     f'{row["statuses"]} | {row["every_status_median_ms"]:.2f} | |')
+    lines += ['', '| stream at the warning distance | rate (Hz) | sent | answered | dropped '
+              '| /diagnostics per s | node CPU |', '|' + ' --- |' * 7]
+    for key, row in results['node']['flipping'].items():
+        for name in ('steady', 'flipping'):
+            run = row[name]
+            lines.append(f'| {row["wires"]} wires, {row["facets"]} facets, {name} '
+                         f'(median of {row["rounds"]}) | {row["rate_hz"]:.0f} | '
+                         f'{run["sent"]:.0f} | {100 * run["answered"]:.1f}% | '
+                         f'{run["dropped"]:.0f} | {run["diagnostics_per_s"]:.1f} | '
+                         f'{100 * run["node_cpu"]:.0f}% |')
+        lines.append(f'| {row["wires"]} wires: flipping answered / steady answered | | | '
+                     f'{row["answered_ratio"]:.3f} | | | |')
     lines.append('')
     for key, node in results['node'].items():
         if 'highest_rate_without_drops_hz' in node:
@@ -541,6 +698,7 @@ def main():
                'per_pose': bench_per_pose(arguments.smoke),
                'startup': bench_startup(),
                'path_check': bench_path_check(arguments.smoke),
+               'statuses': bench_statuses(arguments.smoke),
                'node': bench_node(arguments.smoke)}
     pathlib.Path(arguments.output).write_text(json.dumps(results, indent=1) + '\n')
     print(f'machine: {results["machine"]}')
