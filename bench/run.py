@@ -181,27 +181,41 @@ FLIPPING = ((8, 1000.0), (32, 500.0))
 
 def flipping_poses(robot, offset=FLIP_OFFSET):
     """
-    Return two poses of ``pose_path`` whose levels differ: (positions, quaternions).
+    Return two poses whose levels differ, at one orientation: (positions, quaternions).
 
-    Their smallest margins lie ``offset`` below and above the default ``warning_distance``,
-    as a margin hovering at the threshold under sensor noise: the path's nearest poses that
-    far either side of the first place where its smallest margin crosses the threshold.
+    Where the smallest margin along ``pose_path`` first crosses the default
+    ``warning_distance``, C is moved along the margin's gradient (finite differences), the
+    orientation kept, until the margin lies ``offset`` below and then above the threshold
+    (secant steps): what sensor noise does to a pose whose margin sits at the threshold.
     """
     positions, quaternions = pose_path(20000)
     monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
     warning = monitor.settings.warning_distance
-    updates = [monitor.pose('world', 1.0, 1.0, p, q).copy()
-               for p, q in zip(positions, quaternions)]
-    margins = np.array([update.min_margin for update in updates]) - warning
+
+    def margin(position, quaternion):
+        update = monitor.pose('world', 1.0, 1.0, position, quaternion)
+        return update.min_margin - warning, update.levels.copy()
+
+    margins = np.array([margin(p, q)[0] for p, q in zip(positions, quaternions)])
     for k in np.nonzero(margins[:-1] * margins[1:] < 0.0)[0]:
-        before = np.nonzero(np.abs(margins[:k + 1]) >= offset)[0]
-        after = k + 1 + np.nonzero(np.abs(margins[k + 1:]) >= offset)[0]
-        if not len(before) or not len(after):
-            continue
-        a, b = before[-1], after[0]
-        differ = not np.array_equal(updates[a].levels, updates[b].levels)
-        if margins[a] * margins[b] < 0.0 and differ:
-            return positions[[a, b]], [quaternions[a], quaternions[b]]
+        centre, quaternion = positions[k], quaternions[k]
+        gradient = np.array([margin(centre + 1e-5 * axis, quaternion)[0] - margins[k]
+                             for axis in np.eye(3)]) / 1e-5
+        direction = gradient / np.linalg.norm(gradient)
+        ends = []
+        for target in (-offset, offset):
+            t0, t1 = 0.0, target - margins[k]
+            f0 = margins[k] - target
+            f1 = margin(centre + t1 * direction, quaternion)[0] - target
+            for _ in range(30):
+                if f1 == f0 or abs(f1) < 1e-3 * offset:
+                    break
+                t0, t1, f0 = t1, t1 - f1 * (t1 - t0) / (f1 - f0), f1
+                f1 = margin(centre + t1 * direction, quaternion)[0] - target
+            ends.append(centre + t1 * direction)
+        (low, low_levels), (high, high_levels) = (margin(p, quaternion) for p in ends)
+        if low < 0.0 < high and not np.array_equal(low_levels, high_levels):
+            return np.array(ends), [quaternion] * 2
     raise RuntimeError(f'no flipping poses on the path of {robot.wire_count} wires')
 
 
@@ -244,11 +258,13 @@ def bench_statuses(smoke):
             publication.after_pose(update, now)
             if len(sent) > published:
                 times[stream].append((time.perf_counter() - start, sent[-1]))
+        row_poses = _pose_and_publication_us(monitor, publication, flipping, count)
         now = 1.0 + 2e-3 * count
         snapshot = median_and_p99(timed(lambda: monitor.snapshot(now), 20 if smoke else 200))
         every = median_and_p99(timed(lambda: serialize_message(diagnostic_array(
             monitor.statuses(now), Time(), 'bench')), 5 if smoke else 50))
         row = {'wires': n, 'poses_per_stream': count, 'statuses': len(monitor.statuses(now)),
+               **row_poses,
                'snapshot_median_ms': 1e3 * snapshot[0], 'snapshot_p99_ms': 1e3 * snapshot[1],
                'every_status_median_ms': 1e3 * every[0]}
         for stream, timings in times.items():
@@ -419,6 +435,29 @@ def bench_node(smoke):
             results['path_check'] = _path_runs(1000.0, duration, folder)
         results['flipping'] = _flipping_runs(duration, folder, rounds)
     return results
+
+
+def _pose_and_publication_us(monitor, publication, flipping, count):
+    """
+    Return the median executor work per pose (us) of a steady and of a flipping stream.
+
+    ``Monitor.pose`` and ``StatusPublication.after_pose``, what the node's pose callback does
+    apart from rclpy's own handling of the messages (the same for both): the first of the
+    two flipping poses again and again, then both in turn, in blocks of 1000 alternating.
+    """
+    times = {'steady': [], 'flipping': []}
+    clock = 10.0
+    for block in range(max(2, count // 1000)):
+        name = ('steady', 'flipping')[block % 2]
+        for k in range(1000):
+            clock += 1e-3
+            turn = k % 2 if name == 'flipping' else 0
+            start = time.perf_counter()
+            update = monitor.pose('world', clock, clock, flipping[0][turn], flipping[1][turn])
+            if update.levels_changed:
+                publication.after_pose(update, clock)
+            times[name].append(time.perf_counter() - start)
+    return {f'{name}_pose_us': 1e6 * float(np.median(values)) for name, values in times.items()}
 
 
 def _flipping_runs(duration, folder, rounds):
@@ -660,6 +699,8 @@ def table(results):
                      f'{row["snapshot_p99_ms"]:.3f} (p99) |')
         lines.append(f'| {row["wires"]} wires, every status in the executor (before) | | | '
                      f'{row["statuses"]} | {row["every_status_median_ms"]:.2f} | |')
+        lines.append(f'| {row["wires"]} wires, pose and publication, steady / flipping (us) '
+                     f'| | | | {row["steady_pose_us"]:.1f} / {row["flipping_pose_us"]:.1f} | |')
     lines += ['', '| stream at the warning distance | rate (Hz) | sent | answered | dropped '
               '| /diagnostics per s | node CPU |', '|' + ' --- |' * 7]
     for key, row in results['node']['flipping'].items():
