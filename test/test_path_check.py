@@ -13,6 +13,8 @@ proved clear, which violated, and which it cannot tell.
 - an item the oracle proves clear by more than the resolution is never reported.
 """
 
+import math
+
 from hypothesis import assume, given, settings, strategies as st
 import numpy as np
 import pytest
@@ -20,7 +22,8 @@ from reference_evaluation import segment_distances
 from robots import paper_robot, random_robots
 
 from wire_interference.analysis.path_check import (check_path, DEFAULT_RESOLUTION,
-                                                   path_margins, ViolationKind)
+                                                   path_margins, pose_along, turn_bound,
+                                                   ViolationKind)
 from wire_interference.analysis.robot import Obstacle, WireRobot
 from wire_interference.analysis.section import analyse_section
 from wire_interference.bodies.polyhedron import box_polyhedron
@@ -391,3 +394,51 @@ def test_an_anchor_on_an_obstacle_touches_it_only_where_the_wire_leaves_it():
     assert {v.wire for v in report.violations if v.subject == 'obstacle'} == {1}
     assert slab_hits(robot.anchors, robot.attachments, box.body.vertices.min(axis=0),
                      box.body.vertices.max(axis=0)).tolist() == [False, True, False]
+
+
+def rotation_quaternion(axis, angle):
+    """Return the unit quaternion (x, y, z, w) of a turn by ``angle`` about ``axis``."""
+    axis = np.asarray(axis) / np.linalg.norm(axis)
+    return np.append(np.sin(angle / 2.0) * axis, np.cos(angle / 2.0))
+
+
+def quaternion_product(a, b):
+    """Return a b (x, y, z, w)."""
+    (ax, ay, az, aw), (bx, by, bz, bw) = a, b
+    return np.array([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz])
+
+
+UNIT_VECTORS = st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3).filter(
+    lambda v: np.linalg.norm(v) > 0.1)
+#: Turns from 1e-9 rad to pi; a third of them with the quaternions' cosine in [0.999, 1).
+TURNS = (st.floats(-9.0, math.log10(math.pi)).map(lambda e: 10.0 ** e)
+         | st.floats(0.0, 2.0 * math.acos(0.999)).filter(lambda a: a > 0.0))
+
+
+@given(UNIT_VECTORS, st.floats(0.0, 2.0 * math.pi), UNIT_VECTORS, TURNS,
+       st.sampled_from([1.0, -1.0]))
+def test_no_point_of_the_platform_moves_faster_than_the_checks_rate_bound(
+        start_axis, start_angle, axis, turn, sign):
+    """
+    The orientations the check evaluates, sampled densely: each attachment point's rate.
+
+    Pure turns (C fixed), so that the bound is the turn's alone: |b_j| times the check's
+    ``turn_bound``. Each sampled chord over its step is at most the bound, within the
+    sampling's own rounding. The second quaternion of either sign (the shorter rotation).
+    """
+    robot = paper_robot()
+    q0 = rotation_quaternion(start_axis, start_angle)
+    q1 = sign * quaternion_product(q0, rotation_quaternion(axis, turn))
+    positions = np.zeros((2, 3))
+    s = np.linspace(0.0, 1.0, 401)
+    orientations = np.array([pose_along(positions, [q0, q1], 0, t)[1] for t in s])
+    points = np.einsum('mij,nj->mni', matrices(orientations), robot.attachments)
+    sampled = np.linalg.norm(np.diff(points, axis=0), axis=2) / np.diff(s)[:, None]
+    bound = np.linalg.norm(robot.attachments, axis=1) * turn_bound(*q0, *q1)
+    rounding = 8 * np.finfo(float).eps * np.abs(points).max() / np.diff(s).min()
+    assert (sampled <= bound + rounding).all(), (sampled.max(axis=0), bound)
+    # The bound is not loose either: the turn it states is the one drawn.
+    assert turn_bound(*q0, *q1) == pytest.approx(turn, rel=1e-6, abs=1e-11)

@@ -4,7 +4,9 @@ Certified check of a planned path: the whole interpolated motion, free of interf
 **Motion model.** A path is a list of poses (C, unit quaternion). Between poses k and k + 1,
 C moves on the straight segment and the orientation by slerp along the shorter rotation,
 both with the same parameter s in [0, 1]: C(s) = C_k + s (C_k+1 - C_k), R(s) turns at the
-constant rate theta_k (the angle between the two orientations) per unit s.
+constant rate theta_k (the angle between the two orientations) per unit s: ``slerp_into`` is
+exact slerp at every angle, and theta_k is bounded above, its rounding included, by
+``turn_bound`` (a well-conditioned arc, grown by ANGLE_ROUNDING).
 
 **Guarantee.** ``valid`` means that along the whole motion no two wires touch or cross, no
 wire touches the end-effector or an obstacle, and every wire length stays within its limits.
@@ -53,8 +55,8 @@ from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
-from wire_interference.geometry.tolerances import (LINEAR_SLERP_COSINE,
-                                                   QUATERNION_NORM_TOLERANCE, TINY)
+from wire_interference.geometry.tolerances import (ANGLE_ROUNDING, QUATERNION_NORM_TOLERANCE,
+                                                   TINY)
 from wire_interference.wires.crossing import pair_crossed
 
 #: Default resolution: the largest motion (frame units, metres for the example robot) of a
@@ -315,20 +317,54 @@ def _violation(robot, evaluator, positions, quaternions, row):
 
 
 @kernel(inline=True)
+def quaternion_arc(ax, ay, az, aw, bx, by, bz, bw):
+    """
+    Return the arc between two unit quaternions on the unit sphere, b of the sign nearer a.
+
+    Half the rotation angle between them, in [0, pi / 2], as ``2 atan2(|b - a|, |b + a|)``:
+    well conditioned at every angle, where ``acos`` of the cosine loses half the digits
+    near 0 (an angle of 1e-9 rad came out 0).
+    """
+    if ax * bx + ay * by + az * bz + aw * bw < 0.0:
+        bx, by, bz, bw = -bx, -by, -bz, -bw
+    apart = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2 + (bw - aw) ** 2)
+    along = math.sqrt((bx + ax) ** 2 + (by + ay) ** 2 + (bz + az) ** 2 + (bw + aw) ** 2)
+    return 2.0 * math.atan2(apart, along)
+
+
+@kernel(inline=True)
 def slerp_into(ax, ay, az, aw, bx, by, bz, bw, s, out):
-    """Write the slerp of two unit quaternions at s, along the shorter rotation, into out."""
-    cosine = ax * bx + ay * by + az * bz + aw * bw
-    if cosine < 0.0:
-        bx, by, bz, bw, cosine = -bx, -by, -bz, -bw, -cosine
-    if cosine > LINEAR_SLERP_COSINE:
+    """
+    Write the slerp of two unit quaternions at s, along the shorter rotation, into out.
+
+    Exact at every angle (its rate is constant, as the rate bounds assume): the weights
+    ``sin((1 - s) arc) / sin(arc)`` and ``sin(s arc) / sin(arc)`` keep their digits for the
+    smallest arcs; an arc of 0 means the two quaternions are equal.
+    """
+    if ax * bx + ay * by + az * bz + aw * bw < 0.0:
+        bx, by, bz, bw = -bx, -by, -bz, -bw
+    arc = quaternion_arc(ax, ay, az, aw, bx, by, bz, bw)
+    if arc == 0.0:
         wa, wb = 1.0 - s, s
     else:
-        half = math.acos(min(cosine, 1.0))
-        wa = math.sin((1.0 - s) * half) / math.sin(half)
-        wb = math.sin(s * half) / math.sin(half)
+        sine = math.sin(arc)
+        wa, wb = math.sin((1.0 - s) * arc) / sine, math.sin(s * arc) / sine
     x, y, z, w = wa * ax + wb * bx, wa * ay + wb * by, wa * az + wb * bz, wa * aw + wb * bw
     norm = math.sqrt(x * x + y * y + z * z + w * w)
     out[0], out[1], out[2], out[3] = x / norm, y / norm, z / norm, w / norm
+
+
+@kernel(inline=True)
+def turn_bound(ax, ay, az, aw, bx, by, bz, bw):
+    """
+    Return a bound of the rotation angle from a to b (rad) that covers its rounding.
+
+    Twice ``quaternion_arc``, grown by ANGLE_ROUNDING of itself and of a full turn: the
+    rate of every point of the platform on a segment is at most its distance from C times
+    this (module documentation).
+    """
+    return (2.0 * quaternion_arc(ax, ay, az, aw, bx, by, bz, bw)) * (1.0 + ANGLE_ROUNDING) + (
+        2.0 * math.pi * ANGLE_ROUNDING)
 
 
 @kernel
@@ -538,8 +574,7 @@ def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, 
     dz = positions[segment + 1, 2] - positions[segment, 2]
     step = math.sqrt(dx * dx + dy * dy + dz * dz)
     a, c = quaternions[segment], quaternions[segment + 1]
-    theta = 2.0 * math.acos(min(abs(a[0] * c[0] + a[1] * c[1] + a[2] * c[2] + a[3] * c[3]),
-                                1.0))
+    theta = turn_bound(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3])
     fastest = 0.0
     for k in range(n):
         rate_b = step + reach[k] * theta

@@ -55,9 +55,11 @@ QUATERNION_NORM_TOLERANCE = 0.01
 #: anchors' centre is garbage: no wire reaches there (the monitor refuses it).
 MAX_REACH = 100.0
 
-#: Slerp between quaternions whose cosine exceeds this is computed as normalised lerp, where
-#: the sine of the half angle loses its digits.
-LINEAR_SLERP_COSINE = 0.9995
+#: The rounding of a rotation angle computed from two unit quaternions (relative to the
+#: angle and to a full turn): the path check's rate bounds are grown by it. The arc's
+#: atan2 and square roots are within a few units in the last place, and the quaternions are
+#: unit within the same.
+ANGLE_ROUNDING = 1e-13
 
 #: The section markers are recomputed when the orientation turns by more than this (rad)...
 SECTION_REFRESH_ANGLE = 1e-3
