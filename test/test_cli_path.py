@@ -10,7 +10,8 @@ from wire_interference.cli.main import main
 
 EXAMPLE = CONFIG / 'merlet2004_path.csv'
 PATH = ['path', '--params-file', str(PAPER_FILE), '--no-bodies']
-VIOLATION_KEYS = {'segment', 'fraction', 'position', 'quaternion', 'kind', 'subject', 'value'}
+VIOLATION_KEYS = {'segment', 'fraction', 'clear_until', 'position', 'quaternion', 'kind',
+                  'subject', 'value'}
 #: The example's rows (x, y, z, then z-x-z Euler angles in degrees).
 ROWS = [row.split(',') for row in EXAMPLE.read_text().splitlines()[1:]]
 
@@ -37,6 +38,7 @@ def test_the_example_crosses_an_interference_line_between_waypoints(capsys, tmp_
     first = document['violations'][0]
     assert VIOLATION_KEYS <= set(first)
     assert first['segment'] == 1 and 0.6 < first['fraction'] < 0.75
+    assert first['clear_until'] == first['fraction']  # a crossing: the start of its piece
     assert first['kind'] == 'pair_crossing' and first['wires'] == [0, 2]
     assert len(first['position']) == 3 and len(first['quaternion']) == 4
     assert document['min_margin'] == 0.0  # the wires meet where they cross

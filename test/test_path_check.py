@@ -442,3 +442,50 @@ def test_no_point_of_the_platform_moves_faster_than_the_checks_rate_bound(
     assert (sampled <= bound + rounding).all(), (sampled.max(axis=0), bound)
     # The bound is not loose either: the turn it states is the one drawn.
     assert turn_bound(*q0, *q1) == pytest.approx(turn, rel=1e-6, abs=1e-11)
+
+
+def test_a_length_limit_is_reported_where_it_is_first_crossed():
+    """
+    Wire 0 passes 0.6 m below its anchor in the middle of a 2 m segment, its minimum 1 m.
+
+    Its length is sqrt(0.36 + (2 s - 1)^2): below 1 m from s = 0.1 exactly. The violation's
+    fraction and clear_until lie either side of 0.1, within the resolution of motion.
+    """
+    robot, rotation = paper_robot(bodies=False), euler_zxz_to_matrix(70.0, 30.0, 0.0)
+    wire = 0
+    middle = robot.anchors[wire] - [0.0, 0.0, 0.6] - rotation @ robot.attachments[wire]
+    start, end = middle - [1.0, 0.0, 0.0], middle + [1.0, 0.0, 0.0]
+    minimum = robot.min_lengths.copy()
+    minimum[wire] = 1.0
+    robot = WireRobot(robot.anchors, robot.attachments, minimum, robot.max_lengths)
+    report = check_path(robot, np.array([start, end]), np.array([FIG1, FIG1]))
+    mine = [v for v in report.violations if v.subject == 'length' and v.wire == wire]
+    assert mine and mine[0].kind == ViolationKind.LENGTH_BELOW, report.violations
+    first = mine[0]
+    assert first.clear_until <= 0.1 <= first.fraction
+    assert (first.fraction - first.clear_until) * 2.0 <= DEFAULT_RESOLUTION
+
+
+def test_a_wire_entering_a_thin_obstacle_is_reported_where_it_enters():
+    """The fin of the sweep test: where wire 0 first meets it, by a dense slab test."""
+    robot, rotation = paper_robot(bodies=False), euler_zxz_to_matrix(70.0, 30.0, 0.0)
+    start, end = np.array([-0.2, 0.05, 0.0]), np.array([0.2, 0.05, 0.0])
+    wire = int(np.argmin(np.abs(robot.attachment_points(np.zeros(3), rotation)[:, 0]
+                                - robot.anchors[:, 0])))
+    middle = 0.5 * (robot.anchors[wire] + robot.attachment_points(
+        0.5 * (start + end), rotation)[wire])
+    low, high = middle - [0.005, 0.05, 0.05], middle + [0.005, 0.05, 0.05]
+    fin = Obstacle('fin', box_polyhedron(low, high, 'obstacles.fin'))
+    robot = WireRobot(robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
+                      obstacles=(fin,))
+    report = check_path(robot, np.array([start, end]), np.array([FIG1, FIG1]))
+    first = next(v for v in report.violations if v.kind == ViolationKind.OBSTACLE
+                 and v.wire == wire)
+    s = np.linspace(0.0, 1.0, 200_001)
+    ends = (start + s[:, None] * (end - start)) + matrices(FIG1[None])[0] @ robot.attachments[wire]
+    hits = slab_hits(np.broadcast_to(robot.anchors[wire], ends.shape), ends, low, high)
+    entry = int(np.argmax(hits))
+    assert hits[entry] and not hits[entry - 1]
+    motion = np.linalg.norm(end - start)  # per unit s: no turn
+    assert first.clear_until <= s[entry] and first.fraction >= s[entry - 1]
+    assert (first.fraction - first.clear_until) * motion <= DEFAULT_RESOLUTION

@@ -34,7 +34,10 @@ check never says valid without a proof for every piece.
 **Violations** are reported where they start, in path order: a pair touching (at a pose)
 or crossing (within a piece of at most ``resolution``), a wire touching the end-effector or
 an obstacle, a length below or above its limits, and unresolved intervals. A violation
-that lasts is reported once, when it begins.
+that lasts is reported once, when it begins: a piece whose end is in violation and whose
+start is not is halved too, until it is within ``resolution``, so that the violation's
+``fraction`` (the first point found in it) and ``clear_until`` (the last point before,
+found clear of the same item) are at most ``resolution`` of motion apart.
 """
 
 from dataclasses import dataclass
@@ -70,9 +73,10 @@ MAX_VIOLATIONS = 1000
 _DEPTH = 60
 #: A record of the check (float64, a row per violation): its segment, the start and end
 #: fraction of its piece, its ViolationKind, its item (a pair, a body row's wire, a length,
-#: as ``check_path_into`` numbers them) and its value.
-RECORD = Layout(segment=1, start=1, end=1, kind=1, item=1, value=1)
-SEGMENT, START, END, KIND, ITEM, VALUE = range(len(RECORD.names))
+#: as ``check_path_into`` numbers them), its value, and the fraction of the segment's last
+#: pose before it found clear of the item (-1: none, the path's first pose).
+RECORD = Layout(segment=1, start=1, end=1, kind=1, item=1, value=1, clear=1)
+SEGMENT, START, END, KIND, ITEM, VALUE, CLEAR = range(len(RECORD.names))
 #: The check's summary (float64): the smallest margin at an evaluated pose, its segment and
 #: fraction, and how many unresolved intervals were found.
 SUMMARY = Layout(min_margin_found=1, min_margin_segment=1, min_margin_fraction=1,
@@ -103,6 +107,10 @@ class PathViolation:
     """
     One violation: where it starts (segment, fraction; ``fraction_end`` for an interval).
 
+    ``fraction`` is the first point of the segment found in violation (for a crossing, and
+    an ``unresolved`` interval, the start of its piece) and ``clear_until`` the last point
+    before it found clear of the same item (None before the path's first pose): the
+    violation begins between the two, at most ``resolution`` of motion apart.
     ``subject`` is what it concerns, for every kind including ``unresolved``: ``pair``
     (``wires`` (i, j)), ``end_effector`` or ``obstacle`` (``wire``; ``obstacle`` names it) or
     ``length`` (``wire``); ``value`` is the distance or margin at ``fraction`` (for
@@ -121,6 +129,7 @@ class PathViolation:
     wire: int = None
     obstacle: str = None
     fraction_end: float = None
+    clear_until: float = None
 
 
 @dataclass(frozen=True)
@@ -255,6 +264,8 @@ def describe(robot, violation):
     where = f'segment {violation.segment} at {violation.fraction:.4f}'
     if violation.fraction_end is not None:
         where += f'-{violation.fraction_end:.4f}'
+    if violation.clear_until is not None:
+        where += f' (clear until {violation.clear_until:.4f})'
     return f'{violation.kind.label} of {what}, {where} (value {violation.value:.4g})'
 
 
@@ -293,6 +304,7 @@ def path_margins(robot, positions, quaternions, samples_per_segment=20):
 def _violation(robot, evaluator, positions, quaternions, row):
     """Return the PathViolation of a kernel record."""
     segment, fraction, end, value = int(row[SEGMENT]), row[START], row[END], row[VALUE]
+    clear = None if row[CLEAR] < 0.0 else float(row[CLEAR])
     kind, item = ViolationKind(int(row[KIND])), int(row[ITEM])
     position, quaternion = pose_along(positions, quaternions, segment, fraction)
     n, p = evaluator.sizes['n'], evaluator.sizes['p']
@@ -313,7 +325,7 @@ def _violation(robot, evaluator, positions, quaternions, row):
     if kind == ViolationKind.UNRESOLVED:
         details['fraction_end'] = float(end)
     return PathViolation(segment, float(fraction), kind, float(value), position, quaternion,
-                         **details)
+                         clear_until=clear, **details)
 
 
 @kernel(inline=True)
@@ -467,7 +479,7 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     _margins_into(ints, left_values, left_flags, limits, min_lengths, left_margins, left_bad,
                   below)
     listed, total = _sample_into(records, listed, total, active, left_bad, left_margins,
-                                 below, kinds, 0, 0.0, summary, p, b, n)
+                                 below, kinds, 0, 0.0, -1.0, summary, p, b, n)
     waypoints[0], violated[0] = _waypoint(left_margins, left_bad)
     for segment in range(len(positions) - 1):
         fastest = _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment,
@@ -490,8 +502,11 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
             for k in range(items):
                 if fine or halve:
                     break
-                halve = not (left_bad[k] or right_bad[k]) and _bound(
-                    left_margins[k], right_margins[k], rates[k], h) <= limits[k]
+                # Not proved clear, or a violation begins on the piece: where, to within
+                # the resolution.
+                halve = (right_bad[k] and not left_bad[k]) or (
+                    not (left_bad[k] or right_bad[k]) and _bound(
+                        left_margins[k], right_margins[k], rates[k], h) <= limits[k])
             if halve:
                 # Not proved yet: halve the piece; the left half is checked first.
                 depth += 1
@@ -513,7 +528,7 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                     open_interval[k] = -1
                     listed, total = _record(records, listed, total, segment, left_s, right_s,
                                             PAIR_CROSSING, k, min(left_margins[k],
-                                                                  right_margins[k]))
+                                                                  right_margins[k]), left_s)
                     # The wires meet on the piece: their distance is zero there.
                     if summary[MIN_MARGIN_FOUND] > 0.0:
                         summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = 0.0, segment
@@ -526,10 +541,10 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                     open_interval[k] = listed if listed < len(records) else -1
                     summary[UNRESOLVED_COUNT] += 1
                     listed, total = _record(records, listed, total, segment, left_s, right_s,
-                                            UNRESOLVED, k, bound)
+                                            UNRESOLVED, k, bound, left_s)
             listed, total = _sample_into(records, listed, total, active, right_bad,
                                          right_margins, below, kinds, segment, right_s,
-                                         summary, p, b, n)
+                                         left_s, summary, p, b, n)
             if depth == 0:
                 waypoints[segment + 1], violated[segment + 1] = _waypoint(right_margins,
                                                                           right_bad)
@@ -611,20 +626,25 @@ def _crossed_on_chord(floats, ints, left, right, k, n, p):
 
 
 @kernel(inline=True)
-def _record(records, listed, total, segment, start, end, kind, item, value):
+def _record(records, listed, total, segment, start, end, kind, item, value, clear):
     """Append a record (if there is room); return the new (listed, total)."""
     if listed < len(records):
         records[listed, SEGMENT], records[listed, START], records[listed, END] = (
             segment, start, end)
         records[listed, KIND], records[listed, ITEM], records[listed, VALUE] = kind, item, value
+        records[listed, CLEAR] = clear
         listed += 1
     return listed, total + 1
 
 
 @kernel
 def _sample_into(records, listed, total, active, bad, margins, below, kinds, segment, s,
-                 summary, p, b, n):
-    """Record the violations that start at an evaluated pose; track the smallest margin."""
+                 before, summary, p, b, n):
+    """
+    Record the violations that start at an evaluated pose; track the smallest margin.
+
+    ``before`` is the fraction of the pose evaluated before it on the segment (-1: none).
+    """
     for k in range(len(margins)):
         if margins[k] < summary[MIN_MARGIN_FOUND]:
             summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = margins[k], segment
@@ -634,6 +654,6 @@ def _sample_into(records, listed, total, active, bad, margins, below, kinds, seg
             if k >= p + b * n:
                 kind = LENGTH_BELOW if below[k - p - b * n] else LENGTH_ABOVE
             listed, total = _record(records, listed, total, segment, s, s, kind, k,
-                                    margins[k])
+                                    margins[k], before)
         active[k] = bad[k]
     return listed, total

@@ -65,6 +65,7 @@ def path_document(robot, report, resolution):
             entry['obstacle'] = v.obstacle
         if v.fraction_end is not None:
             entry['fraction_end'] = v.fraction_end
+        entry['clear_until'] = v.clear_until
         violations.append(entry)
     return {
         'frame_id': robot.frame_id,

@@ -7,7 +7,8 @@ not or was refused, with key-values ``valid``, ``certified``, ``violations``,
 ``segments_checked``, ``pieces`` (``refused`` instead when the path was refused whole).
 Then one status per violation, ``<prefix>path violation <k>`` (k from 0, at most
 MAX_VIOLATION_STATUSES; the summary counts them all): ERROR, or WARN for an unresolved
-interval, with ``kind``, ``subject``, ``segment``, ``fraction`` (``fraction_end``),
+interval, with ``kind``, ``subject``, ``segment``, ``fraction`` (``fraction_end``,
+``clear_until``),
 ``wires`` or ``wire`` (``obstacle``), ``value``, ``position`` and ``quaternion``.
 """
 
@@ -42,6 +43,8 @@ def path_statuses(robot, report, prefix):
                   ('fraction', status_number(violation.fraction))]
         if violation.fraction_end is not None:
             values.append(('fraction_end', status_number(violation.fraction_end)))
+        if violation.clear_until is not None:
+            values.append(('clear_until', status_number(violation.clear_until)))
         if violation.wires is not None:
             values.append(('wires', robot.pair_name(*violation.wires)))
         else:
