@@ -19,7 +19,7 @@ from hypothesis import assume, given, settings, strategies as st
 import numpy as np
 import pytest
 from reference_evaluation import segment_distances
-from robots import paper_robot, random_robots
+from robots import CLEAR_POSE, paper_robot, random_robots
 
 from wire_interference.analysis.path_check import (check_path, DEFAULT_RESOLUTION,
                                                    path_margins, pose_along, turn_bound,
@@ -489,3 +489,58 @@ def test_a_wire_entering_a_thin_obstacle_is_reported_where_it_enters():
     motion = np.linalg.norm(end - start)  # per unit s: no turn
     assert first.clear_until <= s[entry] and first.fraction >= s[entry - 1]
     assert (first.fraction - first.clear_until) * motion <= DEFAULT_RESOLUTION
+
+
+#: The paper's plate (config/merlet2004_6wire.yaml): a hexagon, counter-clockwise, 2 cm thick.
+HEXAGON = np.array([[0.25980762, 0.15], [0.0, 0.30], [-0.25980762, 0.15],
+                    [-0.25980762, -0.15], [0.0, -0.30], [0.25980762, -0.15]])
+
+
+def touches_plate(start, end):
+    """
+    Return whether each segment [start, end] (m, 3; platform frame) runs into the plate.
+
+    Cyrus–Beck against the prism's eight half-spaces; meeting it at the start alone (the
+    attachment point, on the plate) does not count, as in ``slab_hits``.
+    """
+    edges = np.roll(HEXAGON, -1, axis=0) - HEXAGON
+    normals = np.column_stack([edges[:, 1], -edges[:, 0], np.zeros(6)])
+    normals = np.vstack([normals, [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]])
+    offsets = np.append(np.einsum('ij,ij->i', normals[:6, :2], HEXAGON), [0.01, 0.01])
+    direction = end - start
+    rate = direction @ normals.T  # (m, 8)
+    room = offsets - start @ normals.T
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = room / rate
+    t0 = np.where(rate < 0.0, t, -np.inf).max(axis=1).clip(0.0)
+    t1 = np.where(rate > 0.0, t, np.inf).min(axis=1).clip(None, 1.0)
+    outside = ((rate == 0.0) & (room < 0.0)).any(axis=1)
+    return ~outside & (t0 <= t1) & (t1 > APEX_ONLY)
+
+
+def test_a_wire_touching_the_end_effector_after_a_turn_is_reported_where_it_touches():
+    """
+    C still, the plate turning by 60 degrees about Z from CLEAR_POSE: wires run into it.
+
+    Where by a dense sampling of the turn (this module's slerp and matrices): the first
+    sample at which some wire's segment, seen from the plate, enters the hexagonal prism.
+    """
+    robot, (centre, q0) = paper_robot(), CLEAR_POSE
+    q1 = quaternion_product(rotation_quaternion([0.0, 0.0, 1.0], math.radians(60.0)), q0)
+    s = np.linspace(0.0, 1.0, 100_001)
+    rotations = matrices(slerp(q0, q1, s))
+    first = {}
+    for wire in range(robot.wire_count):
+        free = np.einsum('mji,j->mi', rotations, robot.anchors[wire] - centre)
+        hits = touches_plate(np.broadcast_to(robot.attachments[wire], free.shape), free)
+        if hits.any():
+            first[wire] = int(np.argmax(hits))
+    assert first and min(first.values()) > 0, first  # clear at the start, touching later
+    report = check_path(robot, np.array([centre, centre]), np.array([q0, q1]))
+    touching = [v for v in report.violations if v.kind == ViolationKind.END_EFFECTOR]
+    assert touching, report.violations
+    wire, entry = min(first.items(), key=lambda item: item[1])
+    found = min(touching, key=lambda v: v.fraction)
+    motion = np.linalg.norm(robot.anchors - centre, axis=1).max() * math.radians(60.0)
+    assert found.clear_until <= s[entry] and found.fraction >= s[entry - 1]
+    assert (found.fraction - found.clear_until) * motion <= DEFAULT_RESOLUTION
