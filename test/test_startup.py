@@ -47,11 +47,14 @@ def test_a_bad_start_exits_2_with_one_line(tmp_path, arguments, text, expected):
     assert lines[0].startswith('interference_monitor: error: ') and expected in lines[0], lines
 
 
-def bootstrapped(pid):
-    """Whether the ROS wheels' .pth file has re-executed the interpreter (its guard is set)."""
+def importing_rclpy(pid):
+    """
+    Whether the node's ``main`` has begun importing rclpy: its C extension is mapped.
+
+    ``main`` sets its signal handlers before it imports rclpy, whatever the machine's speed.
+    """
     try:
-        return b'_ROS_WHEELS_BOOTSTRAP_COMPLETE=1' in pathlib.Path(
-            f'/proc/{pid}/environ').read_bytes()
+        return b'_rclpy_pybind11' in pathlib.Path(f'/proc/{pid}/maps').read_bytes()
     except OSError:
         return False
 
@@ -65,15 +68,17 @@ def test_the_process_module_imports_nothing_heavy_before_its_signal_handlers():
     assert result.stdout.strip() == '[]', result.stdout + result.stderr
 
 
-@pytest.mark.parametrize('delay', [0.1, 0.2, 0.3, 0.45])
+@pytest.mark.parametrize('delay', [0.0, 0.1, 0.3, 0.6])
 def test_a_sigint_soon_after_launch_ends_the_start_up_without_a_traceback(tmp_path, delay):
     """
     A Ctrl-C right after ``interference_monitor`` starts, while it imports its package.
 
     The imports of rclpy and numba and the kernels' load take the better part of a second,
     and a signal then used to end in a KeyboardInterrupt traceback. The delay counts from
-    the re-execution by the ROS wheels' .pth file: before it, and for some milliseconds
-    after, the interpreter itself starts up (a signal there is Python's own doing).
+    the moment ``main`` begins importing rclpy (``importing_rclpy``), its handlers set: a
+    signal before ``main`` runs, in the interpreter's own start-up (the ROS wheels' .pth
+    file re-executes it, then it imports its site), is Python's own doing, whose window
+    grows with the machine's load (a fixed delay after the re-execution landed there once).
     """
     log = tmp_path / 'node.log'
     executable = pathlib.Path(sys.executable).parent / 'interference_monitor'
@@ -81,7 +86,7 @@ def test_a_sigint_soon_after_launch_ends_the_start_up_without_a_traceback(tmp_pa
         node = subprocess.Popen([str(executable), '--ros-args', '--params-file',
                                  str(PAPER_FILE)], stdout=output, stderr=output)
     try:
-        assert wait_until(lambda: bootstrapped(node.pid) or node.poll() is not None,
+        assert wait_until(lambda: importing_rclpy(node.pid) or node.poll() is not None,
                           PROCESS_TIMEOUT)
         time.sleep(delay)  # when the signal comes: the stimulus, not a wait for a result
         node.send_signal(signal.SIGINT)
