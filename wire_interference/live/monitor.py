@@ -486,11 +486,9 @@ class Monitor:
         Whoever publishes the statuses calls it; the next poses compare with what it
         records, stale statuses recording STALE_PUBLISHED.
         """
-        levels = self.levels(now)
         published = self._memory['published']
         mask = slice(None) if only is None else only
-        published[mask] = (np.array(levels, dtype=np.int8)[mask] if len(levels) > 1
-                           else STALE_PUBLISHED)
+        published[mask] = _published_codes(self.levels(now), len(published))[mask]
 
     def snapshot(self, now):
         """Return what the statuses of ``now`` are built from, in arrays of its own."""
@@ -504,9 +502,15 @@ class Monitor:
 
     def published_snapshot(self, snapshot):
         """Record that the statuses of a snapshot were published, all of them."""
-        levels = snapshot.levels
-        self._memory['published'][:] = (np.array(levels, dtype=np.int8) if len(levels) > 1
-                                        else STALE_PUBLISHED)
+        published = self._memory['published']
+        published[:] = _published_codes(snapshot.levels, len(published))
+
+
+def _published_codes(levels, size):
+    """Return the ``size`` codes of ``published`` for levels: them, or STALE_PUBLISHED each."""
+    if len(levels) > 1:
+        return np.array(levels, dtype=np.int8)
+    return np.full(size, STALE_PUBLISHED, dtype=np.int8)
 
 
 @kernel(inline=True)
