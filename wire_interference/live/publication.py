@@ -17,8 +17,8 @@ each time would starve the monitor and flood /diagnostics. So:
 - **Every ``diagnostic_period`` all of them** (``StatusSnapshot``: the node builds them off
   its executor's thread).
 
-A publication on a change carries the statuses it names and the summary; whoever sends it
-calls ``publish(statuses, only)``, and this records it with the monitor (``Monitor.published``).
+A publication on a change carries the statuses it names and the summary: this hands them to
+``publish(statuses)`` and records them with the monitor (``Monitor.published``).
 """
 
 import math
