@@ -31,6 +31,7 @@ def test_a_clear_pose_gives_ok_everywhere(ros):
     assert ros.wait_levels(all_ok)
     assert len(ros.latest_levels()) == 15 + 6 + 2
     assert ros.spin_until(lambda: ros.interference and not ros.interference[-1].data)
+    assert ros.spin_until(lambda: ros.margins), 'margins and interference are separate topics'
     assert ros.margins[-1].data > 0.05
     assert ros.diagnostics[-1].status[0].hardware_id == 'wire_robot'
 
