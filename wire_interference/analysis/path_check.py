@@ -196,19 +196,20 @@ def path_poses(positions, quaternions, labels=None):
 
 
 def check_path(robot, positions, quaternions, resolution=DEFAULT_RESOLUTION,
-               max_pieces=MAX_PIECES, labels=None):
+               max_pieces=MAX_PIECES, labels=None, evaluator=None):
     """
     Check the interpolated motion through poses (positions (m, 3), quaternions (m, 4)).
 
     Return a PathReport (see the module documentation for the model and the guarantee);
     raise InputError for a bad path (naming the pose by ``labels``, see ``path_poses``) or a
-    resolution that is not a positive number.
+    resolution that is not a positive number. ``evaluator``: the robot's PoseEvaluator, when
+    the caller has one (the live look-ahead), rather than a new one.
     """
     if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
             and resolution > 0.0):
         raise InputError('resolution', f'{resolution!r} is not a positive number')
     positions, quaternions = path_poses(positions, quaternions, labels)
-    evaluator = PoseEvaluator(robot)
+    evaluator = PoseEvaluator(robot) if evaluator is None else evaluator
     records = np.zeros((MAX_VIOLATIONS, RECORD.size({})))
     summary, speeds = np.zeros(SUMMARY.size({})), np.zeros(len(positions) - 1)
     waypoints = np.zeros(len(positions))
@@ -253,20 +254,25 @@ def _absorbed(records, speeds, resolution):
     return np.array(keep).reshape(-1, RECORD.size({}))
 
 
-def describe(robot, violation):
-    """Return one line saying what a violation is and where, naming wires as the robot does."""
+def subject_words(robot, violation):
+    """Return what a violation is and what it concerns, naming wires as the robot does."""
     if violation.wires is not None:
         what = f'wires {robot.pair_name(*violation.wires)}'
     else:
         what = f'wire {robot.wire_names[violation.wire]}'
         what += {'end_effector': ' against the end-effector', 'length': ' length',
                  'obstacle': f' against obstacle {violation.obstacle!r}'}[violation.subject]
+    return f'{violation.kind.label} of {what}'
+
+
+def describe(robot, violation):
+    """Return one line saying what a violation is and where (``subject_words``, the place)."""
     where = f'segment {violation.segment} at {violation.fraction:.4f}'
     if violation.fraction_end is not None:
         where += f'-{violation.fraction_end:.4f}'
     if violation.clear_until is not None:
         where += f' (clear until {violation.clear_until:.4f})'
-    return f'{violation.kind.label} of {what}, {where} (value {violation.value:.4g})'
+    return f'{subject_words(robot, violation)}, {where} (value {violation.value:.4g})'
 
 
 def pose_along(positions, quaternions, segment, fraction):

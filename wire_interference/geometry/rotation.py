@@ -103,6 +103,16 @@ def matrix_to_quaternion(rotation):
     return q if q[3] >= 0.0 else -q
 
 
+def quaternion_product(a, b):
+    """Return the product a b of two quaternions (x, y, z, w): b first, then a."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return np.array([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz])
+
+
 def rotation_angle_between(first, second):
     """Return the angle in radians of the rotation taking ``first`` to ``second``."""
     relative = np.asarray(first).T @ np.asarray(second)
