@@ -34,6 +34,7 @@ _API = {
     'PoseUpdate': 'wire_interference.live.monitor',
     'quaternion_to_matrix': 'wire_interference.geometry.rotation',
     'SectionAnalysis': 'wire_interference.analysis.section',
+    'time_to_interference': 'wire_interference.analysis.approach',
     'WireRobot': 'wire_interference.analysis.robot',
     'wire_pairs': 'wire_interference.wires.pair',
 }

@@ -18,6 +18,12 @@ results to messages; everything that decides something is here and tested withou
 - Without an accepted pose for ``pose_timeout`` every status is STALE.
 - An exception caught by the node in a callback is counted and keeps the summary at ERROR
   until ``reset``, like a crossing.
+- The look-ahead (``analysis.approach``), when ``approach_horizon`` is not 0: at most every
+  ``approach_period`` (the node's timer), ``approach_job`` takes the newest accepted pose and
+  a twist, the one of the ``twist`` topic if it came within ``pose_timeout``, otherwise the
+  estimate from the pose the previous look-ahead started from to this one (``twist_between``:
+  over one period, about); ``look_ahead`` runs it (the node, in a thread of its own) and
+  keeps the answer, whose time ``time_to_interference`` counts from a later pose's stamp.
 
 One compiled kernel (``monitor_step``) does all of it per pose, in the monitor's own arrays:
 two buffers for the poses, the newest and the one before it (POSE and VERDICTS of the
@@ -31,6 +37,7 @@ import math
 
 import numpy as np
 
+from wire_interference.analysis.approach import time_to_interference, twist_between
 from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, BODY_INTERFERING,
                                                    BODY_MARGINS, complete_body_margins,
                                                    CONSTANTS, CONTACT, DIAMETER, evaluate_into,
@@ -45,8 +52,9 @@ from wire_interference.analysis.states import (contact_state, CROSSED_CODE, ERRO
                                                State, state_level)
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
 from wire_interference.geometry.layout import field, Layout
-from wire_interference.geometry.rotation import (quaternion_matrix_into, quaternion_message,
-                                                 QUATERNION_OK, quaternion_problem)
+from wire_interference.geometry.rotation import (matrix_to_quaternion, quaternion_matrix_into,
+                                                 quaternion_message, QUATERNION_OK,
+                                                 quaternion_problem)
 from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
 from wire_interference.live.log_throttle import shortened
 from wire_interference.live.settings import MonitorSettings
@@ -169,41 +177,58 @@ class StatusSnapshot:
     Small and picklable (the robot is not in it), so that the statuses can be built in
     another process (the node does so every ``diagnostic_period``): ``pose`` is the newest
     pose's values, verdicts, judgement and code (None before one), ``levels`` the levels
-    that the statuses will have.
+    that the statuses will have, ``approach`` the newest look-ahead.
     """
 
     now: float
     prefix: str
     settings: MonitorSettings
     last_time: float
+    last_stamp: float
     pose: tuple
     crossed: np.ndarray
     counters: object
     levels: tuple
+    approach: object
 
     def statuses(self, evaluator):
         """Return the statuses, with ``evaluator`` the robot's (``PoseEvaluator``)."""
         return monitor_statuses(_SnapshotView(self, evaluator), self.now)
 
 
-class _SnapshotView:
+class _Freshness:
+    """What the monitor and a snapshot of it say of their age (``last_time``, ``approach``)."""
+
+    def stale(self, now):
+        """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
+        return self.last_time is None or now - self.last_time > self.settings.pose_timeout
+
+    def time_to_interference(self, stamp):
+        """
+        Return the newest look-ahead's time counted from a pose stamped ``stamp`` (s).
+
+        None when there is none, or it started from a pose more than ``pose_timeout`` older.
+        """
+        approach = self.approach
+        if approach is None or stamp - approach.stamp > self.settings.pose_timeout:
+            return None
+        return approach.time_at(stamp)
+
+
+class _SnapshotView(_Freshness):
     """A snapshot as ``monitor_statuses`` reads a monitor."""
 
     def __init__(self, snapshot, evaluator):
         self.robot, self.body_rows = evaluator.robot, evaluator.body_rows
         self.prefix, self.settings = snapshot.prefix, snapshot.settings
         self.last_time, self.crossed = snapshot.last_time, snapshot.crossed
+        self.last_stamp, self.approach = snapshot.last_stamp, snapshot.approach
         self.counters, self.last = snapshot.counters, None
         if snapshot.pose is not None:
             values, verdicts, judgement, code = snapshot.pose
             self.last = PoseUpdate(PoseReport(evaluator, values, verdicts), judgement,
                                    _sizes(evaluator))
             self.last.code = code
-
-    def stale(self, now):
-        """Return whether the snapshot's stream was stale at ``now``."""
-        return (self.last_time is None
-                or now - self.last_time > self.settings.pose_timeout)
 
 
 @dataclass
@@ -220,9 +245,11 @@ class _Counters:
     paths_checked: int = 0
     paths_refused: int = 0
     last_path_refusal: str = ''
+    twists_rejected: int = 0
+    last_twist_rejection: str = ''
 
 
-class Monitor:
+class Monitor(_Freshness):
     """State of one monitored robot (see the module documentation)."""
 
     def __init__(self, robot: WireRobot, settings: MonitorSettings = None,
@@ -234,6 +261,8 @@ class Monitor:
         self.name = name
         self.prefix = f'{name}: '
         evaluator = PoseEvaluator(robot)
+        #: The robot's evaluator (read only: the look-ahead's path check shares it).
+        self.evaluator = evaluator
         #: The bodies of the reports' body rows (``PoseReport.body_rows``).
         self.body_rows = evaluator.body_rows
         sizes = _sizes(evaluator)
@@ -262,6 +291,14 @@ class Monitor:
         self.counters = _Counters()
         self.last = None
         self.last_time = None
+        #: The newest accepted pose's stamp (s).
+        self.last_stamp = None
+        #: The newest look-ahead's ``analysis.approach.Approach`` (None: none yet, or off).
+        self.approach = None
+        # The pose the newest look-ahead started from (stamp, C, quaternion), and the newest
+        # twist of the twist topic (the monitor's time it came, v, w).
+        self._reference = None
+        self._twist = None
         self._newest_refused = False
         self._timeout = self.settings.pose_timeout
         self._frame_id = robot.frame_id
@@ -297,6 +334,7 @@ class Monitor:
         """
         successor = Monitor(robot, settings, self.name)
         successor.counters = self.counters
+        successor._twist = self._twist
         if robot.pairs == self.robot.pairs:
             successor.crossed[:] = self.crossed
         return successor
@@ -366,8 +404,57 @@ class Monitor:
             update.newly_crossed = ()
         self.counters.accepted += 1
         self._newest_refused = False
-        self._current, self.last, self.last_time = spare, update, now
+        self._current, self.last, self.last_time, self.last_stamp = spare, update, now, stamp
         return update
+
+    def twist(self, frame_id, now, linear, angular):
+        """
+        Take a twist of the platform (v (3,), w (3,) per second in ``frame_id``); return it.
+
+        Refused (counted, the reason kept; None returned) in another frame than the robot's
+        or with a value that is not finite.
+        """
+        velocity = np.array(linear, dtype=float)
+        angular_velocity = np.array(angular, dtype=float)
+        if frame_id != self._frame_id:
+            reason = f'frame: twist in {frame_id!r}, expected {self._frame_id!r}'
+        elif not (np.isfinite(velocity).all() and np.isfinite(angular_velocity).all()):
+            reason = f'non-finite value in {velocity.tolist()}, {angular_velocity.tolist()}'
+        else:
+            self._twist = (now, velocity, angular_velocity)
+            return self._twist
+        self.counters.twists_rejected += 1
+        self.counters.last_twist_rejection = shortened(reason)
+        return None
+
+    def approach_job(self, now):
+        """
+        Return what the next look-ahead starts from, or None when there is nothing new.
+
+        (stamp, C (3,), quaternion (4,), v (3,), w (3,)): the newest accepted pose, if fresh
+        and newer than the previous look-ahead's, and the twist (module documentation). The
+        first pose of a stream only starts the estimate.
+        """
+        if self.settings.approach_horizon == 0.0 or self.stale(now):
+            return None
+        stamp, reference = self.last_stamp, self._reference
+        if reference is not None and stamp <= reference[0]:
+            return None
+        pose = (stamp, self.last.position.copy(), matrix_to_quaternion(self.last.rotation))
+        self._reference = pose
+        twist = self._twist
+        if twist is not None and now - twist[0] <= self.settings.pose_timeout:
+            return pose + twist[1:]
+        if reference is None or stamp - reference[0] > self.settings.pose_timeout:
+            return None
+        return pose + twist_between(reference, pose)
+
+    def look_ahead(self, job):
+        """Run the look-ahead of an ``approach_job`` and keep it; return its Approach."""
+        settings = self.settings
+        self.approach = time_to_interference(self.robot, *job, settings.approach_horizon,
+                                             settings.path_resolution, self.evaluator)
+        return self.approach
 
     def _rejection(self, code, position, quaternion, stamp, now):
         """Return the reason for a pose that ``monitor_step`` refused with ``code``."""
@@ -401,10 +488,6 @@ class Monitor:
             last.code = (last.code & ~INTERFERENCE) | interfering | LEVELS_CHANGED
         return count
 
-    def stale(self, now):
-        """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
-        return self.last_time is None or now - self.last_time > self.settings.pose_timeout
-
     def safe(self, now):
         """
         Return what the ~/safe heartbeat says at ``now``.
@@ -412,9 +495,17 @@ class Monitor:
         True only when the newest pose was accepted and every status of ``levels(now)`` is
         OK or WARN: the pose is fresh (within ``pose_timeout``), every pair, wire and length
         is clear or in warning, no crossing is latched (an ERROR pair) and no callback error
-        happened since ``reset`` (an ERROR summary).
+        happened since ``reset`` (an ERROR summary). With ``min_time_to_interference`` set,
+        also the look-ahead's time (``time_to_interference`` at the newest pose) is at least
+        that: no look-ahead of a fresh pose is not safe.
         """
-        return not self._newest_refused and max(self.levels(now)) <= Level.WARN
+        if self._newest_refused or max(self.levels(now)) > Level.WARN:
+            return False
+        least = self.settings.min_time_to_interference
+        if least == 0.0 or self.settings.approach_horizon == 0.0:
+            return True
+        time = self.time_to_interference(self.last_stamp)
+        return time is not None and time >= least
 
     def levels(self, now):
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
@@ -496,9 +587,10 @@ class Monitor:
         pose = None if last is None else (last.report.values.copy(),
                                           last.report.verdicts.copy(), last.judgement.copy(),
                                           last.code)
-        return StatusSnapshot(now, self.prefix, self.settings, self.last_time, pose,
-                              self.crossed.copy(), dataclasses.replace(self.counters),
-                              self.levels(now))
+        return StatusSnapshot(now, self.prefix, self.settings, self.last_time,
+                              self.last_stamp, pose, self.crossed.copy(),
+                              dataclasses.replace(self.counters), self.levels(now),
+                              self.approach)
 
     def published_snapshot(self, snapshot):
         """Record that the statuses of a snapshot were published, all of them."""

@@ -50,6 +50,17 @@ MONITOR_PARAMETERS = (
                   'Motion (frame units) below which the path check subdivides a piece no '
                   'further: a piece it cannot prove clear at this size is unresolved.',
                   DEFAULT_RESOLUTION, minimum=1e-9),
+    ParameterSpec('approach_horizon', 'double',
+                  'Seconds of motion at the current twist that the look-ahead proves clear or '
+                  'not (~/time_to_interference); 0 turns the look-ahead off.', 0.5,
+                  minimum=0.0),
+    ParameterSpec('approach_period', 'double',
+                  'Shortest interval (s) between two look-aheads, each for the newest pose '
+                  '(in a thread of their own: they never hold up a pose).', 0.02,
+                  minimum=1e-3),
+    ParameterSpec('min_time_to_interference', 'double',
+                  '~/safe is false while the time to interference is below this (s); 0: '
+                  '~/safe does not look ahead.', 0.0, minimum=0.0),
     ParameterSpec('safe_period', 'double',
                   'Period (s) of the ~/safe heartbeat; its QoS deadline is SAFE_DEADLINE '
                   'periods.', 0.05, minimum=1e-3, read_only=True),
@@ -83,6 +94,9 @@ class MonitorSettings:
     section_period: float = _default('section_period')
     section_heights: tuple = _default('section_heights')
     path_resolution: float = _default('path_resolution')
+    approach_horizon: float = _default('approach_horizon')
+    approach_period: float = _default('approach_period')
+    min_time_to_interference: float = _default('min_time_to_interference')
     safe_period: float = _default('safe_period')
     hardware_id: str = _default('hardware_id')
     lock_geometry: bool = _default('lock_geometry')
@@ -95,4 +109,8 @@ def monitor_settings_from_parameters(values) -> MonitorSettings:
     heights = tuple(checked['section_heights'])
     if not all(math.isfinite(z) for z in heights):
         raise InputError('section_heights', f'{list(heights)} has a non-finite height')
+    if checked['min_time_to_interference'] > 0.0 and checked['approach_horizon'] == 0.0:
+        raise InputError('min_time_to_interference',
+                         f"{checked['min_time_to_interference']:g} s needs the look-ahead, "
+                         'which approach_horizon 0 turns off')
     return MonitorSettings(**dict(checked, section_heights=heights))

@@ -149,6 +149,9 @@ def _summary_status(monitor, statuses, now):
         ('paths_checked', str(counters.paths_checked)),
         ('paths_refused', str(counters.paths_refused)),
         ('last_path_refusal', counters.last_path_refusal),
+    ) + _approach_values(monitor) + (
+        ('twists_rejected', str(counters.twists_rejected)),
+        ('last_twist_rejection', counters.last_twist_rejection),
     )
     if level == Level.STALE:
         message = 'stale: no valid pose'
@@ -159,3 +162,15 @@ def _summary_status(monitor, statuses, now):
     else:
         message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
     return Status(level, f'{monitor.prefix}summary', message, values)
+
+
+def _approach_values(monitor):
+    """Return the look-ahead's key-values: its time at the newest pose and what comes first."""
+    if monitor.settings.approach_horizon == 0.0:
+        return (('time_to_interference', 'off'), ('first_interference', ''))
+    time = None if monitor.last_stamp is None else monitor.time_to_interference(
+        monitor.last_stamp)
+    if time is None:
+        return (('time_to_interference', 'unknown'), ('first_interference', ''))
+    return (('time_to_interference', status_number(time)),
+            ('first_interference', monitor.approach.what))
