@@ -182,7 +182,9 @@ def test_markers_have_the_documented_namespaces_and_ids(ros):
     assert ros.send_until_accepted(ON_LINE, TILTED)
     assert ros.spin_until(lambda: ros.markers and ros.section_markers)
     pose = {(m.ns, m.id): m for m in ros.markers[-1].markers}
-    assert set(pose) == {('wires', 0), ('end_effector', 0), ('end_effector', 1)}
+    # The look-ahead's strip comes once a second pose gave it a twist (test_node_lookahead).
+    assert set(pose) - {('lookahead', 0)} == {('wires', 0), ('end_effector', 0),
+                                              ('end_effector', 1)}
     assert all(m.header.frame_id == 'world' and m.color.a > 0 for m in pose.values())
     assert len(pose['wires', 0].points) == 12 and len(pose['wires', 0].colors) == 12
     section = {(m.ns, m.id) for m in ros.section_markers[-1].markers}

@@ -1,7 +1,8 @@
 """
 What the monitor draws, as plain geometry (the node turns it into RViz markers).
 
-- ``pose_scene``: per pose, the wires coloured by state and the end-effector at its pose;
+- ``pose_scene``: per pose, the wires coloured by state and the end-effector at its pose,
+  and the look-ahead: C's extrapolated path, clear up to the time to interference;
 - ``section_scene``: per orientation and height, the interference lines and the length-limit
   workspace outline at the current Z and at each requested height. It is recomputed only when
   the orientation turns by more than SECTION_REFRESH_ANGLE or Z moves by more than
@@ -10,6 +11,7 @@ What the monitor draws, as plain geometry (the node turns it into RViz markers).
   them); the obstacles themselves are drawn.
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,13 +26,20 @@ from wire_interference.wires.interference_lines import pair_sections
 
 @dataclass(frozen=True, eq=False)
 class PoseScene:
-    """Wires (n, 2, 3) with a state code each; the end-effector's edges and triangles."""
+    """
+    Wires (n, 2, 3) with a state code each; the end-effector's edges and triangles.
+
+    ``lookahead`` (k, 3): C's path over the look-ahead's horizon, a State per point
+    (``lookahead_states``): CLEAR up to the time to interference, INTERFERING after it.
+    """
 
     wires: np.ndarray
     wire_states: np.ndarray
     platform_edges: np.ndarray = None
     platform_triangles: np.ndarray = None
     platform_state: State = State.CLEAR
+    lookahead: np.ndarray = None
+    lookahead_states: np.ndarray = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,14 +76,30 @@ def section_outdated(key, rotation, z, now, period):
             or abs(z - key.z) > SECTION_REFRESH_HEIGHT)
 
 
-def pose_scene(robot, update, warning_distance):
+def pose_scene(robot, update, warning_distance, approach=None):
     """
-    Return the PoseScene of a PoseUpdate.
+    Return the PoseScene of a PoseUpdate (and of its look-ahead's Approach, if any).
 
     A wire takes the worst state of its pairs and bodies, INTERFERING when its length is
     outside its limits; the end-effector the worst state of the wires against it (its row
     of the report's bodies, the first one).
     """
+    scene = _pose_scene(robot, update, warning_distance)
+    if approach is None:
+        return scene
+    # C moves on a straight line: clear from its start to where interference would begin,
+    # interfering from there to its end.
+    start, end = approach.positions[0], approach.positions[-1]
+    if approach.time >= approach.horizon:
+        points, states = np.array([start, end]), np.array([State.CLEAR] * 2)
+    else:
+        at = start + (approach.time / approach.horizon) * (end - start)
+        points = np.array([start, at, at, end])
+        states = np.array([State.CLEAR, State.CLEAR, State.INTERFERING, State.INTERFERING])
+    return dataclasses.replace(scene, lookahead=points, lookahead_states=states)
+
+
+def _pose_scene(robot, update, warning_distance):
     report = update.report
     states = np.full(robot.wire_count, State.CLEAR)
     for k, (i, j) in enumerate(robot.pairs):

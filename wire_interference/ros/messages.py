@@ -135,6 +135,9 @@ def pose_markers(builder, scene):
                                         [colour] * len(scene.platform_edges)))
         markers.append(builder.triangles('end_effector', 1, scene.platform_triangles,
                                          COLOURS['end_effector_faces']))
+    if scene.lookahead is not None:
+        markers.append(builder.strip('lookahead', 0, scene.lookahead,
+                                     [STATE_COLOURS[s] for s in scene.lookahead_states]))
     return markers
 
 

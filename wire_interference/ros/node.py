@@ -3,9 +3,10 @@
 
 Thin by design: it turns ROS parameters into a ``WireRobot`` and ``MonitorSettings``, pose
 messages into ``Monitor.pose`` calls, and the results into messages. Interface (README):
-subscribes ``pose`` and ``~/check_path``; publishes ``/diagnostics``, ``~/interference``,
-``~/min_margin``, ``~/safe``, ``~/markers``, ``~/section_markers``, ``~/path_report`` and
-``~/path_markers``; serves ``~/reset``. Its process (start-up, signals): ``ros.process``.
+subscribes ``pose``, ``twist`` and ``~/check_path``; publishes ``/diagnostics``,
+``~/interference``, ``~/min_margin``, ``~/time_to_interference``, ``~/safe``, ``~/markers``,
+``~/section_markers``, ``~/path_report`` and ``~/path_markers``; serves ``~/reset``.
+Its process (start-up, signals): ``ros.process``.
 """
 
 import collections
@@ -13,7 +14,7 @@ import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.duration import Duration
@@ -91,6 +92,9 @@ class InterferenceMonitor(Node):
         self._printer = Offload(StatusPrinter, 'wire_interference statuses', STATUS_NICENESS)
         self._printer.start()
         self._status_worker = Worker('statuses', lambda: not self.context.ok())
+        # The look-ahead's path checks, in a thread of their own (their kernels release the
+        # interpreter lock): no pose waits for one.
+        self._lookahead_worker = Worker('lookahead', lambda: not self.context.ok())
         self._printed = collections.deque()  # (monitor, snapshot, bytes) to publish
         self._publication = StatusPublication(self.monitor, settings.status_min_interval,
                                               self._send_statuses)
@@ -116,6 +120,11 @@ class InterferenceMonitor(Node):
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self._interference = self.create_publisher(Bool, '~/interference', 10)
         self._min_margin = self.create_publisher(Float64, '~/min_margin', 10)
+        self._time_to_interference = self.create_publisher(Float64, '~/time_to_interference',
+                                                           10)
+        self.create_subscription(
+            TwistStamped, 'twist', self._guarded('twist', self._on_twist),
+            QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
         self._markers = self.create_publisher(MarkerArray, '~/markers', 1)
         latched = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -144,6 +153,8 @@ class InterferenceMonitor(Node):
                                              self._guarded('diagnostics', self._print_statuses)),
             'markers': self.create_timer(settings.marker_period,
                                          self._guarded('markers', self._publish_markers)),
+            'lookahead': self.create_timer(settings.approach_period,
+                                           self._guarded('lookahead', self._look_ahead)),
         }
 
     def _publish_safe(self):
@@ -214,9 +225,28 @@ class InterferenceMonitor(Node):
             return
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
+        time_left = self.monitor.time_to_interference(self.monitor.last_stamp)
+        if time_left is not None:
+            self._time_to_interference.publish(Float64(data=time_left))
         self._pose_dirty = True
         if update.levels_changed:
             self._publication.after_pose(update, self._now())
+
+    def _on_twist(self, message):
+        """Take one TwistStamped of the platform for the look-ahead."""
+        linear, angular = message.twist.linear, message.twist.angular
+        if self.monitor.twist(message.header.frame_id, self._now(),
+                              (linear.x, linear.y, linear.z),
+                              (angular.x, angular.y, angular.z)) is None:
+            reason = self.monitor.counters.last_twist_rejection
+            self._log('warning', ('twist', reason.split(':')[0]), f'twist refused: {reason}')
+
+    def _look_ahead(self):
+        """Hand the newest pose's look-ahead, if there is a new one, to its worker."""
+        monitor = self.monitor
+        job = monitor.approach_job(self._now())
+        if job is not None:
+            self._lookahead_worker.submit('lookahead', lambda: monitor.look_ahead(job))
 
     def _on_reset(self, request, response):
         cleared = self.monitor.reset()
@@ -228,7 +258,7 @@ class InterferenceMonitor(Node):
 
     def _on_watchdog(self):
         for key, error in (self._worker.errors() + self._path_worker.errors()
-                           + self._status_worker.errors()):
+                           + self._status_worker.errors() + self._lookahead_worker.errors()):
             self._record_error(key, error)
         self._publication.watch(self._now())
         while self._printed:
@@ -259,9 +289,11 @@ class InterferenceMonitor(Node):
         last = last.copy()  # the worker draws it while the next poses come
         stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
+            approach = (None if self.monitor.time_to_interference(self.monitor.last_stamp)
+                        is None else self.monitor.approach)
             self._worker.submit('pose markers', lambda: self._markers.publish(
                 self._offload.call_for(robot, 'pose', pose_scene(
-                    robot, last, settings.warning_distance), stamp)))
+                    robot, last, settings.warning_distance, approach), stamp)))
             self._pose_dirty = False
         z, now = float(last.position[2]), self._now()
         if section_outdated(self._section_key, last.rotation, z, now, settings.section_period):
@@ -304,7 +336,8 @@ class InterferenceMonitor(Node):
         """End the helper processes and their workers, then destroy the node as rclpy does."""
         for offload in (self._offload, self._paths, self._printer):
             offload.close()
-        for worker in (self._worker, self._path_worker, self._status_worker):
+        for worker in (self._worker, self._path_worker, self._status_worker,
+                       self._lookahead_worker):
             worker.stop()
         return super().destroy_node()
 
@@ -373,9 +406,9 @@ class InterferenceMonitor(Node):
             return
         robot, settings, geometry = self._pending
         self._pending = None
-        periods_changed = (
-            settings.diagnostic_period != self.monitor.settings.diagnostic_period
-            or settings.marker_period != self.monitor.settings.marker_period)
+        periods_changed = any(getattr(settings, name) != getattr(self.monitor.settings, name)
+                              for name in ('diagnostic_period', 'marker_period',
+                                           'approach_period'))
         self.monitor = self.monitor.replace(robot, settings)
         self._publication.monitor = self.monitor
         self._publication.min_interval = settings.status_min_interval
