@@ -173,6 +173,52 @@ def bench_per_pose(smoke):
     return rows
 
 
+#: Poses per look-ahead in the look-ahead's stream: 1 kHz poses, the default approach_period.
+POSES_PER_LOOKAHEAD = 20
+
+
+def bench_lookahead(smoke):
+    """
+    Time the look-ahead at 8 wires: Monitor.pose with it off and on, and one look-ahead.
+
+    The same 1 kHz stream (``pose_path``) through two monitors in alternating rounds: with
+    ``approach_horizon`` 0, and with the default, where each pose also reads its time to
+    interference (as the node publishes it) and every POSES_PER_LOOKAHEAD poses a look-ahead
+    runs (timed apart: the node runs it in a worker thread, never in a pose).
+    """
+    count, rounds = (500, 1) if smoke else (20000, 3)
+    positions, quaternions = pose_path(count)
+    robot = pose_robots()[8]
+    monitors = {name: Monitor(robot, MonitorSettings(max_stamp_skew=0.0, **settings))
+                for name, settings in (('off', {'approach_horizon': 0.0}), ('on', {}))}
+    pose_times, lookahead_times, found = {'off': [], 'on': []}, [], 0
+    for monitor in monitors.values():
+        monitor.warm_up()
+    for round_index in range(rounds):
+        for name, monitor in monitors.items():
+            for k in range(count):
+                now = 1.0 + 1e-3 * (k + round_index * count)
+                start = time.perf_counter()
+                monitor.pose('world', now, now, positions[k], quaternions[k])
+                if name == 'on':
+                    monitor.time_to_interference(now)
+                pose_times[name].append(time.perf_counter() - start)
+                if name == 'on' and k % POSES_PER_LOOKAHEAD == 0:
+                    job = monitor.approach_job(now)
+                    if job is not None:
+                        start = time.perf_counter()
+                        found += math.isfinite(monitor.look_ahead(job).time)
+                        lookahead_times.append(time.perf_counter() - start)
+    off = median_and_p99(pose_times['off'])[0]
+    on = median_and_p99(pose_times['on'])[0]
+    median, p99 = median_and_p99(lookahead_times)
+    return {'wires': 8, 'poses': count * rounds, 'pose_off_us': 1e6 * off,
+            'pose_on_us': 1e6 * on, 'ratio': on / off, 'lookaheads': len(lookahead_times),
+            'lookaheads_finding_interference': found, 'lookahead_median_us': 1e6 * median,
+            'lookahead_p99_us': 1e6 * p99, 'lookahead_max_us': 1e6 * max(lookahead_times),
+            'lookahead_core_share': median * 1000.0 / POSES_PER_LOOKAHEAD}
+
+
 #: How far either side of ``warning_distance`` the flipping stream's smallest margins lie (m).
 FLIP_OFFSET = 5e-4
 #: The flipping streams: wires of the ring robot (12-facet box) and the rate of the poses.
@@ -650,6 +696,14 @@ def table(results):
                      f'{row["p99_us"]:.1f} | '
                      f'{row["evaluation_with_translational_margins_us"]:.1f} | '
                      f'{"-" if wirex is None else wirex} |')
+    ahead = results['lookahead']
+    lines += ['', '| look-ahead, 8 wires | poses | Monitor.pose off (us) | on (us) | ratio '
+              '| look-aheads | median (us) | p99 (us) | share of a core |', '|' + ' --- |' * 9,
+              f'| 1 kHz stream, one every {POSES_PER_LOOKAHEAD} poses | {ahead["poses"]} | '
+              f'{ahead["pose_off_us"]:.2f} | {ahead["pose_on_us"]:.2f} | {ahead["ratio"]:.2f} | '
+              f'{ahead["lookaheads"]} ({ahead["lookaheads_finding_interference"]} finite) | '
+              f'{ahead["lookahead_median_us"]:.0f} | {ahead["lookahead_p99_us"]:.0f} | '
+              f'{100 * ahead["lookahead_core_share"]:.1f}% |']
     lines += ['', '| start-up (16 wires, 200 facets) | process (s) | imports (s) '
               '| Monitor (s) | kernels (s) |', '|' + ' --- |' * 5]
     for name, row in results['startup'].items():
@@ -737,6 +791,7 @@ def main():
     results = {'machine': machine(), 'smoke': arguments.smoke,
                'sections': bench_sections(arguments.smoke),
                'per_pose': bench_per_pose(arguments.smoke),
+               'lookahead': bench_lookahead(arguments.smoke),
                'startup': bench_startup(),
                'path_check': bench_path_check(arguments.smoke),
                'statuses': bench_statuses(arguments.smoke),

@@ -305,7 +305,7 @@ class Monitor(_Freshness):
 
     def warm_up(self):
         """
-        Compile, or load from the cache, every kernel of the monitor's poses and statuses.
+        Compile, or load from the cache, every kernel of its poses, statuses and look-ahead.
 
         On copies of the monitor's arrays, at the anchors' centre: nothing of the monitor
         changes. The node calls it before it subscribes, so that its first pose is as fast as
@@ -320,6 +320,10 @@ class Monitor(_Freshness):
         update.report.translational_margins()
         complete_body_margins(update.report._evaluator.floats, update.report._evaluator.ints,
                               update.report.values)
+        if self.settings.approach_horizon:
+            still = np.zeros(3)
+            time_to_interference(self.robot, 1.0, (x, y, z), (0.0, 0.0, 0.0, 1.0), still, still,
+                                 self.settings.approach_horizon, evaluator=self.evaluator)
 
     @property
     def crossed(self):
