@@ -209,8 +209,13 @@ def test_the_monitor_estimates_the_twist_from_the_previous_look_ahead_pose():
     for job in (second, third):
         assert np.allclose(job[3], velocity) and np.allclose(job[4], 0.0, atol=1e-9)
     assert monitor.approach_job(10.05) is None, 'nothing new since the last look-ahead'
-    # A gap longer than pose_timeout starts the estimate again.
+    monitor.look_ahead(third)
+    assert monitor.time_to_interference(10.06) is not None
+    assert monitor.time_to_interference(10.04) is None, 'counted from an earlier stamp'
+    # A gap longer than pose_timeout starts the estimate again, and so do stamps that went back.
     assert poses(monitor, velocity, [11.0]) == [None]
+    assert poses(monitor, velocity, [10.5]) == [None]
+    assert poses(monitor, velocity, [10.52])[0] is not None
 
 
 def test_a_fresh_twist_topic_wins_and_a_silent_one_falls_back_to_the_estimate():

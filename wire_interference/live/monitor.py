@@ -207,10 +207,11 @@ class _Freshness:
         """
         Return the newest look-ahead's time counted from a pose stamped ``stamp`` (s).
 
-        None when there is none, or it started from a pose more than ``pose_timeout`` older.
+        None when there is none, or it started from a pose more than ``pose_timeout`` older
+        (or a later one: the stamps went back).
         """
         approach = self.approach
-        if approach is None or stamp - approach.stamp > self.settings.pose_timeout:
+        if approach is None or not 0.0 <= stamp - approach.stamp <= self.settings.pose_timeout:
             return None
         return approach.time_at(stamp)
 
@@ -437,19 +438,20 @@ class Monitor(_Freshness):
 
         (stamp, C (3,), quaternion (4,), v (3,), w (3,)): the newest accepted pose, if fresh
         and newer than the previous look-ahead's, and the twist (module documentation). The
-        first pose of a stream only starts the estimate.
+        first pose of a stream only starts the estimate, and so does a pose more than
+        ``pose_timeout`` after that of the previous look-ahead, or stamped before it.
         """
         if self.settings.approach_horizon == 0.0 or self.stale(now):
             return None
         stamp, reference = self.last_stamp, self._reference
-        if reference is not None and stamp <= reference[0]:
+        if reference is not None and stamp == reference[0]:
             return None
         pose = (stamp, self.last.position.copy(), matrix_to_quaternion(self.last.rotation))
         self._reference = pose
         twist = self._twist
         if twist is not None and now - twist[0] <= self.settings.pose_timeout:
             return pose + twist[1:]
-        if reference is None or stamp - reference[0] > self.settings.pose_timeout:
+        if reference is None or not 0.0 < stamp - reference[0] <= self.settings.pose_timeout:
             return None
         return pose + twist_between(reference, pose)
 
