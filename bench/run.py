@@ -36,11 +36,9 @@ import time
 
 from bench_robots import (box_frame_robot, path_robot, pose_robots, ring_robot,
                           section_robots, sphere_robot, twelve_facet_box)
-from builtin_interfaces.msg import Time
 import numba
 import numpy as np
 from parameter_files import write_parameter_file
-from rclpy.serialization import serialize_message
 from sampling import sampled_crossings
 
 from visualization_msgs.msg import MarkerArray
@@ -51,7 +49,7 @@ from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_q
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
-from wire_interference.ros.messages import diagnostic_array
+from wire_interference.ros.messages import diagnostic_bytes
 from wire_interference.wires.interference_lines import pair_sections
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
@@ -270,7 +268,7 @@ def bench_statuses(smoke):
     Time what publishing statuses costs the node's executor thread (ring robots).
 
     Poses through ``StatusPublication`` with the node's own publish (the rendered statuses
-    made a DiagnosticArray and serialised, what rclpy's publish does with it): the bench's
+    written as the DiagnosticArray's bytes, ``messages.diagnostic_bytes``): the bench's
     moving path, whose levels change as it goes, then the stream flipping at the warning
     distance; every period, the snapshot that the status process renders. Beside them,
     every status rendered and serialised, as the node's executor did before. The publication
@@ -287,7 +285,7 @@ def bench_statuses(smoke):
         sent = []
 
         def publish(statuses):
-            serialize_message(diagnostic_array(statuses, Time(), 'bench'))
+            diagnostic_bytes(statuses, 0, 'bench')
             sent.append(len(statuses))
 
         publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish)
@@ -307,8 +305,8 @@ def bench_statuses(smoke):
         row_poses = _pose_and_publication_us(monitor, publication, flipping, count)
         now = 1.0 + 2e-3 * count
         snapshot = median_and_p99(timed(lambda: monitor.snapshot(now), 20 if smoke else 200))
-        every = median_and_p99(timed(lambda: serialize_message(diagnostic_array(
-            monitor.statuses(now), Time(), 'bench')), 5 if smoke else 50))
+        every = median_and_p99(timed(lambda: diagnostic_bytes(
+            monitor.statuses(now), 0, 'bench'), 5 if smoke else 50))
         row = {'wires': n, 'poses_per_stream': count, 'statuses': len(monitor.statuses(now)),
                **row_poses,
                'snapshot_median_ms': 1e3 * snapshot[0], 'snapshot_p99_ms': 1e3 * snapshot[1],

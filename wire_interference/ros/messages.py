@@ -1,5 +1,14 @@
 """
-Results of the core as ROS messages: diagnostics and RViz markers.
+Results of the core as ROS messages: diagnostics (as their CDR bytes) and RViz markers.
+
+``diagnostic_bytes`` writes a DiagnosticArray straight to the bytes rclpy would serialise
+it to, which the node publishes as they are: building tens of KeyValue messages and
+serialising them took most of a status publication's time in the executor. Layout (plain
+CDR, little-endian, offsets after the 4-byte encapsulation header): the header's stamp
+(int32 sec, uint32 nanosec) and frame id, then the uint32 count of statuses; per status its
+level (one byte), name, message and hardware id, the uint32 count of its values and each
+value's key and value. A string is its uint32 length with the NUL (aligned to 4), its UTF-8
+bytes and the NUL; every uint32 is aligned to 4.
 
 Markers (namespaces and ids are stable, documented in the README):
 
@@ -15,8 +24,10 @@ An array whose number of markers differs from the previous one on its topic star
 DELETEALL marker, so that RViz drops markers that no longer exist.
 """
 
+import struct
+
 from builtin_interfaces.msg import Duration
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
@@ -43,17 +54,47 @@ def line_width(robot):
     return LINE_WIDTH * robot.scale
 
 
-def diagnostic_array(statuses, stamp, hardware_id):
-    """Return a DiagnosticArray of ``live.monitor.Status`` values."""
-    array = DiagnosticArray()
-    array.header.stamp = stamp
+#: The encapsulation header of little-endian plain CDR.
+CDR_HEADER = b'\x00\x01\x00\x00'
+
+
+def diagnostic_bytes(statuses, stamp, hardware_id):
+    """
+    Return the serialised DiagnosticArray of ``live.statuses.Status`` values (module doc).
+
+    ``stamp`` in nanoseconds; the header's frame id is empty, as the node's always was.
+    """
+    out = bytearray(CDR_HEADER)
+    out += struct.pack('<iI', stamp // 10**9, stamp % 10**9)
+    _string(out, '')
+    _count(out, len(statuses))
+    hardware = hardware_id.encode()
     for status in statuses:
-        message = DiagnosticStatus(name=status.name, message=status.message,
-                                   hardware_id=hardware_id)
-        message.level = DIAGNOSTIC_LEVELS[status.level]
-        message.values = [KeyValue(key=key, value=value) for key, value in status.values]
-        array.status.append(message)
-    return array
+        out.append(DIAGNOSTIC_LEVELS[status.level][0])
+        _string(out, status.name)
+        _string(out, status.message)
+        _encoded(out, hardware)
+        _count(out, len(status.values))
+        for key, value in status.values:
+            _string(out, key)
+            _string(out, value)
+    return bytes(out)
+
+
+def _count(out, count):
+    """Append a uint32 aligned to 4 (after the encapsulation header)."""
+    out += bytes(-(len(out) - len(CDR_HEADER)) % 4)
+    out += struct.pack('<I', count)
+
+
+def _string(out, text):
+    _encoded(out, text.encode())
+
+
+def _encoded(out, data):
+    _count(out, len(data) + 1)
+    out += data
+    out.append(0)
 
 
 class MarkerBuilder:

@@ -269,8 +269,8 @@ class InterferenceMonitor(Node):
 
     def _send_statuses(self, statuses):
         """Publish statuses now, from the executor's thread (a change: a few of them)."""
-        self._diagnostics.publish(ros_messages.diagnostic_array(
-            statuses, self.get_clock().now().to_msg(), self.monitor.settings.hardware_id))
+        self._diagnostics.publish(ros_messages.diagnostic_bytes(
+            statuses, self.get_clock().now().nanoseconds, self.monitor.settings.hardware_id))
 
     def _print_statuses(self):
         """Have every status built in the status process; the watchdog publishes them."""

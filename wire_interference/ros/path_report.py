@@ -69,7 +69,8 @@ class PathChecker:
             reason = None
             statuses = path_statuses(robot, report, prefix)
             markers = self._markers(positions, report, warning_distance)
-        return (serialize_message(ros_messages.diagnostic_array(statuses, stamp, hardware_id)),
+        return (ros_messages.diagnostic_bytes(statuses, path.stamp[0] * 10**9 + path.stamp[1],
+                                              hardware_id),
                 serialize_message(self._builder.array(markers, stamp)), reason)
 
     def _markers(self, positions, report, warning_distance):

@@ -9,9 +9,6 @@ that the statuses go out when other processes take every core) builds every stat
 comes back. For 32 wires that is some 2500 key-values: milliseconds that no pose waits for.
 """
 
-from builtin_interfaces.msg import Time
-from rclpy.serialization import serialize_message
-
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.ros import messages as ros_messages
 
@@ -28,6 +25,5 @@ class StatusPrinter:
 
     def statuses(self, snapshot, stamp, hardware_id):
         """Return the serialised DiagnosticArray of every status of a snapshot (stamp in ns)."""
-        return serialize_message(ros_messages.diagnostic_array(
-            snapshot.statuses(self._evaluator),
-            Time(sec=stamp // 10**9, nanosec=stamp % 10**9), hardware_id))
+        return ros_messages.diagnostic_bytes(snapshot.statuses(self._evaluator), stamp,
+                                             hardware_id)
