@@ -15,7 +15,7 @@ from robots import CLEAR_POSE, paper_robot
 from test_path_check import (FIG1, matrices, quaternion_product, rotation_quaternion,
                              slab_hits, slerp, touches_plate, UNIT_VECTORS)
 
-from wire_interference.analysis.approach import (extrapolated_path, MAX_STEP_TURN,
+from wire_interference.analysis.approach import (extrapolated_path, MAX_STEP_TURN, MAX_STEPS,
                                                  time_to_interference, twist_between)
 from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.analysis.path_check import DEFAULT_RESOLUTION, ViolationKind
@@ -182,6 +182,15 @@ def test_a_platform_at_rest_in_a_clear_pose_has_no_interference_ahead():
                                     0.5)
     assert approach.time == math.inf and approach.violation is None and approach.what == ''
     assert approach.time_at(100.0) == math.inf
+
+
+def test_a_turn_no_robot_makes_is_looked_ahead_over_a_shorter_horizon_only():
+    """1000 rad/s for 0.5 s: MAX_STEPS quarter turns, about 0.1 s; never inf beyond it."""
+    approach = time_to_interference(paper_robot(bodies=False), 7.0, *CLEAR_POSE, np.zeros(3),
+                                    [0.0, 0.0, 1000.0], 0.5)
+    assert len(approach.positions) == MAX_STEPS + 1
+    assert approach.horizon == pytest.approx(MAX_STEPS * MAX_STEP_TURN / 1000.0)
+    assert approach.time <= approach.horizon
 
 
 def test_a_pose_in_violation_has_no_time_left():

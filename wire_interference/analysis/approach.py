@@ -23,6 +23,9 @@ from wire_interference.geometry.rotation import quaternion_product
 #: The largest turn (rad) of one segment of the extrapolated path: below pi, where slerp
 #: would take the other way round.
 MAX_STEP_TURN = 0.5 * math.pi
+#: The most segments of an extrapolated path: a faster turn (over 16 turns within the horizon,
+#: no robot's) is looked ahead over a shorter horizon, the one these segments cover.
+MAX_STEPS = 64
 #: The most pieces one look-ahead evaluates (the live monitor's budget); a motion not decided
 #: within it is reported from the start of what is left unproved.
 MAX_APPROACH_PIECES = 20_000
@@ -34,10 +37,11 @@ class Approach:
     The answer of ``time_to_interference``, for the pose stamped ``stamp`` (s).
 
     ``time`` (s): no violation begins before it; ``inf`` when the motion is proved clear for
-    the whole ``horizon``. ``violation`` is the path check's first violation (a
-    ``PathViolation``, None when clear) and ``what`` says what it concerns (``describe``'s
-    words without the place; '' when clear). ``positions`` (k + 1, 3) and ``quaternions``
-    (k + 1, 4) are the extrapolated path.
+    the whole ``horizon``. ``horizon`` is the one checked: the one asked, shorter only for a
+    turn faster than MAX_STEPS segments cover (then a clear motion's time is that horizon).
+    ``violation`` is the path check's first violation (a ``PathViolation``, None when clear)
+    and ``what`` says what it concerns (``subject_words``; '' when clear). ``positions``
+    (k + 1, 3) and ``quaternions`` (k + 1, 4) are the extrapolated path.
     """
 
     stamp: float
@@ -101,17 +105,19 @@ def time_to_interference(robot, stamp, position, quaternion, velocity, angular_v
     earliest point proved clear before a violation (0 when the pose itself is in violation);
     a motion the check leaves unresolved counts from where the unproved interval starts.
     """
+    rate = float(np.linalg.norm(angular_velocity))
+    checked = min(horizon, MAX_STEPS * MAX_STEP_TURN / rate) if rate > 0.0 else horizon
     positions, quaternions = extrapolated_path(position, quaternion, velocity,
-                                               angular_velocity, horizon)
+                                               angular_velocity, checked)
     report = check_path(robot, positions, quaternions, resolution,
                         max_pieces=MAX_APPROACH_PIECES, evaluator=evaluator)
     steps = len(positions) - 1
-    first, time = None, math.inf
+    first, time = None, math.inf if checked == horizon else checked
     for violation in report.violations:
         clear = 0.0 if violation.clear_until is None else violation.clear_until
-        at = horizon * (violation.segment + clear) / steps
+        at = checked * (violation.segment + clear) / steps
         if at < time:
             first, time = violation, at
-    return Approach(stamp, time, horizon, first,
+    return Approach(stamp, time, checked, first,
                     '' if first is None else subject_words(robot, first),
                     positions, quaternions)
