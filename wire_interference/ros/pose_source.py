@@ -28,6 +28,10 @@ from wire_interference.analysis.states import Level
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
+#: How long (s) the demo waits for the monitor's ~/reset service: a hang guard, not a speed
+#: bound (a first start compiles the kernels: tens of seconds idle, minutes on a busy machine).
+MONITOR_WAIT = 600.0
+
 
 def schedule(start, end, rate):
     """Return the positions of the demo up to the jump, one per sample at ``rate`` Hz."""
@@ -130,8 +134,12 @@ def main(argv=None):
     try:
         node = DemoPoseSource(robot, rotation, schedule(start, end, arguments.rate),
                               arguments.rate)
-        if not spin_until(node, lambda: node.reset.service_is_ready(), 20.0):
-            print('demo: the monitor does not answer', file=sys.stderr)
+        if not node.reset.service_is_ready():
+            print('demo: waiting for the monitor (a first start compiles its kernels)',
+                  flush=True)
+        if not spin_until(node, lambda: node.reset.service_is_ready(), MONITOR_WAIT):
+            print(f'demo: the monitor does not answer within {MONITOR_WAIT:g} s',
+                  file=sys.stderr)
             return 1
         spin_until(node, lambda: node.done, 60.0)
         spin_until(node, lambda: False, 1.0)
