@@ -17,8 +17,8 @@ import dataclasses
 
 import numpy as np
 
-#: The encapsulation header of little-endian plain CDR.
-CDR_LE = b'\x00\x01'
+from wire_interference.ros.messages import CDR_HEADER
+
 #: Bytes of a pose's position and orientation: seven float64.
 POSE_BYTES = 56
 
@@ -60,7 +60,7 @@ def _string(payload, offset):
 
 def read_uniform(raw):
     """Return the PathPoses of a little-endian path whose poses share a frame, else None."""
-    if raw[:2] != CDR_LE:
+    if raw[:2] != CDR_HEADER[:2]:  # its representation: little-endian plain CDR
         return None
     payload = np.frombuffer(raw, np.uint8, offset=4)
     if len(payload) < 8:
