@@ -215,6 +215,10 @@ class _Freshness:
             return None
         return approach.time_at(stamp)
 
+    def time_left(self):
+        """Return ``time_to_interference`` at the newest accepted pose (None before one)."""
+        return None if self.last_stamp is None else self.time_to_interference(self.last_stamp)
+
 
 class _SnapshotView(_Freshness):
     """A snapshot as ``monitor_statuses`` reads a monitor."""
@@ -510,7 +514,7 @@ class Monitor(_Freshness):
         least = self.settings.min_time_to_interference
         if least == 0.0 or self.settings.approach_horizon == 0.0:
             return True
-        time = self.time_to_interference(self.last_stamp)
+        time = self.time_left()
         return time is not None and time >= least
 
     def levels(self, now):

@@ -168,8 +168,7 @@ def _approach_values(monitor):
     """Return the look-ahead's key-values: its time at the newest pose and what comes first."""
     if monitor.settings.approach_horizon == 0.0:
         return (('time_to_interference', 'off'), ('first_interference', ''))
-    time = None if monitor.last_stamp is None else monitor.time_to_interference(
-        monitor.last_stamp)
+    time = monitor.time_left()
     if time is None:
         return (('time_to_interference', 'unknown'), ('first_interference', ''))
     return (('time_to_interference', status_number(time)),

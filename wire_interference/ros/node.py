@@ -225,7 +225,7 @@ class InterferenceMonitor(Node):
             return
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
-        time_left = self.monitor.time_to_interference(self.monitor.last_stamp)
+        time_left = self.monitor.time_left()
         if time_left is not None:
             self._time_to_interference.publish(Float64(data=time_left))
         self._pose_dirty = True
@@ -289,8 +289,7 @@ class InterferenceMonitor(Node):
         last = last.copy()  # the worker draws it while the next poses come
         stamp = self.get_clock().now().nanoseconds
         if self._pose_dirty:
-            approach = (None if self.monitor.time_to_interference(self.monitor.last_stamp)
-                        is None else self.monitor.approach)
+            approach = None if self.monitor.time_left() is None else self.monitor.approach
             self._worker.submit('pose markers', lambda: self._markers.publish(
                 self._offload.call_for(robot, 'pose', pose_scene(
                     robot, last, settings.warning_distance, approach), stamp)))
