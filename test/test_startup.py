@@ -133,3 +133,41 @@ def test_an_error_of_a_running_node_is_not_taken_for_a_stop(monkeypatch):
 
     with pytest.raises(SystemError, match='a real defect'):
         spin_raising(monkeypatch, defect)
+
+
+#: After start-up, a stop signal to a spinning node that has no timer; the raise it causes is
+#: caught and the node spins on, as it would if a finaliser had dropped that raise.
+LOST_STOP = """
+import os, signal, threading
+from wire_interference.ros import process
+class Relay:
+    def close(self, timeout):
+        pass
+stops = process._StopSignals(Relay())
+import rclpy
+from rclpy.node import Node
+rclpy.init()
+node = Node('lost_stop')
+stops.started()
+threading.Timer(0.5, os.kill, (os.getpid(), signal.SIG{name})).start()
+try:
+    process.spin_until_shutdown(node)
+except (KeyboardInterrupt, process.Terminated):
+    process.spin_until_shutdown(node)
+print('ended, context ok:', node.context.ok())
+"""
+
+
+@pytest.mark.parametrize('name', ['INT', 'TERM'])
+def test_a_stop_whose_raise_is_lost_still_ends_the_spin(name):
+    """
+    The signal handler of rclpy stays in front of the node's (``process._StopSignals``).
+
+    A stop is raised in the main thread at its next Python instruction, and Python drops an
+    exception raised in a finaliser (rclpy's ``Future.__del__``): that once left a node
+    spinning after a Ctrl-C. rclpy's handler shuts the context down and wakes the executor,
+    so the spin ends even when the raise is lost.
+    """
+    result = subprocess.run([sys.executable, '-c', LOST_STOP.format(name=name)],
+                            capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
+    assert result.stdout.strip() == 'ended, context ok: False', result.stdout + result.stderr

@@ -27,39 +27,45 @@ class Terminated(BaseException):
     """SIGTERM arrived: unwinds whatever runs, as KeyboardInterrupt does for SIGINT."""
 
 
-def _terminate(signal_number, frame):
-    raise Terminated()
-
-
 #: The signals that stop the node, and what they raise once it runs.
-STOP_SIGNALS = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: _terminate}
+STOP_SIGNALS = {signal.SIGINT: KeyboardInterrupt, signal.SIGTERM: Terminated}
 
 
-class _StartUpSignals:
+class _StopSignals:
     """
-    Ends the process at once when a stop signal comes during start-up.
+    Ends the process at once during start-up, and the spin afterwards, on SIGINT or SIGTERM.
+
+    Installed before ``rclpy.init``, whose own handler then runs first on every signal and
+    calls this one: rclpy shuts the context down and wakes the executor, and this handler
+    raises the stop in the main thread at its next Python instruction, which ends a long
+    callback. Installing a handler after ``rclpy.init`` would replace rclpy's and leave the
+    stop to that raise alone, which is lost where Python drops exceptions (a finaliser such
+    as rclpy's ``Future.__del__``): the node would spin on. Here the shut-down context ends
+    the spin even then (``ExternalShutdownException``).
 
     Start-up is mostly the kernels' compilation or load, seconds on an empty cache, where an
     exception raised inside one of numba's ctypes callbacks is printed and dropped, and
     start-up would go on into a context that rclpy has already shut down. Nothing has been
     published yet and nothing needs undoing (numba writes each cache file whole, the drawing
-    process dies with the node): the console is flushed and the process exits with 0.
+    process dies with the node): until ``started``, a stop flushes the console and exits 0.
     """
 
     def __init__(self, relay):
         self._relay = relay
+        self._started = False
         for number in STOP_SIGNALS:
             signal.signal(number, self._stop)
 
     def _stop(self, signal_number, frame):
+        if self._started:
+            raise STOP_SIGNALS[signal_number]()
         sys.stderr.flush()
         self._relay.close(timeout=0.2)
         os._exit(0)
 
-    def done(self):
-        """Start-up is over: from now on the stop signals raise (``STOP_SIGNALS``)."""
-        for number, handler in STOP_SIGNALS.items():
-            signal.signal(number, handler)
+    def started(self):
+        """Start-up is over: from now on a stop signal raises (``STOP_SIGNALS``)."""
+        self._started = True
 
 
 def _stop_in(error):
@@ -98,9 +104,7 @@ def main(args=None):
     stacks = open(relay.original(2), 'w', closefd=False)
     faulthandler.enable(stacks)
     faulthandler.register(STACK_DUMP_SIGNAL, stacks, all_threads=True)
-    # rclpy's handler shuts the context down and then calls the one set here: during start-up
-    # it ends the process, then it ends a long callback at its next Python instruction.
-    start_up = _StartUpSignals(relay)
+    stops = _StopSignals(relay)
     # The executor's thread gets the interpreter back from the worker's within 0.1 ms.
     sys.setswitchinterval(SWITCH_INTERVAL)
     # Imported only now, when a stop signal ends the start-up quietly: rclpy, numba and the
@@ -121,7 +125,7 @@ def main(args=None):
                 raise
             raise problem from None
         node = InterferenceMonitor()
-        start_up.done()
+        stops.started()
         spin_until_shutdown(node)
     except InputError as error:
         print(f'interference_monitor: error: {error}', file=sys.stderr)
