@@ -21,6 +21,7 @@ import importlib
 #: The Python API: each name and the module that defines it.
 _API = {
     'analyse_section': 'wire_interference.analysis.section',
+    'analyse_workspace': 'wire_interference.analysis.workspace',
     'check_path': 'wire_interference.analysis.path_check',
     'euler_zxz_to_matrix': 'wire_interference.geometry.rotation',
     'InputError': 'wire_interference.errors',
@@ -35,6 +36,7 @@ _API = {
     'quaternion_to_matrix': 'wire_interference.geometry.rotation',
     'SectionAnalysis': 'wire_interference.analysis.section',
     'time_to_interference': 'wire_interference.analysis.approach',
+    'WorkspaceAnalysis': 'wire_interference.analysis.workspace',
     'WireRobot': 'wire_interference.analysis.robot',
     'wire_pairs': 'wire_interference.wires.pair',
 }

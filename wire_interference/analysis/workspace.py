@@ -1,0 +1,778 @@
+"""
+The constant-orientation workspace in 3-D, certified: the paper's question for a design.
+
+At a fixed orientation R, a box of positions of C is split in eight until each leaf is
+*proved* to be one of
+
+- ``out``: some wire length outside its limits on the whole box. The distance from the
+  sphere centre c_i = A_i - R b_i to a box is a closed form, and so is the distance to its
+  farthest corner: both limits are decided exactly;
+- ``body``: one wire meets one body (the end-effector or an obstacle) on the whole box. The
+  set of such C is convex when the body is (a cone from the attachment, §4, or the shadow of
+  the obstacle seen from the anchor), so it holds the box when it holds its eight corners
+  (the exact per-pose test, ``evaluation``). Non-convex bodies are never proved so;
+- ``free``: every length within its limits and no wire in a body on the whole box: exact
+  lengths as above, and every body margin at the centre above the half diagonal h (the
+  margins are 1-Lipschitz in C at a fixed orientation, as in ``path_check``);
+
+or it is ``undecided`` once its longest edge is at most ``resolution``. Free leaves are then
+cut by the wire–wire walls: the interference regions of §3, two wedges in the plane P of each
+pair, which have no volume but cannot be crossed at this orientation without two wires
+meeting. For each pair the leaf is *clear* (the box lies strictly on one side of P, outside
+both wedges within P, or farther than h from them by the exact distance of
+``evaluation.pair_margins_into``) or *crossed* (the box's section by P lies inside one wedge,
+by its vertices: the wall cuts the box in two convex halves). A free leaf is ``clear`` of
+every pair, ``split`` by exactly one wall crossing it, or ``walls`` (not resolved at
+``resolution``: a wall's edge, two walls, or a parallel pair's rays).
+
+Cells are the connected pieces of the clear leaves and of the halves of the split ones,
+joined across shared faces where both pieces hold a part of positive area. Everything is a
+proof on closed boxes, so a path through the pieces of one cell never meets a wall, a body
+or a length limit (``Cell``'s witness path). What is not proved (``undecided`` and ``walls``
+leaves) is reported with its volume: through it two cells might still connect.
+"""
+
+from dataclasses import dataclass
+import math
+import time
+
+import numpy as np
+
+from wire_interference.analysis.evaluation import (BODY_INTERFERING, BODY_MARGINS,
+                                                   evaluate_into, PAIR_DISTANCES,
+                                                   pair_margins_into, POSE_FIELDS,
+                                                   PoseEvaluator, POSITION, ROTATION, SIZES,
+                                                   VERDICT_FIELDS)
+from wire_interference.errors import InputError
+from wire_interference.geometry.jit import ints_table, kernel
+from wire_interference.geometry.layout import field
+from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.wires.pair import GENERAL_CODE, pair_kind
+
+#: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``).
+RESOLUTION_FRACTION = 1.0 / 64.0
+#: The leaf classes, by code.
+LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided')
+OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED = range(len(LEAF_CLASSES))
+#: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
+PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
+          'near a wall (not resolved)', 'undecided')
+#: The deepest subdivision (levels below the root box): 2^18 boxes along an axis.
+MAX_LEVEL = 18
+#: Leaves kept before the analysis gives up (memory: about 60 bytes each).
+MAX_LEAVES = 20_000_000
+#: The corner offsets of a box, by bit (x: 1, y: 2, z: 4).
+_CORNERS = np.array([[(c >> axis) & 1 for axis in range(3)] for c in range(8)],
+                    dtype=np.float64)
+#: The twelve edges of a box, as pairs of corners differing in one bit.
+_EDGES = np.array([(c, c | bit) for bit in (1, 2, 4) for c in range(8) if not c & bit],
+                  dtype=np.int64)
+#: Wedge coordinates within this (relative) of a wedge's border are not decided.
+WEDGE_SLACK = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class Cell:
+    """
+    One interference-free cell: volume bounds, bounding box, a point inside.
+
+    ``volume`` is the proved volume of its pieces; ``volume_upper`` adds the unproved
+    leaves that touch it. ``pieces`` are indices into the analysis' pieces.
+    """
+
+    volume: float
+    volume_upper: float
+    bounds: tuple
+    point: tuple
+    pieces: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class WorkspaceAnalysis:
+    """The certified constant-orientation workspace of a robot (see the module doc)."""
+
+    rotation: np.ndarray
+    box: tuple
+    resolution: float
+    leaves: dict
+    volumes: dict
+    cells: tuple
+    connecting_volume: float
+    crossing_everywhere: tuple
+    seconds: float
+    pieces: dict
+
+    def leaf_at(self, point):
+        """Return the index of a leaf whose closed box holds ``point`` (3,), or None."""
+        leaf = int(leaves_of(self.leaves, point)[0])
+        return None if leaf < 0 else leaf
+
+    def piece_at(self, point):
+        """Return the index of the piece that holds ``point`` strictly, or None."""
+        leaf = self.leaf_at(point)
+        if leaf is None:
+            return None
+        first = self.pieces['first'][leaf]
+        for row in range(first, first + self.pieces['count'][leaf]):
+            side = self.pieces['side'][row]
+            if side == 0 or side * _plane_value(self.pieces['plane'][row], point) > 0.0:
+                return row
+        return None
+
+    def locate(self, point):
+        """Return the index of the cell that holds ``point``, or None."""
+        piece = self.piece_at(point)
+        if piece is None or self.pieces['cell'][piece] < 0:
+            return None
+        return int(self.pieces['cell'][piece])
+
+    def place(self, point):
+        """Return where ``point`` lies, in words: ``cell k`` or what its leaf is."""
+        cell = self.locate(point)
+        if cell is not None:
+            return f'cell {cell}'
+        leaf = self.leaf_at(point)
+        if leaf is None:
+            return 'outside the box'
+        return PLACES[self.leaves['class'][leaf]]
+
+    def witness_path(self, start, end):
+        """
+        Return positions (m, 3) from ``start`` to ``end`` through the pieces of one cell.
+
+        Each segment joins two points of one piece's closed box, strictly on its side of
+        its wall, so the straight motion between them is free (the module documentation).
+        Raise ValueError when the two points are not in one cell.
+        """
+        first, last = self.piece_at(start), self.piece_at(end)
+        cells = self.pieces['cell']
+        if first is None or last is None or cells[first] < 0 or cells[first] != cells[last]:
+            raise ValueError('the two points are not in one cell')
+        ends = self.pieces['ends']
+        joined = self.pieces['known'][ends[:, 0]] & self.pieces['known'][ends[:, 1]]
+        rows = np.flatnonzero(joined & (cells[ends[:, 0]] == cells[first]))
+        links = {}
+        for row in rows:
+            a, b = ends[row]
+            links.setdefault(a, []).append((b, row))
+            links.setdefault(b, []).append((a, row))
+        previous = {first: None}
+        frontier = [first]
+        while last not in previous:
+            frontier = [other for piece in frontier for other, row in links.get(piece, ())
+                        if other not in previous and not previous.update({other: (piece, row)})]
+        points = [np.asarray(end, dtype=float)]
+        piece = last
+        while previous[piece] is not None:
+            piece, row = previous[piece]
+            points.append(self.pieces['vias'][row])
+        points.append(np.asarray(start, dtype=float))
+        return np.array(points[::-1])
+
+
+def default_box(robot, rotation):
+    """
+    Return (lower, upper): a box that holds every length-feasible position of C.
+
+    The intersection of the boxes of the balls |C - (A_i - R b_i)| <= l_max,i: exact for
+    each ball, and the feasible set lies in every ball.
+    """
+    centres = robot.anchors - robot.attachments @ np.asarray(rotation, dtype=float).T
+    lower = np.max(centres - robot.max_lengths[:, None], axis=0)
+    upper = np.min(centres + robot.max_lengths[:, None], axis=0)
+    return lower, upper
+
+
+def analyse_workspace(robot, rotation, box=None, resolution=None):
+    """
+    Return the WorkspaceAnalysis of ``robot`` at orientation ``rotation`` (3, 3).
+
+    ``box`` (x0, y0, z0, x1, y1, z1), by default ``default_box``; ``resolution`` the longest
+    edge below which a leaf is not split (default: RESOLUTION_FRACTION of the robot's scale).
+    The end-effector and the obstacles count when the robot has them. Raise InputError for
+    a bad box or resolution.
+    """
+    started = time.perf_counter()
+    rotation = np.asarray(rotation, dtype=float)
+    lower, upper = _checked_box(robot, rotation, box)
+    resolution = _checked_resolution(robot, resolution)
+    evaluator = PoseEvaluator(robot)
+    levels = max(0, math.ceil(math.log2(float((upper - lower).max()) / resolution)))
+    if levels > MAX_LEVEL:
+        raise InputError('resolution', f'{resolution!r} needs {levels} levels of subdivision'
+                         f' of the box (at most {MAX_LEVEL})')
+    walls, kinds = _wall_table(robot, rotation)
+    everywhere = tuple(robot.pair_name(*robot.pairs[k]) for k in range(len(kinds))
+                       if kinds[k] not in (GENERAL_CODE, 1))
+    bodies = ([robot.platform] if robot.platform is not None else []) + [
+        o.body for o in robot.obstacles]
+    convex = np.array([body.convex for body in bodies], dtype=np.int8)
+    leaves = _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds,
+                                convex, robot.wire_diameter > 0.0 or bool(everywhere))
+    pieces = _pieces(leaves, walls)
+    cells, connecting = _cells(leaves, pieces)
+    sizes = leaves['upper'] - leaves['lower']
+    volume = np.prod(sizes, axis=1)
+    by_class = {name: float(volume[leaves['class'] == code].sum())
+                for code, name in enumerate(LEAF_CLASSES)}
+    free = by_class['free'] + by_class['split'] + by_class['walls']
+    volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'],
+               'length_feasible': by_class['body'] + free,
+               'length_feasible_upper': by_class['body'] + free + by_class['undecided'],
+               'body': by_class['body'], 'free': free,
+               'free_upper': free + by_class['undecided'],
+               'undecided': by_class['undecided'], 'walls_unresolved': by_class['walls']}
+    return WorkspaceAnalysis(rotation, (*lower, *upper), resolution, leaves, volumes, cells,
+                             connecting, everywhere, time.perf_counter() - started, pieces)
+
+
+def _checked_box(robot, rotation, box):
+    if box is None:
+        lower, upper = default_box(robot, rotation)
+        if np.any(lower >= upper):
+            raise InputError('box', 'no position of C is within every maximum length')
+        return lower, upper
+    values = np.asarray(box, dtype=float).ravel()
+    if values.size != 6 or not np.all(np.isfinite(values)):
+        raise InputError('box', f'expected six finite numbers X0 Y0 Z0 X1 Y1 Z1, got {box!r}')
+    lower, upper = values[:3], values[3:]
+    if np.any(lower >= upper):
+        raise InputError('box', f'each of X0 Y0 Z0 must be below X1 Y1 Z1, got {box!r}')
+    return lower, upper
+
+
+def _checked_resolution(robot, resolution):
+    if resolution is None:
+        return RESOLUTION_FRACTION * robot.scale
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+            and resolution > 0.0):
+        raise InputError('resolution', f'{resolution!r} is not a positive number')
+    return float(resolution)
+
+
+def _wall_table(robot, rotation):
+    """
+    Return (walls (p, 12), kinds (p,)): per pair its plane P and wedges, and its kind code.
+
+    A row holds n = d x e, the apex A_j - R b_i of the first wedge, d and e; C lies on the
+    first wedge where C - apex = alpha d + beta e with alpha, beta >= 0, on the second where
+    alpha, beta <= -1 (its apex A_i - R b_j is the first's minus d + e).
+    """
+    points = robot.attachments @ rotation.T
+    walls = np.zeros((len(robot.pairs), 12))
+    kinds = np.zeros(len(robot.pairs), dtype=np.int64)
+    for k, (i, j) in enumerate(robot.pairs):
+        d = robot.anchors[j] - robot.anchors[i]
+        e = points[j] - points[i]
+        kinds[k] = pair_kind(d, e)
+        walls[k] = np.concatenate([np.cross(d, e), robot.anchors[j] - points[i], d, e])
+    return walls, kinds
+
+
+def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, convex,
+                       distances_only):
+    """Run the subdivision kernel, growing its output until every leaf fits."""
+    robot = evaluator.robot
+    centres = robot.anchors - robot.attachments @ rotation.T
+    report = evaluator.evaluate(lower, rotation)
+    margins = np.zeros(len(kinds))
+    pair_codes = np.zeros(len(kinds), dtype=np.int64)
+    capacity = 1 << 16
+    while True:
+        keys = np.zeros((capacity, 4), dtype=np.int64)
+        classes = np.zeros(capacity, dtype=np.int8)
+        wall_of = np.full(capacity, -1, dtype=np.int64)
+        count = _classify_into(
+            evaluator.floats, evaluator.ints, report.values, report.verdicts, margins,
+            pair_codes, rotation.ravel().copy(), centres, lower, upper - lower, levels,
+            robot.min_lengths, robot.max_lengths, walls, kinds, convex, distances_only, keys,
+            classes, wall_of)
+        if count >= 0:
+            break
+        if capacity >= MAX_LEAVES:
+            raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
+        capacity = min(4 * capacity, MAX_LEAVES)
+    keys, classes, wall_of = keys[:count], classes[:count], wall_of[:count]
+    size = (upper - lower) / (2.0 ** keys[:, 0])[:, None]
+    low = lower + keys[:, 1:] * size
+    order = np.argsort(_packed(keys))
+    return {'key': keys[order], 'packed': _packed(keys[order]), 'class': classes[order],
+            'wall': wall_of[order], 'lower': low[order], 'upper': (low + size)[order],
+            'levels': levels, 'origin': lower, 'span': upper - lower}
+
+
+def _packed(keys):
+    """Return one int64 per (level, i, j, k) row of ``keys`` (k, 4), ordered by level."""
+    return (keys[:, 0] << (3 * MAX_LEVEL)) | (keys[:, 1] << (2 * MAX_LEVEL)) | (
+        keys[:, 2] << MAX_LEVEL) | keys[:, 3]
+
+
+def leaves_of(leaves, points):
+    """Return the index of a leaf whose closed box holds each point (m, 3); -1 if none."""
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    found = np.full(len(points), -1, dtype=np.int64)
+    relative = (points - leaves['origin']) / leaves['span']
+    inside = np.all((relative >= 0.0) & (relative <= 1.0), axis=1)
+    for level in range(leaves['levels'], -1, -1):
+        cells = np.clip(np.floor(relative * (1 << level)).astype(np.int64), 0,
+                        (1 << level) - 1)
+        keys = _packed(np.column_stack([np.full(len(points), level), cells]))
+        at = np.searchsorted(leaves['packed'], keys)
+        at = np.minimum(at, len(leaves['packed']) - 1)
+        hit = inside & (found < 0) & (leaves['packed'][at] == keys)
+        found[hit] = at[hit]
+    return found
+
+
+@kernel
+def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation, centres,
+                   lower, span, levels, min_lengths, max_lengths, walls, kinds, convex,
+                   distances_only, keys, classes, wall_of):
+    """
+    Subdivide the box ``lower + [0, span]`` depth first; return the leaf count, or -1.
+
+    Writes each leaf's (level, i, j, k) into ``keys`` (its box is ``lower + (i, j, k) s``
+    to ``+ s``, s = span / 2^level), its class code and, for a split leaf, its wall's pair.
+    -1: ``keys`` is too small.
+    """
+    n, p, b = ints_table(ints, SIZES)
+    field(values, ints_table(ints, POSE_FIELDS), ROTATION)[:] = rotation
+    stack = np.zeros((8 * (levels + 1), 4), dtype=np.int64)
+    top, count = 1, 0
+    low, size = np.zeros(3), np.zeros(3)
+    corner_hits = np.zeros(b * n, dtype=np.int64)
+    while top > 0:
+        top -= 1
+        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
+        for axis in range(3):
+            size[axis] = span[axis] / (1 << level)
+            low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
+        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits,
+                             centres, low, size, min_lengths, max_lengths, walls, kinds,
+                             convex, distances_only, n, p, b)
+        if (code == WALLS or code == UNDECIDED) and level < levels:
+            for child in range(8):
+                stack[top, 0] = level + 1
+                stack[top, 1] = 2 * i + (child & 1)
+                stack[top, 2] = 2 * j + ((child >> 1) & 1)
+                stack[top, 3] = 2 * k + ((child >> 2) & 1)
+                top += 1
+            continue
+        if count == len(classes):
+            return -1
+        keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
+        # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
+        classes[count] = SPLIT if code < 0 else code
+        wall_of[count] = -2 - code if code < 0 else -1
+        count += 1
+    return count
+
+
+@kernel
+def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits, centres,
+                  low, size, min_lengths, max_lengths, walls, kinds, convex, distances_only, n,
+                  p, b):
+    """Return the class code of one box (-2 - pair for a split one; see the module doc)."""
+    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    position = field(values, fields, POSITION)
+    lengths_free = True
+    for w in range(n):
+        near, far = 0.0, 0.0
+        for axis in range(3):
+            c, start, end = centres[w, axis], low[axis], low[axis] + size[axis]
+            gap = start - c if c < start else (c - end if c > end else 0.0)
+            reach = max(abs(c - start), abs(c - end))
+            near += gap * gap
+            far += reach * reach
+        near, far = math.sqrt(near), math.sqrt(far)
+        if far < min_lengths[w] or near > max_lengths[w]:
+            return OUT
+        if near < min_lengths[w] or far > max_lengths[w]:
+            lengths_free = False
+    for axis in range(3):
+        position[axis] = low[axis] + 0.5 * size[axis]
+    half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
+    evaluate_into(floats, ints, values, verdicts, math.inf)
+    body_margins = field(values, fields, BODY_MARGINS)
+    hits = field(verdicts, marks, BODY_INTERFERING)
+    bodies_free, candidate = True, False
+    for m in range(b * n):
+        if body_margins[m] <= half_diagonal:
+            bodies_free = False
+        corner_hits[m] = 1 if hits[m] != 0 and convex[m // n] != 0 else 0
+        candidate = candidate or corner_hits[m] != 0
+    if not bodies_free:
+        if not (candidate and lengths_free):
+            return UNDECIDED
+        for corner in range(8):
+            for axis in range(3):
+                position[axis] = low[axis] + ((corner >> axis) & 1) * size[axis]
+            evaluate_into(floats, ints, values, verdicts, math.inf)
+            for m in range(b * n):
+                if hits[m] == 0:
+                    corner_hits[m] = 0
+        for m in range(b * n):
+            if corner_hits[m] != 0:
+                return BODY
+        return UNDECIDED
+    if not lengths_free:
+        return UNDECIDED
+    distances = field(values, fields, PAIR_DISTANCES)
+    if distances_only:
+        for k in range(p):
+            if distances[k] <= half_diagonal:
+                return WALLS
+        return FREE
+    pair_margins_into(floats, ints, values, margins, pair_codes)
+    crossing = -1
+    for k in range(p):
+        if margins[k] > half_diagonal:
+            continue
+        if kinds[k] != GENERAL_CODE:
+            return WALLS
+        state = _wall_state(walls[k], low, size)
+        if state == 0:
+            continue
+        if state == 2 or crossing >= 0:
+            return WALLS
+        crossing = k
+    return FREE if crossing < 0 else -2 - crossing
+
+
+@kernel
+def _wall_state(wall, low, size):
+    """
+    Return 0 when a pair's wall misses the closed box, 1 when it crosses it whole, else 2.
+
+    ``wall`` is a row of ``_wall_table``. The box meets P in a convex polygon whose vertices
+    are where P cuts the box's edges; the wall crosses the box whole when they all lie in
+    one wedge (the polygon then does), and misses it when the box lies on one side of P or
+    the vertices lie beyond one border line of each wedge.
+    """
+    values = np.zeros(8)
+    above, below = False, False
+    for corner in range(8):
+        value = 0.0
+        for axis in range(3):
+            value += wall[axis] * (low[axis] + ((corner >> axis) & 1) * size[axis]
+                                   - wall[3 + axis])
+        values[corner] = value
+        above = above or value > 0.0
+        below = below or value < 0.0
+    if not (above and below):
+        for corner in range(8):
+            if values[corner] == 0.0:
+                return 2
+        return 0
+    normal_squared = wall[0] ** 2 + wall[1] ** 2 + wall[2] ** 2
+    in_first, in_second = True, True
+    first_alpha, first_beta, second_alpha, second_beta = True, True, True, True
+    vertex = np.zeros(3)
+    for edge in range(12):
+        a, c = _EDGES[edge, 0], _EDGES[edge, 1]
+        va, vc = values[a], values[c]
+        if (va > 0.0) == (vc > 0.0) and va != 0.0 and vc != 0.0:
+            continue
+        t = 0.0 if va == vc else va / (va - vc)
+        for axis in range(3):
+            start = low[axis] + ((a >> axis) & 1) * size[axis]
+            end = low[axis] + ((c >> axis) & 1) * size[axis]
+            vertex[axis] = start + t * (end - start) - wall[3 + axis]
+        alpha = _triple(vertex, wall[9:12], wall[0:3]) / normal_squared
+        beta = _triple(wall[6:9], vertex, wall[0:3]) / normal_squared
+        in_first = in_first and alpha > WEDGE_SLACK and beta > WEDGE_SLACK
+        in_second = in_second and alpha < -1.0 - WEDGE_SLACK and beta < -1.0 - WEDGE_SLACK
+        first_alpha = first_alpha and alpha < -WEDGE_SLACK
+        first_beta = first_beta and beta < -WEDGE_SLACK
+        second_alpha = second_alpha and alpha > -1.0 + WEDGE_SLACK
+        second_beta = second_beta and beta > -1.0 + WEDGE_SLACK
+    if in_first or in_second:
+        return 1
+    if (first_alpha or first_beta) and (second_alpha or second_beta):
+        return 0
+    return 2
+
+
+@kernel(inline=True)
+def _triple(a, b, c):
+    """Return (a x b) . c for 3-vectors."""
+    return ((a[1] * b[2] - a[2] * b[1]) * c[0] + (a[2] * b[0] - a[0] * b[2]) * c[1]
+            + (a[0] * b[1] - a[1] * b[0]) * c[2])
+
+
+def _pieces(leaves, walls):
+    """
+    Return the pieces of the leaves and the faces that join them (see the module doc).
+
+    A free leaf is one piece, a split one two (side +1 and -1 of its wall's plane), an
+    undecided or walls leaf one *unknown* piece; out and body leaves have none.
+    """
+    classes = leaves['class']
+    counts = np.where(classes == SPLIT, 2, np.where(
+        (classes == FREE) | (classes == WALLS) | (classes == UNDECIDED), 1, 0))
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    total = int(counts.sum())
+    leaf = np.repeat(np.arange(len(classes)), counts)
+    side = np.zeros(total, dtype=np.int64)
+    split_first = first[classes == SPLIT]
+    side[split_first], side[split_first + 1] = 1, -1
+    known = np.isin(classes[leaf], (FREE, SPLIT)) if total else np.zeros(0, dtype=bool)
+    planes = np.zeros((total, 4))
+    wall = leaves['wall'][leaf]
+    has_wall = wall >= 0
+    planes[has_wall, :3] = walls[wall[has_wall], :3]
+    planes[has_wall, 3] = -np.einsum('ij,ij->i', walls[wall[has_wall], :3],
+                                     walls[wall[has_wall], 3:6])
+    capacity = 8 * max(total, 1)
+    while True:
+        ends = np.zeros((capacity, 2), dtype=np.int64)
+        vias = np.zeros((capacity, 3))
+        count = _faces_into(leaves['key'], leaves['packed'], classes, leaves['lower'],
+                            leaves['upper'], first, counts, side, planes, ends, vias)
+        if count >= 0:
+            break
+        capacity *= 2
+    ends, vias = ends[:count], vias[:count]
+    volumes = _piece_volumes(leaves['lower'][leaf], leaves['upper'][leaf], side, planes)
+    return {'leaf': leaf, 'side': side, 'plane': planes, 'known': known, 'first': first,
+            'count': counts, 'ends': ends, 'vias': vias, 'volume': volumes}
+
+
+def _plane_value(plane, point):
+    return float(plane[:3] @ np.asarray(point, dtype=float) + plane[3])
+
+
+def _piece_volumes(lower, upper, side, planes):
+    """Return each piece's volume: its box's, or the part of it on its side of its plane."""
+    size = upper - lower
+    volume = np.prod(size, axis=1)
+    halves = np.flatnonzero(side != 0)
+    for row in halves:
+        volume[row] = _half_volume(lower[row], size[row], side[row] * planes[row])
+    return volume
+
+
+@kernel
+def _half_volume(low, size, plane):
+    """Return the volume of {x in the box : plane[:3] . x + plane[3] > 0} (closed form)."""
+    weights = np.zeros(3)
+    threshold = -plane[3]
+    for axis in range(3):
+        threshold -= plane[axis] * low[axis]
+        weights[axis] = plane[axis] * size[axis]
+    # sum w_a u_a > threshold on the unit cube; flip the axes whose weight is negative.
+    for axis in range(3):
+        if weights[axis] < 0.0:
+            threshold -= weights[axis]
+            weights[axis] = -weights[axis]
+    largest = max(weights[0], max(weights[1], weights[2]))
+    kept = np.zeros(3)
+    dimension = 0
+    for axis in range(3):
+        if weights[axis] > RELATIVE_TOLERANCE * largest:
+            kept[dimension] = weights[axis]
+            dimension += 1
+    below = 0.0  # the fraction of the cube where the sum is at most the threshold
+    if dimension == 0:
+        below = 1.0 if threshold >= 0.0 else 0.0
+    else:
+        product = 1.0
+        for axis in range(dimension):
+            product *= kept[axis]
+        factorial = 1.0 if dimension == 1 else (2.0 if dimension == 2 else 6.0)
+        for subset in range(1 << dimension):
+            shift, parity = 0.0, 1.0
+            for axis in range(dimension):
+                if (subset >> axis) & 1:
+                    shift += kept[axis]
+                    parity = -parity
+            reach = threshold - shift
+            if reach > 0.0:
+                below += parity * reach ** dimension
+        below = min(1.0, max(0.0, below / (factorial * product)))
+    return (1.0 - below) * size[0] * size[1] * size[2]
+
+
+@kernel
+def _faces_into(keys, packed, classes, lower, upper, first, counts, side, planes, ends, vias):
+    """
+    Write the (piece, piece) pairs joined across a face of positive area, and a point there.
+
+    Each leaf looks across its six faces for the leaf of the same size or larger beyond
+    (the smaller ones beyond a face look for it in turn); two pieces are joined when the
+    face holds a part of positive area on the side of each one's plane. Return the count,
+    or -1 when ``ends`` is too small.
+    """
+    count = 0
+    polygon = np.zeros((8, 3))
+    clipped = np.zeros((8, 3))
+    probe = np.zeros(4, dtype=np.int64)
+    for leaf in range(len(classes)):
+        if counts[leaf] == 0:
+            continue
+        level = keys[leaf, 0]
+        for face in range(6):
+            axis, step = face // 2, 1 if face % 2 else -1
+            other = -1
+            for up in range(level + 1):
+                probe[0] = level - up
+                for a in range(3):
+                    probe[1 + a] = keys[leaf, 1 + a] >> up
+                probe[1 + axis] = (keys[leaf, 1 + axis] + step) >> up
+                if probe[1 + axis] < 0 or probe[1 + axis] >= (1 << probe[0]):
+                    break
+                if up > 0 and ((keys[leaf, 1 + axis] >> up) == probe[1 + axis]):
+                    break  # the same ancestor: the face is inside a larger, subdivided box
+                key = ((probe[0] << (3 * MAX_LEVEL)) | (probe[1] << (2 * MAX_LEVEL))
+                       | (probe[2] << MAX_LEVEL) | probe[3])
+                at = np.searchsorted(packed, key)
+                if at < len(packed) and packed[at] == key:
+                    other = at
+                    break
+            if other < 0 or counts[other] == 0 or (keys[other, 0] == level and other < leaf):
+                continue  # none, or a pair of equal leaves seen from the other one
+            for x in range(first[leaf], first[leaf] + counts[leaf]):
+                for y in range(first[other], first[other] + counts[other]):
+                    corners = _face_polygon(lower[leaf], upper[leaf], axis, step, polygon)
+                    corners = _clip(polygon, corners, planes[x], side[x], clipped)
+                    corners = _clip(polygon, corners, planes[y], side[y], clipped)
+                    if corners < 3 or not _positive_area(polygon, corners, lower[leaf],
+                                                         upper[leaf], axis):
+                        continue
+                    if count == len(ends):
+                        return -1
+                    ends[count, 0], ends[count, 1] = x, y
+                    for a in range(3):
+                        total = 0.0
+                        for c in range(corners):
+                            total += polygon[c, a]
+                        vias[count, a] = total / corners
+                    count += 1
+    return count
+
+
+@kernel(inline=True)
+def _face_polygon(low, high, axis, step, polygon):
+    """Write the face of the box on side ``step`` of ``axis`` into ``polygon``; return 4."""
+    u, v = (axis + 1) % 3, (axis + 2) % 3
+    for c in range(4):
+        polygon[c, axis] = high[axis] if step > 0 else low[axis]
+        polygon[c, u] = high[u] if c == 1 or c == 2 else low[u]
+        polygon[c, v] = high[v] if c >= 2 else low[v]
+    return 4
+
+
+@kernel(inline=True)
+def _clip(polygon, corners, plane, side, scratch):
+    """Clip a convex polygon in place to side * (plane . x + offset) >= 0; return its size."""
+    if side == 0:
+        return corners
+    kept = 0
+    for c in range(corners):
+        previous = (c + corners - 1) % corners
+        a = side * (plane[0] * polygon[previous, 0] + plane[1] * polygon[previous, 1]
+                    + plane[2] * polygon[previous, 2] + plane[3])
+        b = side * (plane[0] * polygon[c, 0] + plane[1] * polygon[c, 1]
+                    + plane[2] * polygon[c, 2] + plane[3])
+        if (a >= 0.0) != (b >= 0.0) and kept < 8:
+            t = a / (a - b)
+            for axis in range(3):
+                scratch[kept, axis] = polygon[previous, axis] + t * (
+                    polygon[c, axis] - polygon[previous, axis])
+            kept += 1
+        if b >= 0.0 and kept < 8:
+            for axis in range(3):
+                scratch[kept, axis] = polygon[c, axis]
+            kept += 1
+    polygon[:kept] = scratch[:kept]
+    return kept
+
+
+@kernel(inline=True)
+def _positive_area(polygon, corners, low, high, axis):
+    """Return whether a polygon in a face of the box has an area of at least 1e-9 of it."""
+    u, v = (axis + 1) % 3, (axis + 2) % 3
+    area = 0.0
+    for c in range(corners):
+        following = (c + 1) % corners
+        area += polygon[c, u] * polygon[following, v] - polygon[following, u] * polygon[c, v]
+    face = (high[u] - low[u]) * (high[v] - low[v])
+    return abs(area) > 2e-9 * face
+
+
+def _cells(leaves, pieces):
+    """Return (cells, connecting volume): the connected known pieces (see the module doc)."""
+    total = len(pieces['side'])
+    ends, known = pieces['ends'], pieces['known']
+    both = known[ends[:, 0]] & known[ends[:, 1]] if len(ends) else np.zeros(0, dtype=bool)
+    label = _components(total, ends[both])
+    unknown_edges = ~known[ends[:, 0]] & ~known[ends[:, 1]] if len(ends) else both
+    unknown_label = _components(total, ends[unknown_edges])
+    roots = np.unique(label[known])
+    cell_of_root = np.full(total, -1, dtype=np.int64)
+    volumes = np.bincount(label[known], weights=pieces['volume'][known], minlength=total)
+    order = roots[np.argsort(-volumes[roots], kind='stable')]
+    cell_of_root[order] = np.arange(len(order))
+    cell = np.where(known, cell_of_root[label], -1)
+    pieces['cell'] = cell
+    # Unknown components, and the cells each one touches.
+    mixed = known[ends[:, 0]] != known[ends[:, 1]] if len(ends) else both
+    pairs = ends[mixed]
+    touching = np.where(known[pairs[:, 0]][:, None], pairs[:, ::-1], pairs)
+    links = np.unique(np.column_stack([unknown_label[touching[:, 0]],
+                                       cell[touching[:, 1]]]), axis=0)
+    unknown_volume = np.bincount(unknown_label[~known], weights=pieces['volume'][~known],
+                                 minlength=total)
+    touched = np.bincount(links[:, 0], minlength=total) if len(links) else np.zeros(total)
+    connecting = float(unknown_volume[touched >= 2].sum())
+    upper_extra = np.bincount(links[:, 1], weights=unknown_volume[links[:, 0]],
+                              minlength=len(order)) if len(links) else np.zeros(len(order))
+    cells = []
+    for index, root in enumerate(order):
+        members = np.flatnonzero(cell == index)
+        boxes = pieces['leaf'][members]
+        largest = members[np.argmax(pieces['volume'][members])]
+        cells.append(Cell(float(volumes[root]), float(volumes[root] + upper_extra[index]),
+                          (*leaves['lower'][boxes].min(axis=0),
+                           *leaves['upper'][boxes].max(axis=0)),
+                          tuple(_inner_point(leaves, pieces, largest)), members))
+    return tuple(cells), connecting
+
+
+def _inner_point(leaves, pieces, piece):
+    """Return a point strictly inside a piece (its box's centre, moved to its side)."""
+    leaf = pieces['leaf'][piece]
+    low, high = leaves['lower'][leaf], leaves['upper'][leaf]
+    centre = 0.5 * (low + high)
+    side = pieces['side'][piece]
+    if side == 0:
+        return centre
+    plane = side * pieces['plane'][piece]
+    corners = low + _CORNERS * (high - low)
+    values = corners @ plane[:3] + plane[3]
+    toward = corners[values > 0.0].mean(axis=0)
+    start, end = _plane_value(plane, toward), _plane_value(plane, centre)
+    weight = 0.5 if end >= 0.0 else 0.5 * start / (start - end)
+    return toward + weight * (centre - toward)
+
+
+@kernel
+def _components(count, ends):
+    """Return a root label per node of the graph with edges ``ends`` (e, 2) (union-find)."""
+    parent = np.arange(count)
+    for e in range(len(ends)):
+        a, b = ends[e, 0], ends[e, 1]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    for node in range(count):
+        root = node
+        while parent[root] != root:
+            root = parent[root]
+        parent[node] = root
+    return parent
