@@ -2,9 +2,12 @@
 
 import math
 
+import numpy as np
+
 from wire_interference.analysis.section import clip_piece, wedge_polygon
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                State)
+from wire_interference.analysis.workspace import LEAF_CLASSES
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.wires.pair import PAIR_KINDS
 
@@ -105,6 +108,30 @@ def section_document(robot, analysis, euler=None):
         'obstacle_regions': [dict(_region_entry(robot, wire, polygons), obstacle=name)
                              for wire, name, polygons in analysis.obstacle_regions],
         'cells': [_cell_entry(cell) for cell in analysis.cells],
+    }
+    if euler is not None:
+        document['euler_zxz_degrees'] = _floats(euler)
+    return document
+
+
+def workspace_document(robot, analysis, euler=None):
+    """Return the JSON-ready dict of a WorkspaceAnalysis (``wire-interference workspace``)."""
+    leaves = analysis.leaves
+    document = {
+        'frame_id': robot.frame_id,
+        'quaternion': _floats(matrix_to_quaternion(analysis.rotation)),
+        'box': _floats(analysis.box),
+        'resolution': analysis.resolution,
+        'seconds': analysis.seconds,
+        'leaf_count': int(len(leaves['class'])),
+        'leaf_counts': {name: int(np.count_nonzero(leaves['class'] == code))
+                        for code, name in enumerate(LEAF_CLASSES)},
+        'volumes': dict(analysis.volumes),
+        'connecting_volume': analysis.connecting_volume,
+        'crossing_everywhere': list(analysis.crossing_everywhere),
+        'cells': [{'volume': cell.volume, 'volume_upper': cell.volume_upper,
+                   'bounds': _floats(cell.bounds), 'point': _floats(cell.point),
+                   'pieces': int(len(cell.pieces))} for cell in analysis.cells],
     }
     if euler is not None:
         document['euler_zxz_degrees'] = _floats(euler)

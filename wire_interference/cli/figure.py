@@ -1,5 +1,7 @@
 """Figures of the CLI: the paper's Fig. 1 for any robot, and the margins along a path."""
 
+import math
+
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 from matplotlib.patches import PathPatch
@@ -211,3 +213,60 @@ def draw_path(robot, positions, quaternions, report, path):
     axes.set_title(f'{len(positions)} poses: {verdict}, {len(report.violations)} '
                    f'violation(s), smallest margin {report.min_margin:.4g}', fontsize=11)
     figure.savefig(path, dpi=120, bbox_inches='tight')
+
+
+def draw_workspace(analysis, path, orientation='', heights=6):
+    """
+    Write a stack of Z sections of a WorkspaceAnalysis to ``path`` (.png or .svg).
+
+    Each section shows the boxes of the analysis that it cuts: every interference-free cell
+    in a colour of its own, the same in every section (cell k as in the JSON's ``cells``),
+    the walls (the pair interference regions) as dark lines, the boxes near a wall that are
+    not resolved dark, the body regions orange and the undecided boxes grey.
+    """
+    from matplotlib.collections import LineCollection, PolyCollection
+    from wire_interference.analysis.workspace import BODY, OUT, SPLIT, UNDECIDED, WALLS
+    leaves, pieces = analysis.leaves, analysis.pieces
+    low, high = leaves['lower'], leaves['upper']
+    z0, z1 = analysis.box[2], analysis.box[5]
+    columns = 3
+    rows = math.ceil(heights / columns)
+    figure = Figure(figsize=(4.0 * columns, 4.0 * rows))
+    grid = figure.subplots(rows, columns, squeeze=False)
+    cell_of_leaf = np.full(len(low), -1)
+    cell_of_leaf[pieces['leaf']] = pieces['cell']  # a split leaf: its second half's cell
+    colours = colormaps['tab20']
+    fixed = {BODY: 'orange', WALLS: 'dimgrey', UNDECIDED: 'lightgrey'}
+    for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
+        shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != OUT))
+        rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
+                       (high[k, 0], high[k, 1]), (low[k, 0], high[k, 1])] for k in shown]
+        faces = [colours(cell_of_leaf[k] % colours.N) if cell_of_leaf[k] >= 0
+                 else fixed[int(leaves['class'][k])] for k in shown]
+        axes.add_collection(PolyCollection(rectangles, facecolors=faces, edgecolors='none'))
+        walls = [_wall_trace(low[k], high[k], pieces['plane'][pieces['first'][k]], z)
+                 for k in shown if leaves['class'][k] == SPLIT]
+        axes.add_collection(LineCollection([w for w in walls if w is not None],
+                                           colors='black', linewidths=0.8))
+        axes.set_xlim(analysis.box[0], analysis.box[3])
+        axes.set_ylim(analysis.box[1], analysis.box[4])
+        axes.set_aspect('equal')
+        axes.set_title(f'Z = {z:.3g}', fontsize=10)
+    for axes in grid.ravel()[heights:]:
+        axes.set_axis_off()
+    figure.suptitle(f'{len(analysis.cells)} interference-free cell(s) in colours, walls black, '
+                    f'body regions orange, undecided grey. {orientation}', fontsize=11)
+    figure.savefig(path, dpi=110, bbox_inches='tight')
+
+
+def _wall_trace(low, high, plane, z):
+    """Return the segment of a wall plane at height z inside a box's rectangle, or None."""
+    a, b, c = plane[0], plane[1], plane[2] * z + plane[3]
+    points = []
+    for x in (low[0], high[0]):
+        if b != 0.0 and low[1] <= -(a * x + c) / b <= high[1]:
+            points.append((x, -(a * x + c) / b))
+    for y in (low[1], high[1]):
+        if a != 0.0 and low[0] <= -(b * y + c) / a <= high[0]:
+            points.append((-(b * y + c) / a, y))
+    return points[:2] if len(points) >= 2 else None

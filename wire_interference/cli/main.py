@@ -9,6 +9,8 @@ Commands:
   Exit code 0 when safe, 1 when a pair or wire interferes or a length is outside its limits.
 - ``path``: a planned motion through poses: certified free of interference, or where not
   (``analysis.path_check``); exit code 0 when valid, 1 when not.
+- ``workspace``: the certified constant-orientation workspace in 3-D and its
+  interference-free cells (``analysis.workspace``), as text, JSON and a figure.
 
 Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
 """
@@ -25,7 +27,9 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
 from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
-from wire_interference.cli.documents import check_document, path_document, section_document
+from wire_interference.analysis.workspace import analyse_workspace
+from wire_interference.cli.documents import (check_document, path_document, section_document,
+                                             workspace_document)
 from wire_interference.cli.path_file import read_path
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
@@ -114,6 +118,33 @@ def run_path(arguments):
     return 0 if report.valid else 1
 
 
+def run_workspace(arguments):
+    """Analyse the constant-orientation workspace and write the requested outputs."""
+    robot = _robot(arguments)
+    rotation, euler = _rotation(arguments)
+    resolution = arguments.resolution
+    if resolution is not None and _finite(resolution, '--resolution') <= 0.0:
+        raise InputError('--resolution', f'{resolution:g} is not positive')
+    box = None if arguments.box is None else [_finite(v, '--box') for v in arguments.box]
+    points = [[_finite(v, '--point') for v in point] for point in arguments.point or []]
+    figure = _figure_path(arguments.figure)
+    try:
+        analysis = analyse_workspace(robot, rotation, box, resolution)
+    except InputError as error:
+        raise InputError(f'--{error.parameter}', error.problem) from None
+    document = workspace_document(robot, analysis, euler)
+    if points:
+        document['located'] = [{'point': point, 'cell': analysis.locate(point),
+                                'where': analysis.place(point)} for point in points]
+    _write_json(document, arguments.json)
+    if figure is not None:
+        from wire_interference.cli.figure import draw_workspace
+        draw_workspace(analysis, figure, _orientation_text(euler, document['quaternion']))
+    if arguments.json != '-':
+        print(_workspace_summary(robot, document, figure))
+    return 0
+
+
 def _parser():
     parser = argparse.ArgumentParser(
         prog='wire-interference',
@@ -170,6 +201,29 @@ def _parser():
     path.add_argument('--figure', metavar='OUT.png|OUT.svg',
                       help='write the margins along the path here')
     path.set_defaults(command=run_path)
+    workspace = commands.add_parser(
+        'workspace', help='certified 3-D workspace and interference-free cells',
+        description='The constant-orientation workspace in 3-D, certified: which boxes of '
+                    'positions are outside the length limits, in a body region, free, or '
+                    'undecided at --resolution, and the interference-free cells into which '
+                    'the wire-wire interference regions cut the free part.')
+    _robot_arguments(workspace)
+    _orientation_arguments(workspace)
+    workspace.add_argument('--box', type=float, nargs=6,
+                           metavar=('X0', 'Y0', 'Z0', 'X1', 'Y1', 'Z1'),
+                           help='the box of positions (default: one that holds every '
+                                'position within the maximum lengths)')
+    workspace.add_argument('--resolution', type=float, metavar='R',
+                           help='edge below which a box is not split (default: 1/64 of the '
+                                "robot's scale)")
+    workspace.add_argument('--point', type=float, nargs=3, action='append',
+                           metavar=('X', 'Y', 'Z'),
+                           help='report the cell containing this point (repeatable)')
+    _no_bodies_argument(workspace)
+    workspace.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
+    workspace.add_argument('--figure', metavar='OUT.png|OUT.svg',
+                           help='write the figure (a stack of Z sections) here')
+    workspace.set_defaults(command=run_workspace)
     return parser
 
 
@@ -273,6 +327,46 @@ def _section_summary(robot, analysis, document, figure):
     if figure is not None:
         lines.append(f'figure written to {figure}')
     return '\n'.join(lines)
+
+
+def _workspace_summary(robot, document, figure):
+    volumes = document['volumes']
+    cells = document['cells']
+    feasible = volumes['length_feasible']
+    lines = [f'workspace of {robot.wire_count} wires in {robot.frame_id!r} at resolution '
+             f'{document["resolution"]:g}: {document["seconds"]:.3g} s, '
+             f'{document["leaf_count"]} boxes',
+             f'volumes: box {volumes["box"]:.6g}; length-feasible {feasible:.6g} to '
+             f'{volumes["length_feasible_upper"]:.6g}; in a body region {volumes["body"]:.6g}'
+             f'; free {volumes["free"]:.6g} to {volumes["free_upper"]:.6g}; undecided '
+             f'{volumes["undecided"]:.6g}, and {volumes["walls_unresolved"]:.6g} free but '
+             'near a wall not resolved',
+             f'{len(cells)} interference-free cell(s), of which '
+             f'{sum(c["volume_upper"] > c["volume"] for c in cells)} touch unproved boxes; '
+             'cells might still connect through '
+             f'{document["connecting_volume"]:.6g} of unproved volume']
+    undecided, upper = volumes['undecided'], volumes['length_feasible_upper']
+    if volumes['body'] > 0.0:
+        lines.append(f'the body regions take {volumes["body"] / upper:.1%} to '
+                     f'{(volumes["body"] + undecided) / upper:.1%} of the length-feasible '
+                     'volume')
+    for index, cell in enumerate(cells[:10]):
+        lines.append(f'  cell {index}: volume {cell["volume"]:.6g} to '
+                     f'{cell["volume_upper"]:.6g}, point {_point_text(cell["point"])}')
+    if len(cells) > 10:
+        lines.append(f'  ... and {len(cells) - 10} more (all in the JSON)')
+    if document['crossing_everywhere']:
+        lines.append('pairs crossing at every position: '
+                     + ', '.join(document['crossing_everywhere']))
+    for entry in document.get('located', []):
+        lines.append(f'point {_point_text(entry["point"])}: {entry["where"]}')
+    if figure is not None:
+        lines.append(f'figure written to {figure}')
+    return '\n'.join(lines)
+
+
+def _point_text(point):
+    return '(' + ', '.join(f'{v:.4g}' for v in point) + ')'
 
 
 def _path_summary(robot, report, document, figure):

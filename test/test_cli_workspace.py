@@ -1,0 +1,55 @@
+"""``wire-interference workspace``: the summary, the JSON document, the figure, exit codes."""
+
+import json
+
+import pytest
+from robots import PAPER_FILE
+
+from wire_interference.cli.main import main
+
+WORKSPACE = ['workspace', '--params-file', str(PAPER_FILE), '--euler', '70', '30', '0',
+             '--no-bodies', '--resolution', '0.3']
+
+
+def test_the_json_document_and_the_summary_agree(tmp_path, capsys):
+    figure = tmp_path / 'workspace.png'
+    assert main(WORKSPACE + ['--json', str(tmp_path / 'w.json'), '--figure', str(figure),
+                             '--point', '0', '0', '0', '--point', '0', '0', '9']) == 0
+    text = capsys.readouterr().out
+    document = json.loads((tmp_path / 'w.json').read_text())
+    assert figure.stat().st_size > 0
+    assert document['euler_zxz_degrees'] == [70.0, 30.0, 0.0]
+    volumes = document['volumes']
+    assert volumes['out'] + volumes['length_feasible_upper'] == pytest.approx(volumes['box'])
+    assert volumes['body'] == 0.0 and volumes['free'] > 0.0
+    assert sum(document['leaf_counts'].values()) == document['leaf_count']
+    cells = document['cells']
+    assert cells and all(c['volume'] <= c['volume_upper'] for c in cells)
+    assert [c['volume'] for c in cells] == sorted((c['volume'] for c in cells), reverse=True)
+    located = document['located']
+    assert located[0]['cell'] == 0 and located[0]['where'] == 'cell 0'
+    assert located[1]['cell'] is None and located[1]['where'] == 'outside the box'
+    assert f'{len(cells)} interference-free cell(s)' in text
+    assert 'point (0, 0, 0): cell 0' in text and 'point (0, 0, 9): outside the box' in text
+
+
+def test_with_the_plate_the_summary_gives_the_share_of_the_body_regions(capsys):
+    arguments = [a for a in WORKSPACE if a != '--no-bodies']
+    arguments[arguments.index('70')] = '20'
+    assert main(arguments) == 0
+    assert 'the body regions take ' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('extra, message', [
+    (['--box', '0', '0', '0', '0', '1', '1'], '--box: each of X0 Y0 Z0 must be below'),
+    (['--box', '0', '0', '0', '1', '1', 'nan'], '--box: nan is not finite'),
+    (['--resolution', '-1'], '--resolution: -1 is not positive'),
+    (['--resolution', '1e-9'], '--resolution: 1e-09 needs'),
+    (['--figure', 'w.pdf'], '--figure: w.pdf does not end in .png or .svg'),
+])
+def test_bad_arguments_exit_2_with_the_reason(capsys, extra, message):
+    with pytest.raises(SystemExit) as stop:
+        main(WORKSPACE + extra)
+    assert stop.value.code == 2
+    error = capsys.readouterr().err
+    assert error.startswith('wire-interference: error: ') and message in error, error
