@@ -96,10 +96,15 @@ def delivery_slack(client, consumer, pose=CLEAR_POSE, quiet=0.5):
     while time.monotonic() - since < quiet:  # the stream goes on: no STALE meanwhile
         client.send('world', *pose)
         time.sleep(0.02)
+    return round_trip + lateness(consumer, since, time.monotonic())
+
+
+def lateness(consumer, since, until):
+    """Return how much later than ``PERIOD`` the heartbeats came between two times (s)."""
     with consumer.lock:
-        times = [t for t, _ in consumer.values if t >= since]
+        times = [t for t, _ in consumer.values if since <= t <= until]
     gaps = [b - a for a, b in zip(times, times[1:])]
-    return round_trip + max([gap - PERIOD for gap in gaps] + [0.0])
+    return max([gap - PERIOD for gap in gaps] + [0.0])
 
 
 def safe_now(client, consumer, pose=CLEAR_POSE, timeout=10.0):

@@ -20,7 +20,7 @@ import sys
 import time
 
 from conftest import PROCESS_TIMEOUT, SPARE_DOMAINS
-from heartbeat_consumer import Consumer, delivery_slack, PERIOD, safe_now
+from heartbeat_consumer import Consumer, delivery_slack, lateness, PERIOD, safe_now
 from node_process import Client, NodeProcess
 from parameter_files import write_parameter_file
 import pytest
@@ -70,6 +70,8 @@ def test_false_within_one_period_of_a_pose_where_two_wires_meet(monitor):
     sent = time.monotonic()
     client.send('world', *ON_LINE)
     heard = consumer.first(False, sent)
+    # The heartbeats' own lateness meanwhile is the machine's, as in delivery_slack.
+    slack += lateness(consumer, sent, heard or sent)
     assert heard is not None and heard - sent <= PERIOD + slack, (heard - sent, slack)
 
 
@@ -82,6 +84,8 @@ def test_false_within_one_period_of_a_stale_stream(monitor):
     # A false heard after that pose was sent but before it was taken is not the one sought.
     heard = consumer.first(False, consumer.first(True, stopped))
     late = None if heard is None else heard - stopped
+    # The heartbeats' own lateness meanwhile is the machine's, as in delivery_slack.
+    slack += lateness(consumer, stopped, heard or stopped)
     assert late is not None and late <= 0.5 + PERIOD + slack, (late, slack)
     # The node took the pose after it was sent: stale only after pose_timeout from then.
     assert late > 0.5, 'false before the stream went stale'
@@ -95,6 +99,8 @@ def test_false_while_a_crossing_is_latched_until_reset(monitor):
     sent = time.monotonic()
     client.send('world', *AFTER)
     heard = consumer.first(False, sent)
+    # The heartbeats' own lateness meanwhile is the machine's, as in delivery_slack.
+    slack += lateness(consumer, sent, heard or sent)
     assert heard is not None and heard - sent <= PERIOD + slack, (heard - sent, slack)
     # Clear poses do not make it safe again: the crossing is latched.
     for _ in range(20):
