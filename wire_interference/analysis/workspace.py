@@ -15,7 +15,9 @@ At a fixed orientation R, a box of positions of C is split in eight until each l
   lengths as above, and every body margin at the centre above the half diagonal h (the
   margins are 1-Lipschitz in C at a fixed orientation, as in ``path_check``);
 
-or it is ``undecided`` once its longest edge is at most ``resolution``. Free leaves are then
+or it is ``undecided`` once its longest edge is at most ``resolution``; a *length-border*
+leaf there (no wire in a body on the whole box, a length limit crossing it) is split
+BORDER_LEVELS more times by the length tests alone, for its volumes. Free leaves are then
 cut by the wire–wire walls: the interference regions of §3, two wedges in the plane P of each
 pair, which have no volume but cannot be crossed at this orientation without two wires
 meeting. For each pair the leaf is *clear* (the box lies strictly on one side of P, outside
@@ -28,8 +30,8 @@ every pair, ``split`` by exactly one wall crossing it, or ``walls`` (not resolve
 Cells are the connected pieces of the clear leaves and of the halves of the split ones,
 joined across shared faces where both pieces hold a part of positive area. Everything is a
 proof on closed boxes, so a path through the pieces of one cell never meets a wall, a body
-or a length limit (``Cell``'s witness path). What is not proved (``undecided`` and ``walls``
-leaves) is reported with its volume: through it two cells might still connect.
+or a length limit (``Cell``'s witness path). What is not proved (``undecided``, ``walls`` and
+``length_border`` leaves) is reported with its volume: through it two cells might still connect.
 """
 
 from dataclasses import dataclass
@@ -52,11 +54,13 @@ from wire_interference.wires.pair import GENERAL_CODE, pair_kind
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``).
 RESOLUTION_FRACTION = 1.0 / 64.0
 #: The leaf classes, by code.
-LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided')
-OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED = range(len(LEAF_CLASSES))
+LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided', 'length_border')
+OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED, LENGTH_BORDER = range(len(LEAF_CLASSES))
+#: Levels by which a length-border leaf is split further, for its volumes only.
+BORDER_LEVELS = 4
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
-          'near a wall (not resolved)', 'undecided')
+          'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)')
 #: The deepest subdivision (levels below the root box): 2^18 boxes along an axis.
 MAX_LEVEL = 18
 #: Leaves kept before the analysis gives up (memory: about 60 bytes each).
@@ -215,13 +219,14 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
     volume = np.prod(sizes, axis=1)
     by_class = {name: float(volume[leaves['class'] == code].sum())
                 for code, name in enumerate(LEAF_CLASSES)}
-    free = by_class['free'] + by_class['split'] + by_class['walls']
-    volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'],
+    within, outside = leaves['border'].sum(axis=0)
+    undecided = by_class['undecided'] + by_class['length_border'] - within - outside
+    free = by_class['free'] + by_class['split'] + by_class['walls'] + within
+    volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside,
                'length_feasible': by_class['body'] + free,
-               'length_feasible_upper': by_class['body'] + free + by_class['undecided'],
-               'body': by_class['body'], 'free': free,
-               'free_upper': free + by_class['undecided'],
-               'undecided': by_class['undecided'], 'walls_unresolved': by_class['walls']}
+               'length_feasible_upper': by_class['body'] + free + undecided,
+               'body': by_class['body'], 'free': free, 'free_upper': free + undecided,
+               'undecided': undecided, 'walls_unresolved': by_class['walls']}
     return WorkspaceAnalysis(rotation, (*lower, *upper), resolution, leaves, volumes, cells,
                              connecting, everywhere, time.perf_counter() - started, pieces)
 
@@ -277,27 +282,30 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
     report = evaluator.evaluate(lower, rotation)
     margins = np.zeros(len(kinds))
     pair_codes = np.zeros(len(kinds), dtype=np.int64)
-    capacity = 1 << 16
+    capacity = 1 << 20
     while True:
         keys = np.zeros((capacity, 4), dtype=np.int64)
         classes = np.zeros(capacity, dtype=np.int8)
         wall_of = np.full(capacity, -1, dtype=np.int64)
+        border = np.zeros((capacity, 2))
         count = _classify_into(
             evaluator.floats, evaluator.ints, report.values, report.verdicts, margins,
             pair_codes, rotation.ravel().copy(), centres, lower, upper - lower, levels,
             robot.min_lengths, robot.max_lengths, walls, kinds, convex, distances_only, keys,
-            classes, wall_of)
+            classes, wall_of, border)
         if count >= 0:
             break
         if capacity >= MAX_LEAVES:
             raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
         capacity = min(4 * capacity, MAX_LEAVES)
-    keys, classes, wall_of = keys[:count], classes[:count], wall_of[:count]
+    keys, classes, wall_of, border = keys[:count], classes[:count], wall_of[:count], border[
+        :count]
     size = (upper - lower) / (2.0 ** keys[:, 0])[:, None]
     low = lower + keys[:, 1:] * size
     order = np.argsort(_packed(keys))
     return {'key': keys[order], 'packed': _packed(keys[order]), 'class': classes[order],
-            'wall': wall_of[order], 'lower': low[order], 'upper': (low + size)[order],
+            'wall': wall_of[order], 'border': border[order], 'lower': low[order],
+            'upper': (low + size)[order],
             'levels': levels, 'origin': lower, 'span': upper - lower}
 
 
@@ -327,12 +335,13 @@ def leaves_of(leaves, points):
 @kernel
 def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation, centres,
                    lower, span, levels, min_lengths, max_lengths, walls, kinds, convex,
-                   distances_only, keys, classes, wall_of):
+                   distances_only, keys, classes, wall_of, border):
     """
     Subdivide the box ``lower + [0, span]`` depth first; return the leaf count, or -1.
 
     Writes each leaf's (level, i, j, k) into ``keys`` (its box is ``lower + (i, j, k) s``
-    to ``+ s``, s = span / 2^level), its class code and, for a split leaf, its wall's pair.
+    to ``+ s``, s = span / 2^level), its class code, for a split leaf its wall's pair, and
+    for a length-border leaf its volumes within and outside the limits (``border``).
     -1: ``keys`` is too small.
     """
     n, p, b = ints_table(ints, SIZES)
@@ -350,7 +359,7 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation
         code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits,
                              centres, low, size, min_lengths, max_lengths, walls, kinds,
                              convex, distances_only, n, p, b)
-        if (code == WALLS or code == UNDECIDED) and level < levels:
+        if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER) and level < levels:
             for child in range(8):
                 stack[top, 0] = level + 1
                 stack[top, 1] = 2 * i + (child & 1)
@@ -364,19 +373,66 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
         classes[count] = SPLIT if code < 0 else code
         wall_of[count] = -2 - code if code < 0 else -1
+        if code == LENGTH_BORDER:
+            border[count, 0], border[count, 1] = _length_volumes(
+                centres, min_lengths, max_lengths, low, size)
         count += 1
     return count
 
 
 @kernel
-def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits, centres,
-                  low, size, min_lengths, max_lengths, walls, kinds, convex, distances_only, n,
-                  p, b):
-    """Return the class code of one box (-2 - pair for a split one; see the module doc)."""
-    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
-    position = field(values, fields, POSITION)
-    lengths_free = True
-    for w in range(n):
+def _length_volumes(centres, min_lengths, max_lengths, low, size):
+    """
+    Return the volumes of a box proved within every length limit, and proved outside one.
+
+    The box is split BORDER_LEVELS times more, by the exact length test alone
+    (``_length_state``) of the wires whose limits cross the box (the others are within on
+    all of it); what neither proves stays undecided.
+    """
+    crossing = np.zeros(len(centres), dtype=np.bool_)
+    one = np.zeros((1, 3))
+    for w in range(len(centres)):
+        one[0] = centres[w]
+        crossing[w] = _length_state(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
+                                    size) == 0
+    wires = np.flatnonzero(crossing)
+    near, lower, upper = centres[wires], min_lengths[wires], max_lengths[wires]
+    stack = np.zeros((8 * BORDER_LEVELS + 1, 4), dtype=np.int64)
+    top = 1
+    inside, outside = 0.0, 0.0
+    start, step = np.zeros(3), np.zeros(3)
+    while top > 0:
+        top -= 1
+        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
+        for axis in range(3):
+            step[axis] = size[axis] / (1 << level)
+            start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
+        state = _length_state(near, lower, upper, start, step)
+        volume = step[0] * step[1] * step[2]
+        if state == 1:
+            inside += volume
+        elif state == -1:
+            outside += volume
+        elif level < BORDER_LEVELS:
+            for child in range(8):
+                stack[top, 0] = level + 1
+                stack[top, 1] = 2 * i + (child & 1)
+                stack[top, 2] = 2 * j + ((child >> 1) & 1)
+                stack[top, 3] = 2 * k + ((child >> 2) & 1)
+                top += 1
+    return inside, outside
+
+
+@kernel(inline=True)
+def _length_state(centres, min_lengths, max_lengths, low, size):
+    """
+    Return -1 when a length is outside its limits on the whole box, 1 when all are within.
+
+    0 otherwise. The nearest and farthest points of the box from each sphere centre
+    c_i = A_i - R b_i are closed forms.
+    """
+    state = 1
+    for w in range(len(centres)):
         near, far = 0.0, 0.0
         for axis in range(3):
             c, start, end = centres[w, axis], low[axis], low[axis] + size[axis]
@@ -386,9 +442,23 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hi
             far += reach * reach
         near, far = math.sqrt(near), math.sqrt(far)
         if far < min_lengths[w] or near > max_lengths[w]:
-            return OUT
+            return -1
         if near < min_lengths[w] or far > max_lengths[w]:
-            lengths_free = False
+            state = 0
+    return state
+
+
+@kernel
+def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits, centres,
+                  low, size, min_lengths, max_lengths, walls, kinds, convex, distances_only, n,
+                  p, b):
+    """Return the class code of one box (-2 - pair for a split one; see the module doc)."""
+    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    position = field(values, fields, POSITION)
+    lengths = _length_state(centres, min_lengths, max_lengths, low, size)
+    if lengths == -1:
+        return OUT
+    lengths_free = lengths == 1
     for axis in range(3):
         position[axis] = low[axis] + 0.5 * size[axis]
     half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
@@ -416,7 +486,7 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hi
                 return BODY
         return UNDECIDED
     if not lengths_free:
-        return UNDECIDED
+        return LENGTH_BORDER
     distances = field(values, fields, PAIR_DISTANCES)
     if distances_only:
         for k in range(p):
@@ -505,11 +575,12 @@ def _pieces(leaves, walls):
     Return the pieces of the leaves and the faces that join them (see the module doc).
 
     A free leaf is one piece, a split one two (side +1 and -1 of its wall's plane), an
-    undecided or walls leaf one *unknown* piece; out and body leaves have none.
+    undecided, walls or length-border leaf one *unknown* piece (its volume: less what is
+    proved outside the limits); out and body leaves have none.
     """
     classes = leaves['class']
     counts = np.where(classes == SPLIT, 2, np.where(
-        (classes == FREE) | (classes == WALLS) | (classes == UNDECIDED), 1, 0))
+        np.isin(classes, (FREE, WALLS, UNDECIDED, LENGTH_BORDER)), 1, 0))
     first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     total = int(counts.sum())
     leaf = np.repeat(np.arange(len(classes)), counts)
@@ -534,6 +605,7 @@ def _pieces(leaves, walls):
         capacity *= 2
     ends, vias = ends[:count], vias[:count]
     volumes = _piece_volumes(leaves['lower'][leaf], leaves['upper'][leaf], side, planes)
+    volumes -= leaves['border'][leaf, 1]
     return {'leaf': leaf, 'side': side, 'plane': planes, 'known': known, 'first': first,
             'count': counts, 'ends': ends, 'vias': vias, 'volume': volumes}
 

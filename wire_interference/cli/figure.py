@@ -225,7 +225,8 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     not resolved dark, the body regions orange and the undecided boxes grey.
     """
     from matplotlib.collections import LineCollection, PolyCollection
-    from wire_interference.analysis.workspace import BODY, OUT, SPLIT, UNDECIDED, WALLS
+    from wire_interference.analysis.workspace import (BODY, LENGTH_BORDER, OUT, SPLIT,
+                                                      UNDECIDED, WALLS)
     leaves, pieces = analysis.leaves, analysis.pieces
     low, high = leaves['lower'], leaves['upper']
     z0, z1 = analysis.box[2], analysis.box[5]
@@ -236,7 +237,8 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     cell_of_leaf = np.full(len(low), -1)
     cell_of_leaf[pieces['leaf']] = pieces['cell']  # a split leaf: its second half's cell
     colours = colormaps['tab20']
-    fixed = {BODY: 'orange', WALLS: 'dimgrey', UNDECIDED: 'lightgrey'}
+    fixed = {BODY: 'orange', WALLS: 'dimgrey', UNDECIDED: 'lightgrey',
+             LENGTH_BORDER: 'lightgrey'}
     for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
         shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != OUT))
         rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
