@@ -42,9 +42,11 @@ from parameter_files import write_parameter_file
 from sampling import sampled_crossings
 
 from visualization_msgs.msg import MarkerArray
-from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.evaluation import evaluate_into, PoseEvaluator
+from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section, clip_piece
+from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
@@ -589,6 +591,54 @@ def bench_path_check(smoke):
             'violations': len(report.violations)}
 
 
+#: The 3-D workspace cases: the paper's robot, wires only at Fig. 1's orientation, and with
+#: its plate at the demo's.
+WORKSPACE_CASES = {'wires, Fig. 1': (False, (70.0, 30.0, 0.0)),
+                   'plate, psi 20, theta 30': (True, (20.0, 30.0, 0.0))}
+
+
+def bench_workspace(smoke):
+    """
+    Time the certified 3-D workspace against a grid of the per-pose kernel at its resolution.
+
+    The grid is what a user of the peers would do: one pose per box of the analysis' finest
+    size over the same box. It is timed on GRID_SAMPLE poses of it and scaled.
+    """
+    rows = []
+    for name, (bodies, angles) in WORKSPACE_CASES.items():
+        robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
+        if not bodies:
+            robot = dataclasses.replace(robot, platform=None, obstacles=())
+        rotation = euler_zxz_to_matrix(*angles)
+        resolution = 0.3 if smoke else None
+        analysis = analyse_workspace(robot, rotation, resolution=resolution)
+        seconds = median_and_p99(timed(
+            lambda: analyse_workspace(robot, rotation, resolution=resolution),
+            1 if smoke else 3))[0]
+        lower, upper = np.array(analysis.box[:3]), np.array(analysis.box[3:])
+        finest = (upper - lower) / 2.0 ** int(analysis.leaves['key'][:, 0].max())
+        grid = int(np.prod(np.ceil((upper - lower) / finest)))
+        evaluator = PoseEvaluator(robot)
+        report = evaluator.evaluate(lower, rotation)
+        points = lower + np.random.default_rng(5).random((500 if smoke else 20000, 3)) * (
+            upper - lower)
+
+        def sample():
+            for point in points:
+                report.values[:3] = point
+                evaluate_into(evaluator.floats, evaluator.ints, report.values,
+                              report.verdicts, math.inf)
+        per_pose = median_and_p99(timed(sample, 3))[0] / len(points)
+        volumes = analysis.volumes
+        rows.append({'case': name, 'resolution': analysis.resolution,
+                     'boxes': len(analysis.leaves['class']), 'seconds': seconds,
+                     'grid_poses': grid, 'grid_per_pose_us': 1e6 * per_pose,
+                     'grid_seconds': grid * per_pose, 'ratio': grid * per_pose / seconds,
+                     'undecided_share': volumes['undecided'] / volumes['length_feasible_upper'],
+                     'cells': len(analysis.cells)})
+    return rows
+
+
 def _path_runs(rate, duration, folder, rounds=3, poses=10_000):
     """
     Pose latency while the node checks a 10 000-pose path, against runs without.
@@ -765,6 +815,16 @@ def table(results):
                          f'{100 * run["node_cpu"]:.0f}% |')
         lines.append(f'| {row["wires"]} wires: flipping answered / steady answered | | | '
                      f'{row["answered_ratio"]:.3f} | | | |')
+    lines += ['', "| 3-D workspace, paper's robot | resolution | boxes | certified (s) "
+              '| grid poses | grid per pose (us) | grid (s, scaled) | ratio | undecided share '
+              '| cells |',
+              '|' + ' --- |' * 10]
+    for row in results['workspace']:
+        lines.append(f'| {row["case"]} | {row["resolution"]:.3g} | {row["boxes"]} | '
+                     f'{row["seconds"]:.2f} | {row["grid_poses"]} | '
+                     f'{row["grid_per_pose_us"]:.2f} | {row["grid_seconds"]:.1f} | '
+                     f'{row["ratio"]:.0f}x | {100 * row["undecided_share"]:.2f}% | '
+                     f'{row["cells"]} |')
     lines.append('')
     for key, node in results['node'].items():
         if 'highest_rate_without_drops_hz' in node:
@@ -792,6 +852,7 @@ def main():
                'lookahead': bench_lookahead(arguments.smoke),
                'startup': bench_startup(),
                'path_check': bench_path_check(arguments.smoke),
+               'workspace': bench_workspace(arguments.smoke),
                'statuses': bench_statuses(arguments.smoke),
                'node': bench_node(arguments.smoke)}
     pathlib.Path(arguments.output).write_text(json.dumps(results, indent=1) + '\n')
