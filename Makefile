@@ -40,6 +40,12 @@ demo: venv
 	    --z 0 --euler 20 30 0 --figure docs/section_psi20_plate.png
 	$(BIN)/wire-interference check --params-file config/merlet2004_6wire.yaml \
 	    --pose 0 0 0 --euler 20 30 0 --warning-distance 0.05
+	@echo "--- the paper's question in 3-D: the cells at Fig. 1's orientation, wires only"
+	$(BIN)/wire-interference workspace --params-file config/merlet2004_6wire.yaml --no-bodies \
+	    --euler 70 30 0 --figure docs/workspace_merlet2004.png --json out/workspace_fig1.json
+	@echo '--- and what the plate takes away at psi = 20, theta = 30'
+	$(BIN)/wire-interference workspace --params-file config/merlet2004_6wire.yaml \
+	    --euler 20 30 0 --json out/workspace_plate.json
 	@echo '--- a planned path whose waypoints are clear but whose motion crosses a line (exit 1)'
 	$(BIN)/wire-interference path --params-file config/merlet2004_6wire.yaml --no-bodies \
 	    --path config/merlet2004_path.csv --figure docs/path_merlet2004.png; test $$? = 1
