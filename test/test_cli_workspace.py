@@ -30,6 +30,7 @@ def test_the_json_document_and_the_summary_agree(tmp_path, capsys):
     assert located[0]['cell'] == 0 and located[0]['where'] == 'cell 0'
     assert located[1]['cell'] is None and located[1]['where'] == 'outside the box'
     assert f'{len(cells)} interference-free cell(s)' in text
+    assert 'the largest cell holds ' in text
     assert 'point (0, 0, 0): cell 0' in text and 'point (0, 0, 9): outside the box' in text
 
 

@@ -345,6 +345,10 @@ def _workspace_summary(robot, document, figure):
              f'{sum(c["volume_upper"] > c["volume"] for c in cells)} touch unproved boxes; '
              'cells might still connect through '
              f'{document["connecting_volume"]:.6g} of unproved volume']
+    if cells and volumes['free'] > 0.0:
+        small = sum(c['volume'] < 1e-3 * cells[0]['volume'] for c in cells)
+        lines.append(f'the largest cell holds {cells[0]["volume"] / volumes["free"]:.1%} of the '
+                     f'free volume; {small} hold less than a thousandth of it each')
     undecided, upper = volumes['undecided'], volumes['length_feasible_upper']
     if volumes['body'] > 0.0:
         lines.append(f'the body regions take {volumes["body"] / upper:.1%} to '
