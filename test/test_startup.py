@@ -135,8 +135,10 @@ def test_an_error_of_a_running_node_is_not_taken_for_a_stop(monkeypatch):
         spin_raising(monkeypatch, defect)
 
 
-#: After start-up, a stop signal to a spinning node that has no timer; the raise it causes is
-#: caught and the node spins on, as it would if a finaliser had dropped that raise.
+#: After start-up, a stop signal to a spinning node; the raise it causes is caught and the node
+#: spins on, as it would if a finaliser had dropped that raise. rclpy shuts the context down
+#: from a thread of its own, which wakes a wait only for SIGINT: like the node (its heartbeat),
+#: this one has a timer, whose next call sees the context down.
 LOST_STOP = """
 import os, signal, threading
 from wire_interference.ros import process
@@ -148,12 +150,14 @@ import rclpy
 from rclpy.node import Node
 rclpy.init()
 node = Node('lost_stop')
+node.create_timer(0.05, lambda: None)
 stops.started()
 threading.Timer(0.5, os.kill, (os.getpid(), signal.SIG{name})).start()
 try:
     process.spin_until_shutdown(node)
 except (KeyboardInterrupt, process.Terminated):
-    process.spin_until_shutdown(node)
+    pass
+process.spin_until_shutdown(node)
 print('ended, context ok:', node.context.ok())
 """
 
