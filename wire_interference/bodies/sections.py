@@ -21,28 +21,41 @@ from wire_interference.geometry.shapes import as_multipolygon, clipped_line
 
 def platform_section(robot, rotation, z, extent, wire):
     """Return the section of the end-effector interference region of one wire (polygons)."""
-    rotation = np.asarray(rotation, dtype=float)
-    # In the platform frame the anchor is seen at q = R^T (A_j - C) = -R^T C + R^T A_j.
-    return _section(robot.platform, robot.attachments[wire], -rotation.T,
-                    rotation.T @ robot.anchors[wire], z, extent)
+    return _section(*_frame(robot, rotation, wire, None), z, extent)
 
 
 def obstacle_section(robot, rotation, z, extent, wire, obstacle):
     """Return the section of the interference region of one wire with one obstacle."""
+    return _section(*_frame(robot, rotation, wire, obstacle), z, extent)
+
+
+def _frame(robot, rotation, wire, obstacle):
+    """
+    Return (body, apex, linear, offset) of one wire's region.
+
+    The wire is fixed at ``apex`` in the body's frame and its free end is q = linear C + offset.
+    """
     rotation = np.asarray(rotation, dtype=float)
+    if obstacle is None:
+        # In the platform frame the anchor is seen at q = R^T (A_j - C) = -R^T C + R^T A_j.
+        return (robot.platform, robot.attachments[wire], -rotation.T,
+                rotation.T @ robot.anchors[wire])
     # The wire's free end is B_j = C + R b_j, in the base frame of the obstacle.
-    return _section(obstacle.body, robot.anchors[wire], np.eye(3),
-                    rotation @ robot.attachments[wire], z, extent)
+    return obstacle.body, robot.anchors[wire], np.eye(3), rotation @ robot.attachments[wire]
+
+
+def _in_positions(normals, offsets, linear, offset):
+    """Return (g, c): the planes ``normals . q = offsets``, q = linear C + offset, as g . C + c."""
+    # normal . (linear C + offset) = offset_q  ->  g . C + c = 0 with g = linear^T normal.
+    return normals @ linear, normals @ offset - offsets
 
 
 def _section(body, apex, linear, offset, z, extent):
     """Section at height z of {C : linear C + offset in the region of (apex, body)}."""
     xmin, xmax, ymin, ymax = extent
     window = box(xmin, ymin, xmax, ymax)
-    normals, offsets = body_constraint_planes(apex, body)
-    # normal . (linear C + offset) = offset_q  ->  g . C + c = 0 with g = linear^T normal.
-    gradients = normals @ linear
-    constants = normals @ offset - offsets + gradients[:, 2] * z
+    gradients, constants = _in_positions(*body_constraint_planes(apex, body), linear, offset)
+    constants = constants + gradients[:, 2] * z
     segments = [clipped_line(g[0], g[1], c, window)
                 for g, c in zip(gradients, constants)]
     linework = unary_union([window.boundary] + [s for s in segments if s is not None])
