@@ -7,6 +7,7 @@ import pytest
 
 from wire_interference.analysis.robot import Obstacle, WireRobot
 from wire_interference.bodies.interference import (body_constraint_planes, body_interference,
+                                                   convex_region_halfspaces,
                                                    segment_hits_triangle, surface_distances)
 from wire_interference.bodies.polyhedron import box_polyhedron
 from wire_interference.errors import InputError
@@ -58,6 +59,25 @@ def test_interference_agrees_with_a_brute_force_segment_test(case):
         assert interfering[0] and margin[0] == 0.0
     elif expected == 'miss':
         assert not interfering[0] and margin[0] > 0.0
+
+
+@given(cases())
+def test_a_convex_bodys_region_is_its_halfspaces(case):
+    """The half-spaces of T (convex bodies) against the brute-force segment test."""
+    shape, body, parts, _, apex, query = case
+    halfspaces = convex_region_halfspaces(apex, body)
+    if shape != 'square':
+        assert halfspaces is None  # the ell and the you are not convex
+        return
+    assume(halfspaces is not None)  # an apex in a facet's plane, off the body
+    normals, offsets = halfspaces
+    beyond = float(np.max(normals @ query - offsets, initial=-np.inf))
+    expected = brute_contact(apex, query, parts, slack(body), EXCLUSION)
+    # Every half-space holds at a point of T, one fails at a point outside (rounding aside).
+    if expected == 'hit':
+        assert beyond <= 1e-12
+    elif expected == 'miss':
+        assert beyond > -1e-12
 
 
 @given(cases(), st.tuples(*[st.floats(-1.0, 1.0)] * 3))

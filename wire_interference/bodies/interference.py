@@ -235,6 +235,44 @@ def segment_hits_triangle(sx, sy, sz, ex, ey, ez, triangles, t):
             and along <= 1.0)
 
 
+def convex_region_halfspaces(apex, body):
+    """
+    Return (normals (k, 3), offsets (k,)) with T = {q : normals q <= offsets}, or None.
+
+    For a convex body T is convex. An apex on the surface: T is the tangent cone there, the
+    half-spaces of the facets through the apex. An apex outside: T is the body's shadow seen
+    from it, {apex + t (x - apex) : x in the body, t >= 1}, the half-spaces of the facets
+    that face the apex and of the planes through the apex and each silhouette edge (between
+    a facet facing it and one that does not). None for a non-convex body, or an apex off the
+    body but within the tolerance of a facet's plane (the silhouette is not decided).
+    """
+    if not body.convex:
+        return None
+    apex = np.asarray(apex, dtype=float)
+    tolerance = body.tolerance
+    heights = body.facet_normals @ apex - body.facet_offsets
+    if np.all(heights <= tolerance):
+        through = np.abs(heights) <= tolerance
+        return body.facet_normals[through], body.facet_normals[through] @ apex
+    if np.any(np.abs(heights) <= tolerance):
+        return None
+    front = heights > tolerance
+    normals = list(body.facet_normals[front])
+    offsets = list(body.facet_offsets[front])
+    for edge, facets in zip(body.edges, _edge_facets(body)):
+        if front[facets].sum() != 1:
+            continue
+        normal = np.cross(edge[0] - apex, edge[1] - edge[0])
+        normal /= np.linalg.norm(normal)
+        # The body lies behind the plane: orient it by its farthest vertex.
+        sides = (body.vertices - apex) @ normal
+        if sides[np.argmax(np.abs(sides))] > 0.0:
+            normal = -normal
+        normals.append(normal)
+        offsets.append(float(normal @ apex))
+    return np.array(normals).reshape(-1, 3), np.array(offsets)
+
+
 def _facets_through(body, incident):
     """Return (n, facets) facets through each apex when T is a tangent cone, else None."""
     if not body.convex or not incident.any(axis=1).all():

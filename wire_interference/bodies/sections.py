@@ -15,7 +15,8 @@ import numpy as np
 from shapely.geometry import box, MultiPolygon
 from shapely.ops import polygonize, unary_union
 
-from wire_interference.bodies.interference import body_constraint_planes, body_interference
+from wire_interference.bodies.interference import (body_constraint_planes, body_interference,
+                                                   convex_region_halfspaces)
 from wire_interference.geometry.shapes import as_multipolygon, clipped_line
 
 
@@ -27,6 +28,18 @@ def platform_section(robot, rotation, z, extent, wire):
 def obstacle_section(robot, rotation, z, extent, wire, obstacle):
     """Return the section of the interference region of one wire with one obstacle."""
     return _section(*_frame(robot, rotation, wire, obstacle), z, extent)
+
+
+def region_halfspaces(robot, rotation, wire, obstacle=None):
+    """
+    Return (gradients (k, 3), constants (k,)): the region is ``g . C + c <= 0`` for all rows.
+
+    The region of one wire with a convex end-effector (``obstacle`` None) or obstacle, at
+    orientation ``rotation`` (``interference.convex_region_halfspaces``); None when that is.
+    """
+    body, apex, linear, offset = _frame(robot, rotation, wire, obstacle)
+    halfspaces = convex_region_halfspaces(apex, body)
+    return None if halfspaces is None else _in_positions(*halfspaces, linear, offset)
 
 
 def _frame(robot, rotation, wire, obstacle):
