@@ -9,6 +9,7 @@ from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section
 from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE, leaves_of, OUT,
                                                   SPLIT)
+from wire_interference.bodies.interference import body_interference
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
@@ -64,6 +65,17 @@ def test_the_volume_bounds_bracket_a_monte_carlo_estimate(case):
     assert share <= volumes['length_feasible_upper'] / box + 4 * sigma
     if robot.platform is None:
         assert volumes['body'] == 0.0 and volumes['free'] == volumes['length_feasible']
+        return
+    # The plate's regions (§4, the per-pose test): the body and free volumes too.
+    queries = (robot.anchors[None] - points[:, None, :]) @ rotation
+    in_body = body_interference(robot.platform, robot.attachments).evaluate(queries)[0].any(
+        axis=1)
+    for name, share, low, high in (
+            ('body', within & in_body, volumes['body'], volumes['body'] + volumes['undecided']),
+            ('free', within & ~in_body, volumes['free'], volumes['free_upper'])):
+        sigma = np.sqrt(share.mean() * (1 - share.mean()) / len(points))
+        assert low / box - 4 * sigma <= share.mean() <= high / box + 4 * sigma, (
+            name, share.mean() * box, volumes)
 
 
 def test_two_points_of_one_cell_are_joined_by_a_certified_path(case):

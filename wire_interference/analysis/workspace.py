@@ -7,25 +7,31 @@ At a fixed orientation R, a box of positions of C is split in eight until each l
 - ``out``: some wire length outside its limits on the whole box. The distance from the
   sphere centre c_i = A_i - R b_i to a box is a closed form, and so is the distance to its
   farthest corner: both limits are decided exactly;
-- ``body``: one wire meets one body (the end-effector or an obstacle) on the whole box. The
-  set of such C is convex when the body is (a cone from the attachment, §4, or the shadow of
-  the obstacle seen from the anchor), so it holds the box when it holds its eight corners
-  (the exact per-pose test, ``evaluation``). Non-convex bodies are never proved so;
+- ``body``: one wire meets one body (the end-effector or an obstacle) on the whole box. For
+  a convex body that set of C is convex (§4: the tangent cone at the attachment, or the
+  shadow of the obstacle seen from the anchor), the intersection of half-spaces
+  (``bodies.sections.region_halfspaces``): the box is in it when every half-space holds at
+  its eight corners. Non-convex bodies are never proved so;
 - ``free``: every length within its limits and no wire in a body on the whole box: exact
-  lengths as above, and every body margin at the centre above the half diagonal h (the
-  margins are 1-Lipschitz in C at a fixed orientation, as in ``path_check``);
+  lengths as above, and for every body region either the body margin at the centre above
+  the half diagonal h (the margins are 1-Lipschitz in C at a fixed orientation, as in
+  ``path_check``) or one half-space of a convex region failing at the eight corners;
 
-or it is ``undecided`` once its longest edge is at most ``resolution``; a *length-border*
-leaf there (no wire in a body on the whole box, a length limit crossing it) is split
-BORDER_LEVELS more times by the length tests alone, for its volumes. Free leaves are then
-cut by the wire–wire walls: the interference regions of §3, two wedges in the plane P of each
-pair, which have no volume but cannot be crossed at this orientation without two wires
-meeting. For each pair the leaf is *clear* (the box lies strictly on one side of P, outside
-both wedges within P, or farther than h from them by the exact distance of
-``evaluation.pair_margins_into``) or *crossed* (the box's section by P lies inside one wedge,
-by its vertices: the wall cuts the box in two convex halves). A free leaf is ``clear`` of
-every pair, ``split`` by exactly one wall crossing it, or ``walls`` (not resolved at
-``resolution``: a wall's edge, two walls, or a parallel pair's rays).
+or it is ``undecided`` once its longest edge is at most ``resolution``. The volumes of such
+a leaf are still bounded in closed form where one surface alone cuts it: a *length-border*
+leaf (no wire in a body on the whole box, a length limit crossing it) or a leaf wholly in a
+body region that a length limit crosses, by the limit's sphere held between two planes
+(``_sphere_volumes``; several limits: BORDER_LEVELS more splits by the length tests alone);
+a leaf within the limits that one plane of the body regions cuts, by its two sides.
+
+Free leaves are then cut by the wire–wire walls: the interference regions of §3, two wedges
+in the plane P of each pair, which have no volume but cannot be crossed at this orientation
+without two wires meeting. For each pair the leaf is *clear* (the box lies strictly on one
+side of P, outside both wedges within P, or farther than h from them by the exact distance
+of ``evaluation.pair_margins_into``) or *crossed* (the box's section by P lies inside one
+wedge, by its vertices: the wall cuts the box in two convex halves). A free leaf is
+``clear`` of every pair, ``split`` by exactly one wall crossing it, or ``walls`` (not
+resolved at ``resolution``: a wall's edge, two walls, or a parallel pair's rays).
 
 Cells are the connected pieces of the clear leaves and of the halves of the split ones,
 joined across shared faces where both pieces hold a part of positive area. Everything is a
@@ -40,16 +46,16 @@ import time
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (BODY_INTERFERING, BODY_MARGINS,
-                                                   evaluate_into, PAIR_DISTANCES,
-                                                   pair_margins_into, POSE_FIELDS,
-                                                   PoseEvaluator, POSITION, ROTATION, SIZES,
-                                                   VERDICT_FIELDS)
+from wire_interference.analysis.evaluation import (BODY_MARGINS, evaluate_into,
+                                                   PAIR_DISTANCES, pair_margins_into,
+                                                   POSE_FIELDS, PoseEvaluator, POSITION,
+                                                   ROTATION, SIZES)
+from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import ints_table, kernel
 from wire_interference.geometry.layout import field
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.wires.pair import GENERAL_CODE, pair_kind
+from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
 
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``).
 RESOLUTION_FRACTION = 1.0 / 64.0
@@ -207,25 +213,24 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
                          f' of the box (at most {MAX_LEVEL})')
     walls, kinds = _wall_table(robot, rotation)
     everywhere = tuple(robot.pair_name(*robot.pairs[k]) for k in range(len(kinds))
-                       if kinds[k] not in (GENERAL_CODE, 1))
-    bodies = ([robot.platform] if robot.platform is not None else []) + [
-        o.body for o in robot.obstacles]
-    convex = np.array([body.convex for body in bodies], dtype=np.int8)
+                       if kinds[k] not in (GENERAL_CODE, PARALLEL_CODE))
     leaves = _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds,
-                                convex, robot.wire_diameter > 0.0 or bool(everywhere))
+                                _region_table(robot, rotation),
+                                robot.wire_diameter > 0.0 or bool(everywhere))
     pieces = _pieces(leaves, walls)
     cells, connecting = _cells(leaves, pieces)
     sizes = leaves['upper'] - leaves['lower']
     volume = np.prod(sizes, axis=1)
     by_class = {name: float(volume[leaves['class'] == code].sum())
                 for code, name in enumerate(LEAF_CLASSES)}
-    within, outside = leaves['border'].sum(axis=0)
-    undecided = by_class['undecided'] + by_class['length_border'] - within - outside
+    within, outside, inside = leaves['border'].sum(axis=0)
+    undecided = by_class['undecided'] + by_class['length_border'] - within - outside - inside
     free = by_class['free'] + by_class['split'] + by_class['walls'] + within
+    body = by_class['body'] + inside
     volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside,
-               'length_feasible': by_class['body'] + free,
-               'length_feasible_upper': by_class['body'] + free + undecided,
-               'body': by_class['body'], 'free': free, 'free_upper': free + undecided,
+               'length_feasible': body + free,
+               'length_feasible_upper': body + free + undecided,
+               'body': body, 'free': free, 'free_upper': free + undecided,
                'undecided': undecided, 'walls_unresolved': by_class['walls']}
     return WorkspaceAnalysis(rotation, (*lower, *upper), resolution, leaves, volumes, cells,
                              connecting, everywhere, time.perf_counter() - started, pieces)
@@ -274,7 +279,35 @@ def _wall_table(robot, rotation):
     return walls, kinds
 
 
-def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, convex,
+def _region_table(robot, rotation):
+    """
+    Return (spaces (q, 4), ranges (b n, 2), slacks (b n,)): the body regions, by rows.
+
+    Region m is wire m % n with body m // n (the end-effector first, then the obstacles):
+    ``g . C + g[3] <= 0`` for rows ``ranges[m, 0]`` to ``ranges[m, 1]`` of ``spaces``
+    (``bodies.sections.region_halfspaces``), widened by the body's contact tolerance
+    ``slacks[m]``. The range is (-1, -1) where the region is not known so: a non-convex
+    body, or a wire of positive diameter, whose regions are wider.
+    """
+    regions = ([None] if robot.platform is not None else []) + list(robot.obstacles)
+    blocks, ranges, slacks, total = [np.zeros((0, 4))], [], [], 0
+    for region in regions:
+        body = robot.platform if region is None else region.body
+        for wire in range(robot.wire_count):
+            known = None if robot.wire_diameter > 0.0 else region_halfspaces(
+                robot, rotation, wire, region)
+            slacks.append(2.0 * body.tolerance)
+            if known is None:
+                ranges.append((-1, -1))
+                continue
+            blocks.append(np.column_stack(known))
+            ranges.append((total, total + len(blocks[-1])))
+            total += len(blocks[-1])
+    return (np.ascontiguousarray(np.concatenate(blocks)),
+            np.array(ranges, dtype=np.int64).reshape(-1, 2), np.array(slacks))
+
+
+def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, regions,
                        distances_only):
     """Run the subdivision kernel, growing its output until every leaf fits."""
     robot = evaluator.robot
@@ -287,11 +320,11 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
         keys = np.zeros((capacity, 4), dtype=np.int64)
         classes = np.zeros(capacity, dtype=np.int8)
         wall_of = np.full(capacity, -1, dtype=np.int64)
-        border = np.zeros((capacity, 2))
+        border = np.zeros((capacity, 3))
         count = _classify_into(
             evaluator.floats, evaluator.ints, report.values, report.verdicts, margins,
             pair_codes, rotation.ravel().copy(), centres, lower, upper - lower, levels,
-            robot.min_lengths, robot.max_lengths, walls, kinds, convex, distances_only, keys,
+            robot.min_lengths, robot.max_lengths, walls, kinds, *regions, distances_only, keys,
             classes, wall_of, border)
         if count >= 0:
             break
@@ -334,38 +367,32 @@ def leaves_of(leaves, points):
 
 @kernel
 def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation, centres,
-                   lower, span, levels, min_lengths, max_lengths, walls, kinds, convex,
-                   distances_only, keys, classes, wall_of, border):
+                   lower, span, levels, min_lengths, max_lengths, walls, kinds, spaces, ranges,
+                   slacks, distances_only, keys, classes, wall_of, border):
     """
     Subdivide the box ``lower + [0, span]`` depth first; return the leaf count, or -1.
 
     Writes each leaf's (level, i, j, k) into ``keys`` (its box is ``lower + (i, j, k) s``
     to ``+ s``, s = span / 2^level), its class code, for a split leaf its wall's pair, and
-    for a length-border leaf its volumes within and outside the limits (``border``).
-    -1: ``keys`` is too small.
+    for a length-border or undecided leaf the volumes of it proved free, outside the limits
+    and in a body (``border`` (k, 3)). -1: ``keys`` is too small.
     """
     n, p, b = ints_table(ints, SIZES)
     field(values, ints_table(ints, POSE_FIELDS), ROTATION)[:] = rotation
     stack = np.zeros((8 * (levels + 1), 4), dtype=np.int64)
     top, count = 1, 0
     low, size = np.zeros(3), np.zeros(3)
-    corner_hits = np.zeros(b * n, dtype=np.int64)
     while top > 0:
         top -= 1
         level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
         for axis in range(3):
             size[axis] = span[axis] / (1 << level)
             low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
-        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits,
-                             centres, low, size, min_lengths, max_lengths, walls, kinds,
-                             convex, distances_only, n, p, b)
+        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, low,
+                             size, min_lengths, max_lengths, walls, kinds, spaces, ranges,
+                             slacks, distances_only, n, p, b)
         if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER) and level < levels:
-            for child in range(8):
-                stack[top, 0] = level + 1
-                stack[top, 1] = 2 * i + (child & 1)
-                stack[top, 2] = 2 * j + ((child >> 1) & 1)
-                stack[top, 3] = 2 * k + ((child >> 2) & 1)
-                top += 1
+            top = _push_children(stack, top, level, i, j, k)
             continue
         if count == len(classes):
             return -1
@@ -376,6 +403,10 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation
         if code == LENGTH_BORDER:
             border[count, 0], border[count, 1] = _length_volumes(
                 centres, min_lengths, max_lengths, low, size)
+        elif code == UNDECIDED:
+            border[count, 0], border[count, 1], border[count, 2] = _undecided_volumes(
+                floats, ints, values, verdicts, centres, min_lengths, max_lengths, spaces,
+                ranges, slacks, low, size, n, b)
         count += 1
     return count
 
@@ -385,7 +416,8 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
     """
     Return the volumes of a box proved within every length limit, and proved outside one.
 
-    The box is split BORDER_LEVELS times more, by the exact length test alone
+    One limit crossing the box: its sphere between two planes (``_sphere_volumes``).
+    Otherwise the box is split BORDER_LEVELS times more, by the exact length test alone
     (``_length_state``) of the wires whose limits cross the box (the others are within on
     all of it); what neither proves stays undecided.
     """
@@ -396,6 +428,11 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         crossing[w] = _length_state(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
                                     size) == 0
     wires = np.flatnonzero(crossing)
+    if len(wires) == 1:
+        inside, outside = _sphere_volumes(centres[wires[0]], min_lengths[wires[0]],
+                                          max_lengths[wires[0]], low, size)
+        if inside >= 0.0:
+            return inside, outside
     near, lower, upper = centres[wires], min_lengths[wires], max_lengths[wires]
     stack = np.zeros((8 * BORDER_LEVELS + 1, 4), dtype=np.int64)
     top = 1
@@ -414,13 +451,135 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         elif state == -1:
             outside += volume
         elif level < BORDER_LEVELS:
-            for child in range(8):
-                stack[top, 0] = level + 1
-                stack[top, 1] = 2 * i + (child & 1)
-                stack[top, 2] = 2 * j + ((child >> 1) & 1)
-                stack[top, 3] = 2 * k + ((child >> 2) & 1)
-                top += 1
+            top = _push_children(stack, top, level, i, j, k)
     return inside, outside
+
+
+@kernel
+def _undecided_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengths,
+                       spaces, ranges, slacks, low, size, n, b):
+    """
+    Return the volumes of an undecided box proved free, outside the limits and in a body.
+
+    A box wholly in a body region that a length limit crosses: its parts within and outside
+    the limits (``_length_volumes``). A box within every limit whose regions left open by
+    its centre (body margin at most the half diagonal, as in ``_classify_box``) are known
+    convex ones that miss it or that one plane alone cuts, the same plane for all: each side
+    of that plane lies wholly in or out of every region (closed forms). Else nothing.
+    """
+    fields = ints_table(ints, POSE_FIELDS)
+    position = field(values, fields, POSITION)
+    for axis in range(3):
+        position[axis] = low[axis] + 0.5 * size[axis]
+    half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
+    evaluate_into(floats, ints, values, verdicts, math.inf)
+    body_margins = field(values, fields, BODY_MARGINS)
+    for m in range(b * n):
+        if body_margins[m] <= half_diagonal and _region_state(
+                spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == 1:
+            within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
+            return 0.0, outside, within
+    if _length_state(centres, min_lengths, max_lengths, low, size) != 1:
+        return 0.0, 0.0, 0.0
+    cut, slack = -1, 0.0
+    below, above = False, False  # a region holds the side where the cut is negative, positive
+    for m in range(b * n):
+        if body_margins[m] > half_diagonal or _region_state(
+                spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == -1:
+            continue
+        if ranges[m, 0] < 0:
+            return 0.0, 0.0, 0.0
+        own = -1
+        for row in range(ranges[m, 0], ranges[m, 1]):
+            value, reach = _row_range(spaces[row], low, size)
+            if value + reach > -slacks[m]:  # not holding on the whole box: it cuts it
+                if own >= 0:
+                    return 0.0, 0.0, 0.0
+                own = row
+        if cut < 0:
+            cut = own
+        sign = _same_plane(spaces[own], spaces[cut])
+        if sign == 0:
+            return 0.0, 0.0, 0.0
+        below, above = below or sign > 0, above or sign < 0
+        slack = max(slack, slacks[m])
+    if cut < 0:
+        return 0.0, 0.0, 0.0
+    # The sides beyond the slack, where the widened regions are decided.
+    plane = spaces[cut].copy()
+    plane[3] -= slack
+    positive = _half_volume(low, size, plane)
+    plane = -spaces[cut]
+    plane[3] -= slack
+    negative = _half_volume(low, size, plane)
+    inside = (negative if below else 0.0) + (positive if above else 0.0)
+    free = (positive if not above else 0.0) + (negative if not below else 0.0)
+    return (0.0 if below and above else free), 0.0, inside
+
+
+@kernel(inline=True)
+def _same_plane(first, second):
+    """Return 1 when two rows of unit g are one plane (within 1e-12), -1 when opposite, or 0."""
+    same, opposite = True, True
+    for axis in range(4):
+        same = same and abs(first[axis] - second[axis]) <= 1e-12 * (1.0 + abs(first[axis]))
+        opposite = opposite and abs(first[axis] + second[axis]) <= 1e-12 * (
+            1.0 + abs(first[axis]))
+    return 1 if same else (-1 if opposite else 0)
+
+
+@kernel(inline=True)
+def _push_children(stack, top, level, i, j, k):
+    """Push the eight children of box (level, i, j, k) onto ``stack`` at ``top``; return it."""
+    for child in range(8):
+        stack[top, 0] = level + 1
+        stack[top, 1] = 2 * i + (child & 1)
+        stack[top, 2] = 2 * j + ((child >> 1) & 1)
+        stack[top, 3] = 2 * k + ((child >> 2) & 1)
+        top += 1
+    return top
+
+
+@kernel
+def _sphere_volumes(centre, shortest, longest, low, size):
+    """
+    Return the volumes of a box proved within one wire's limits and proved outside them.
+
+    (-1, -1) unless exactly one limit sphere |C - c| = r crosses the box and r and the
+    distance rho from c to the box's centre m both exceed its half diagonal h. With n the
+    direction from c to m and s = n . (C - c), |C - c|^2 = s^2 + t^2 where t <= h is the part
+    of C - m across n: s <= sqrt(r^2 - h^2) proves |C - c| <= r and s > r proves it
+    exceeds r; both are half-spaces, whose parts of the box are closed forms (``_half_volume``).
+    """
+    near, far, rho, half = 0.0, 0.0, 0.0, 0.0
+    middle = np.zeros(3)
+    for axis in range(3):
+        start, end = low[axis], low[axis] + size[axis]
+        c = centre[axis]
+        gap = start - c if c < start else (c - end if c > end else 0.0)
+        reach = max(abs(c - start), abs(c - end))
+        near += gap * gap
+        far += reach * reach
+        middle[axis] = start + 0.5 * size[axis] - c
+        rho += middle[axis] ** 2
+        half += 0.25 * size[axis] ** 2
+    near, far, rho, half = math.sqrt(near), math.sqrt(far), math.sqrt(rho), math.sqrt(half)
+    short, long = near < shortest, far > longest
+    radius = longest if long else shortest
+    if short == long or rho <= half or radius <= half:
+        return -1.0, -1.0
+    # Planes p . C + p[3] > 0: below = {s < sqrt(r^2 - h^2)}, beyond = {s > r}.
+    below, beyond = np.zeros(4), np.zeros(4)
+    offset = 0.0
+    for axis in range(3):
+        direction = middle[axis] / rho
+        offset += direction * centre[axis]
+        below[axis], beyond[axis] = -direction, direction
+    below[3] = offset + math.sqrt(radius * radius - half * half)
+    beyond[3] = -offset - radius
+    inner, outer = _half_volume(low, size, below), _half_volume(low, size, beyond)
+    # Within a maximum length inside its sphere, within a minimum one outside it.
+    return (inner, outer) if long else (outer, inner)
 
 
 @kernel(inline=True)
@@ -449,11 +608,16 @@ def _length_state(centres, min_lengths, max_lengths, low, size):
 
 
 @kernel
-def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hits, centres,
-                  low, size, min_lengths, max_lengths, walls, kinds, convex, distances_only, n,
-                  p, b):
-    """Return the class code of one box (-2 - pair for a split one; see the module doc)."""
-    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+def _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, low, size,
+                  min_lengths, max_lengths, walls, kinds, spaces, ranges, slacks,
+                  distances_only, n, p, b):
+    """
+    Return the class code of one box (-2 - pair for a split one; see the module doc).
+
+    Body region m (wire m % n, body m // n) is ``g . C + g[3] <= 0`` for rows ``ranges[m]``
+    of ``spaces`` (q, 4) when they are known (``_region_table``).
+    """
+    fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
     lengths = _length_state(centres, min_lengths, max_lengths, low, size)
     if lengths == -1:
@@ -464,26 +628,15 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hi
     half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
     evaluate_into(floats, ints, values, verdicts, math.inf)
     body_margins = field(values, fields, BODY_MARGINS)
-    hits = field(verdicts, marks, BODY_INTERFERING)
-    bodies_free, candidate = True, False
+    bodies_free = True
     for m in range(b * n):
-        if body_margins[m] <= half_diagonal:
-            bodies_free = False
-        corner_hits[m] = 1 if hits[m] != 0 and convex[m // n] != 0 else 0
-        candidate = candidate or corner_hits[m] != 0
+        if body_margins[m] > half_diagonal:
+            continue
+        state = _region_state(spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size)
+        if state == 1:
+            return BODY if lengths_free else UNDECIDED
+        bodies_free = bodies_free and state == -1
     if not bodies_free:
-        if not (candidate and lengths_free):
-            return UNDECIDED
-        for corner in range(8):
-            for axis in range(3):
-                position[axis] = low[axis] + ((corner >> axis) & 1) * size[axis]
-            evaluate_into(floats, ints, values, verdicts, math.inf)
-            for m in range(b * n):
-                if hits[m] == 0:
-                    corner_hits[m] = 0
-        for m in range(b * n):
-            if corner_hits[m] != 0:
-                return BODY
         return UNDECIDED
     if not lengths_free:
         return LENGTH_BORDER
@@ -507,6 +660,37 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, corner_hi
             return WALLS
         crossing = k
     return FREE if crossing < 0 else -2 - crossing
+
+
+@kernel(inline=True)
+def _region_state(spaces, start, end, slack, low, size):
+    """
+    Return 1 when the closed box lies in a convex region, -1 when outside it, else 0.
+
+    The region is rows ``start`` to ``end`` of ``spaces`` (``g . C + g[3] <= 0``; start -1:
+    not known, 0), widened by ``slack`` (the evaluation's contact tolerance): inside when
+    every row holds at every corner, outside when one fails at every corner.
+    """
+    if start < 0:
+        return 0
+    state = 1
+    for row in range(start, end):
+        value, reach = _row_range(spaces[row], low, size)
+        if value - reach > slack:
+            return -1
+        if value + reach > -slack:
+            state = 0
+    return state
+
+
+@kernel(inline=True)
+def _row_range(row, low, size):
+    """Return (value at the centre, half its range) of ``row . C + row[3]`` on a box."""
+    value, reach = row[3], 0.0
+    for axis in range(3):
+        value += row[axis] * (low[axis] + 0.5 * size[axis])
+        reach += abs(row[axis]) * 0.5 * size[axis]
+    return value, reach
 
 
 @kernel
@@ -605,7 +789,7 @@ def _pieces(leaves, walls):
         capacity *= 2
     ends, vias = ends[:count], vias[:count]
     volumes = _piece_volumes(leaves['lower'][leaf], leaves['upper'][leaf], side, planes)
-    volumes -= leaves['border'][leaf, 1]
+    volumes -= leaves['border'][leaf, 1] + leaves['border'][leaf, 2]
     return {'leaf': leaf, 'side': side, 'plane': planes, 'known': known, 'first': first,
             'count': counts, 'ends': ends, 'vias': vias, 'volume': volumes}
 
