@@ -166,11 +166,16 @@ class WorkspaceAnalysis:
             a, b = ends[row]
             links.setdefault(a, []).append((b, row))
             links.setdefault(b, []).append((a, row))
-        previous = {first: None}
+        previous = {first: None}  # breadth first from the first piece
         frontier = [first]
         while last not in previous:
-            frontier = [other for piece in frontier for other, row in links.get(piece, ())
-                        if other not in previous and not previous.update({other: (piece, row)})]
+            reached = []
+            for piece in frontier:
+                for other, row in links.get(piece, ()):
+                    if other not in previous:
+                        previous[other] = (piece, row)
+                        reached.append(other)
+            frontier = reached
         points = [np.asarray(end, dtype=float)]
         piece = last
         while previous[piece] is not None:
@@ -984,8 +989,10 @@ def _cells(leaves, pieces):
     upper_extra = np.bincount(links[:, 1], weights=unknown_volume[links[:, 0]],
                               minlength=len(order)) if len(links) else np.zeros(len(order))
     cells = []
+    by_cell = np.argsort(cell, kind='stable')
+    bounds = np.searchsorted(cell[by_cell], np.arange(len(order) + 1))
     for index, root in enumerate(order):
-        members = np.flatnonzero(cell == index)
+        members = by_cell[bounds[index]:bounds[index + 1]]
         boxes = pieces['leaf'][members]
         largest = members[np.argmax(pieces['volume'][members])]
         cells.append(Cell(float(volumes[root]), float(volumes[root] + upper_extra[index]),
