@@ -64,6 +64,11 @@ LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided', 'length_bo
 OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED, LENGTH_BORDER = range(len(LEAF_CLASSES))
 #: Levels by which a length-border leaf is split further, for its volumes only.
 BORDER_LEVELS = 4
+#: A box wholly in a body region that a length limit crosses (no free part: it is reported
+#: as undecided with its volumes) is split until at most this share of it is undecided.
+BODY_BORDER_SHARE = 1.0 / 128.0
+#: The kernel's code for such a box.
+BODY_BORDER = len(LEAF_CLASSES)
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
           'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)')
@@ -396,20 +401,28 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation
         code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, low,
                              size, min_lengths, max_lengths, walls, kinds, spaces, ranges,
                              slacks, distances_only, n, p, b)
-        if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER) and level < levels:
+        within, outside, settled = 0.0, 0.0, code != BODY_BORDER
+        if code == BODY_BORDER:
+            within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
+            volume = size[0] * size[1] * size[2]
+            settled = volume - within - outside <= BODY_BORDER_SHARE * volume
+        if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER or not settled) and (
+                level < levels):
             top = _push_children(stack, top, level, i, j, k)
             continue
         if count == len(classes):
             return -1
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
-        classes[count] = SPLIT if code < 0 else code
+        classes[count] = SPLIT if code < 0 else (UNDECIDED if code == BODY_BORDER else code)
         wall_of[count] = -2 - code if code < 0 else -1
         if code == LENGTH_BORDER:
             border[count, 0], border[count, 1] = _length_volumes(
                 centres, min_lengths, max_lengths, low, size)
+        elif code == BODY_BORDER:
+            border[count, 1], border[count, 2] = outside, within
         elif code == UNDECIDED:
-            border[count, 0], border[count, 1], border[count, 2] = _undecided_volumes(
+            border[count, 0], border[count, 2] = _cut_volumes(
                 floats, ints, values, verdicts, centres, min_lengths, max_lengths, spaces,
                 ranges, slacks, low, size, n, b)
         count += 1
@@ -461,55 +474,49 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
 
 
 @kernel
-def _undecided_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengths,
-                       spaces, ranges, slacks, low, size, n, b):
+def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengths, spaces,
+                 ranges, slacks, low, size, n, b):
     """
-    Return the volumes of an undecided box proved free, outside the limits and in a body.
+    Return the volumes of an undecided box proved free and proved in a body region.
 
-    A box wholly in a body region that a length limit crosses: its parts within and outside
-    the limits (``_length_volumes``). A box within every limit whose regions left open by
-    its centre (body margin at most the half diagonal, as in ``_classify_box``) are known
-    convex ones that miss it or that one plane alone cuts, the same plane for all: each side
-    of that plane lies wholly in or out of every region (closed forms). Else nothing.
+    (0, 0) unless every length is within its limits on the box and every region its centre
+    leaves open (``_open``, as in ``_classify_box``) is a known convex one that misses the
+    box or that one plane alone cuts, the same plane for all: each side of that plane then
+    lies wholly in or out of every region (closed forms).
     """
+    if _length_state(centres, min_lengths, max_lengths, low, size) != 1:
+        return 0.0, 0.0
     fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
     for axis in range(3):
         position[axis] = low[axis] + 0.5 * size[axis]
     half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
-    evaluate_into(floats, ints, values, verdicts, math.inf)
+    evaluate_into(floats, ints, values, verdicts, half_diagonal)
     body_margins = field(values, fields, BODY_MARGINS)
-    for m in range(b * n):
-        if body_margins[m] <= half_diagonal and _region_state(
-                spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == 1:
-            within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
-            return 0.0, outside, within
-    if _length_state(centres, min_lengths, max_lengths, low, size) != 1:
-        return 0.0, 0.0, 0.0
     cut, slack = -1, 0.0
     below, above = False, False  # a region holds the side where the cut is negative, positive
     for m in range(b * n):
-        if body_margins[m] > half_diagonal or _region_state(
+        if not _open(body_margins[m], half_diagonal) or _region_state(
                 spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == -1:
             continue
         if ranges[m, 0] < 0:
-            return 0.0, 0.0, 0.0
+            return 0.0, 0.0
         own = -1
         for row in range(ranges[m, 0], ranges[m, 1]):
             value, reach = _row_range(spaces[row], low, size)
             if value + reach > -slacks[m]:  # not holding on the whole box: it cuts it
                 if own >= 0:
-                    return 0.0, 0.0, 0.0
+                    return 0.0, 0.0
                 own = row
         if cut < 0:
             cut = own
         sign = _same_plane(spaces[own], spaces[cut])
         if sign == 0:
-            return 0.0, 0.0, 0.0
+            return 0.0, 0.0
         below, above = below or sign > 0, above or sign < 0
         slack = max(slack, slacks[m])
     if cut < 0:
-        return 0.0, 0.0, 0.0
+        return 0.0, 0.0
     # The sides beyond the slack, where the widened regions are decided.
     plane = spaces[cut].copy()
     plane[3] -= slack
@@ -519,7 +526,7 @@ def _undecided_volumes(floats, ints, values, verdicts, centres, min_lengths, max
     negative = _half_volume(low, size, plane)
     inside = (negative if below else 0.0) + (positive if above else 0.0)
     free = (positive if not above else 0.0) + (negative if not below else 0.0)
-    return (0.0 if below and above else free), 0.0, inside
+    return (0.0 if below and above else free), inside
 
 
 @kernel(inline=True)
@@ -628,29 +635,33 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, 
     if lengths == -1:
         return OUT
     lengths_free = lengths == 1
+    if b == 0 and not lengths_free:
+        return LENGTH_BORDER  # no body to decide, and walls do not matter there
     for axis in range(3):
         position[axis] = low[axis] + 0.5 * size[axis]
     half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
-    evaluate_into(floats, ints, values, verdicts, math.inf)
+    evaluate_into(floats, ints, values, verdicts, half_diagonal)
     body_margins = field(values, fields, BODY_MARGINS)
     bodies_free = True
     for m in range(b * n):
-        if body_margins[m] > half_diagonal:
+        if not _open(body_margins[m], half_diagonal):
             continue
         state = _region_state(spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size)
         if state == 1:
-            return BODY if lengths_free else UNDECIDED
+            return BODY if lengths_free else BODY_BORDER
         bodies_free = bodies_free and state == -1
     if not bodies_free:
         return UNDECIDED
     if not lengths_free:
         return LENGTH_BORDER
     distances = field(values, fields, PAIR_DISTANCES)
-    if distances_only:
-        for k in range(p):
-            if distances[k] <= half_diagonal:
-                return WALLS
+    near = False  # a pair's margin is never below its wire distance (``evaluation``)
+    for k in range(p):
+        near = near or distances[k] <= half_diagonal
+    if not near:
         return FREE
+    if distances_only:
+        return WALLS
     pair_margins_into(floats, ints, values, margins, pair_codes)
     crossing = -1
     for k in range(p):
@@ -665,6 +676,17 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, 
             return WALLS
         crossing = k
     return FREE if crossing < 0 else -2 - crossing
+
+
+@kernel(inline=True)
+def _open(margin, half_diagonal):
+    """
+    Return whether a body margin at a box's centre leaves its region open on the box.
+
+    Evaluated with ``needed_below`` the half diagonal, a margin that cannot be below it is
+    left as minus a bound above it (``evaluation.evaluate_into``): closed too.
+    """
+    return 0.0 <= margin <= half_diagonal
 
 
 @kernel(inline=True)
