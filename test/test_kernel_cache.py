@@ -36,6 +36,7 @@ from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry import jit
 from wire_interference.live.monitor import Monitor, monitor_step
 
+note = jit.kernels_note()
 monitor = Monitor(load_robot(sys.argv[1]))
 monitor.warm_up()
 update = monitor.pose('world', 1.0, 1.0, (0.1, 0.2, 0.3), (0.0, 0.0, 0.0, 1.0))
@@ -47,7 +48,7 @@ except PermissionError:
 print(json.dumps({'package_writable': writable, 'directory': None if jit.CACHE_DIRECTORY is None
                   else str(jit.CACHE_DIRECTORY), 'margin': update.min_margin,
                   'hits': sum(monitor_step.stats.cache_hits.values()),
-                  'misses': sum(monitor_step.stats.cache_misses.values())}))
+                  'misses': sum(monitor_step.stats.cache_misses.values()), 'note': note}))
 """
 
 
@@ -125,9 +126,11 @@ def test_a_read_only_install_caches_in_the_users_home_and_loads_from_there(
     assert directory.parent == home / '.cache' / 'wire_interference' / 'numba'
     assert any(name.endswith('.nbi') for name in _files(directory))
     assert first['misses'] > 0 and first['hits'] == 0
+    assert first['note'].startswith('compiling the kernels (first start'), first['note']
     second = _run(site, home)
     assert second['directory'] == first['directory']
     assert second['hits'] > 0 and second['misses'] == 0
+    assert second['note'].startswith('loading the compiled kernels'), second['note']
     assert second['margin'] == first['margin']
     assert _files(site) == installed
 

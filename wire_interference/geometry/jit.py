@@ -79,9 +79,29 @@ def kernels_note():
         return 'numba is not installed: the kernels run as plain Python, about 100 times slower'
     if CACHE_DIRECTORY is None:
         return 'compiling the kernels (no writable cache directory: at every start)'
-    if any(CACHE_DIRECTORY.glob('*.nbi')):
+    if _CACHED_BEFORE:
         return f'loading the compiled kernels from {CACHE_DIRECTORY}'
-    return f'compiling the kernels (first start of this version; cached in {CACHE_DIRECTORY})'
+    return f'compiling the kernels (first start of this copy; cached in {CACHE_DIRECTORY})'
+
+
+def _cache_folders():
+    """
+    Return the folders of CACHE_DIRECTORY where numba files this copy's kernels.
+
+    Numba files a module's cache under a folder per source folder, named by its last part
+    and the SHA-1 of its absolute path (its locator for a user-provided cache directory): two
+    copies of the same source share CACHE_DIRECTORY but not these folders.
+    """
+    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    sources = [package] + [entry.path for entry in os.scandir(package) if entry.is_dir()]
+    return [CACHE_DIRECTORY / '_'.join([os.path.basename(source),
+                                        hashlib.sha1(source.encode()).hexdigest()])
+            for source in sources]
+
+
+#: Whether this copy's kernels were cached before it compiled any (some compile on import).
+_CACHED_BEFORE = CACHE_DIRECTORY is not None and any(
+    any(folder.glob('*.nbi')) for folder in _cache_folders())
 
 
 def kernel(function=None, *, inline=False, signature=None):
