@@ -35,7 +35,8 @@ def region_halfspaces(robot, rotation, wire, obstacle=None):
     Return (gradients (k, 3), constants (k,)): the region is ``g . C + c <= 0`` for all rows.
 
     The region of one wire with a convex end-effector (``obstacle`` None) or obstacle, at
-    orientation ``rotation`` (``interference.convex_region_halfspaces``); None when that is.
+    orientation ``rotation`` (``interference.convex_region_halfspaces``); None where that
+    gives None (a non-convex body, or an anchor within the tolerance of a facet's plane).
     """
     body, apex, linear, offset = _frame(robot, rotation, wire, obstacle)
     halfspaces = convex_region_halfspaces(apex, body)
