@@ -63,38 +63,40 @@ def diagnostic_bytes(statuses, stamp, hardware_id):
     Return the serialised DiagnosticArray of ``live.statuses.Status`` values (module doc).
 
     ``stamp`` in nanoseconds; the header's frame id is empty, as the node's always was.
+    The strings are written a status's worth at a time (a change is a few hundred of them).
     """
+    hardware = hardware_id.encode()
     out = bytearray(CDR_HEADER)
     out += struct.pack('<iI', stamp // 10**9, stamp % 10**9)
-    _string(out, '')
+    _strings(out, (b'',))
     _count(out, len(statuses))
-    hardware = hardware_id.encode()
     for status in statuses:
         out.append(DIAGNOSTIC_LEVELS[status.level][0])
-        _string(out, status.name)
-        _string(out, status.message)
-        _encoded(out, hardware)
+        _strings(out, (status.name.encode(), status.message.encode(), hardware))
         _count(out, len(status.values))
-        for key, value in status.values:
-            _string(out, key)
-            _string(out, value)
+        _strings(out, [text.encode() for pair in status.values for text in pair])
     return bytes(out)
 
 
+#: What aligns an offset to 4, by the offset mod 4 (the encapsulation header is 4 bytes, so
+#: offsets and lengths agree mod 4); a uint32's bytes.
+_PADS = (b'', b'\0\0\0', b'\0\0', b'\0')
+_UINT32 = struct.Struct('<I').pack
+
+
 def _count(out, count):
-    """Append a uint32 aligned to 4 (after the encapsulation header)."""
-    out += bytes(-(len(out) - len(CDR_HEADER)) % 4)
-    out += struct.pack('<I', count)
+    """Append a uint32 aligned to 4."""
+    out += _PADS[len(out) % 4]
+    out += _UINT32(count)
 
 
-def _string(out, text):
-    _encoded(out, text.encode())
-
-
-def _encoded(out, data):
-    _count(out, len(data) + 1)
-    out += data
-    out.append(0)
+def _strings(out, strings):
+    """Append each of ``strings`` (bytes): its aligned uint32 length with the NUL, it, a NUL."""
+    for data in strings:
+        out += _PADS[len(out) % 4]
+        out += _UINT32(len(data) + 1)
+        out += data
+        out.append(0)
 
 
 class MarkerBuilder:
