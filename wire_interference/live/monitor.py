@@ -521,10 +521,7 @@ class Monitor(_Freshness):
         """Return the levels of ``statuses(now)``, cheaply (to detect level changes)."""
         if self.stale(now):
             return (Level.STALE,)
-        levels = self.last.levels.tolist()
-        if self.counters.errors_since_reset:
-            levels[-1] = Level.ERROR
-        return tuple(levels)
+        return tuple(self._level_codes(now).tolist())
 
     def levels_changed(self, now):
         """Return whether the levels differ from those of the statuses last published."""
@@ -558,7 +555,7 @@ class Monitor(_Freshness):
         published = self._memory['published']
         if self.stale(now):
             return np.full(len(published), published[0] != STALE_PUBLISHED)
-        levels = np.array(self.levels(now), dtype=np.int8)
+        levels = self._level_codes(now)
         mask = levels > published
         if falls == SETTLED:
             mask |= (levels < published) & (self._memory['worst'] < published)
@@ -589,7 +586,16 @@ class Monitor(_Freshness):
         """
         published = self._memory['published']
         mask = slice(None) if only is None else only
-        published[mask] = _published_codes(self.levels(now), len(published))[mask]
+        published[mask] = self._level_codes(now)[mask]
+
+    def _level_codes(self, now):
+        """Return what ``published`` records for the statuses of ``now`` (int8 (levels,))."""
+        if self.stale(now):
+            return np.full(len(self._memory['published']), STALE_PUBLISHED, dtype=np.int8)
+        codes = self.last.levels.copy()
+        if self.counters.errors_since_reset:
+            codes[-1] = Level.ERROR
+        return codes
 
     def snapshot(self, now):
         """Return what the statuses of ``now`` are built from, in arrays of its own."""
