@@ -38,10 +38,15 @@ FLAT_WEDGE = (WireRobot(np.array([[1.0, 1.192092896e-07, 0.0], [2.0, 0.0, 0.0]])
               np.eye(3), np.array([0.0, 2.0, 0.0]))
 
 
-@given(random_robots(max_wires=10), rotations(), points)
-@example(*FLAT_WEDGE)
-def test_translational_margins_are_the_distances_to_the_regions(robot, rotation, position):
+@given(random_robots(max_wires=10), rotations(), points, st.randoms(use_true_random=False))
+@example(*FLAT_WEDGE, None)
+def test_translational_margins_are_the_distances_to_the_regions(
+        robot, rotation, position, random):
     report = PoseEvaluator(robot).evaluate(position, rotation)
+    if random is not None:  # some pairs' first, as a status publication asks: then the rest
+        pairs = range(len(robot.pairs))
+        wanted = random.sample(pairs, random.randint(0, len(pairs)))
+        report.translational_margins(np.array(wanted, dtype=np.int64))
     for k, pair in enumerate(wire_pairs(robot, rotation)):
         if pair.kind is PairKind.ANTIPARALLEL:
             assert report.pair_margins[k] == 0.0

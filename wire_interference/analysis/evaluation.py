@@ -113,15 +113,24 @@ class PoseReport:
         """Return the BodyRow of each row of ``body_interfering`` and ``body_margins``."""
         return self._evaluator.body_rows
 
-    def translational_margins(self):
-        """Return (margins, kinds) of the pairs (``pair_margins``, ``pair_kinds``), once."""
+    def translational_margins(self, wanted=None):
+        """
+        Return (margins, kinds) of the pairs, (p,) each (``pair_margins``, ``pair_kinds``).
+
+        Each pair's are computed once, when first asked for: of every pair, or only of those
+        ``wanted`` (indices, (k,)), whose entries alone are then meaningful.
+        """
         if self._translational is None:
             p = self._evaluator.sizes['p']
-            margins, kinds = np.empty(p), np.empty(p, dtype=np.int64)
+            self._translational = (np.empty(p), np.empty(p, dtype=np.int64),
+                                   np.zeros(p, dtype=bool))
+        margins, kinds, known = self._translational
+        todo = np.flatnonzero(~known) if wanted is None else wanted[~known[wanted]]
+        if todo.size:
             pair_margins_into(self._evaluator.floats, self._evaluator.ints, self.values,
-                              margins, kinds)
-            self._translational = margins, kinds
-        return self._translational
+                              margins, kinds, todo)
+            known[todo] = True
+        return margins, kinds
 
     @property
     def pair_margins(self):
@@ -358,9 +367,9 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
 
 
 @kernel
-def pair_margins_into(floats, ints, values, margins, kinds):
+def pair_margins_into(floats, ints, values, margins, kinds, wanted):
     """
-    Fill the distance from C to every pair's region, and the pairs' kinds (codes).
+    Fill the distance from C to the regions of the pairs ``wanted`` (indices), and their kinds.
 
     The region is two wedges (apexes A_j - p_i and A_i - p_j, edges d, e and -d, -e), two
     rays for a parallel pair; an antiparallel pair crosses everywhere (margin 0).
@@ -371,7 +380,7 @@ def pair_margins_into(floats, ints, values, margins, kinds):
     fields = ints_table(ints, POSE_FIELDS)
     position = vector(field(values, fields, POSITION))
     points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
-    for k in range(p):
+    for k in wanted:
         i, j = pairs[k, 0], pairs[k, 1]
         a_i, a_j, b_i, b_j = (vector(anchors[i]), vector(anchors[j]), vector(points[i]),
                               vector(points[j]))

@@ -325,6 +325,7 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
     report = evaluator.evaluate(lower, rotation)
     margins = np.zeros(len(kinds))
     pair_codes = np.zeros(len(kinds), dtype=np.int64)
+    nearby = np.zeros(len(kinds), dtype=np.int64)
     capacity = 1 << 20
     while True:
         keys = np.zeros((capacity, 4), dtype=np.int64)
@@ -333,7 +334,7 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
         border = np.zeros((capacity, 3))
         count = _classify_into(
             evaluator.floats, evaluator.ints, report.values, report.verdicts, margins,
-            pair_codes, rotation.ravel().copy(), centres, lower, upper - lower, levels,
+            pair_codes, nearby, rotation.ravel().copy(), centres, lower, upper - lower, levels,
             robot.min_lengths, robot.max_lengths, walls, kinds, *regions, distances_only, keys,
             classes, wall_of, border)
         if count >= 0:
@@ -376,9 +377,9 @@ def leaves_of(leaves, points):
 
 
 @kernel
-def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation, centres,
-                   lower, span, levels, min_lengths, max_lengths, walls, kinds, spaces, ranges,
-                   slacks, distances_only, keys, classes, wall_of, border):
+def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, rotation,
+                   centres, lower, span, levels, min_lengths, max_lengths, walls, kinds,
+                   spaces, ranges, slacks, distances_only, keys, classes, wall_of, border):
     """
     Subdivide the box ``lower + [0, span]`` depth first; return the leaf count, or -1.
 
@@ -398,9 +399,9 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, rotation
         for axis in range(3):
             size[axis] = span[axis] / (1 << level)
             low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
-        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, low,
-                             size, min_lengths, max_lengths, walls, kinds, spaces, ranges,
-                             slacks, distances_only, n, p, b)
+        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby,
+                             centres, low, size, min_lengths, max_lengths, walls, kinds,
+                             spaces, ranges, slacks, distances_only, n, p, b)
         within, outside, settled = 0.0, 0.0, code != BODY_BORDER
         if code == BODY_BORDER:
             within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
@@ -620,14 +621,15 @@ def _length_state(centres, min_lengths, max_lengths, low, size):
 
 
 @kernel
-def _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, low, size,
-                  min_lengths, max_lengths, walls, kinds, spaces, ranges, slacks,
+def _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby, centres, low,
+                  size, min_lengths, max_lengths, walls, kinds, spaces, ranges, slacks,
                   distances_only, n, p, b):
     """
     Return the class code of one box (-2 - pair for a split one; see the module doc).
 
     Body region m (wire m % n, body m // n) is ``g . C + g[3] <= 0`` for rows ``ranges[m]``
-    of ``spaces`` (q, 4) when they are known (``_region_table``).
+    of ``spaces`` (q, 4) when they are known (``_region_table``). ``margins``, ``pair_codes``
+    and ``nearby`` (p,) are room for the pairs' margins and kinds and the pairs near the box.
     """
     fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
@@ -655,16 +657,18 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, centres, 
     if not lengths_free:
         return LENGTH_BORDER
     distances = field(values, fields, PAIR_DISTANCES)
-    near = False  # a pair's margin is never below its wire distance (``evaluation``)
+    near = 0  # a pair's margin is never below its wire distance (``evaluation``)
     for k in range(p):
-        near = near or distances[k] <= half_diagonal
-    if not near:
+        if distances[k] <= half_diagonal:
+            nearby[near] = k
+            near += 1
+    if near == 0:
         return FREE
     if distances_only:
         return WALLS
-    pair_margins_into(floats, ints, values, margins, pair_codes)
+    pair_margins_into(floats, ints, values, margins, pair_codes, nearby[:near])
     crossing = -1
-    for k in range(p):
+    for k in nearby[:near]:
         if margins[k] > half_diagonal:
             continue
         if kinds[k] != GENERAL_CODE:

@@ -56,14 +56,18 @@ def monitor_statuses(monitor, now, only=None):
 
 def _pair_statuses(monitor, last, keep):
     robot, crossed, statuses = monitor.robot, monitor.crossed, []
-    for k in np.flatnonzero(keep):
+    wanted = np.flatnonzero(keep)
+    if last is not None:
+        report = last.report
+        margins, kinds = report.translational_margins(wanted)
+    for k in wanted:
         i, j = robot.pairs[k]
         name = f'{monitor.prefix}wires {robot.pair_name(i, j)}'
         if last is None:
             statuses.append(Status(Level.OK, name, 'no pose yet'))
             continue
-        report, state = last.report, State(last.pair_states[k])
-        distance, margin = report.pair_distances[k], report.pair_margins[k]
+        state = State(last.pair_states[k])
+        distance, margin = report.pair_distances[k], margins[k]
         message = {State.CROSSED: 'crossed (latched until ~/reset)',
                    State.INTERFERING: 'interfering',
                    State.WARNING: f'warning: {min(distance, margin):.4g} from '
@@ -71,7 +75,7 @@ def _pair_statuses(monitor, last, keep):
         statuses.append(Status(Level(last.pair_levels[k]), name, message, (
             ('state', state.label), ('distance', status_number(distance)),
             ('translational_margin', status_number(margin)),
-            ('kind', PAIR_KINDS[report.pair_kinds[k]].value),
+            ('kind', PAIR_KINDS[kinds[k]].value),
             ('crossed', str(bool(crossed[k])).lower()))))
     return statuses
 
