@@ -22,7 +22,9 @@ a leaf are still bounded in closed form where one surface alone cuts it: a *leng
 leaf (no wire in a body on the whole box, a length limit crossing it) or a leaf wholly in a
 body region that a length limit crosses, by the limit's sphere held between two planes
 (``_sphere_volumes``; several limits: BORDER_LEVELS more splits by the length tests alone);
-a leaf within the limits that one plane of the body regions cuts, by its two sides.
+a leaf within the limits that one plane of the body regions cuts, by its two sides. What
+is proved on a box holds on its parts: the children of a length-border box, or of a box
+wholly in a body region, are decided by their lengths alone where that is enough.
 
 Free leaves are then cut by the wire–wire walls: the interference regions of §3, two wedges
 in the plane P of each pair, which have no volume but cannot be crossed at this orientation
@@ -69,6 +71,10 @@ BORDER_LEVELS = 4
 BODY_BORDER_SHARE = 1.0 / 128.0
 #: The kernel's code for such a box.
 BODY_BORDER = len(LEAF_CLASSES)
+#: What a box's children inherit from it: nothing, that no wire is in a body on it, that it
+#: lies wholly in a body region; and the code of a box that must still be classified.
+NOTHING, BODIES_FREE, IN_BODY = range(3)
+UNKNOWN = -1
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
           'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)')
@@ -390,7 +396,7 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, 
     """
     n, p, b = ints_table(ints, SIZES)
     field(values, ints_table(ints, POSE_FIELDS), ROTATION)[:] = rotation
-    stack = np.zeros((8 * (levels + 1), 4), dtype=np.int64)
+    stack = np.zeros((8 * (levels + 1), 5), dtype=np.int64)
     top, count = 1, 0
     low, size = np.zeros(3), np.zeros(3)
     while top > 0:
@@ -399,9 +405,11 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, 
         for axis in range(3):
             size[axis] = span[axis] / (1 << level)
             low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
-        code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby,
-                             centres, low, size, min_lengths, max_lengths, walls, kinds,
-                             spaces, ranges, slacks, distances_only, n, p, b)
+        code = _inherited_code(centres, min_lengths, max_lengths, low, size, stack[top, 4])
+        if code == UNKNOWN:
+            code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby,
+                                 centres, low, size, min_lengths, max_lengths, walls, kinds,
+                                 spaces, ranges, slacks, distances_only, n, p, b)
         within, outside, settled = 0.0, 0.0, code != BODY_BORDER
         if code == BODY_BORDER:
             within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
@@ -409,7 +417,9 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, 
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
         if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER or not settled) and (
                 level < levels):
-            top = _push_children(stack, top, level, i, j, k)
+            inherited = (BODIES_FREE if code == LENGTH_BORDER else
+                         IN_BODY if code == BODY_BORDER else NOTHING)
+            top = _push_children(stack, top, level, i, j, k, inherited)
             continue
         if count == len(classes):
             return -1
@@ -453,7 +463,7 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         if inside >= 0.0:
             return inside, outside
     near, lower, upper = centres[wires], min_lengths[wires], max_lengths[wires]
-    stack = np.zeros((8 * BORDER_LEVELS + 1, 4), dtype=np.int64)
+    stack = np.zeros((8 * BORDER_LEVELS + 1, 5), dtype=np.int64)
     top = 1
     inside, outside = 0.0, 0.0
     start, step = np.zeros(3), np.zeros(3)
@@ -470,7 +480,7 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         elif state == -1:
             outside += volume
         elif level < BORDER_LEVELS:
-            top = _push_children(stack, top, level, i, j, k)
+            top = _push_children(stack, top, level, i, j, k, NOTHING)
     return inside, outside
 
 
@@ -542,9 +552,14 @@ def _same_plane(first, second):
 
 
 @kernel(inline=True)
-def _push_children(stack, top, level, i, j, k):
-    """Push the eight children of box (level, i, j, k) onto ``stack`` at ``top``; return it."""
+def _push_children(stack, top, level, i, j, k, inherited):
+    """
+    Push the eight children of box (level, i, j, k) onto ``stack`` at ``top``; return it.
+
+    Each row is (level, i, j, k, what the children inherit: ``_inherited_code``).
+    """
     for child in range(8):
+        stack[top, 4] = inherited
         stack[top, 0] = level + 1
         stack[top, 1] = 2 * i + (child & 1)
         stack[top, 2] = 2 * j + ((child >> 1) & 1)
@@ -618,6 +633,26 @@ def _length_state(centres, min_lengths, max_lengths, low, size):
         if near < min_lengths[w] or far > max_lengths[w]:
             state = 0
     return state
+
+
+@kernel(inline=True)
+def _inherited_code(centres, min_lengths, max_lengths, low, size, inherited):
+    """
+    Return a box's class from what its parent proved, or UNKNOWN when it must be classified.
+
+    What holds on a box holds on its parts. A parent proved free of every body region
+    (BODIES_FREE, a length-border box) leaves the lengths to decide, unless they are all
+    within their limits, when the walls must be looked at; a parent wholly in a body region
+    (IN_BODY) leaves only the lengths.
+    """
+    if inherited == NOTHING:
+        return UNKNOWN
+    lengths = _length_state(centres, min_lengths, max_lengths, low, size)
+    if lengths == -1:
+        return OUT
+    if inherited == IN_BODY:
+        return BODY if lengths == 1 else BODY_BORDER
+    return UNKNOWN if lengths == 1 else LENGTH_BORDER
 
 
 @kernel
