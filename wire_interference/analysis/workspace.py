@@ -59,8 +59,10 @@ from wire_interference.geometry.layout import field
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
 
-#: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``).
-RESOLUTION_FRACTION = 1.0 / 64.0
+#: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``): fine enough
+#: that under 1 % of the paper's robot's length workspace stays undecided, and that the
+#: proofs beat a grid of poses at the same size 20 times over (docs/performance.md).
+RESOLUTION_FRACTION = 1.0 / 256.0
 #: The leaf classes, by code.
 LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided', 'length_border')
 OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED, LENGTH_BORDER = range(len(LEAF_CLASSES))

@@ -27,7 +27,7 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
 from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
-from wire_interference.analysis.workspace import analyse_workspace
+from wire_interference.analysis.workspace import analyse_workspace, RESOLUTION_FRACTION
 from wire_interference.cli.documents import (check_document, path_document, section_document,
                                              workspace_document)
 from wire_interference.cli.path_file import read_path
@@ -214,8 +214,8 @@ def _parser():
                            help='the box of positions (default: one that holds every '
                                 'position within the maximum lengths)')
     workspace.add_argument('--resolution', type=float, metavar='R',
-                           help='edge below which a box is not split (default: 1/64 of the '
-                                "robot's scale)")
+                           help='edge below which a box is not split (default: '
+                                f"1/{round(1 / RESOLUTION_FRACTION)} of the robot's scale)")
     workspace.add_argument('--point', type=float, nargs=3, action='append',
                            metavar=('X', 'Y', 'Z'),
                            help='report the cell containing this point (repeatable)')
