@@ -38,8 +38,9 @@ def fields(path):
     values = [(s.pose.position.x, s.pose.position.y, s.pose.position.z, s.pose.orientation.x,
                s.pose.orientation.y, s.pose.orientation.z, s.pose.orientation.w)
               for s in path.poses]
+    frames = [s.header.frame_id for s in path.poses]
     return ((path.header.stamp.sec, path.header.stamp.nanosec), path.header.frame_id,
-            [s.header.frame_id for s in path.poses], np.array(values).reshape(-1, 7))
+            {frame: frames.index(frame) for frame in frames}, np.array(values).reshape(-1, 7))
 
 
 @given(paths())

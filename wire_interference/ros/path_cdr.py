@@ -28,14 +28,14 @@ class PathPoses:
     """
     What a path check reads of a ``nav_msgs/Path``.
 
-    ``stamp`` (sec, nanosec) and ``frame_id`` of its header; ``pose_frames`` the
-    ``header.frame_id`` of each pose (n,); ``positions`` (n, 3); ``quaternions`` (n, 4)
-    as x, y, z, w.
+    ``stamp`` (sec, nanosec) and ``frame_id`` of its header; ``pose_frames`` the distinct
+    ``header.frame_id`` of the poses, each with the index of the first pose that has it (a
+    dict, in the poses' order); ``positions`` (n, 3); ``quaternions`` (n, 4) as x, y, z, w.
     """
 
     stamp: tuple
     frame_id: str
-    pose_frames: list
+    pose_frames: dict
     positions: np.ndarray
     quaternions: np.ndarray
 
@@ -76,7 +76,7 @@ def read_uniform(raw):
     count = int(payload[offset:offset + 4].view('<u4')[0])
     offset += 4
     if count == 0:
-        empty = PathPoses((sec, nanosec), frame_id, [], np.empty((0, 3)), np.empty((0, 4)))
+        empty = PathPoses((sec, nanosec), frame_id, {}, np.empty((0, 3)), np.empty((0, 4)))
         return empty if offset == len(payload) else None
     first = _string(payload, offset + 8)
     if first is None:
@@ -95,7 +95,7 @@ def read_uniform(raw):
     poses = np.empty((count, 7))
     poses[0] = payload[values:rest].view('<f8')
     poses[1:] = records[:, size - POSE_BYTES:].copy().view('<f8')
-    return PathPoses((sec, nanosec), frame_id, [pose_frame] * count, poses[:, :3].copy(),
+    return PathPoses((sec, nanosec), frame_id, {pose_frame: 0}, poses[:, :3].copy(),
                      poses[:, 3:].copy())
 
 
@@ -110,6 +110,8 @@ def read_path(raw):
     poses = np.array([(p.pose.position.x, p.pose.position.y, p.pose.position.z,
                        p.pose.orientation.x, p.pose.orientation.y, p.pose.orientation.z,
                        p.pose.orientation.w) for p in path.poses]).reshape(-1, 7)
+    frames = {}
+    for k, stamped in enumerate(path.poses):
+        frames.setdefault(stamped.header.frame_id, k)
     return PathPoses((path.header.stamp.sec, path.header.stamp.nanosec), path.header.frame_id,
-                     [p.header.frame_id for p in path.poses], poses[:, :3].copy(),
-                     poses[:, 3:].copy())
+                     frames, poses[:, :3].copy(), poses[:, 3:].copy())

@@ -108,8 +108,9 @@ def _poses(robot, path):
         raise InputError('path', f'{len(path.positions)} poses, more than the '
                                  f'{MAX_PATH_POSES} a path may have')
     allowed = ('', robot.frame_id)
-    wrong = next((k for k, frame in enumerate(path.pose_frames) if frame not in allowed), None)
+    wrong = min(((k, frame) for frame, k in path.pose_frames.items() if frame not in allowed),
+                default=None)
     if wrong is not None:
-        raise InputError('path', f'poses[{wrong}]: frame {path.pose_frames[wrong]!r}, '
+        raise InputError('path', f'poses[{wrong[0]}]: frame {wrong[1]!r}, '
                                  f'expected {robot.frame_id!r}')
     return path.positions, path.quaternions
