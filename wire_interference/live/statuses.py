@@ -26,6 +26,11 @@ class Status:
     values: tuple = ()
 
 
+#: A pair status's message in the states that have a fixed one (WARNING gives its distance).
+PAIR_MESSAGES = {State.CROSSED: 'crossed (latched until ~/reset)',
+                 State.INTERFERING: 'interfering'}
+
+
 def status_number(value):
     """Return a number as the statuses write it (9 significant digits)."""
     return f'{float(value):.9g}'
@@ -42,10 +47,12 @@ def monitor_statuses(monitor, now, only=None):
     robot = monitor.robot
     n, p = robot.wire_count, len(robot.pairs)
     w = n if monitor.body_rows else 0
-    keep = np.ones(p + w + 2, dtype=bool) if only is None else np.asarray(only, dtype=bool)
-    statuses = (_pair_statuses(monitor, last, keep[:p])
-                + _body_statuses(monitor, last, keep[p:p + w])
-                + ([_length_status(monitor, last)] if keep[p + w] else []))
+    # Indices as Python ints: a change renders a few statuses, and numpy calls on the whole
+    # mask would cost more than they do.
+    keep = range(p + w + 2) if only is None else np.flatnonzero(only).tolist()
+    statuses = (_pair_statuses(monitor, last, [k for k in keep if k < p])
+                + _body_statuses(monitor, last, [k - p for k in keep if p <= k < p + w])
+                + ([_length_status(monitor, last)] if p + w in keep else []))
     if monitor.stale(now):
         age = ('no pose accepted yet' if monitor.last_time is None
                else f'no pose accepted for {now - monitor.last_time:.3g} s')
@@ -54,25 +61,24 @@ def monitor_statuses(monitor, now, only=None):
     return statuses
 
 
-def _pair_statuses(monitor, last, keep):
-    robot, crossed, statuses = monitor.robot, monitor.crossed, []
-    wanted = np.flatnonzero(keep)
-    if last is not None:
-        report = last.report
-        margins, kinds = report.translational_margins(wanted)
-    for k in wanted:
-        i, j = robot.pairs[k]
-        name = f'{monitor.prefix}wires {robot.pair_name(i, j)}'
-        if last is None:
-            statuses.append(Status(Level.OK, name, 'no pose yet'))
-            continue
-        state = State(last.pair_states[k])
-        distance, margin = report.pair_distances[k], margins[k]
-        message = {State.CROSSED: 'crossed (latched until ~/reset)',
-                   State.INTERFERING: 'interfering',
-                   State.WARNING: f'warning: {min(distance, margin):.4g} from '
-                                  'interference'}.get(state, 'clear')
-        statuses.append(Status(Level(last.pair_levels[k]), name, message, (
+def _pair_statuses(monitor, last, wanted):
+    """Return the statuses of the pairs ``wanted`` (indices)."""
+    robot = monitor.robot
+    names = [f'{monitor.prefix}wires {robot.pair_name(*robot.pairs[k])}' for k in wanted]
+    if last is None or not wanted:
+        return [Status(Level.OK, name, 'no pose yet') for name in names]
+    report, crossed = last.report, monitor.crossed
+    margins, kinds = report.translational_margins(np.array(wanted, dtype=np.int64))
+    pair_states, pair_levels = last.pair_states, last.pair_levels
+    distances = report.pair_distances
+    statuses = []
+    for k, name in zip(wanted, names):
+        state, distance, margin = State(pair_states[k]), distances[k], margins[k]
+        if state == State.WARNING:
+            message = f'warning: {min(distance, margin):.4g} from interference'
+        else:
+            message = PAIR_MESSAGES.get(state, 'clear')
+        statuses.append(Status(Level(pair_levels[k]), name, message, (
             ('state', state.label), ('distance', status_number(distance)),
             ('translational_margin', status_number(margin)),
             ('kind', PAIR_KINDS[kinds[k]].value),
@@ -80,23 +86,22 @@ def _pair_statuses(monitor, last, keep):
     return statuses
 
 
-def _body_statuses(monitor, last, keep):
+def _body_statuses(monitor, last, wanted):
+    """Return the statuses of the wires ``wanted`` (indices) against the bodies."""
     robot, rows = monitor.robot, monitor.body_rows
-    if not rows:
-        return []
+    names = [f'{monitor.prefix}wire {robot.wire_names[k]} bodies' for k in wanted]
+    if last is None or not wanted:
+        return [Status(Level.OK, name, 'no pose yet') for name in names]
     labels = [row.label for row in rows]
+    report = last.report
+    margins = report.body_margins[:, wanted]
+    codes = interference_states(report.body_interfering[:, wanted], margins,
+                                monitor.settings.warning_distance)
     statuses = []
-    for k in np.flatnonzero(keep):
-        name = f'{monitor.prefix}wire {robot.wire_names[k]} bodies'
-        if last is None:
-            statuses.append(Status(Level.OK, name, 'no pose yet'))
-            continue
-        report = last.report
-        states = [State(code) for code in interference_states(
-            report.body_interfering[:, k], report.body_margins[:, k],
-            monitor.settings.warning_distance)]
+    for column, (k, name) in enumerate(zip(wanted, names)):
+        states = [State(code) for code in codes[:, column]]
         values = []
-        for label, state, margin in zip(labels, states, report.body_margins[:, k]):
+        for label, state, margin in zip(labels, states, margins[:, column]):
             values += [(f'{label}.state', state.label),
                        (f'{label}.margin', status_number(margin))]
         touching = [label.replace('.', ' ') for label, state in zip(labels, states)
