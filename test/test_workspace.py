@@ -7,8 +7,8 @@ from robots import paper_robot
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section
-from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE, leaves_of, OUT,
-                                                  SPLIT)
+from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE, leaves_of,
+                                                  LENGTH_BORDER, OUT, SPLIT)
 from wire_interference.bodies.interference import body_interference
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -33,20 +33,25 @@ def random_points(analysis, count, seed):
 
 
 def test_every_proved_class_holds_at_random_points(case):
-    """Points in free, out and body boxes are so under the per-pose evaluation (10^5)."""
+    """
+    Points in free, out and body boxes are so under the per-pose evaluation (10^5).
+
+    A length border is proved free of every body region (its lengths are left open).
+    """
     robot, rotation, analysis = case
     points = random_points(analysis, 100_000, 1)
     classes = analysis.leaves['class'][leaves_of(analysis.leaves, points)]
     evaluator = PoseEvaluator(robot)
     wrong = []
     for point, code in zip(points, classes):
-        if code not in (FREE, SPLIT, OUT, BODY):
+        if code not in (FREE, SPLIT, OUT, BODY, LENGTH_BORDER):
             continue
         report = evaluator.evaluate(point, rotation)
         within = bool(np.all(report.length_margins >= 0.0))
         in_body = bool(np.any(report.body_interfering))
         if (code in (FREE, SPLIT) and not (within and not in_body)) or (
-                code == OUT and within) or (code == BODY and not (within and in_body)):
+                code == OUT and within) or (code == BODY and not (within and in_body)) or (
+                code == LENGTH_BORDER and in_body):
             wrong.append((point, code))
     assert not wrong, wrong[:5]
     assert np.count_nonzero(np.isin(classes, (FREE, SPLIT))) > 1000
