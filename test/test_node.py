@@ -241,14 +241,20 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
     node = ros.monitor
     at_warning, at_contact = plate_thresholds(node.monitor.settings.warning_distance)
     interval = node.monitor.settings.status_min_interval
-    published, current = [], [None]
-    original = node._diagnostics.publish
+    published, current, kind = [], [None], ['at once']
+    original, original_arrived = node._diagnostics.publish, node._publication.arrived
+
+    def arrived(snapshot):
+        kind[0] = 'every status' if snapshot.only is None else 'changes'
+        return original_arrived(snapshot)
 
     def record(message):
-        published.append((current[0], isinstance(message, bytes)))
+        published.append((current[0], kind[0]))
+        kind[0] = 'at once'
         original(message)
 
     monkeypatch.setattr(node._diagnostics, 'publish', record)
+    monkeypatch.setattr(node._publication, 'arrived', arrived)
     escalations = []
     start = node.get_clock().now().nanoseconds * 1e-9
     for k in range(1000):
@@ -258,12 +264,15 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
                                   CLEAR[1]))
         if node.monitor.last.code & ESCALATION:
             escalations.append(k)
-            assert published and published[-1][0] == k, 'the escalation went out at once'
+            assert published and published[-1] == (k, 'at once'), 'the escalation went out'
         if k % 10 == 0:
             ros.executor.spin_once(timeout_sec=0.0)  # the timers: watchdog, full arrays
     seconds = node.get_clock().now().nanoseconds * 1e-9 - start
-    changes = [pose for pose, full in published if not full]
-    assert len(changes) <= seconds / interval + 2 + len(escalations), (len(changes), seconds)
+    changes = [pose for pose, how in published if how == 'changes']
+    assert len(changes) <= seconds / interval + 2, (len(changes), seconds)
+    # At once besides escalations: the full arrays, and changes when the process is behind.
+    periods = seconds / node.monitor.settings.diagnostic_period + 2
+    assert len(published) - len(changes) <= len(escalations) + periods + seconds / interval
     # Settled clear of the plate: the published statuses become the monitor's.
     settled = [0.0, at_warning + 0.01, 0.0]
     assert ros.send_until_accepted(settled, CLEAR[1])
@@ -272,6 +281,24 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
     expected = {s.name: LEVEL_NAMES[s.level] for s in node.monitor.statuses(node._now())}
     assert ros.spin_until(lambda: ros.latest_levels() == expected), (ros.latest_levels(),
                                                                      expected)
+
+
+def test_changes_handed_off_are_built_in_the_status_process(ros, monkeypatch):
+    """A window's changes go out as the status process built them: those named, the summary."""
+    node = ros.monitor
+    assert ros.send_until_accepted(*CLEAR)
+    only = np.zeros(len(node.monitor.statuses(node._now())), dtype=bool)
+    only[[1, -1]] = True
+    snapshot = node.monitor.snapshot(node._now(), only)
+    back = []
+    monkeypatch.setattr(node._publication, 'arrived', lambda s: back.append(s) or s is snapshot)
+    count = len(ros.diagnostics)
+    node._hand_off(snapshot)
+    expected = [s.name for s in snapshot.statuses(node.monitor.evaluator)]
+    assert len(expected) == 2
+    assert ros.spin_until(lambda: expected in [[s.name for s in array.status]
+                                               for array in ros.diagnostics[count:]], 30.0)
+    assert snapshot in back
 
 
 LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}

@@ -4,7 +4,9 @@ When the statuses go out (``live.publication``): escalations at once, changes on
 A stream that flips between two poses, as sensor noise does when a margin sits at a
 threshold, on a clock of the test's own: the publications stay bounded, every escalation
 goes out within its pose, and once the stream settles the published levels are the
-monitor's.
+monitor's. What is handed off is built as the status process builds it (from the snapshot)
+and comes back at the next watch, as at the node's watchdog; a snapshot overtaken by newer
+statuses is never published.
 """
 
 import math
@@ -13,6 +15,7 @@ import numpy as np
 import pytest
 from robots import CLEAR_POSE, paper_robot, plate_thresholds
 
+from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.states import Level
 from wire_interference.live.monitor import ESCALATION, Monitor
 from wire_interference.live.publication import StatusPublication
@@ -28,28 +31,59 @@ AT_WARNING, AT_CONTACT = plate_thresholds(WARNING)
 
 
 class Recorder:
-    """The publish callback: every publication, with the pose it came in."""
+    """
+    The publish and hand-off callbacks: every publication, with the pose it came in.
+
+    A publication is (pose, {name: level}, at once); handed-off snapshots wait in ``away``
+    until ``deliver``.
+    """
 
     def __init__(self):
-        self.publications = []
+        self.publications, self.away = [], []
         self.pose = None
+        self._evaluator = PoseEvaluator(ROBOT)
 
     def __call__(self, statuses):
-        self.publications.append((self.pose, {s.name: s.level for s in statuses}))
+        self._record(statuses, True)
+
+    def hand_off(self, snapshot):
+        self.away.append(snapshot)
+
+    def deliver(self, publication):
+        """Build what is away, as the status process does; publish what ``arrived`` says."""
+        away, self.away = self.away, []
+        for snapshot in away:
+            statuses = snapshot.statuses(self._evaluator)
+            if publication.arrived(snapshot):
+                self._record(statuses, False)
+
+    def _record(self, statuses, at_once):
+        self.publications.append((self.pose, {s.name: s.level for s in statuses}, at_once))
 
     def published_levels(self):
         """Return {name: level} as an aggregator has it: each status as last published."""
         levels = {}
-        for _, statuses in self.publications:
+        for _, statuses, _ in self.publications:
             levels.update(statuses)
         return levels
+
+
+def watch(publication, recorder, now):
+    """Do as the node's watchdog: publish what came back, then what time calls for."""
+    recorder.deliver(publication)
+    publication.watch(now)
+
+
+def publication_of(monitor, recorder):
+    """Return the publication of a monitor whose statuses the recorder takes."""
+    return StatusPublication(monitor, INTERVAL, recorder, recorder.hand_off)
 
 
 def flip(around, delta, rate=1000.0, seconds=2.0):
     """Feed poses flipping by ``delta`` around y = ``around``; return the recorder and more."""
     monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
     recorder = Recorder()
-    publication = StatusPublication(monitor, INTERVAL, recorder)
+    publication = publication_of(monitor, recorder)
     escalations = []
     count = int(rate * seconds)
     for k in range(count):
@@ -61,7 +95,7 @@ def flip(around, delta, rate=1000.0, seconds=2.0):
             escalations.append(k)
         publication.after_pose(update, now)
         if k % int(0.05 * rate) == 0:  # the node's watchdog, every 50 ms
-            publication.watch(now)
+            watch(publication, recorder, now)
     return monitor, publication, recorder, escalations, count / rate
 
 
@@ -70,15 +104,17 @@ def flip(around, delta, rate=1000.0, seconds=2.0):
 def test_a_stream_flipping_at_a_threshold_is_published_bounded_and_escalations_at_once(
         around, delta):
     monitor, publication, recorder, escalations, seconds = flip(around, delta)
-    flips = {level for _, statuses in recorder.publications
+    flips = {level for _, statuses, _ in recorder.publications
              for name, level in statuses.items() if name == BODIES}
     assert len(flips) >= 1, 'the flipping status was published'
-    # Every escalation went out in the pose that brought it.
-    published_at = {pose for pose, _ in recorder.publications}
+    # Every escalation went out at once in the pose that brought it.
+    published_at = {pose for pose, _, at_once in recorder.publications if at_once}
     assert set(escalations) <= published_at
-    # At most one publication per window, besides the escalations.
+    # At most one change publication per window, besides the escalations.
     windows = math.ceil(seconds / INTERVAL) + 1
-    assert len(recorder.publications) <= windows + len(escalations)
+    changes = [pose for pose, _, at_once in recorder.publications if not at_once]
+    assert len(changes) <= windows
+    assert len(recorder.publications) - len(changes) == len(escalations), 'none else at once'
     # Flickering keeps the worse level out: few escalations, not one every other pose.
     assert len(escalations) <= 2, escalations
 
@@ -92,7 +128,7 @@ def test_a_settled_stream_is_published_as_the_monitor_has_it():
         update = monitor.pose('world', now, now, [0.0, AT_WARNING + 0.01, 0.0], QUATERNION)
         publication.after_pose(update, now)
         if k % 50 == 0:
-            publication.watch(now)
+            watch(publication, recorder, now)
     assert recorder.published_levels() == {s.name: s.level for s in monitor.statuses(now)}
     assert recorder.published_levels()[BODIES] == Level.OK
 
@@ -100,7 +136,7 @@ def test_a_settled_stream_is_published_as_the_monitor_has_it():
 def test_an_escalation_carries_the_rises_and_leaves_the_falls_to_their_window():
     monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
     recorder = Recorder()
-    publication = StatusPublication(monitor, INTERVAL, recorder)
+    publication = publication_of(monitor, recorder)
     publication.watch(10.0)  # stale at start: everything goes out at once
     assert set(recorder.published_levels().values()) == {Level.STALE}
     update = monitor.pose('world', 10.0, 10.0, [0.0, AT_CONTACT - 1e-3, 0.0], QUATERNION)
@@ -113,8 +149,9 @@ def test_an_escalation_carries_the_rises_and_leaves_the_falls_to_their_window():
     count = len(recorder.publications)
     publication.after_pose(update, 10.001)
     assert len(recorder.publications) == count, 'no fall at once'
-    publication.watch(10.001 + INTERVAL)  # the window in which it fell ends: not settled yet
-    publication.watch(10.001 + 2.5 * INTERVAL)
+    watch(publication, recorder, 10.001 + INTERVAL)  # the window it fell in: not settled
+    watch(publication, recorder, 10.001 + 2.5 * INTERVAL)
+    watch(publication, recorder, 10.001 + 2.6 * INTERVAL)  # it came back
     assert recorder.published_levels()[BODIES] == Level.OK
 
 
@@ -130,3 +167,89 @@ def test_the_statuses_of_a_snapshot_are_those_of_the_monitor_then():
     assert [s.level for s in statuses] == list(snapshot.levels)
     assert dict(statuses[-1].values)['poses_accepted'] == '1'
     assert np.array_equal(snapshot.crossed, monitor.crossed)
+
+
+def started(y):
+    """Return a monitor published live at 10.0 (stale, then a pose at y) and its callbacks."""
+    monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
+    recorder = Recorder()
+    publication = publication_of(monitor, recorder)
+    publication.watch(10.0)  # stale: at once
+    publication.after_pose(monitor.pose('world', 10.0, 10.0, [0.0, y, 0.0], QUATERNION), 10.0)
+    assert not recorder.away, 'out of STALE: at once'
+    return monitor, recorder, publication
+
+
+def at(monitor, publication, now, y):
+    """Take a pose at y at ``now``; return its update."""
+    update = monitor.pose('world', now, now, [0.0, y, 0.0], QUATERNION)
+    publication.after_pose(update, now)
+    return update
+
+
+def test_changes_overtaken_by_an_escalation_never_go_out_and_go_with_the_next_window():
+    monitor, recorder, publication = started(AT_WARNING - 1e-3)
+    at(monitor, publication, 10.001, AT_WARNING + 0.01)  # a fall: settled a window later
+    watch(publication, recorder, 10.001 + 1.5 * INTERVAL)
+    assert [s.only is not None for s in recorder.away] == [True], 'the changes, handed off'
+    away = recorder.away[0]
+    publication.end_window(10.001 + 2 * INTERVAL)
+    assert recorder.away == [away], 'one window of changes away at a time'
+    recorder.pose = 'contact'
+    now = 10.002 + 2 * INTERVAL
+    update = at(monitor, publication, now, AT_CONTACT - 1e-3)
+    assert update.code & ESCALATION, 'ERROR above the OK handed off: escalated'
+    count = len(recorder.publications)
+    recorder.deliver(publication)
+    assert len(recorder.publications) == count, 'the older changes were dropped'
+    assert recorder.published_levels()[BODIES] == Level.ERROR
+    watch(publication, recorder, now + 1.5 * INTERVAL)
+    assert [s.only is not None for s in recorder.away] == [True], 'what was dropped, anew'
+    assert recorder.away[0].only[np.flatnonzero(away.only)].all()
+    recorder.deliver(publication)
+    assert recorder.published_levels() == {s.name: s.level for s in monitor.statuses(now)}
+
+
+def test_changes_away_for_a_window_are_not_waited_for():
+    monitor, recorder, publication = started(AT_WARNING - 1e-3)
+    at(monitor, publication, 10.001, AT_WARNING + 0.01)
+    watch(publication, recorder, 10.001 + 1.5 * INTERVAL)
+    away, = recorder.away
+    recorder.away = []
+    count = len(recorder.publications)
+    watch(publication, recorder, 10.001 + 2.6 * INTERVAL)
+    assert len(recorder.publications) == count + 1 and recorder.publications[-1][2], 'at once'
+    assert recorder.publications[-1][1][BODIES] == Level.OK, 'with the changes away'
+    assert not publication.arrived(away), 'which come too late'
+
+
+def test_a_full_array_overtaken_by_an_escalation_goes_out_with_the_next_window():
+    monitor, recorder, publication = started(AT_WARNING + 0.01)
+    publication.every(10.0)
+    publication.every(10.0)
+    assert [s.only for s in recorder.away] == [None], 'one full array away at a time'
+    assert at(monitor, publication, 10.001, AT_CONTACT - 1e-3).code & ESCALATION
+    count = len(recorder.publications)
+    recorder.deliver(publication)
+    assert len(recorder.publications) == count, 'the older full array was dropped'
+    watch(publication, recorder, 10.001 + 1.5 * INTERVAL)
+    recorder.deliver(publication)
+    everything = monitor.statuses(10.001)
+    assert len(recorder.publications[-1][1]) == len(everything), 'all of them, anew'
+    assert recorder.published_levels() == {s.name: s.level for s in everything}
+
+
+def test_a_snapshot_lost_or_of_a_replaced_monitor_frees_its_place():
+    monitor, recorder, publication = started(AT_WARNING - 1e-3)
+    at(monitor, publication, 10.001, AT_WARNING + 0.01)
+    watch(publication, recorder, 10.001 + 1.5 * INTERVAL)
+    publication.every(10.001 + 1.5 * INTERVAL)
+    changes, full = recorder.away
+    recorder.away = []
+    publication.lost(changes)
+    publication.end_window(10.001 + 3 * INTERVAL)
+    assert [s.only is not None for s in recorder.away] == [True], 'lost: its place is free'
+    publication.replace(Monitor(ROBOT, monitor.settings), INTERVAL)
+    assert not publication.arrived(full), 'of the monitor replaced'
+    publication.every(10.001 + 3 * INTERVAL)
+    assert recorder.away[-1].only is None, 'its place is free'

@@ -175,9 +175,10 @@ class StatusSnapshot:
     What the statuses of a moment ``now`` are built from, in arrays of its own.
 
     Small and picklable (the robot is not in it), so that the statuses can be built in
-    another process (the node does so every ``diagnostic_period``): ``pose`` is the newest
-    pose's values, verdicts, judgement and code (None before one), ``levels`` the levels
-    that the statuses will have, ``approach`` the newest look-ahead.
+    another process (the node builds all of them so every ``diagnostic_period``, and the
+    changes of a window): ``pose`` is the newest pose's values, verdicts, judgement and code
+    (None before one), ``levels`` the levels that the statuses will have, ``approach`` the
+    newest look-ahead, ``only`` the mask of the statuses it names (None: all of them).
     """
 
     now: float
@@ -190,10 +191,11 @@ class StatusSnapshot:
     counters: object
     levels: tuple
     approach: object
+    only: np.ndarray = None
 
     def statuses(self, evaluator):
         """Return the statuses, with ``evaluator`` the robot's (``PoseEvaluator``)."""
-        return monitor_statuses(_SnapshotView(self, evaluator), self.now)
+        return monitor_statuses(_SnapshotView(self, evaluator), self.now, self.only)
 
 
 class _Freshness:
@@ -597,8 +599,12 @@ class Monitor(_Freshness):
             codes[-1] = Level.ERROR
         return codes
 
-    def snapshot(self, now):
-        """Return what the statuses of ``now`` are built from, in arrays of its own."""
+    def snapshot(self, now, only=None):
+        """
+        Return what the statuses of ``now`` are built from, in arrays of its own.
+
+        ``only``, a mask over the statuses (``changes``), names those it is for.
+        """
         last = self.last
         pose = None if last is None else (last.report.values.copy(),
                                           last.report.verdicts.copy(), last.judgement.copy(),
@@ -606,19 +612,7 @@ class Monitor(_Freshness):
         return StatusSnapshot(now, self.prefix, self.settings, self.last_time,
                               self.last_stamp, pose, self.crossed.copy(),
                               dataclasses.replace(self.counters), self.levels(now),
-                              self.approach)
-
-    def published_snapshot(self, snapshot):
-        """Record that the statuses of a snapshot were published, all of them."""
-        published = self._memory['published']
-        published[:] = _published_codes(snapshot.levels, len(published))
-
-
-def _published_codes(levels, size):
-    """Return the ``size`` codes of ``published`` for levels: them, or STALE_PUBLISHED each."""
-    if len(levels) > 1:
-        return np.array(levels, dtype=np.int8)
-    return np.full(size, STALE_PUBLISHED, dtype=np.int8)
+                              self.approach, only)
 
 
 @kernel(inline=True)

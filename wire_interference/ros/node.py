@@ -95,13 +95,14 @@ class InterferenceMonitor(Node):
         # The look-ahead's path checks, in a thread of their own (their kernels release the
         # interpreter lock): no pose waits for one.
         self._lookahead_worker = Worker('lookahead', lambda: not self.context.ok())
-        self._printed = collections.deque()  # (monitor, snapshot, bytes) to publish
+        self._printed = collections.deque()  # (snapshot, bytes or None) built
         self._publication = StatusPublication(self.monitor, settings.status_min_interval,
-                                              self._send_statuses)
+                                              self._send_statuses, self._hand_off)
         # Each helper process compiles, or loads, its own kernels before its first job.
         robot = self.monitor.robot
         self._worker.submit('warm up', lambda: self._offload.call_for(robot, 'warm_up'))
         self._path_worker.submit('warm up', lambda: self._paths.call('warm_up', robot))
+        self._status_worker.submit('warm up', lambda: self._printer.call_for(robot, 'warm_up'))
         self._paths_received = 0
         self._path_lock = threading.Lock()
         self._create_interfaces(settings)
@@ -260,26 +261,38 @@ class InterferenceMonitor(Node):
         for key, error in (self._worker.errors() + self._path_worker.errors()
                            + self._status_worker.errors() + self._lookahead_worker.errors()):
             self._record_error(key, error)
-        self._publication.watch(self._now())
+        now = self._now()
         while self._printed:
-            monitor, snapshot, raw = self._printed.popleft()
-            if monitor is self.monitor:  # not of a geometry replaced meanwhile
+            snapshot, raw = self._printed.popleft()
+            if raw is None:
+                self._publication.lost(snapshot)
+            elif self._publication.arrived(snapshot):
                 self._diagnostics.publish(raw)
-                monitor.published_snapshot(snapshot)
+        self._publication.watch(now)
 
     def _send_statuses(self, statuses):
-        """Publish statuses now, from the executor's thread (a change: a few of them)."""
+        """Publish statuses now, from the executor's thread (an escalation: a few of them)."""
         self._diagnostics.publish(ros_messages.diagnostic_bytes(
             statuses, self.get_clock().now().nanoseconds, self.monitor.settings.hardware_id))
 
     def _print_statuses(self):
-        """Have every status built in the status process; the watchdog publishes them."""
-        monitor = self.monitor
-        snapshot, stamp = monitor.snapshot(self._now()), self.get_clock().now().nanoseconds
-        robot, hardware_id = monitor.robot, monitor.settings.hardware_id
-        self._status_worker.submit('statuses', lambda: self._printed.append((
-            monitor, snapshot, self._printer.call_for(robot, 'statuses', snapshot, stamp,
-                                                      hardware_id))))
+        """Have every status built in the status process (the diagnostics' period)."""
+        self._publication.every(self._now())
+
+    def _hand_off(self, snapshot):
+        """Have a snapshot's statuses built in the status process; the watchdog publishes them."""
+        robot, hardware_id = self.monitor.robot, self.monitor.settings.hardware_id
+        stamp = self.get_clock().now().nanoseconds
+
+        def build():
+            raw = None
+            try:
+                raw = self._printer.call_for(robot, 'statuses', snapshot, stamp, hardware_id)
+            finally:  # a failure is the worker's to report; the snapshot is no longer away
+                self._printed.append((snapshot, raw))
+
+        self._status_worker.submit('every status' if snapshot.only is None else 'changes',
+                                   build)
 
     def _publish_markers(self):
         """Hand the markers of the newest pose, and of its section when outdated, to the worker."""
@@ -409,8 +422,7 @@ class InterferenceMonitor(Node):
                               for name in ('diagnostic_period', 'marker_period',
                                            'approach_period'))
         self.monitor = self.monitor.replace(robot, settings)
-        self._publication.monitor = self.monitor
-        self._publication.min_interval = settings.status_min_interval
+        self._publication.replace(self.monitor, settings.status_min_interval)
         if periods_changed:
             self._start_timers(settings)
         self._redraw()

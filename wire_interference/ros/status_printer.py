@@ -7,9 +7,12 @@ child (``offload.Offload``, a few ``nice`` steps below the node, not at idle pri
 that the statuses go out when other processes take every core) builds every status
 (``live.statuses``), the message and its serialisation, which the node publishes as it
 comes back. For 32 wires that is some 2500 key-values: milliseconds that no pose waits for.
+The changes of a window (``live.publication``) are built here too, from a snapshot that
+names them.
 """
 
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.live.monitor import Monitor
 from wire_interference.ros import messages as ros_messages
 
 
@@ -22,6 +25,10 @@ class StatusPrinter:
     def configure(self, robot):
         """Build the statuses of ``robot`` from now on (sent once per geometry)."""
         self._evaluator = PoseEvaluator(robot)
+
+    def warm_up(self):
+        """Compile, or load from the cache, the kernels of the statuses (nothing is built)."""
+        Monitor(self._evaluator.robot).warm_up()
 
     def statuses(self, snapshot, stamp, hardware_id):
         """Return the serialised DiagnosticArray of every status of a snapshot (stamp in ns)."""
