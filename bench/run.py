@@ -269,12 +269,15 @@ def bench_statuses(smoke):
     """
     Time what publishing statuses costs the node's executor thread (ring robots).
 
-    Poses through ``StatusPublication`` with the node's own publish (the rendered statuses
-    written as the DiagnosticArray's bytes, ``messages.diagnostic_bytes``): the bench's
-    moving path, whose levels change as it goes, then the stream flipping at the warning
-    distance; every period, the snapshot that the status process renders. Beside them,
-    every status rendered and serialised, as the node's executor did before. The publication
-    of the start (every status) is made before the timing, as the node makes it at start-up.
+    Poses through ``StatusPublication`` as the node makes them: escalations rendered at once
+    with the node's own publish (the statuses written as the DiagnosticArray's bytes,
+    ``messages.diagnostic_bytes``), the changes of a window handed off as a snapshot, which
+    is built here as the status process builds it (not counted in the executor's time) and
+    comes back before the next pose. The bench's moving path, whose levels change as it
+    goes, then the stream flipping at the warning distance; every period, the snapshot of
+    every status. Beside them, every status rendered and serialised, as the node's executor
+    did before. The publication of the start (every status) is made before the timing, as
+    the node makes it at start-up.
     """
     rows = []
     count = 500 if smoke else 20000
@@ -284,16 +287,31 @@ def bench_statuses(smoke):
         monitor = Monitor(robot, MonitorSettings(max_stamp_skew=0.0))
         monitor.warm_up()
         flipping = flipping_poses(robot)
-        sent = []
+        sent, away, built = [], [], []
 
         def publish(statuses):
             diagnostic_bytes(statuses, 0, 'bench')
-            sent.append(len(statuses))
+            sent.append(('at once', len(statuses)))
 
-        publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish)
+        def hand_off(snapshot):
+            away.append(snapshot)
+            sent.append(('handed off', int(snapshot.only.sum())))
+
+        def deliver():
+            """Build what is away, as the status process does; it comes back at once."""
+            while away:
+                snapshot = away.pop()
+                start = time.perf_counter()
+                diagnostic_bytes(snapshot.statuses(monitor.evaluator), 0, 'bench')
+                built.append(time.perf_counter() - start)
+                publication.arrived(snapshot)
+
+        publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish,
+                                        hand_off)
         monitor.pose('world', 1.0, 1.0, path[0][0], path[1][0])
         publication.now(1.0)
-        times = {'moving': [], 'flipping': []}
+        times = {(stream, how): [] for stream in ('moving', 'flipping')
+                 for how in ('at once', 'handed off')}
         for k in range(1, 2 * count):
             now = 1.0 + 1e-3 * k
             stream = 'moving' if k < count else 'flipping'
@@ -303,8 +321,10 @@ def bench_statuses(smoke):
             start, published = time.perf_counter(), len(sent)
             publication.after_pose(update, now)
             if len(sent) > published:
-                times[stream].append((time.perf_counter() - start, sent[-1]))
-        row_poses = _pose_and_publication_us(monitor, publication, flipping, count)
+                how, size = sent[-1]
+                times[stream, how].append((time.perf_counter() - start, size))
+            deliver()
+        row_poses = _pose_and_publication_us(monitor, publication, flipping, count, deliver)
         now = 1.0 + 2e-3 * count
         snapshot = median_and_p99(timed(lambda: monitor.snapshot(now), 20 if smoke else 200))
         every = median_and_p99(timed(lambda: diagnostic_bytes(
@@ -312,14 +332,16 @@ def bench_statuses(smoke):
         row = {'wires': n, 'poses_per_stream': count, 'statuses': len(monitor.statuses(now)),
                **row_poses,
                'snapshot_median_ms': 1e3 * snapshot[0], 'snapshot_p99_ms': 1e3 * snapshot[1],
-               'every_status_median_ms': 1e3 * every[0]}
-        for stream, timings in times.items():
+               'every_status_median_ms': 1e3 * every[0],
+               'built_median_ms': 1e3 * float(np.median(built)) if built else math.nan}
+        for (stream, how), timings in times.items():
             seconds = [t for t, _ in timings] or [math.nan]
-            row[stream] = {'publications': len(timings),
-                           'statuses_per_publication': float(np.median(
-                               [size for _, size in timings])) if timings else math.nan,
-                           'median_ms': 1e3 * float(np.median(seconds)),
-                           'max_ms': 1e3 * float(np.max(seconds))}
+            row.setdefault(stream, {})[how] = {
+                'publications': len(timings),
+                'statuses_per_publication': float(np.median(
+                    [size for _, size in timings])) if timings else math.nan,
+                'median_ms': 1e3 * float(np.median(seconds)),
+                'max_ms': 1e3 * float(np.max(seconds))}
         rows.append(row)
     return rows
 
@@ -483,13 +505,14 @@ def bench_node(smoke):
     return results
 
 
-def _pose_and_publication_us(monitor, publication, flipping, count):
+def _pose_and_publication_us(monitor, publication, flipping, count, deliver):
     """
     Return the median executor work per pose (us) of a steady and of a flipping stream.
 
     ``Monitor.pose`` and ``StatusPublication.after_pose``, what the node's pose callback does
     apart from rclpy's own handling of the messages (the same for both): the first of the
     two flipping poses again and again, then both in turn, in blocks of 1000 alternating.
+    ``deliver()``, not timed, brings back what was handed off.
     """
     times = {'steady': [], 'flipping': []}
     clock = 10.0
@@ -503,6 +526,7 @@ def _pose_and_publication_us(monitor, publication, flipping, count):
             if update.levels_changed:
                 publication.after_pose(update, clock)
             times[name].append(time.perf_counter() - start)
+            deliver()
     return {f'{name}_pose_us': 1e6 * float(np.median(values)) for name, values in times.items()}
 
 
@@ -790,12 +814,15 @@ def table(results):
     lines += ['', '| statuses, executor thread | poses | publications | statuses each '
               '| median (ms) | max (ms) |', '|' + ' --- |' * 6]
     for row in results['statuses']:
-        for stream in ('moving', 'flipping'):
-            figures = row[stream]
-            lines.append(f'| {row["wires"]} wires, {stream} stream | '
+        for stream, how in (('moving', 'at once'), ('moving', 'handed off'),
+                            ('flipping', 'at once'), ('flipping', 'handed off')):
+            figures = row[stream][how]
+            lines.append(f'| {row["wires"]} wires, {stream} stream, {how} | '
                          f'{row["poses_per_stream"]} | {figures["publications"]} | '
                          f'{figures["statuses_per_publication"]:.0f} | '
                          f'{figures["median_ms"]:.3f} | {figures["max_ms"]:.3f} |')
+        lines.append(f'| {row["wires"]} wires, changes built in the status process | | | | '
+                     f'{row["built_median_ms"]:.3f} | |')
         lines.append(f'| {row["wires"]} wires, snapshot for the status process (every '
                      f'period) | | | {row["statuses"]} | {row["snapshot_median_ms"]:.3f} | '
                      f'{row["snapshot_p99_ms"]:.3f} (p99) |')
