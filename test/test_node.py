@@ -283,6 +283,23 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
                                                                      expected)
 
 
+def test_a_pose_that_escalates_beats_the_heartbeat_at_once(ros, monkeypatch):
+    """Into ERROR at the plate: ``~/safe`` says false within the pose, not at its next beat."""
+    from pose_messages import pose_message
+    from robots import plate_thresholds
+    from wire_interference.live.monitor import ESCALATION
+    node = ros.monitor
+    assert ros.send_until_accepted(*CLEAR)
+    node._publication.now(node._now())  # what was published is the clear pose's
+    beats = []
+    monkeypatch.setattr(node._safe, 'publish', lambda message: beats.append(message.data))
+    contact = plate_thresholds(node.monitor.settings.warning_distance)[1]
+    node.on_pose(pose_message(node.get_clock().now().to_msg(), 'world',
+                              [0.0, contact - 1e-3, 0.0], CLEAR[1]))
+    assert node.monitor.last.code & ESCALATION
+    assert beats == [False]
+
+
 def test_changes_handed_off_are_built_in_the_status_process(ros, monkeypatch):
     """A window's changes go out as the status process built them: those named, the summary."""
     node = ros.monitor

@@ -31,7 +31,7 @@ from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBS
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
-from wire_interference.live.monitor import Monitor
+from wire_interference.live.monitor import ESCALATION, Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
@@ -232,6 +232,8 @@ class InterferenceMonitor(Node):
         self._pose_dirty = True
         if update.levels_changed:
             self._publication.after_pose(update, self._now())
+            if update.code & ESCALATION:  # the heartbeat tells it now, not at its next beat
+                self._publish_safe()
 
     def _on_twist(self, message):
         """Take one TwistStamped of the platform for the look-ahead."""
