@@ -158,11 +158,13 @@ class RandomUpdates(RuleBasedStateMachine):
     def pose(self, x, y, z):
         counters = self.node.monitor.counters
         accepted = counters.accepted
+        start = time.monotonic()
         self.node.on_pose(pose_now(self.node.monitor.robot.frame_id, (x, y, z)))
+        took = time.monotonic() - start  # the stamp and the node's clock are this close
         skew = self.node.monitor.settings.max_stamp_skew
-        if skew == 0.0 or skew >= 0.01:
+        if skew == 0.0 or took < skew:
             assert counters.accepted == accepted + 1, counters.last_rejection
-        else:  # a skew shorter than the call: the pose may come too late
+        else:  # a call longer than the skew (a short one, a busy machine): maybe too late
             assert counters.accepted == accepted + 1 or counters.last_rejection.startswith(
                 'stamp: '), counters.last_rejection
 
