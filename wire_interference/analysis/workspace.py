@@ -354,14 +354,14 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
         :count]
     size = (upper - lower) / (2.0 ** keys[:, 0])[:, None]
     low = lower + keys[:, 1:] * size
-    order = np.argsort(_packed(keys))
-    return {'key': keys[order], 'packed': _packed(keys[order]), 'class': classes[order],
+    order = np.argsort(packed_keys(keys))
+    return {'key': keys[order], 'packed': packed_keys(keys[order]), 'class': classes[order],
             'wall': wall_of[order], 'border': border[order], 'lower': low[order],
             'upper': (low + size)[order],
             'levels': levels, 'origin': lower, 'span': upper - lower}
 
 
-def _packed(keys):
+def packed_keys(keys):
     """Return one int64 per (level, i, j, k) row of ``keys`` (k, 4), ordered by level."""
     return (keys[:, 0] << (3 * MAX_LEVEL)) | (keys[:, 1] << (2 * MAX_LEVEL)) | (
         keys[:, 2] << MAX_LEVEL) | keys[:, 3]
@@ -376,7 +376,7 @@ def leaves_of(leaves, points):
     for level in range(leaves['levels'], -1, -1):
         cells = np.clip(np.floor(relative * (1 << level)).astype(np.int64), 0,
                         (1 << level) - 1)
-        keys = _packed(np.column_stack([np.full(len(points), level), cells]))
+        keys = packed_keys(np.column_stack([np.full(len(points), level), cells]))
         at = np.searchsorted(leaves['packed'], keys)
         at = np.minimum(at, len(leaves['packed']) - 1)
         hit = inside & (found < 0) & (leaves['packed'][at] == keys)
@@ -421,7 +421,7 @@ def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, 
                 level < levels):
             inherited = (BODIES_FREE if code == LENGTH_BORDER else
                          IN_BODY if code == BODY_BORDER else NOTHING)
-            top = _push_children(stack, top, level, i, j, k, inherited)
+            top = push_children(stack, top, level, i, j, k, inherited)
             continue
         if count == len(classes):
             return -1
@@ -449,15 +449,15 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
 
     One limit crossing the box: its sphere between two planes (``_sphere_volumes``).
     Otherwise the box is split BORDER_LEVELS times more, by the exact length test alone
-    (``_length_state``) of the wires whose limits cross the box (the others are within on
+    (``length_state``) of the wires whose limits cross the box (the others are within on
     all of it); what neither proves stays undecided.
     """
     crossing = np.zeros(len(centres), dtype=np.bool_)
     one = np.zeros((1, 3))
     for w in range(len(centres)):
         one[0] = centres[w]
-        crossing[w] = _length_state(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
-                                    size) == 0
+        crossing[w] = length_state(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
+                                   size) == 0
     wires = np.flatnonzero(crossing)
     if len(wires) == 1:
         inside, outside = _sphere_volumes(centres[wires[0]], min_lengths[wires[0]],
@@ -475,14 +475,14 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         for axis in range(3):
             step[axis] = size[axis] / (1 << level)
             start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
-        state = _length_state(near, lower, upper, start, step)
+        state = length_state(near, lower, upper, start, step)
         volume = step[0] * step[1] * step[2]
         if state == 1:
             inside += volume
         elif state == -1:
             outside += volume
         elif level < BORDER_LEVELS:
-            top = _push_children(stack, top, level, i, j, k, NOTHING)
+            top = push_children(stack, top, level, i, j, k, NOTHING)
     return inside, outside
 
 
@@ -497,7 +497,7 @@ def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengt
     box or that one plane alone cuts, the same plane for all: each side of that plane then
     lies wholly in or out of every region (closed forms).
     """
-    if _length_state(centres, min_lengths, max_lengths, low, size) != 1:
+    if length_state(centres, min_lengths, max_lengths, low, size) != 1:
         return 0.0, 0.0
     fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
@@ -554,7 +554,7 @@ def _same_plane(first, second):
 
 
 @kernel(inline=True)
-def _push_children(stack, top, level, i, j, k, inherited):
+def push_children(stack, top, level, i, j, k, inherited):
     """
     Push the eight children of box (level, i, j, k) onto ``stack`` at ``top``; return it.
 
@@ -613,7 +613,7 @@ def _sphere_volumes(centre, shortest, longest, low, size):
 
 
 @kernel(inline=True)
-def _length_state(centres, min_lengths, max_lengths, low, size):
+def length_state(centres, min_lengths, max_lengths, low, size):
     """
     Return -1 when a length is outside its limits on the whole box, 1 when all are within.
 
@@ -649,7 +649,7 @@ def _inherited_code(centres, min_lengths, max_lengths, low, size, inherited):
     """
     if inherited == NOTHING:
         return UNKNOWN
-    lengths = _length_state(centres, min_lengths, max_lengths, low, size)
+    lengths = length_state(centres, min_lengths, max_lengths, low, size)
     if lengths == -1:
         return OUT
     if inherited == IN_BODY:
@@ -670,7 +670,7 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby, c
     """
     fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
-    lengths = _length_state(centres, min_lengths, max_lengths, low, size)
+    lengths = length_state(centres, min_lengths, max_lengths, low, size)
     if lengths == -1:
         return OUT
     lengths_free = lengths == 1
@@ -1029,9 +1029,9 @@ def _cells(leaves, pieces):
     total = len(pieces['side'])
     ends, known = pieces['ends'], pieces['known']
     both = known[ends[:, 0]] & known[ends[:, 1]] if len(ends) else np.zeros(0, dtype=bool)
-    label = _components(total, ends[both])
+    label = components(total, ends[both])
     unknown_edges = ~known[ends[:, 0]] & ~known[ends[:, 1]] if len(ends) else both
-    unknown_label = _components(total, ends[unknown_edges])
+    unknown_label = components(total, ends[unknown_edges])
     roots = np.unique(label[known])
     cell_of_root = np.full(total, -1, dtype=np.int64)
     volumes = np.bincount(label[known], weights=pieces['volume'][known], minlength=total)
@@ -1083,7 +1083,7 @@ def _inner_point(leaves, pieces, piece):
 
 
 @kernel
-def _components(count, ends):
+def components(count, ends):
     """Return a root label per node of the graph with edges ``ends`` (e, 2) (union-find)."""
     parent = np.arange(count)
     for e in range(len(ends)):
