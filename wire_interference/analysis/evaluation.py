@@ -101,6 +101,11 @@ class PoseReport:
         self._translational = None
 
     @property
+    def evaluator(self):
+        """Return the PoseEvaluator whose pose this is."""
+        return self._evaluator
+
+    @property
     def body_margins(self):
         """Return the body margins (b, n), computing those left as bounds (``evaluate_into``)."""
         margins = self.fields['body_margins']

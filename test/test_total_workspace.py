@@ -1,0 +1,226 @@
+"""The total orientation workspace (analysis.total_workspace) against per-pose evaluation."""
+
+import math
+
+from hypothesis import given, settings, strategies as st
+import numpy as np
+import pytest
+from robots import paper_robot
+
+from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
+                                                         tilt_cone)
+from wire_interference.analysis.total_workspace import (analyse_total_workspace, FREE, OUT,
+                                                        WITNESSED)
+from wire_interference.analysis.workspace import analyse_workspace, leaves_of
+from wire_interference.analysis.workspace import BODY as FIXED_BODY
+from wire_interference.analysis.workspace import FREE as FIXED_FREE
+from wire_interference.analysis.workspace import OUT as FIXED_OUT
+from wire_interference.analysis.workspace import SPLIT as FIXED_SPLIT
+from wire_interference.errors import InputError
+from wire_interference.geometry.rotation import euler_zxz_to_matrix
+
+#: Coarse enough for the tests to be quick; the proofs do not depend on it.
+RESOLUTION = 5.0 / 32.0
+#: The demo's orientation (with the plate), and the sets around it.
+EULER = (20.0, 30.0, 0.0)
+SETS = {'Euler box': lambda: euler_box(EULER, (2.0, 2.0, 2.0)),
+        'tilt cone': lambda: tilt_cone(euler_zxz_to_matrix(*EULER), 3.0, 3.0)}
+
+
+@pytest.fixture(scope='module')
+def robot():
+    return paper_robot(True)
+
+
+@pytest.fixture(scope='module', params=sorted(SETS))
+def case(request, robot):
+    orientations = SETS[request.param]()
+    return orientations, analyse_total_workspace(robot, orientations, resolution=RESOLUTION)
+
+
+def angle_between(first, second):
+    """Return the angle of the rotation taking ``first`` to ``second`` (3, 3 each)."""
+    cosine = (np.trace(first.T @ second) - 1.0) / 2.0
+    return math.acos(min(1.0, max(-1.0, cosine)))
+
+
+def draws_in(analysis, code, count, seed):
+    """Return ``count`` points drawn uniformly from the leaves of class ``code``."""
+    generator = np.random.default_rng(seed)
+    leaves = analysis.leaves
+    rows = np.flatnonzero(leaves['class'] == code)
+    volume = np.prod(leaves['upper'][rows] - leaves['lower'][rows], axis=1)
+    chosen = rows[generator.choice(len(rows), size=count, p=volume / volume.sum())]
+    return leaves['lower'][chosen] + generator.random((count, 3)) * (
+        leaves['upper'][chosen] - leaves['lower'][chosen])
+
+
+def free_pose(report):
+    return bool(np.all(report.length_margins >= 0.0)) and not report.interfering
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.floats(-180.0, 180.0), min_size=3, max_size=3))
+def test_an_euler_box_turns_as_the_paper_s_angles(angles):
+    orientations = euler_box(angles, (0.0, 0.0, 0.0))
+    assert np.allclose(orientations.rotation(np.radians(angles)), euler_zxz_to_matrix(*angles),
+                       atol=1e-12)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(sorted(SETS)), st.integers(0, 2**32 - 1))
+def test_the_angle_between_two_orientations_of_a_set_is_bounded(name, seed):
+    """The module's bound: the 1-norm of the Euler steps, |dt| + |dgamma| in a cone."""
+    orientations = SETS[name]()
+    first, second = orientations.sample(np.random.default_rng(seed), 2)
+    steps = np.abs(first - second)
+    bound = steps.sum() if name == 'Euler box' else math.hypot(*steps[:2]) + steps[2]
+    angle = angle_between(orientations.rotation(first), orientations.rotation(second))
+    assert angle <= bound + 1e-12
+    assert angle_between(orientations.rotation(0.5 * (orientations.lower + orientations.upper)),
+                         orientations.rotation(first)) <= orientations.spread + 1e-12
+
+
+def test_a_cone_tilts_the_platform_s_axis_within_its_tilt():
+    cone = tilt_cone(euler_zxz_to_matrix(*EULER), 3.0, 10.0)
+    axis = euler_zxz_to_matrix(*EULER)[:, 2]
+    tilts = [math.degrees(math.acos(min(1.0, axis @ cone.rotation(q)[:, 2])))
+             for q in cone.sample(np.random.default_rng(3), 2000)]
+    assert max(tilts) <= 3.0 + 1e-9
+    assert max(tilts) > 2.9
+
+
+def test_free_leaves_are_free_for_every_orientation_of_the_set(case, robot):
+    """10^5 draws of C in the free leaves and R in the set: no exception."""
+    orientations, analysis = case
+    assert analysis.volumes['free'] > 0.0
+    points = draws_in(analysis, FREE, 100_000, 1)
+    parameters = orientations.sample(np.random.default_rng(2), len(points))
+    evaluator = PoseEvaluator(robot)
+    wrong = [(point, q) for point, q in zip(points, parameters)
+             if not free_pose(evaluator.evaluate(point, orientations.rotation(q)))]
+    assert wrong == []
+
+
+def test_witnesses_really_violate(case, robot):
+    """Each out or witnessed leaf's pose is not free, with R in the set and C in the leaf."""
+    orientations, analysis = case
+    leaves = analysis.leaves
+    evaluator = PoseEvaluator(robot)
+    proved = np.flatnonzero(np.isin(leaves['class'], (OUT, WITNESSED)))
+    assert len(proved) > 0
+    for leaf in proved:
+        position, rotation = analysis.witness_pose(leaf)
+        assert np.all(leaves['lower'][leaf] <= position)
+        assert np.all(position <= leaves['upper'][leaf])
+        q = leaves['witness'][leaf, 3:]
+        assert np.all(orientations.lower <= q) and np.all(q <= orientations.upper)
+        assert math.hypot(*q[:2]) <= orientations.tilt + 1e-12 or orientations.tilt == 0.0
+        assert not free_pose(evaluator.evaluate(position, rotation))
+
+
+def test_out_leaves_are_out_everywhere_at_their_orientation(case, robot):
+    orientations, analysis = case
+    evaluator = PoseEvaluator(robot)
+    points = draws_in(analysis, OUT, 20_000, 4)
+    rows = leaves_of(analysis.leaves, points)
+    assert not any(free_pose(evaluator.evaluate(point, analysis.witness_pose(row)[1]))
+                   for point, row in zip(points, rows))
+
+
+def test_a_set_of_spread_zero_agrees_with_the_fixed_orientation_analysis(robot):
+    rotation = euler_zxz_to_matrix(*EULER)
+    fixed = analyse_workspace(robot, rotation, resolution=RESOLUTION)
+    total = analyse_total_workspace(robot, euler_box(EULER, (0.0, 0.0, 0.0)),
+                                    resolution=RESOLUTION)
+    assert total.box == fixed.box
+    # Both certify the same set: each one's proved part lies within the other's bounds.
+    assert total.volumes['free'] <= fixed.volumes['free_upper']
+    assert fixed.volumes['free'] <= total.volumes['free_upper']
+    assert total.volumes['out'] <= fixed.volumes['out'] + fixed.volumes['body'] + (
+        fixed.volumes['undecided'])
+    free_points = draws_in(total, FREE, 20_000, 5)
+    fixed_classes = fixed.leaves['class'][leaves_of(fixed.leaves, free_points)]
+    assert not np.isin(fixed_classes, (FIXED_OUT, FIXED_BODY)).any()
+    out_points = draws_in(total, OUT, 20_000, 6)
+    fixed_classes = fixed.leaves['class'][leaves_of(fixed.leaves, out_points)]
+    assert not np.isin(fixed_classes, (FIXED_FREE, FIXED_SPLIT)).any()
+    assert np.mean(fixed_classes == FIXED_OUT) > 0.5
+
+
+def test_the_total_workspace_shrinks_as_the_spread_grows(robot):
+    """A wider set proves no point free that a narrower one proves out, nor more volume."""
+    analyses = [analyse_total_workspace(robot, euler_box(EULER, (spread,) * 3),
+                                        resolution=RESOLUTION) for spread in (0.0, 1.0, 2.0)]
+    for narrow, wide in zip(analyses, analyses[1:]):
+        assert wide.volumes['free'] <= narrow.volumes['free_upper']
+        assert wide.volumes['free'] < narrow.volumes['free']
+        assert wide.volumes['out'] >= narrow.volumes['out']
+        out_points = draws_in(narrow, OUT, 20_000, 7)
+        assert not np.any(wide.leaves['class'][leaves_of(wide.leaves, out_points)] == FREE)
+        witnessed = narrow.leaves['witness'][narrow.leaves['class'] == WITNESSED, :3]
+        assert not np.any(wide.leaves['class'][leaves_of(wide.leaves, witnessed)] == FREE)
+
+
+def test_pieces_partition_the_free_leaves(case):
+    orientations, analysis = case
+    leaves = analysis.leaves
+    members = np.concatenate([piece.leaves for piece in analysis.pieces])
+    assert sorted(members) == sorted(np.flatnonzero(leaves['class'] == FREE))
+    assert math.isclose(sum(piece.volume for piece in analysis.pieces),
+                        analysis.volumes['free'])
+    assert [piece.volume for piece in analysis.pieces] == sorted(
+        (piece.volume for piece in analysis.pieces), reverse=True)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_the_orientation_margin_is_a_certified_bound(seed):
+    """Every turn about an axis through C by less than the margin leaves the pose free."""
+    robot = paper_robot(True)
+    generator = np.random.default_rng(seed)
+    evaluator = PoseEvaluator(robot)
+    rotation = euler_zxz_to_matrix(*EULER)
+    position = np.array([0.0, 0.0, 1.0]) + generator.normal(0.0, 0.5, 3)
+    margin = orientation_margin(evaluator.evaluate(position, rotation))
+    if margin == 0.0:
+        assert not free_pose(evaluator.evaluate(position, rotation))
+        return
+    for _ in range(50):
+        axis = generator.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        angle = margin * generator.uniform(0.0, 1.0)
+        k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
+                      [-axis[1], axis[0], 0.0]])
+        turn = np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * k @ k
+        assert free_pose(evaluator.evaluate(position, turn @ rotation))
+
+
+def test_the_orientation_margin_is_not_vacuous():
+    """At the base's centre the platform may turn, though not by a right angle."""
+    robot = paper_robot(True)
+    report = PoseEvaluator(robot).evaluate([0.0, 0.0, 0.0], euler_zxz_to_matrix(*EULER))
+    assert free_pose(report)
+    assert 0.0 < orientation_margin(report) < math.pi / 2
+
+
+@pytest.mark.parametrize('make, parameter', [
+    (lambda: euler_box(EULER, (1.0, -1.0, 0.0)), 'spread'),
+    (lambda: euler_box(EULER, (1.0, math.nan, 0.0)), 'spread'),
+    (lambda: tilt_cone(np.eye(3), 180.0, 0.0), 'tilt'),
+    (lambda: tilt_cone(np.eye(3), 10.0, -1.0), 'yaw_spread'),
+])
+def test_a_bad_set_is_refused_naming_its_parameter(make, parameter):
+    with pytest.raises(InputError) as raised:
+        make()
+    assert raised.value.parameter == parameter
+
+
+@pytest.mark.parametrize('keywords, parameter', [
+    ({'resolution': 0.0}, 'resolution'), ({'angle_resolution': -1.0}, 'angle_resolution'),
+    ({'box': (0, 0, 0, 1, 1)}, 'box'), ({'resolution': 1e-9}, 'resolution')])
+def test_a_bad_analysis_is_refused_naming_its_parameter(robot, keywords, parameter):
+    with pytest.raises(InputError) as raised:
+        analyse_total_workspace(robot, euler_box(EULER, (1.0, 1.0, 1.0)), **keywords)
+    assert raised.value.parameter == parameter

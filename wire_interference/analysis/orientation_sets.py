@@ -1,0 +1,262 @@
+"""
+Sets of orientations, and how far the wires can move when the platform turns within one.
+
+A set is a box of three parameters q, ``lower`` to ``upper`` (3,), and a map q -> R(q):
+
+- an *Euler box*: the paper's z-x-z angles (§2), ``R(q) = Rz(psi) Rx(theta) Rz(phi)``, each
+  angle within its spread of the centre's. The angle between two rotations is a metric that
+  a rotation on either side leaves unchanged, and one angle changes one factor: the angle
+  between R(q) and R(q') is at most ``|dpsi| + |dtheta| + |dphi|``;
+- a *tilt cone* with a yaw range around R0: ``R(q) = R0 exp([tx, ty, 0]) Rz(gamma)`` with
+  ``|(tx, ty)| <= tilt`` (the platform's z axis within ``tilt`` of R0's) and
+  ``|gamma| <= yaw``. The exponential map of rotations never lengthens a step (it shortens
+  the part across the rotation axis by sin(a/2)/(a/2)): the angle between R(q) and R(q') is
+  at most ``|t - t'| + |dgamma|``.
+
+``representative_into`` picks, in a box of parameters, one that lies in the set and bounds the
+angle from it to every R of the box. A turn by an angle a moves a vector v by at most
+``2 sin(a/2) |v|`` (the *chord*), so with the pose's margins beyond contact and their levers
+(``margin_levers_into``) a displacement bound proves a whole box of poses free, and a pose
+alone gives ``orientation_margin``: how far the platform may turn about any axis through C.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, BODY_INTERFERING,
+                                                   CONSTANTS, CONTACT,
+                                                   LENGTH_MARGINS, PAIR_DISTANCES,
+                                                   PAIR_INTERFERING, PAIRS, PLATFORM_FRAME,
+                                                   POSE_FIELDS, POSITION, ROW_FRAMES, SIZES,
+                                                   TOLERANCES, VERDICT_FIELDS)
+from wire_interference.errors import InputError
+from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.layout import field
+
+#: The kinds of set, by code.
+EULER_BOX, TILT_CONE = 0, 1
+
+
+@dataclass(frozen=True, eq=False)
+class OrientationSet:
+    """
+    A set of orientations: the parameter box ``lower`` to ``upper`` (3,) of its ``kind``.
+
+    ``base`` (3, 3) is R0 of a tilt cone (unused by an Euler box), ``tilt`` its largest tilt
+    (radians; 0 for an Euler box). ``spread`` is the largest angle from the centre's
+    orientation to any of the set (radians), by the bound of the module documentation.
+    """
+
+    kind: int
+    base: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    tilt: float
+    description: str
+
+    @property
+    def spread(self):
+        """Return the bound of the angle from the centre's orientation to any of the set."""
+        half = 0.5 * (self.upper - self.lower)
+        if self.kind == EULER_BOX:
+            return float(half.sum())
+        return float(self.tilt + half[2])
+
+    def rotation(self, q):
+        """Return R(q) (3, 3) for parameters q (3,) (radians)."""
+        out = np.empty(9)
+        set_rotation_into(self.kind, self.base.ravel(), np.asarray(q, dtype=float), out)
+        return out.reshape(3, 3)
+
+    def sample(self, generator, count):
+        """Return ``count`` parameters (count, 3) drawn uniformly from the set's own region."""
+        low, high = self.lower, self.upper
+        if self.kind == EULER_BOX:
+            return generator.uniform(low, high, size=(count, 3))
+        radius = self.tilt * np.sqrt(generator.uniform(0.0, 1.0, count))
+        angle = generator.uniform(0.0, 2.0 * math.pi, count)
+        return np.column_stack([radius * np.cos(angle), radius * np.sin(angle),
+                                generator.uniform(low[2], high[2], count)])
+
+
+def euler_box(euler_degrees, spread_degrees):
+    """
+    Return the Euler box of z-x-z angles ``euler_degrees`` +- ``spread_degrees`` (3 each).
+
+    Raise InputError (parameter ``spread``) for a negative or non-finite spread.
+    """
+    centre = _finite_angles(euler_degrees, 'euler')
+    spread = _finite_angles(spread_degrees, 'spread')
+    if np.any(spread < 0.0):
+        raise InputError('spread', f'{list(spread_degrees)} has a negative angle')
+    return OrientationSet(EULER_BOX, np.eye(3), centre - spread, centre + spread, 0.0,
+                          'Euler box ({:g}, {:g}, {:g}) deg +- ({:g}, {:g}, {:g}) deg'.format(
+                              *euler_degrees, *spread_degrees))
+
+
+def tilt_cone(rotation, tilt_degrees, yaw_spread_degrees):
+    """
+    Return the tilt cone of R0 = ``rotation`` (3, 3): tilts up to ``tilt_degrees``, yaw +- D.
+
+    Raise InputError (parameter ``tilt`` or ``yaw_spread``) for a negative or non-finite
+    angle, or a tilt of 180 degrees or more.
+    """
+    tilt = float(_finite_angles([tilt_degrees], 'tilt')[0])
+    yaw = float(_finite_angles([yaw_spread_degrees], 'yaw_spread')[0])
+    if not 0.0 <= tilt < math.pi:
+        raise InputError('tilt', f'{tilt_degrees!r} is not in [0, 180) degrees')
+    if yaw < 0.0:
+        raise InputError('yaw_spread', f'{yaw_spread_degrees!r} is negative')
+    return OrientationSet(TILT_CONE, np.asarray(rotation, dtype=float).copy(),
+                          np.array([-tilt, -tilt, -yaw]), np.array([tilt, tilt, yaw]), tilt,
+                          f'tilt up to {tilt_degrees:g} deg, yaw +- {yaw_spread_degrees:g} deg')
+
+
+def _finite_angles(degrees, parameter):
+    try:
+        values = np.radians(np.asarray(degrees, dtype=float).ravel())
+    except (TypeError, ValueError):
+        raise InputError(parameter, f'expected angles in degrees, got {degrees!r}') from None
+    if not np.all(np.isfinite(values)):
+        raise InputError(parameter, f'{degrees!r} is not finite')
+    return values
+
+
+@kernel(inline=True)
+def chord(angle):
+    """Return 2 sin(a/2): how far a turn by ``angle`` (radians) moves a unit vector, at most."""
+    return 2.0 * math.sin(0.5 * min(angle, math.pi))
+
+
+def orientation_margin(report):
+    """
+    Return a certified lower bound of the angle (rad) the platform may turn about C.
+
+    About any axis through C, before a pair touches, a wire meets a body or a length leaves
+    its limits, from the pose's margins (``report``, a PoseReport) and their levers; pi when
+    no turn can. 0 when the pose is not free.
+    """
+    evaluator = report.evaluator
+    n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
+    margins, levers = np.empty(n + p + b * n), np.empty(n + p + b * n)
+    moving = np.empty(n + p + b * n, dtype=np.bool_)
+    if margin_levers_into(evaluator.floats, evaluator.ints, report.values, report.verdicts,
+                          report.body_margins.ravel(), margins, levers, moving):
+        return 0.0
+    turns = levers > 0.0
+    if not turns.any():
+        return math.pi
+    reach = float(np.min(margins[turns] / levers[turns]))
+    return math.pi if reach >= 2.0 else 2.0 * math.asin(reach / 2.0)
+
+
+@kernel
+def margin_levers_into(floats, ints, values, verdicts, bodies, margins, levers, moving):
+    """
+    Fill each margin beyond contact of a pose, and its lever; return whether it violates.
+
+    ``bodies`` (b n,) are the pose's body margins, some maybe left as bounds.
+
+    Entries (n + p + b n,): the lengths, the pairs, the wires against the bodies, in the
+    order of the pose's layout. A move of C by at most h and a turn by a chord s moves what
+    entry k measures by at most ``h + s (levers[k] + (h if moving[k] else 0))``: |b_i| for a
+    length and an obstacle, max(|b_i|, |b_j|, |b_i - b_j|) for a pair (each point of a wire
+    moves by its share of its free end's move), and |A_i - C| for the end-effector, whose
+    wire is seen from the platform (``q = R^T (A_i - C)``, ``bodies.interference``). Each
+    margin is 1-Lipschitz in what it measures. A violation (a length outside its limits, a
+    contact) leaves the arrays unfilled.
+    """
+    n, p, b = ints_table(ints, SIZES)
+    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
+    lengths = field(values, fields, LENGTH_MARGINS)
+    if lengths.min() < 0.0 or field(verdicts, marks, PAIR_INTERFERING).any() or field(
+            verdicts, marks, BODY_INTERFERING).any():
+        return True
+    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
+    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
+    contact = floats_table(floats, ints, CONSTANTS)[CONTACT]
+    tolerances = floats_table(floats, ints, TOLERANCES)
+    frames = ints_table(ints, ROW_FRAMES)
+    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    distances = field(values, fields, PAIR_DISTANCES)
+    position = field(values, fields, POSITION)
+    moving[:] = False
+    for k in range(n):
+        margins[k] = lengths[k]
+        levers[k] = _norm(attachments[k, 0], attachments[k, 1], attachments[k, 2])
+    for k in range(p):
+        i, j = pairs[k, 0], pairs[k, 1]
+        margins[n + k] = distances[k] - contact
+        levers[n + k] = max(levers[i], levers[j], _norm(
+            attachments[i, 0] - attachments[j, 0], attachments[i, 1] - attachments[j, 1],
+            attachments[i, 2] - attachments[j, 2]))
+    for row in range(b):
+        for k in range(n):
+            at = n + p + row * n + k
+            # A margin left as minus a lower bound of it (``evaluate_into``) gives that bound.
+            margins[at] = abs(bodies[row * n + k]) - 2.0 * tolerances[row]
+            if frames[row] == PLATFORM_FRAME:
+                levers[at] = _norm(anchors[k, 0] - position[0], anchors[k, 1] - position[1],
+                                   anchors[k, 2] - position[2])
+                moving[at] = True
+            else:
+                levers[at] = levers[k]
+    return False
+
+
+@kernel(inline=True)
+def _norm(x, y, z):
+    return math.sqrt(x * x + y * y + z * z)
+
+
+@kernel
+def set_rotation_into(kind, base, q, out):
+    """Write R(q) (row-major, (9,)) of a set of ``kind`` (R0 ``base`` (9,)) into ``out``."""
+    if kind == EULER_BOX:
+        c1, s1 = math.cos(q[0]), math.sin(q[0])
+        c2, s2 = math.cos(q[1]), math.sin(q[1])
+        c3, s3 = math.cos(q[2]), math.sin(q[2])
+        out[0], out[1], out[2] = c1 * c3 - s1 * c2 * s3, -c1 * s3 - s1 * c2 * c3, s1 * s2
+        out[3], out[4], out[5] = s1 * c3 + c1 * c2 * s3, -s1 * s3 + c1 * c2 * c3, -c1 * s2
+        out[6], out[7], out[8] = s2 * s3, s2 * c3, c2
+        return
+    # exp([tx, ty, 0]) by Rodrigues' formula, then Rz(gamma), then R0 on the left.
+    angle = math.hypot(q[0], q[1])
+    ux, uy = (q[0] / angle, q[1] / angle) if angle > 0.0 else (1.0, 0.0)
+    c, s = math.cos(angle), math.sin(angle)
+    tilt = np.empty((3, 3))
+    tilt[0, 0], tilt[0, 1], tilt[0, 2] = c + ux * ux * (1 - c), ux * uy * (1 - c), uy * s
+    tilt[1, 0], tilt[1, 1], tilt[1, 2] = ux * uy * (1 - c), c + uy * uy * (1 - c), -ux * s
+    tilt[2, 0], tilt[2, 1], tilt[2, 2] = -uy * s, ux * s, c
+    cg, sg = math.cos(q[2]), math.sin(q[2])
+    for row in range(3):
+        turned = np.empty(3)
+        for col in range(3):
+            turned[col] = (base[3 * row] * tilt[0, col] + base[3 * row + 1] * tilt[1, col]
+                           + base[3 * row + 2] * tilt[2, col])
+        out[3 * row] = turned[0] * cg + turned[1] * sg
+        out[3 * row + 1] = -turned[0] * sg + turned[1] * cg
+        out[3 * row + 2] = turned[2]
+
+
+@kernel
+def representative_into(kind, tilt, lower, upper, q):
+    """
+    Write into q (3,) parameters of the box ``lower`` to ``upper`` that lie in the set.
+
+    Return the bound of the angle from R(q) to R of every parameter of the box, or -1 when
+    the box holds no parameter of the set (a tilt cone's box beyond its disk).
+    """
+    for axis in range(3):
+        q[axis] = 0.5 * (lower[axis] + upper[axis])
+    if kind == EULER_BOX:
+        return 0.5 * ((upper[0] - lower[0]) + (upper[1] - lower[1]) + (upper[2] - lower[2]))
+    if q[0] * q[0] + q[1] * q[1] > tilt * tilt:
+        # The box's point nearest the cone's axis, in the disk unless the box misses it.
+        q[0], q[1] = min(max(0.0, lower[0]), upper[0]), min(max(0.0, lower[1]), upper[1])
+        if q[0] * q[0] + q[1] * q[1] > tilt * tilt:
+            return -1.0
+    dx, dy = max(q[0] - lower[0], upper[0] - q[0]), max(q[1] - lower[1], upper[1] - q[1])
+    return math.sqrt(dx * dx + dy * dy) + 0.5 * (upper[2] - lower[2])
