@@ -8,6 +8,7 @@ import pytest
 from robots import CLEAR_POSE, paper_robot
 
 from wire_interference.analysis.crossing_path import crossing_path
+from wire_interference.analysis.orientation_sets import orientation_margin
 from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import Level
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -43,6 +44,17 @@ def test_a_clear_pose_is_ok_everywhere(monitor):
     update = feed(monitor, *CLEAR_POSE)
     assert not update.interference and update.min_margin > 0.05
     assert set(levels_by_name(monitor, 10.0).values()) == {Level.OK}
+
+
+def test_the_summary_gives_the_orientation_margin_of_the_newest_pose(monitor):
+    """Not a number before a pose, the pose's bound at a clear one, 0 at an interfering one."""
+    assert dict(monitor.statuses(10.0)[-1].values)['orientation_margin'] == 'nan'
+    update = feed(monitor, *CLEAR_POSE)
+    margin = float(dict(monitor.statuses(10.0)[-1].values)['orientation_margin'])
+    assert margin > 0.0
+    assert margin == pytest.approx(orientation_margin(update.report), rel=1e-8)
+    feed(monitor, ON_LINE, now=10.1)
+    assert dict(monitor.statuses(10.1)[-1].values)['orientation_margin'] == '0'
 
 
 def test_a_pose_on_an_interference_line_is_an_error_for_exactly_that_pair(monitor):

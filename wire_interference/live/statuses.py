@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from wire_interference.analysis.orientation_sets import orientation_margin
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                Level, State)
 from wire_interference.wires.pair import PAIR_KINDS
@@ -145,6 +146,8 @@ def _summary_status(monitor, statuses, now):
     values = (
         ('interference', str(bool(last and last.interference)).lower()),
         ('min_margin', status_number(last.min_margin if last else math.nan)),
+        ('orientation_margin', status_number(orientation_margin(last.report) if last
+                                             else math.nan)),
         ('crossed_pairs', ', '.join(robot.pair_name(*robot.pairs[k])
                                     for k in np.flatnonzero(monitor.crossed))),
         ('poses_accepted', str(counters.accepted)),
