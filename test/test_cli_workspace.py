@@ -54,3 +54,54 @@ def test_bad_arguments_exit_2_with_the_reason(capsys, extra, message):
     assert stop.value.code == 2
     error = capsys.readouterr().err
     assert error.startswith('wire-interference: error: ') and message in error, error
+
+
+TOTAL = ['total-workspace', '--params-file', str(PAPER_FILE), '--euler', '0', '0', '0',
+         '--spread', '1', '1', '1', '--no-bodies', '--resolution', '0.3']
+
+
+def test_the_total_workspace_document_and_summary_agree(tmp_path, capsys):
+    assert main(TOTAL + ['--json', str(tmp_path / 't.json'), '--point', '0', '0', '0',
+                         '--point', '0', '0', '9']) == 0
+    text = capsys.readouterr().out
+    document = json.loads((tmp_path / 't.json').read_text())
+    assert document['orientations']['kind'] == 'euler_box'
+    assert document['orientations']['lower_degrees'] == pytest.approx([-1.0, -1.0, -1.0])
+    assert document['orientations']['spread_degrees'] == pytest.approx(3.0)
+    volumes = document['volumes']
+    assert volumes['free'] > 0.0
+    assert volumes['free'] + volumes['out'] + volumes['witnessed'] + volumes[
+        'undecided'] == pytest.approx(volumes['box'])
+    assert sum(document['leaf_counts'].values()) == document['leaf_count']
+    assert sum(p['volume'] for p in document['pieces']) == pytest.approx(volumes['free'])
+    assert document['located'][0]['where'] == 'free'
+    assert document['located'][1]['where'] == 'outside the box'
+    assert f'{len(document["pieces"])} connected piece(s)' in text
+    assert 'point (0, 0, 0): free' in text
+
+
+def test_a_tilt_cone_is_centred_on_the_orientation_given(capsys):
+    arguments = TOTAL[:TOTAL.index('--spread')] + ['--tilt', '2', '--yaw-spread', '3'] + TOTAL[
+        TOTAL.index('--no-bodies'):]
+    assert main(arguments + ['--json', '-']) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document['orientations']['kind'] == 'tilt_cone'
+    assert document['orientations']['upper_degrees'] == pytest.approx([2.0, 2.0, 3.0])
+
+
+@pytest.mark.parametrize('extra, message', [
+    (['--quaternion', '0', '0', '0', '1', '--spread', '1', '1', '1'],
+     '--spread: an Euler box needs its centre as --euler'),
+    (['--euler', '0', '0', '0', '--spread', '1', '-1', '1'], '--spread: '),
+    (['--euler', '0', '0', '0', '--tilt', '190'], '--tilt: 190.0 is not in [0, 180)'),
+    (['--euler', '0', '0', '0', '--tilt', '5', '--yaw-spread', '-1'], '--yaw-spread: '),
+    (['--euler', '0', '0', '0', '--tilt', '5', '--angle-resolution', '-1'],
+     '--angle-resolution: '),
+    (['--euler', '0', '0', '0', '--tilt', '5', '--resolution', '0'], '--resolution: '),
+])
+def test_bad_total_workspace_arguments_exit_2_with_the_reason(capsys, extra, message):
+    with pytest.raises(SystemExit) as stop:
+        main(['total-workspace', '--params-file', str(PAPER_FILE)] + extra)
+    assert stop.value.code == 2
+    error = capsys.readouterr().err
+    assert error.startswith('wire-interference: error: ') and message in error, error

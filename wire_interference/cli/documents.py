@@ -7,6 +7,7 @@ import numpy as np
 from wire_interference.analysis.section import clip_piece, wedge_polygon
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                State)
+from wire_interference.analysis.total_workspace import LEAF_CLASSES as TOTAL_CLASSES
 from wire_interference.analysis.workspace import LEAF_CLASSES
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.wires.pair import PAIR_KINDS
@@ -136,6 +137,33 @@ def workspace_document(robot, analysis, euler=None):
     if euler is not None:
         document['euler_zxz_degrees'] = _floats(euler)
     return document
+
+
+def total_workspace_document(robot, analysis):
+    """Return the JSON-ready dict of a TotalWorkspace (``wire-interference total-workspace``)."""
+    leaves, orientations = analysis.leaves, analysis.orientations
+    return {
+        'frame_id': robot.frame_id,
+        'orientations': {
+            'description': orientations.description,
+            'kind': ('euler_box', 'tilt_cone')[orientations.kind],
+            'lower_degrees': _floats(np.degrees(orientations.lower)),
+            'upper_degrees': _floats(np.degrees(orientations.upper)),
+            'base_quaternion': _floats(matrix_to_quaternion(orientations.base)),
+            'spread_degrees': math.degrees(orientations.spread)},
+        'box': _floats(analysis.box),
+        'resolution': analysis.resolution,
+        'angle_resolution_degrees': math.degrees(analysis.angle_resolution),
+        'seconds': analysis.seconds,
+        'evaluations': analysis.evaluations,
+        'leaf_count': int(len(leaves['class'])),
+        'leaf_counts': {name: int(np.count_nonzero(leaves['class'] == code))
+                        for code, name in enumerate(TOTAL_CLASSES)},
+        'volumes': dict(analysis.volumes),
+        'pieces': [{'volume': piece.volume, 'bounds': _floats(piece.bounds),
+                    'point': _floats(piece.point), 'leaves': int(len(piece.leaves))}
+                   for piece in analysis.pieces],
+    }
 
 
 def _pair_entry(robot, section, extent):

@@ -10,7 +10,9 @@ Commands:
 - ``path``: a planned motion through poses: certified free of interference, or where not
   (``analysis.path_check``); exit code 0 when valid, 1 when not.
 - ``workspace``: the certified constant-orientation workspace in 3-D and its
-  interference-free cells (``analysis.workspace``), as text, JSON and a figure.
+  interference-free cells (``analysis.workspace``), as text, JSON and a figure;
+- ``total-workspace``: the positions free for every orientation of a set, certified
+  (``analysis.total_workspace``), as text and JSON.
 
 Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
 """
@@ -24,12 +26,15 @@ import signal
 import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.orientation_sets import euler_box, tilt_cone
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
 from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
+from wire_interference.analysis.total_workspace import analyse_total_workspace, ANGLE_FRACTION
+from wire_interference.analysis.total_workspace import RESOLUTION_FRACTION as TOTAL_FRACTION
 from wire_interference.analysis.workspace import analyse_workspace, RESOLUTION_FRACTION
 from wire_interference.cli.documents import (check_document, path_document, section_document,
-                                             workspace_document)
+                                             total_workspace_document, workspace_document)
 from wire_interference.cli.path_file import read_path
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
@@ -145,6 +150,41 @@ def run_workspace(arguments):
     return 0
 
 
+def run_total_workspace(arguments):
+    """Analyse the total orientation workspace of a set and write the requested outputs."""
+    robot = _robot(arguments)
+    rotation, euler = _rotation(arguments)
+    if arguments.spread is not None:
+        if euler is None:
+            raise InputError('--spread', 'an Euler box needs its centre as --euler')
+        spread = [_finite(v, '--spread') for v in arguments.spread]
+        orientations = _option(lambda: euler_box(euler, spread))
+    else:
+        orientations = _option(lambda: tilt_cone(rotation, arguments.tilt, arguments.yaw_spread))
+    box = None if arguments.box is None else [_finite(v, '--box') for v in arguments.box]
+    angle = arguments.angle_resolution
+    angle = None if angle is None else math.radians(_finite(angle, '--angle-resolution'))
+    points = [[_finite(v, '--point') for v in point] for point in arguments.point or []]
+    analysis = _option(lambda: analyse_total_workspace(robot, orientations, box,
+                                                       arguments.resolution, angle))
+    document = total_workspace_document(robot, analysis)
+    if points:
+        document['located'] = [{'point': point, 'where': analysis.place(point)}
+                               for point in points]
+    _write_json(document, arguments.json)
+    if arguments.json != '-':
+        print(_total_workspace_summary(robot, document))
+    return 0
+
+
+def _option(make):
+    """Return ``make()``, an InputError naming the command-line option of its parameter."""
+    try:
+        return make()
+    except InputError as error:
+        raise InputError(f'--{error.parameter.replace("_", "-")}', error.problem) from None
+
+
 def _parser():
     parser = argparse.ArgumentParser(
         prog='wire-interference',
@@ -224,6 +264,39 @@ def _parser():
     workspace.add_argument('--figure', metavar='OUT.png|OUT.svg',
                            help='write the figure (a stack of Z sections) here')
     workspace.set_defaults(command=run_workspace)
+    total = commands.add_parser(
+        'total-workspace', help='certified 3-D workspace free for every orientation of a set',
+        description='The total orientation workspace, certified: which boxes of positions '
+                    'are free for every orientation of the set (an Euler box, or a tilt cone '
+                    'with a yaw range around the orientation given), proved out for one '
+                    'orientation of it, witnessed not free at their centre, or undecided at '
+                    'the resolutions.')
+    _robot_arguments(total)
+    _orientation_arguments(total)
+    kind = total.add_mutually_exclusive_group(required=True)
+    kind.add_argument('--spread', type=float, nargs=3, metavar=('DPSI', 'DTHETA', 'DPHI'),
+                      help='the Euler box: each angle of --euler within +- this (degrees)')
+    kind.add_argument('--tilt', type=float, metavar='MAX',
+                      help="the tilt cone: the platform's z axis within MAX degrees of the "
+                           "orientation's")
+    total.add_argument('--yaw-spread', type=float, default=0.0, metavar='D',
+                       help='with --tilt: turns about the platform z axis within +- D degrees '
+                            '(default 0)')
+    total.add_argument('--box', type=float, nargs=6,
+                       metavar=('X0', 'Y0', 'Z0', 'X1', 'Y1', 'Z1'),
+                       help='the box of positions (default: one that holds every position '
+                            'within the maximum lengths at the centre orientation)')
+    total.add_argument('--resolution', type=float, metavar='R',
+                       help='edge below which a box of positions is not split (default: '
+                            f"1/{round(1 / TOTAL_FRACTION)} of the robot's scale)")
+    total.add_argument('--angle-resolution', type=float, metavar='DEG',
+                       help='angle bound below which a box of orientations is not split '
+                            f"(default: 1/{round(1 / ANGLE_FRACTION)} of the set's spread)")
+    total.add_argument('--point', type=float, nargs=3, action='append',
+                       metavar=('X', 'Y', 'Z'), help='report what this point is (repeatable)')
+    _no_bodies_argument(total)
+    total.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
+    total.set_defaults(command=run_total_workspace)
     return parser
 
 
@@ -326,6 +399,28 @@ def _section_summary(robot, analysis, document, figure):
         lines.append(f'point ({x:g}, {y:g}): {entry["where"]}')
     if figure is not None:
         lines.append(f'figure written to {figure}')
+    return '\n'.join(lines)
+
+
+def _total_workspace_summary(robot, document):
+    volumes, pieces = document['volumes'], document['pieces']
+    lines = [f'total orientation workspace of {robot.wire_count} wires in {robot.frame_id!r}'
+             f' over the {document["orientations"]["description"]} at resolutions '
+             f'{document["resolution"]:g} and {document["angle_resolution_degrees"]:g} deg: '
+             f'{document["seconds"]:.3g} s, {document["leaf_count"]} boxes, '
+             f'{document["evaluations"]} poses evaluated',
+             f'volumes: box {volumes["box"]:.6g}; free for every orientation '
+             f'{volumes["free"]:.6g} to {volumes["free_upper"]:.6g}; proved out '
+             f'{volumes["out"]:.6g}; witnessed not free (partly) {volumes["witnessed"]:.6g}; '
+             f'undecided {volumes["undecided"]:.6g}',
+             f'{len(pieces)} connected piece(s) of the free part']
+    for index, piece in enumerate(pieces[:10]):
+        lines.append(f'  piece {index}: volume {piece["volume"]:.6g}, point '
+                     f'{_point_text(piece["point"])}')
+    if len(pieces) > 10:
+        lines.append(f'  ... and {len(pieces) - 10} more (all in the JSON)')
+    for entry in document.get('located', []):
+        lines.append(f'point {_point_text(entry["point"])}: {entry["where"]}')
     return '\n'.join(lines)
 
 
