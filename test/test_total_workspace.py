@@ -91,6 +91,7 @@ def test_a_cone_tilts_the_platform_s_axis_within_its_tilt():
     assert max(tilts) > 2.9
 
 
+@pytest.mark.slow
 def test_free_leaves_are_free_for_every_orientation_of_the_set(case, robot):
     """10^5 draws of C in the free leaves and R in the set: no exception."""
     orientations, analysis = case
@@ -103,6 +104,7 @@ def test_free_leaves_are_free_for_every_orientation_of_the_set(case, robot):
     assert wrong == []
 
 
+@pytest.mark.slow
 def test_witnesses_really_violate(case, robot):
     """Each out or witnessed leaf's pose is not free, with R in the set and C in the leaf."""
     orientations, analysis = case
@@ -129,6 +131,7 @@ def test_out_leaves_are_out_everywhere_at_their_orientation(case, robot):
                    for point, row in zip(points, rows))
 
 
+@pytest.mark.slow
 def test_a_set_of_spread_zero_agrees_with_the_fixed_orientation_analysis(robot):
     rotation = euler_zxz_to_matrix(*EULER)
     fixed = analyse_workspace(robot, rotation, resolution=RESOLUTION)
@@ -149,6 +152,7 @@ def test_a_set_of_spread_zero_agrees_with_the_fixed_orientation_analysis(robot):
     assert np.mean(fixed_classes == FIXED_OUT) > 0.5
 
 
+@pytest.mark.slow
 def test_the_total_workspace_shrinks_as_the_spread_grows(robot):
     """A wider set proves no point free that a narrower one proves out, nor more volume."""
     analyses = [analyse_total_workspace(robot, euler_box(EULER, (spread,) * 3),

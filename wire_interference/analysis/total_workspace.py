@@ -298,7 +298,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                             + rotation[3 * axis + 1] * attachments[w, 1]
                             + rotation[3 * axis + 2] * attachments[w, 2])
                 if (length_state(centres, min_lengths, max_lengths, low, size) == -1
-                        or distances.min() + h <= contact):
+                        or (p > 0 and distances.min() + h <= contact)):
                     code = OUT
                 proof[:3], proof[3:] = middle, q
                 # The box of parameters and those not yet looked at go to the children.
