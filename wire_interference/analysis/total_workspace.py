@@ -37,9 +37,10 @@ from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, BODY_MA
 from wire_interference.analysis.orientation_sets import (chord, margin_levers_into,
                                                          representative_into,
                                                          set_rotation_into)
-from wire_interference.analysis.workspace import (components, default_box, leaves_of,
-                                                  length_state, MAX_LEAVES, MAX_LEVEL,
-                                                  packed_keys, push_children)
+from wire_interference.analysis.workspace import (checked_box, checked_positive, components,
+                                                  leaf_table, leaves_of, length_state,
+                                                  MAX_LEAVES, push_children,
+                                                  subdivision_levels)
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
@@ -108,7 +109,7 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     """
     Return the TotalWorkspace of ``robot`` over ``orientations`` (an OrientationSet).
 
-    ``box`` (x0, y0, z0, x1, y1, z1), by default the constant-orientation ``default_box`` of
+    ``box`` (x0, y0, z0, x1, y1, z1), by default ``workspace.default_box`` at the orientation of
     the set's centre (a position free for the set is within the lengths there); ``resolution``
     the longest edge of C below which a box is not split (default RESOLUTION_FRACTION of the
     robot's scale), ``angle_resolution`` the angle bound (radians) below which a box of
@@ -117,14 +118,11 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     """
     started = time.perf_counter()
     centre = orientations.rotation(0.5 * (orientations.lower + orientations.upper))
-    lower, upper = _checked_box(robot, centre, box)
-    resolution = _checked('resolution', resolution, robot.scale * RESOLUTION_FRACTION, False)
-    angle_resolution = _checked('angle_resolution', angle_resolution,
-                                orientations.spread * ANGLE_FRACTION, True)
-    levels = max(0, math.ceil(math.log2(float((upper - lower).max()) / resolution)))
-    if levels > MAX_LEVEL:
-        raise InputError('resolution', f'{resolution!r} needs {levels} levels of subdivision'
-                         f' of the box (at most {MAX_LEVEL})')
+    lower, upper = checked_box(robot, centre, box)
+    resolution = checked_positive('resolution', resolution, robot.scale * RESOLUTION_FRACTION)
+    angle_resolution = checked_positive('angle_resolution', angle_resolution,
+                                        orientations.spread * ANGLE_FRACTION, True)
+    levels = subdivision_levels(lower, upper, resolution)
     evaluator = PoseEvaluator(robot)
     report = evaluator.evaluate(lower, centre)
     root = np.concatenate([orientations.lower, orientations.upper])[None, :]
@@ -145,7 +143,8 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
         if grown == 'leaves' and sizes['leaves'] >= MAX_LEAVES:
             raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
         sizes[grown] *= 4
-    leaves = _leaves(keys[:count], classes[:count], witnesses[:count], lower, upper, levels)
+    leaves = leaf_table(keys[:count], lower, upper, levels,
+                        {'class': classes[:count], 'witness': witnesses[:count]})
     volume = np.prod(leaves['upper'] - leaves['lower'], axis=1)
     volumes = {'box': float(np.prod(upper - lower))}
     volumes.update({name: float(volume[leaves['class'] == code].sum())
@@ -154,37 +153,6 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     return TotalWorkspace(orientations, (*lower, *upper), resolution, angle_resolution, leaves,
                           volumes, _pieces(leaves, volume), int(evaluations),
                           time.perf_counter() - started)
-
-
-def _checked_box(robot, rotation, box):
-    if box is None:
-        lower, upper = default_box(robot, rotation)
-        if np.any(lower >= upper):
-            raise InputError('box', 'no position of C is within every maximum length')
-        return lower, upper
-    values = np.asarray(box, dtype=float).ravel()
-    if values.size != 6 or not np.all(np.isfinite(values)) or np.any(values[:3] >= values[3:]):
-        raise InputError('box', f'expected X0 Y0 Z0 X1 Y1 Z1, finite, each lower below its '
-                                f'upper, got {box!r}')
-    return values[:3], values[3:]
-
-
-def _checked(parameter, value, default, zero_allowed):
-    if value is None:
-        return float(default)
-    if not (isinstance(value, (int, float)) and math.isfinite(value)
-            and (value > 0.0 or (zero_allowed and value == 0.0))):
-        raise InputError(parameter, f'{value!r} is not a positive number')
-    return float(value)
-
-
-def _leaves(keys, classes, witnesses, lower, upper, levels):
-    size = (upper - lower) / (2.0 ** keys[:, 0])[:, None]
-    low = lower + keys[:, 1:] * size
-    order = np.argsort(packed_keys(keys))
-    return {'key': keys[order], 'packed': packed_keys(keys[order]), 'class': classes[order],
-            'witness': witnesses[order], 'lower': low[order], 'upper': (low + size)[order],
-            'levels': levels, 'origin': lower, 'span': upper - lower}
 
 
 def _pieces(leaves, volume):

@@ -222,13 +222,10 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
     """
     started = time.perf_counter()
     rotation = np.asarray(rotation, dtype=float)
-    lower, upper = _checked_box(robot, rotation, box)
-    resolution = _checked_resolution(robot, resolution)
+    lower, upper = checked_box(robot, rotation, box)
+    resolution = checked_positive('resolution', resolution, RESOLUTION_FRACTION * robot.scale)
     evaluator = PoseEvaluator(robot)
-    levels = max(0, math.ceil(math.log2(float((upper - lower).max()) / resolution)))
-    if levels > MAX_LEVEL:
-        raise InputError('resolution', f'{resolution!r} needs {levels} levels of subdivision'
-                         f' of the box (at most {MAX_LEVEL})')
+    levels = subdivision_levels(lower, upper, resolution)
     walls, kinds = _wall_table(robot, rotation)
     everywhere = tuple(robot.pair_name(*robot.pairs[k]) for k in range(len(kinds))
                        if kinds[k] not in (GENERAL_CODE, PARALLEL_CODE))
@@ -254,7 +251,12 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
                              connecting, everywhere, time.perf_counter() - started, pieces)
 
 
-def _checked_box(robot, rotation, box):
+def checked_box(robot, rotation, box):
+    """
+    Return (lower, upper) (3,) each of the box of C asked for, or ``default_box`` for None.
+
+    Raise InputError (``box``) for a box that is not six finite numbers, lower below upper.
+    """
     if box is None:
         lower, upper = default_box(robot, rotation)
         if np.any(lower >= upper):
@@ -269,13 +271,23 @@ def _checked_box(robot, rotation, box):
     return lower, upper
 
 
-def _checked_resolution(robot, resolution):
-    if resolution is None:
-        return RESOLUTION_FRACTION * robot.scale
-    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
-            and resolution > 0.0):
-        raise InputError('resolution', f'{resolution!r} is not a positive number')
-    return float(resolution)
+def checked_positive(parameter, value, default, zero_allowed=False):
+    """Return ``value`` as a float (``default`` for None); InputError unless it is positive."""
+    if value is None:
+        return float(default)
+    if not (isinstance(value, (int, float)) and math.isfinite(value)
+            and (value > 0.0 or (zero_allowed and value == 0.0))):
+        raise InputError(parameter, f'{value!r} is not a positive number')
+    return float(value)
+
+
+def subdivision_levels(lower, upper, resolution):
+    """Return the levels of halving that bring the box's longest edge to ``resolution``."""
+    levels = max(0, math.ceil(math.log2(float((upper - lower).max()) / resolution)))
+    if levels > MAX_LEVEL:
+        raise InputError('resolution', f'{resolution!r} needs {levels} levels of subdivision'
+                         f' of the box (at most {MAX_LEVEL})')
+    return levels
 
 
 def _wall_table(robot, rotation):
@@ -350,15 +362,25 @@ def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, 
         if capacity >= MAX_LEAVES:
             raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
         capacity = min(4 * capacity, MAX_LEAVES)
-    keys, classes, wall_of, border = keys[:count], classes[:count], wall_of[:count], border[
-        :count]
+    return leaf_table(keys[:count], lower, upper, levels, {
+        'class': classes[:count], 'wall': wall_of[:count], 'border': border[:count]})
+
+
+def leaf_table(keys, lower, upper, levels, columns):
+    """
+    Return the leaves of the box ``lower`` to ``upper`` by their (level, i, j, k) ``keys``.
+
+    Sorted by ``packed_keys`` (for ``leaves_of``), with each leaf's box and the columns of
+    ``columns`` (name: array (k, ...)) in the same order.
+    """
     size = (upper - lower) / (2.0 ** keys[:, 0])[:, None]
     low = lower + keys[:, 1:] * size
     order = np.argsort(packed_keys(keys))
-    return {'key': keys[order], 'packed': packed_keys(keys[order]), 'class': classes[order],
-            'wall': wall_of[order], 'border': border[order], 'lower': low[order],
-            'upper': (low + size)[order],
-            'levels': levels, 'origin': lower, 'span': upper - lower}
+    table = {name: column[order] for name, column in columns.items()}
+    table.update({'key': keys[order], 'packed': packed_keys(keys[order]), 'lower': low[order],
+                  'upper': (low + size)[order], 'levels': levels, 'origin': lower,
+                  'span': upper - lower})
+    return table
 
 
 def packed_keys(keys):
