@@ -314,23 +314,26 @@ class Monitor(_Freshness):
         """
         Compile, or load from the cache, every kernel of its poses, statuses and look-ahead.
 
-        On copies of the monitor's arrays, at the anchors' centre: nothing of the monitor
-        changes. The node calls it before it subscribes, so that its first pose is as fast as
-        the thousandth; its helper processes warm up their own kernels.
+        A scratch monitor of the same robot and settings takes two poses at the anchors'
+        centre, renders every status (body margins completed) and is reset; a look-ahead
+        from there finds a violation and says where. Nothing of this monitor changes. The
+        node calls it before it subscribes, so that its first pose and the first statuses it
+        renders are as fast as the thousandth (a kernel compiled in the node's executor
+        holds its poses for seconds); its helper processes warm up their own kernels.
         """
-        floats, marks = self._floats.copy(), self._bytes.copy()
-        x, y, z = self.robot.anchors.mean(axis=0)
-        for flags in (SPARE, SPARE | BRIDGED):
-            monitor_step(floats, self._ints, marks, flags, x, y, z, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
-        states_into(floats, self._ints, marks, 1, False)
-        update = self._updates[1].copy()
-        update.report.translational_margins()
-        complete_body_margins(update.report._evaluator.floats, update.report._evaluator.ints,
-                              update.report.values)
-        if self.settings.approach_horizon:
-            still = np.zeros(3)
-            time_to_interference(self.robot, 1.0, (x, y, z), (0.0, 0.0, 0.0, 1.0), still, still,
-                                 self.settings.approach_horizon, evaluator=self.evaluator)
+        scratch = Monitor(self.robot, self.settings, self.name)
+        centre = tuple(float(value) for value in self.robot.anchors.mean(axis=0))
+        for stamp in (1.0, 1.0 + 0.5 * self.settings.pose_timeout):
+            scratch.pose(self._frame_id, stamp, stamp, centre, (0.0, 0.0, 0.0, 1.0))
+        monitor_statuses(scratch, stamp)
+        report = scratch.last.report  # its body margins, whether or not left as bounds
+        complete_body_margins(report._evaluator.floats, report._evaluator.ints, report.values)
+        scratch.reset()
+        horizon = self.settings.approach_horizon
+        if horizon:  # turning, and out of every length limit within it: a violation found
+            away = np.array([2.0 * self._reach / horizon, 0.0, 0.0])
+            time_to_interference(self.robot, 1.0, centre, (0.0, 0.0, 0.0, 1.0), away,
+                                 np.array([0.0, 0.0, 1.0]), horizon, evaluator=self.evaluator)
 
     @property
     def crossed(self):
