@@ -3,9 +3,10 @@
 
 It reads the same parameter file as the monitor, picks (with the core) an interference line
 inside the workspace whose neighbourhood is free of end-effector and obstacle contact, and
-publishes PoseStamped on ``pose`` at ``--rate`` Hz: a rest, a slow approach of the line
-(WARN), a jump across it between two samples (crossed, ERROR, latched), a rest, a call of the
-monitor's ``~/reset``, and silence (STALE). It prints every level change the monitor reports
+publishes PoseStamped on ``pose`` at ``--rate`` Hz: a rest (held until the monitor reports
+the pose: then its helpers are up too), a slow approach of the line (WARN), a jump across it
+between two samples (crossed, ERROR, latched), a rest, a call of the monitor's ``~/reset``,
+and silence (STALE). It prints every level change the monitor reports
 on ``/diagnostics`` and stops by itself.
 """
 
@@ -28,8 +29,9 @@ from wire_interference.analysis.states import Level
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
-#: How long (s) the demo waits for the monitor's ~/reset service: a hang guard, not a speed
-#: bound (a first start compiles the kernels: tens of seconds idle, minutes on a busy machine).
+#: How long (s) the demo waits for the monitor's ~/reset service, then for its report of the
+#: first pose: a hang guard, not a speed bound (a first start compiles the kernels: tens of
+#: seconds idle, minutes on a busy machine).
 MONITOR_WAIT = 600.0
 
 
@@ -50,6 +52,7 @@ class DemoPoseSource(Node):
         self.quaternion = matrix_to_quaternion(rotation)
         self.levels = {}
         self.crossed = False
+        self.reported = False  # whether the monitor has reported a pose (a status not STALE)
         self.started = time.monotonic()
         self.publisher = self.create_publisher(PoseStamped, 'pose', QoSProfile(
             depth=1, reliability=ReliabilityPolicy.RELIABLE))
@@ -60,7 +63,7 @@ class DemoPoseSource(Node):
         self.create_timer(1.0 / rate, self._on_timer)
 
     def _on_timer(self):
-        """Publish the next pose; after the last one, hold it while ``publishing``."""
+        """Publish the next pose (the first until the monitor reports it); hold the last."""
         # Not before the monitor listens: it subscribes once its kernels are loaded, and a
         # schedule sent before would leave it nothing to see.
         if not self.publishing or self.publisher.get_subscription_count() == 0:
@@ -73,7 +76,8 @@ class DemoPoseSource(Node):
         (message.pose.orientation.x, message.pose.orientation.y, message.pose.orientation.z,
          message.pose.orientation.w) = self.quaternion
         self.publisher.publish(message)
-        self.sent += 1
+        if self.reported:
+            self.sent += 1
 
     def _on_diagnostics(self, array):
         """Print the statuses whose level changed; many alike on one line."""
@@ -81,6 +85,7 @@ class DemoPoseSource(Node):
         for status in array.status:
             level = Level(int.from_bytes(status.level, 'little'))
             self.crossed = self.crossed or status.message.startswith('crossed')
+            self.reported = self.reported or level != Level.STALE
             if self.levels.get(status.name) != level:
                 self.levels[status.name] = level
                 key = (level.name, status.message.split(':')[0])
@@ -141,7 +146,7 @@ def main(argv=None):
             print(f'demo: the monitor does not answer within {MONITOR_WAIT:g} s',
                   file=sys.stderr)
             return 1
-        spin_until(node, lambda: node.done, 60.0)
+        spin_until(node, lambda: node.done, MONITOR_WAIT)
         spin_until(node, lambda: False, 1.0)
         future = node.reset.call_async(Trigger.Request())
         spin_until(node, future.done, 5.0)
