@@ -53,7 +53,8 @@ demo: venv
 	$(BIN)/interference_monitor --ros-args --params-file config/merlet2004_6wire.yaml \
 	    > out/monitor.log 2>&1 & monitor=$$!; \
 	trap 'kill $$monitor 2>/dev/null' EXIT; \
-	$(BIN)/demo_pose_source --params-file config/merlet2004_6wire.yaml
+	$(BIN)/demo_pose_source --params-file config/merlet2004_6wire.yaml || { \
+	    echo '--- the end of the monitor log, out/monitor.log'; tail -n 40 out/monitor.log; exit 1; }
 
 test: venv
 	$(BIN)/python -m pytest test
