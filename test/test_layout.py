@@ -36,7 +36,7 @@ def layers():
 LAYERS = layers()
 ALLOWED = {name: {other for other, below in LAYERS.items() if below < layer}
            for name, layer in LAYERS.items()}
-ALLOWED['__init__'] = {name for name, layer in LAYERS.items() if layer <= 3} - {'cli'}
+ALLOWED['__init__'] = {name for name, layer in LAYERS.items() if layer <= 3} - {'sweeps'}
 ALLOWED['errors'] = set()
 #: Top-level names of ROS: rclpy, the interface packages and the launch system.
 ROS_PACKAGES = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'rosidl_runtime_py',

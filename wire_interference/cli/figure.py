@@ -1,4 +1,4 @@
-"""Figures of the CLI: the paper's Fig. 1 for any robot, and the margins along a path."""
+"""Figures of the CLI: Fig. 1 for any robot, the margins along a path, 3-D, sweeps."""
 
 import math
 
@@ -272,3 +272,32 @@ def _wall_trace(low, high, plane, z):
         if a != 0.0 and low[0] <= -(b * y + c) / a <= high[0]:
             points.append((-(b * y + c) / a, y))
     return points[:2] if len(points) >= 2 else None
+
+
+def draw_sweep(sweep, records, path):
+    """
+    Write a sweep's measure against its axis parameter to ``path`` (.png or .svg).
+
+    One line per combination of the other varied parameters (the legend names it, up to
+    ten); failed cases are left out.
+    """
+    others = [name for name in sweep.parameters if name != sweep.axis
+              and len({record[name] for record in records}) > 1]
+    lines = {}
+    for record in records:
+        if not record['error']:
+            label = ', '.join(f'{name} {record[name]:g}' for name in others)
+            lines.setdefault(label, []).append((record[sweep.axis], record[sweep.measure]))
+    figure = Figure(figsize=(8.0, 5.0))
+    axes = figure.subplots()
+    for label, points in lines.items():
+        x, y = zip(*sorted(points))
+        axes.plot(x, y, marker='o', label=label or None)
+    if 1 < len(lines) <= 10:
+        axes.legend(fontsize='small')
+    axes.set_xlabel(sweep.axis)
+    axes.set_ylabel(sweep.measure)
+    axes.set_title(f'{sweep.analysis}: {sweep.measure} against {sweep.axis} '
+                   f'({len(records)} cases)')
+    axes.grid(True, alpha=0.3)
+    figure.savefig(path, dpi=110, bbox_inches='tight')

@@ -12,7 +12,10 @@ Commands:
 - ``workspace``: the certified constant-orientation workspace in 3-D and its
   interference-free cells (``analysis.workspace``), as text, JSON and a figure;
 - ``total-workspace``: the positions free for every orientation of a set, certified
-  (``analysis.total_workspace``), as text and JSON.
+  (``analysis.total_workspace``), as text and JSON;
+- ``sweep``: many cases of one analysis over orientations, sets and design changes, as tasks
+  on Dask (``sweeps``): a table, a journal to resume from, a figure. Exit code 1 when a case
+  failed (recorded with its error), 130 when interrupted (run it again to resume).
 
 Invalid input prints ``wire-interference: error: <parameter>: <problem>`` and exits 2.
 """
@@ -27,7 +30,9 @@ import sys
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.orientation_sets import euler_box, tilt_cone
-from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_robot
+from wire_interference.analysis.parameter_file import (DEFAULT_NODE_NAME, load_parameter_file,
+                                                       load_robot)
+from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
 from wire_interference.analysis.total_workspace import analyse_total_workspace, ANGLE_FRACTION
@@ -38,6 +43,8 @@ from wire_interference.cli.documents import (check_document, path_document, sect
 from wire_interference.cli.path_file import read_path
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
+from wire_interference.sweeps.engine import run_sweep
+from wire_interference.sweeps.spec import load_sweep
 
 
 def console():
@@ -177,6 +184,57 @@ def run_total_workspace(arguments):
     return 0
 
 
+def run_sweep_command(arguments):
+    """Run a design sweep on Dask; write its journal, table and figure."""
+    base = load_parameter_file(arguments.params_file, arguments.node_name)
+    robot_from_parameters(base)  # the robot as described must be valid, its variants may fail
+    sweep = load_sweep(arguments.sweep, base)
+    if arguments.workers is not None and arguments.workers < 1:
+        raise InputError('--workers', f'{arguments.workers} is not at least 1')
+    out = pathlib.Path(arguments.out or f'{pathlib.Path(arguments.sweep).stem}-results')
+    where = arguments.scheduler or 'a local cluster'
+    print(f'sweep: {len(sweep.cases)} cases of {sweep.analysis} on {where}; results in {out}',
+          flush=True)
+    try:
+        result = run_sweep(sweep, out, arguments.scheduler, arguments.workers,
+                           _progress_bar(sys.stderr))
+    except KeyboardInterrupt:
+        print(f'\nsweep: interrupted; the finished cases are in {out}; the same command '
+              'resumes it', file=sys.stderr)
+        return 130
+    figure = None
+    if not arguments.no_figure and any(not record['error'] for record in result.records):
+        from wire_interference.cli.figure import draw_sweep
+        figure = out / f'{sweep.measure}.png'
+        draw_sweep(sweep, result.records, figure)
+    print(f'{result.computed} cases run and {result.resumed} taken from the journal in '
+          f'{result.seconds:.1f} s; {result.failed} failed; table {result.table}'
+          + ('' if figure is None else f'; figure {figure}'))
+    for record in [r for r in result.records if r['error']][:5]:
+        print(f'  case {record["case"]}: {record["error"]}')
+    return 1 if result.failed else 0
+
+
+def _progress_bar(stream, width=30):
+    """Return a progress callback that draws a bar on ``stream`` (one line per case if no tty)."""
+    terminal = stream.isatty()
+
+    def show(done, total, failed, elapsed, left):
+        filled = round(width * done / total)
+        estimate = 'estimating the time left' if left is None else f'about {_clock(left)} left'
+        text = (f'[{"#" * filled}{"." * (width - filled)}] {done}/{total} cases, {failed} '
+                f'failed, {_clock(elapsed)} elapsed, {estimate}')
+        stream.write(f'\r{text}' + ('\n' if done == total else '') if terminal else text + '\n')
+        stream.flush()
+
+    return show
+
+
+def _clock(seconds):
+    minutes, seconds = divmod(round(seconds), 60)
+    return f'{minutes // 60}:{minutes % 60:02d}:{seconds:02d}'
+
+
 def _option(make):
     """Return ``make()``, an InputError naming the command-line option of its parameter."""
     try:
@@ -297,6 +355,27 @@ def _parser():
     _no_bodies_argument(total)
     total.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
     total.set_defaults(command=run_total_workspace)
+    sweep = commands.add_parser(
+        'sweep', help='many cases of an analysis over orientations and designs, on Dask',
+        description='Run every case of a sweep file (what varies: orientations, orientation '
+                    'sets, design changes; what each case computes: a workspace, a total '
+                    'workspace or a section) as tasks on Dask, on a local cluster or a given '
+                    'one. Results go to a journal as they arrive: the same command resumes '
+                    'an interrupted sweep.')
+    _robot_arguments(sweep)
+    sweep.add_argument('--sweep', required=True, metavar='SPEC.yaml',
+                       help='the sweep file (docs/cli.md; config/merlet2004_sweep.yaml)')
+    sweep.add_argument('--scheduler', metavar='tcp://HOST:8786',
+                       help="an existing Dask cluster's scheduler (default: a local cluster "
+                            'of one worker process per core)')
+    sweep.add_argument('--workers', type=int, metavar='N',
+                       help='worker processes of the local cluster (default: one per core)')
+    sweep.add_argument('--out', metavar='DIR',
+                       help='where the journal, the table and the figure go (default: '
+                            '<spec name>-results)')
+    sweep.add_argument('--no-figure', action='store_true',
+                       help='write no figure of the measure against the axis')
+    sweep.set_defaults(command=run_sweep_command)
     return parser
 
 

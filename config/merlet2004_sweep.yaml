@@ -1,0 +1,19 @@
+# A design sweep of the paper's robot (wire-interference sweep, docs/cli.md): how the
+# certified interference-free volume at theta = 30 deg changes with the size of the base
+# (the anchors scaled about their centre) and with the turn psi of the platform.
+# 6 x 5 = 30 cases of the 3-D workspace, wires only; each takes a second or two here.
+#
+#   wire-interference sweep --params-file config/merlet2004_6wire.yaml \
+#       --sweep config/merlet2004_sweep.yaml --out out/sweep
+sweep:
+  analysis: workspace
+  bodies: false
+  resolution: 0.1
+  orientations:
+    psi: [0, 20, 40, 60, 80, 100]
+    theta: [30]
+    phi: [0]
+  designs:
+    anchor_scale: [0.8, 0.9, 1.0, 1.1, 1.2]
+  measure: free
+  axis: anchor_scale
