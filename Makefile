@@ -49,6 +49,9 @@ demo: venv
 	@echo '--- a planned path whose waypoints are clear but whose motion crosses a line (exit 1)'
 	$(BIN)/wire-interference path --params-file config/merlet2004_6wire.yaml --no-bodies \
 	    --path config/merlet2004_path.csv --figure docs/path_merlet2004.png; test $$? = 1
+	@echo '--- a design sweep on a local Dask cluster (a second run resumes from its journal)'
+	$(BIN)/wire-interference sweep --params-file config/merlet2004_6wire.yaml \
+	    --sweep config/merlet2004_sweep.yaml --out out/sweep
 	@echo '--- the live monitor, driven across an interference line by the demo pose source'
 	$(BIN)/interference_monitor --ros-args --params-file config/merlet2004_6wire.yaml \
 	    > out/monitor.log 2>&1 & monitor=$$!; \
