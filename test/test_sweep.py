@@ -8,7 +8,9 @@ the local run.
 """
 
 import csv
+import dataclasses
 import json
+import math
 import os
 import pathlib
 import signal
@@ -21,8 +23,12 @@ import numpy as np
 import pytest
 from robots import PAPER_FILE
 
-from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME, load_parameter_file
+from wire_interference.analysis.orientation_sets import euler_box
+from wire_interference.analysis.parameter_file import (DEFAULT_NODE_NAME, load_parameter_file,
+                                                       load_robot)
 from wire_interference.analysis.robot import WireRobot
+from wire_interference.analysis.section import analyse_section
+from wire_interference.analysis.total_workspace import analyse_total_workspace
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.cli.main import main
 from wire_interference.errors import InputError
@@ -94,6 +100,7 @@ def test_a_grid_of_orientations_and_the_sets_of_a_total_workspace_sweep():
     ({'axis': 'z'}, 'sweep.axis'),
     ({'speed': 1}, 'sweep.speed'),
     ({'bodies': 'no'}, 'sweep.bodies'),
+    ({'designs': {'anchor_scale': [1.0, 1.0]}}, 'sweep'),
 ])
 def test_a_bad_sweep_file_is_refused_naming_the_entry(change, entry):
     with pytest.raises(InputError) as raised:
@@ -125,6 +132,28 @@ def test_a_case_is_the_analysis_of_its_design_and_a_bad_design_fails_alone():
                           broken.index, broken.key, broken.values))
     assert failed['max_wire_length'] == 0.5 and 'min_wire_length' in failed['error']
     assert failed['free'] is None
+
+
+def test_a_section_case_and_a_total_workspace_case_are_their_analyses():
+    section = sweep_from_mapping({'analysis': 'section', 'orientations': [[70, 30, 0]],
+                                  'z': [0.0, 0.5], 'bodies': False}, BASE)
+    total = sweep_from_mapping({'analysis': 'total-workspace', 'orientations': [[70, 30, 0]],
+                                'sets': {'spread': [[1, 1, 1]]}, 'resolution': 0.5,
+                                'angle_resolution': 1.0, 'bodies': False}, BASE)
+    robot = dataclasses.replace(load_robot(PAPER_FILE), platform=None, obstacles=())
+    rotation = euler_zxz_to_matrix(70, 30, 0)
+    for case in section.cases:
+        record = run_case(Job('section', section.settings, BASE, case.index, case.key,
+                              case.values))
+        analysis = analyse_section(robot, rotation, case.values['z'])
+        assert record['area'] == analysis.workspace.area
+        assert record['cells'] == len(analysis.cells)
+    case = total.cases[0]
+    record = run_case(Job('total-workspace', total.settings, BASE, 0, case.key, case.values))
+    analysis = analyse_total_workspace(robot, euler_box((70, 30, 0), (1, 1, 1)), None, 0.5,
+                                       math.radians(1.0))
+    assert record['error'] == '' and record['free'] == analysis.volumes['free']
+    assert record['pieces'] == len(analysis.pieces)
 
 
 def test_a_local_sweep_writes_its_table_resumes_and_records_the_failed_cases(

@@ -148,6 +148,11 @@ def sweep_from_mapping(spec, base):
               'version': KEY_VERSION}
     cases = tuple(Case(index, values, case_key(inputs, values))
                   for index, values in enumerate(combinations))
+    first = {}
+    for case in cases:
+        if first.setdefault(case.key, case.index) != case.index:
+            raise InputError('sweep', f'cases {first[case.key]} and {case.index} are the same '
+                             f'({case.values}): a value is listed twice')
     return Sweep(analysis, settings, names, measure, axis, cases, dict(base))
 
 
