@@ -18,6 +18,8 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
    fixed rates, latency from publish to receipt of ``~/min_margin``, drops, CPU, the
    highest rate without a drop; the latency while the section markers are redrawn and while
    paths are checked; and a stream flipping at the warning distance beside a steady one.
+5. The example design sweep on a local Dask cluster of 1 and of 2 workers, the scheduler's
+   cost per task, and what a 10 000-case study would take on more workers (projected).
 
 ``--smoke`` runs a few seconds of each, for CI.
 """
@@ -43,7 +45,8 @@ from sampling import sampled_crossings
 
 from visualization_msgs.msg import MarkerArray
 from wire_interference.analysis.evaluation import evaluate_into, PoseEvaluator
-from wire_interference.analysis.parameter_file import load_robot
+from wire_interference.analysis.parameter_file import (DEFAULT_NODE_NAME, load_parameter_file,
+                                                       load_robot)
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section, clip_piece
 from wire_interference.analysis.workspace import analyse_workspace
@@ -52,6 +55,8 @@ from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.ros.messages import diagnostic_bytes
+from wire_interference.sweeps.engine import run_sweep
+from wire_interference.sweeps.spec import load_sweep
 from wire_interference.wires.interference_lines import pair_sections
 
 ROTATION = euler_zxz_to_matrix(10.0, 20.0, 5.0)
@@ -663,6 +668,53 @@ def bench_workspace(smoke):
     return rows
 
 
+#: What the sweep's scaling is projected for (cases), and on how many workers.
+STUDY_CASES, STUDY_WORKERS = 10_000, (1, 2, 8, 32, 128)
+
+
+def bench_sweep(smoke):
+    """
+    Time the example sweep on a local Dask cluster of 1 and of 2 workers, and project it.
+
+    Each run starts its own cluster and journal (nothing resumed), after an untimed case has
+    filled the kernel cache that its workers load from. The scheduler's cost per
+    task is that of trivial tasks on the 2-worker cluster; a study of STUDY_CASES cases on N
+    workers is projected as cases x (median case time / N + cost per task).
+    """
+    from distributed import Client, LocalCluster
+
+    base = load_parameter_file(HERE.parent / 'config' / 'merlet2004_6wire.yaml',
+                               DEFAULT_NODE_NAME)
+    sweep = load_sweep(HERE.parent / 'config' / 'merlet2004_sweep.yaml', base)
+    if smoke:
+        sweep = dataclasses.replace(sweep, cases=sweep.cases[:4])
+    runs = {}
+    with tempfile.TemporaryDirectory() as folder:
+        # Untimed: a first case compiles the kernels into the cache the timed workers load.
+        run_sweep(dataclasses.replace(sweep, cases=sweep.cases[:1]),
+                  pathlib.Path(folder) / 'warm', workers=1)
+        for workers in (1, 2):
+            run = run_sweep(sweep, pathlib.Path(folder) / str(workers), workers=workers)
+            assert run.failed == 0, 'a case of the example sweep failed'
+            runs[workers] = {'seconds': run.seconds,
+                             'cases_per_minute': 60.0 * len(sweep.cases) / run.seconds,
+                             'case_median_s': float(np.median([r['seconds']
+                                                               for r in run.records]))}
+    tasks = 50 if smoke else 1000
+    with LocalCluster(n_workers=2, threads_per_worker=1, host='127.0.0.1',
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        client.gather(client.map(abs, range(10), pure=False))
+        started = time.perf_counter()
+        client.gather(client.map(abs, range(tasks), pure=False))
+        per_task = (time.perf_counter() - started) / tasks
+    case = runs[1]['case_median_s']
+    return {'cases': len(sweep.cases), 'analysis': sweep.analysis, 'runs': runs,
+            'speedup': runs[1]['seconds'] / runs[2]['seconds'],
+            'task_overhead_ms': 1e3 * per_task, 'study_cases': STUDY_CASES,
+            'study_hours': {n: STUDY_CASES * (case / n + per_task) / 3600.0
+                            for n in STUDY_WORKERS}}
+
+
 def _path_runs(rate, duration, folder, rounds=3, poses=10_000):
     """
     Pose latency while the node checks a 10 000-pose path, against runs without.
@@ -852,6 +904,20 @@ def table(results):
                      f'{row["grid_per_pose_us"]:.2f} | {row["grid_seconds"]:.1f} | '
                      f'{row["ratio"]:.0f}x | {100 * row["undecided_share"]:.2f}% | '
                      f'{row["cells"]} |')
+    sweep = results['sweep']
+    lines += ['', f'| sweep ({sweep["cases"]} cases of {sweep["analysis"]}) | workers | wall (s) '
+              '| cases per minute | case median (s) |', '|' + ' --- |' * 5]
+    for workers, run in sweep['runs'].items():
+        lines.append(f'| local cluster | {workers} | {run["seconds"]:.1f} | '
+                     f'{run["cases_per_minute"]:.0f} | {run["case_median_s"]:.3f} |')
+    lines.append(f'| 2 workers / 1 worker (speed-up) | | {sweep["speedup"]:.2f} | | |')
+    lines += ['', f'| {sweep["study_cases"]} cases on paper (scheduler '
+              f'{sweep["task_overhead_ms"]:.2f} ms per task) | '
+              + ' | '.join(f'{n} worker{"s" * (int(n) > 1)}' for n in sweep['study_hours'])
+              + ' |',
+              '|' + ' --- |' * (1 + len(sweep['study_hours'])),
+              '| hours | ' + ' | '.join(f'{h:.2f}' for h in sweep['study_hours'].values())
+              + ' |']
     lines.append('')
     for key, node in results['node'].items():
         if 'highest_rate_without_drops_hz' in node:
@@ -880,6 +946,7 @@ def main():
                'startup': bench_startup(),
                'path_check': bench_path_check(arguments.smoke),
                'workspace': bench_workspace(arguments.smoke),
+               'sweep': bench_sweep(arguments.smoke),
                'statuses': bench_statuses(arguments.smoke),
                'node': bench_node(arguments.smoke)}
     pathlib.Path(arguments.output).write_text(json.dumps(results, indent=1) + '\n')
