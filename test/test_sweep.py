@@ -176,6 +176,17 @@ def test_a_local_sweep_writes_its_table_resumes_and_records_the_failed_cases(
     assert _table(tmp_path / 'out' / 'results.csv') == rows
 
 
+@pytest.mark.parametrize('options, message', [
+    (['--workers', '0'], '--workers: 0 is not at least 1'),
+    (['--workers', '2', '--scheduler', 'tcp://127.0.0.1:8786'], '--workers: a local cluster'),
+])
+def test_the_command_refuses_bad_options_with_exit_code_2(tmp_path, capsys, options, message):
+    spec = _spec_file(tmp_path, SMALL)
+    with pytest.raises(SystemExit) as raised:
+        main(['sweep', '--params-file', str(PAPER_FILE), '--sweep', str(spec), *options])
+    assert raised.value.code == 2 and message in capsys.readouterr().err
+
+
 def test_the_example_sweep_file_is_valid():
     sweep = load_sweep(CONFIG / 'merlet2004_sweep.yaml', BASE)
     assert len(sweep.cases) == 30 and sweep.axis == 'anchor_scale'

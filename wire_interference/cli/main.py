@@ -191,6 +191,8 @@ def run_sweep_command(arguments):
     sweep = load_sweep(arguments.sweep, base)
     if arguments.workers is not None and arguments.workers < 1:
         raise InputError('--workers', f'{arguments.workers} is not at least 1')
+    if arguments.workers is not None and arguments.scheduler:
+        raise InputError('--workers', "a local cluster's; a given cluster has its own workers")
     out = pathlib.Path(arguments.out or f'{pathlib.Path(arguments.sweep).stem}-results')
     where = arguments.scheduler or 'a local cluster'
     print(f'sweep: {len(sweep.cases)} cases of {sweep.analysis} on {where}; results in {out}',
