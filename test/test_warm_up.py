@@ -5,8 +5,9 @@ The node calls it before it subscribes; a kernel first called later, on a pose o
 would be compiled (or loaded) in its executor, and hold its poses meanwhile: seconds on a
 first start, past ``pose_timeout``, so that the monitor goes STALE and misses a crossing. In
 a fresh interpreter, every kernel of the package is counted before and after what the
-node's thread does with poses: a drive across an interference line (the demo's), every
-status, a few of them (an escalation's), a refused pose, a reset and the look-ahead.
+node's thread does with poses: a drive across an interference line (the demo's), the
+publication of its statuses, every status, a few of them (an escalation's), a refused pose, a
+reset and the look-ahead.
 """
 
 import json
@@ -29,6 +30,7 @@ from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
+from wire_interference.live.publication import StatusPublication
 from wire_interference.live.statuses import monitor_statuses
 
 
@@ -50,12 +52,19 @@ name, start, end = crossing_path(robot, rotation, 1.0)
 monitor = Monitor(robot)
 if sys.argv[2] == 'warm':
     monitor.warm_up()
+# As the node's executor uses it: statuses sent at once, snapshots handed off (the status
+# process builds them, not this thread).
+publication = StatusPublication(monitor, 0.1, lambda statuses: None, lambda snapshot: None)
 before = signatures()
 crossed = False
 for k, s in enumerate([0.0, 0.15, 0.3, 0.45, 0.55, 1.0]):
     t = 1.0 + 0.01 * k
     update = monitor.pose('world', t, t, tuple(start + s * (end - start)), quaternion)
     crossed = crossed or bool(update.newly_crossed)
+    if update.levels_changed:
+        publication.after_pose(update, t)
+    publication.watch(t)
+    publication.every(t)
     monitor_statuses(monitor, t)
     only = np.zeros(len(robot.pairs) + robot.wire_count + 2, dtype=bool)
     only[[0, -2]] = True
