@@ -176,6 +176,39 @@ def test_a_local_sweep_writes_its_table_resumes_and_records_the_failed_cases(
     assert _table(tmp_path / 'out' / 'results.csv') == rows
 
 
+@pytest.mark.slow
+def test_an_interrupted_sweep_says_so_and_the_same_command_resumes_it(tmp_path):
+    spec = _spec_file(tmp_path, dict(SMALL, resolution=0.06, orientations=[[70, 30, 0]],
+                                     designs={'anchor_scale': [0.9, 0.95, 1.0, 1.05, 1.1,
+                                                               1.15, 1.2, 1.25]}))
+    out, journal = tmp_path / 'out', tmp_path / 'out' / 'results.jsonl'
+    arguments = ['sweep', '--params-file', str(PAPER_FILE), '--sweep', str(spec), '--out',
+                 str(out), '--workers', '1', '--no-figure']
+    sweep = subprocess.Popen(
+        [sys.executable, '-c', 'from wire_interference.cli.main import console; console()',
+         *arguments], env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)),
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        _wait(lambda: journal.exists() and journal.read_text().count('\n') >= 1,
+              'first record')
+        sweep.send_signal(signal.SIGINT)
+        output, _ = sweep.communicate(timeout=PROCESS_TIMEOUT)
+    finally:
+        if sweep.poll() is None:
+            sweep.kill()
+            sweep.wait(PROCESS_TIMEOUT)
+    assert sweep.returncode == 130, output[-3000:]
+    assert 'interrupted' in output and 'the same command resumes it' in output
+    finished = journal.read_text().count('\n')
+    assert 1 <= finished < 8, 'the sweep ended before it was interrupted: it proves nothing'
+    # The interrupted run wrote no table; the resumed one runs only the cases left.
+    assert not (out / 'results.csv').exists()
+    assert main(arguments) == 0
+    rows = _table(out / 'results.csv')
+    assert [int(row['case']) for row in rows] == list(range(8))
+    assert journal.read_text().count('\n') == 8
+
+
 @pytest.mark.parametrize('options, message', [
     (['--workers', '0'], '--workers: 0 is not at least 1'),
     (['--workers', '2', '--scheduler', 'tcp://127.0.0.1:8786'], '--workers: a local cluster'),
