@@ -184,9 +184,12 @@ def test_an_interrupted_sweep_says_so_and_the_same_command_resumes_it(tmp_path):
     out, journal = tmp_path / 'out', tmp_path / 'out' / 'results.jsonl'
     arguments = ['sweep', '--params-file', str(PAPER_FILE), '--sweep', str(spec), '--out',
                  str(out), '--workers', '1', '--no-figure']
+    # The handler Python sets when SIGINT is not ignored: a suite started in the background of
+    # a script (test-under-load, nohup ... &) passes SIGINT on ignored, as a shell's job is.
     sweep = subprocess.Popen(
-        [sys.executable, '-c', 'from wire_interference.cli.main import console; console()',
-         *arguments], env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)),
+        [sys.executable, '-c', 'import signal; signal.signal(signal.SIGINT, '
+         'signal.default_int_handler); from wire_interference.cli.main import console; '
+         'console()', *arguments], env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)),
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         _wait(lambda: journal.exists() and journal.read_text().count('\n') >= 1,
