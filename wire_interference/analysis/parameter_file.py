@@ -32,13 +32,7 @@ def load_parameter_file(path, node_name):
     ``/<node>`` (``node_name`` may carry a namespace, ``/ns/node``). Nested mappings under
     ``ros__parameters`` become dotted names, as in ROS 2.
     """
-    try:
-        with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
-    except OSError as error:
-        raise InputError('--params-file', f'cannot read {path}: {error.strerror}') from None
-    except yaml.YAMLError as error:
-        raise InputError('--params-file', f'{path} is not valid YAML: {error}') from None
+    document = read_yaml(path, '--params-file')
     if not isinstance(document, dict):
         raise InputError('--params-file', f'{path} is not a mapping of node names')
     base = node_name.rsplit('/', 1)[-1]
@@ -58,6 +52,17 @@ def load_parameter_file(path, node_name):
         raise InputError('--params-file', f'{path} has no section for node {node_name!r} '
                          f'(sections: {", ".join(map(str, document))})')
     return merged
+
+
+def read_yaml(path, option):
+    """Return the YAML document of a file; InputError naming ``option`` when it cannot."""
+    try:
+        with open(path, encoding='utf-8') as stream:
+            return yaml.safe_load(stream)
+    except OSError as error:
+        raise InputError(option, f'cannot read {path}: {error.strerror}') from None
+    except yaml.YAMLError as error:
+        raise InputError(option, f'{path} is not valid YAML: {error}') from None
 
 
 def _flatten(mapping, prefix=''):

@@ -73,8 +73,7 @@ def run_case(job):
     ``error`` ('' when it succeeded).
     """
     started = time.perf_counter()
-    record = {'case': job.index, 'key': job.key, **job.values,
-              **dict.fromkeys(MEASURES[job.analysis])}
+    record = blank_record(job.analysis, job.index, job.key, job.values)
     try:
         record.update(_measures(job), error='')
     except Exception as error:  # noqa: B902 (recorded: the sweep goes on without it)
@@ -82,6 +81,11 @@ def run_case(job):
     record['seconds'] = time.perf_counter() - started
     record['worker'] = f'{socket.gethostname()}:{os.getpid()}'
     return record
+
+
+def blank_record(analysis, index, key, values):
+    """Return a case's record before its measures: every measure None, no error yet."""
+    return {'case': index, 'key': key, **values, **dict.fromkeys(MEASURES[analysis])}
 
 
 def _measures(job):
@@ -100,8 +104,7 @@ def _measures(job):
     if job.analysis == 'workspace':
         analysis = analyse_workspace(robot, rotation, None, resolution)
         volumes = [cell.volume for cell in analysis.cells]
-        return {**{name: analysis.volumes[name] for name in
-                   ('free', 'free_upper', 'out', 'body', 'undecided')},
+        return {**{name: analysis.volumes[name] for name in MEASURES['workspace'][:-2]},
                 'cells': len(volumes), 'largest_cell': max(volumes, default=0.0)}
     if 'tilt' in values:
         orientations = tilt_cone(rotation, values['tilt'], values['yaw_spread'])
@@ -111,6 +114,5 @@ def _measures(job):
     analysis = analyse_total_workspace(robot, orientations, None, resolution,
                                        job.settings['angle_resolution'])
     volumes = [piece.volume for piece in analysis.pieces]
-    return {**{name: analysis.volumes[name] for name in
-               ('free', 'free_upper', 'witnessed', 'out', 'undecided')},
+    return {**{name: analysis.volumes[name] for name in MEASURES['total-workspace'][:-2]},
             'pieces': len(volumes), 'largest_piece': max(volumes, default=0.0)}

@@ -19,7 +19,7 @@ import pathlib
 import time
 
 from wire_interference.errors import InputError
-from wire_interference.sweeps.cases import Job, run_case
+from wire_interference.sweeps.cases import blank_record, Job, run_case
 from wire_interference.sweeps.table import (append_record, JOURNAL, read_journal, TABLE,
                                             write_table)
 
@@ -89,9 +89,8 @@ def _run(client, sweep, pending, journal, done, progress, started):
         try:
             record = future.result()
         except Exception as error:  # noqa: B902 (Dask gave up on it: recorded, the rest go on)
-            record = {'case': case.index, 'key': case.key, **case.values,
-                      **dict.fromkeys(sweep.measures), 'seconds': None, 'worker': '',
-                      'error': f'{type(error).__name__}: {error}'}
+            record = dict(blank_record(sweep.analysis, case.index, case.key, case.values),
+                          seconds=None, worker='', error=f'{type(error).__name__}: {error}')
         future.release()
         append_record(journal, record)
         done[case.key] = record

@@ -29,10 +29,11 @@ import itertools
 import json
 import math
 
+from wire_interference.analysis.parameter_file import read_yaml
 from wire_interference.errors import InputError
-import yaml
 
-#: What each analysis reports per case, in the table's order (``sweeps.cases``).
+#: What each analysis reports per case, in the table's order (``sweeps.cases``): for the
+#: workspaces, their volumes, then the count of cells or pieces and the largest's volume.
 MEASURES = {
     'workspace': ('free', 'free_upper', 'out', 'body', 'undecided', 'cells', 'largest_cell'),
     'total-workspace': ('free', 'free_upper', 'witnessed', 'out', 'undecided', 'pieces',
@@ -90,13 +91,7 @@ def load_sweep(path, base):
     Raise InputError naming the entry at fault (``sweep.<entry>``), or ``--sweep`` for a
     file that cannot be read.
     """
-    try:
-        with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
-    except OSError as error:
-        raise InputError('--sweep', f'cannot read {path}: {error.strerror}') from None
-    except yaml.YAMLError as error:
-        raise InputError('--sweep', f'{path} is not valid YAML: {error}') from None
+    document = read_yaml(path, '--sweep')
     if not isinstance(document, dict) or not isinstance(document.get('sweep'), dict):
         raise InputError('--sweep', f'{path} has no mapping "sweep"')
     return sweep_from_mapping(document['sweep'], base)
@@ -213,8 +208,7 @@ def _designs(entry, base):
     """Return (the designs' factors, the anchor move: (wire index, unit direction) or None)."""
     if not isinstance(entry, dict):
         raise InputError('sweep.designs', 'a mapping of design changes is needed')
-    known = {'anchor_scale', 'anchor_move', 'min_wire_length', 'max_wire_length',
-             'platform_scale'}
+    known = set(DESIGNS) - {'anchor_offset'} | {'anchor_move'}  # a move gives the offsets
     unknown = sorted(set(entry) - known)
     if unknown:
         raise InputError(f'sweep.designs.{unknown[0]}',
