@@ -16,6 +16,7 @@ from brute_force import wire_distance
 from conftest import PROCESS_TIMEOUT
 from hypothesis import assume, example, given, strategies as st
 import numpy as np
+import pytest
 from reference_evaluation import body_contact, crossed_pairs, ReferencePose
 from robots import box_frame_robot, paper_robot, random_robots, rotations
 
@@ -27,10 +28,10 @@ from wire_interference.analysis.states import (contact_state, interference_state
 from wire_interference.bodies.interference import body_interference, CONES
 from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import COMPILED
+from wire_interference.geometry.jit import COMPILED, rows
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.live.monitor import Monitor
+from wire_interference.live.monitor import Monitor, monitor_step
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.wires.pair import PairKind
 
@@ -219,8 +220,8 @@ sys.meta_path.insert(0, NoNumba())
 import json
 sys.path.insert(0, 'test')
 from robots import paper_robot, CLEAR_POSE
-from wire_interference.geometry.jit import COMPILED
-from wire_interference.live.monitor import Monitor
+from wire_interference.geometry.jit import COMPILED, rows
+from wire_interference.live.monitor import Monitor, monitor_step
 update = Monitor(paper_robot()).pose('world', 1.0, 1.0, *CLEAR_POSE)
 print(json.dumps([COMPILED, update.report.values.tolist(), update.report.pair_margins.tolist()]))
 """
@@ -319,3 +320,29 @@ def test_the_compiled_state_rules_are_the_numpy_ones(interfering, margin, warnin
         assert state_level(int(state)) == STATE_LEVEL[state]
     for state in LengthState:
         assert length_level(int(state)) == LENGTH_LEVEL[state]
+
+
+@given(st.integers(1, 40), st.integers(0, 12), st.sampled_from([np.float64, np.int64, np.int8]))
+def test_rows_are_the_reshaped_table_and_share_its_memory(width, count, dtype):
+    """``geometry.jit.rows``, the per-pose kernels' 2-D views, against numpy's reshape."""
+    flat = np.arange(width * count).astype(dtype)
+    table = rows(flat, width)
+    np.testing.assert_array_equal(table, flat.reshape(count, width))
+    if count:
+        table[count - 1, width - 1] = 7
+        assert flat[-1] == 7
+
+
+@given(random_robots())
+def test_a_monitor_calls_its_kernel_with_arrays_of_its_signature(robot):
+    """
+    The arrays a monitor passes to ``monitor_step`` are of the kernel's signature.
+
+    The monitor calls it past numba's dispatcher (``geometry.jit.entry``), which would have
+    refused arrays of other types: there, a misread would be silent.
+    """
+    numba = pytest.importorskip('numba')
+    monitor = Monitor(robot)
+    for successor in (monitor, monitor.replace(robot, MonitorSettings(warning_distance=0.1))):
+        arrays = (successor._floats, successor._ints, successor._bytes)
+        assert tuple(numba.typeof(a) for a in arrays) == monitor_step.signatures[0][:3]

@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from wire_interference.bodies.interference import body_interference, wire_body_contact
-from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack, rows
 from wire_interference.geometry.layout import field, FieldViews, Layout, places
 from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
@@ -260,15 +260,15 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
     computed; the monitor gives its warning distance).
     """
     n, p, b = ints_table(ints, SIZES)
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
     min_lengths = floats_table(floats, ints, MIN_LENGTHS)
     max_lengths = floats_table(floats, ints, MAX_LENGTHS)
     constants = floats_table(floats, ints, CONSTANTS)
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    pairs = rows(ints_table(ints, PAIRS), 2)
     fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
-    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
     lengths, margins = field(values, fields, LENGTHS), field(values, fields, LENGTH_MARGINS)
     distances = field(values, fields, PAIR_DISTANCES)
     contacts = field(verdicts, marks, PAIR_INTERFERING)
@@ -324,25 +324,25 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
     cannot be the smallest nor below ``needed_below`` (``wire_body_contact``). With
     ``only_bounds``, only the margins left as bounds before are computed.
     """
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    apexes = floats_table(floats, ints, APEXES).reshape((b * n, 3))
-    triangles = floats_table(floats, ints, TRIANGLES).reshape((-1, 9))
-    triangle_pieces = floats_table(floats, ints, TRIANGLE_PIECES).reshape((-1, 39))
-    shadow_pieces = floats_table(floats, ints, SHADOW_PIECES).reshape((-1, 39))
-    cone_normals = floats_table(floats, ints, CONE_NORMALS).reshape((-1, 3))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    apexes = rows(floats_table(floats, ints, APEXES), 3)
+    triangles = rows(floats_table(floats, ints, TRIANGLES), 9)
+    triangle_pieces = rows(floats_table(floats, ints, TRIANGLE_PIECES), 39)
+    shadow_pieces = rows(floats_table(floats, ints, SHADOW_PIECES), 39)
+    cone_normals = rows(floats_table(floats, ints, CONE_NORMALS), 3)
     tolerances = floats_table(floats, ints, TOLERANCES)
     frames = ints_table(ints, ROW_FRAMES)
-    rows = ints_table(ints, ROW_OFFSETS).reshape((b, ROW_WIDTH))
-    ranges = ints_table(ints, RANGES).reshape((b * n, 8))
+    offsets = rows(ints_table(ints, ROW_OFFSETS), ROW_WIDTH)
+    ranges = rows(ints_table(ints, RANGES), 8)
     lists = ints_table(ints, TRIANGLE_LISTS)
     excluded = ints_table(ints, EXCLUDED)
     fields = ints_table(ints, POSE_FIELDS)
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
-    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
     cx, cy, cz = position[0], position[1], position[2]
     touching = False
     for row in range(b):
-        o = rows[row]
+        o = offsets[row]
         row_triangles, row_pieces = triangles[o[0]:o[1]], triangle_pieces[o[0]:o[1]]
         row_shadows, row_cones = shadow_pieces[o[2]:o[3]], cone_normals[o[4]:o[5]]
         row_lists, row_excluded = lists[o[6]:o[7]], excluded[o[8]:o[9]]
@@ -380,11 +380,11 @@ def pair_margins_into(floats, ints, values, margins, kinds, wanted):
     rays for a parallel pair; an antiparallel pair crosses everywhere (margin 0).
     """
     n, p, b = ints_table(ints, SIZES)
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    pairs = rows(ints_table(ints, PAIRS), 2)
     fields = ints_table(ints, POSE_FIELDS)
     position = vector(field(values, fields, POSITION))
-    points = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
     for k in wanted:
         i, j = pairs[k, 0], pairs[k, 1]
         a_i, a_j, b_i, b_j = (vector(anchors[i]), vector(anchors[j]), vector(points[i]),

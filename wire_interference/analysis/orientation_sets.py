@@ -32,7 +32,7 @@ from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, BODY_IN
                                                    POSE_FIELDS, POSITION, ROW_FRAMES, SIZES,
                                                    TOLERANCES, VERDICT_FIELDS)
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
 
 #: The kinds of set, by code.
@@ -174,12 +174,12 @@ def margin_levers_into(floats, ints, values, verdicts, bodies, margins, levers, 
     if lengths.min() < 0.0 or field(verdicts, marks, PAIR_INTERFERING).any() or field(
             verdicts, marks, BODY_INTERFERING).any():
         return True
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
     contact = floats_table(floats, ints, CONSTANTS)[CONTACT]
     tolerances = floats_table(floats, ints, TOLERANCES)
     frames = ints_table(ints, ROW_FRAMES)
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    pairs = rows(ints_table(ints, PAIRS), 2)
     distances = field(values, fields, PAIR_DISTANCES)
     position = field(values, fields, POSITION)
     moving[:] = False

@@ -55,7 +55,7 @@ from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, A
                                                    TOLERANCES, VERDICT_FIELDS)
 from wire_interference.analysis.states import Labelled
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
 from wire_interference.geometry.tolerances import (ANGLE_ROUNDING, QUATERNION_NORM_TOLERANCE,
@@ -443,13 +443,13 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     is reported unresolved.
     """
     n, p, b = ints_table(ints, SIZES)
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
     min_lengths = floats_table(floats, ints, MIN_LENGTHS)
     constants = floats_table(floats, ints, CONSTANTS)
     tolerances = floats_table(floats, ints, TOLERANCES)
     frames = ints_table(ints, ROW_FRAMES)
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    pairs = rows(ints_table(ints, PAIRS), 2)
     size, verdict_size = ints_table(ints, POSE_FIELDS)[-1], ints_table(ints, VERDICT_FIELDS)[-1]
     items = p + b * n + n
     # What each item's margin must stay above: the contact distance for pairs, the body's
@@ -620,12 +620,12 @@ def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, 
 @kernel
 def _crossed_on_chord(floats, ints, left, right, k, n, p):
     """Whether pair k's wires pass through each other on the chord between two poses."""
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    pairs = rows(ints_table(ints, PAIRS), 2)
     constants = floats_table(floats, ints, CONSTANTS)
     fields = ints_table(ints, POSE_FIELDS)
-    return pair_crossed(anchors, field(left, fields, ATTACHMENT_POINTS).reshape((n, 3)),
-                        field(right, fields, ATTACHMENT_POINTS).reshape((n, 3)),
+    return pair_crossed(anchors, rows(field(left, fields, ATTACHMENT_POINTS), 3),
+                        rows(field(right, fields, ATTACHMENT_POINTS), 3),
                         field(left, fields, POSITION), field(right, fields, POSITION),
                         pairs[k, 0], pairs[k, 1], constants[CONTACT] + constants[DIAMETER],
                         constants[SCALE])

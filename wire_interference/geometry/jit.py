@@ -134,6 +134,22 @@ def kernel(function=None, *, inline=False, signature=None):
         numba.config.CACHE_DIR = saved
 
 
+def entry(function):
+    """
+    Return the machine code's own entry of a kernel compiled for one signature.
+
+    A call through it skips numba's dispatcher, which matches every argument's type against
+    the compiled ones (about 0.3 us for the per-pose kernel's 13 arguments). Nothing is
+    checked: each argument is converted to the signature's type as if it were of it, so an
+    array of another dtype or layout is misread. It is for a caller that passes arrays it
+    made itself, of the signature's types. Without numba, the function as it is.
+    """
+    if not COMPILED:
+        return function
+    (signature,) = function.signatures
+    return function.overloads[signature].entry_point
+
+
 def pack(tables):
     """
     Return (floats, ints): tables packed into one float64 and one int64 array for a kernel.
@@ -175,3 +191,17 @@ def floats_table(floats, ints, slot):
 def ints_table(ints, slot):
     """Return int table ``slot`` of a ``pack``, flat."""
     return ints[ints[2 * slot]:ints[2 * slot + 1]]
+
+
+@kernel(inline=True)
+def rows(flat, width):
+    """
+    Return a flat table as its rows of ``width`` numbers: a view, (len(flat) // width, width).
+
+    A strided view of the same memory, made in a few nanoseconds; ``reshape`` costs numba
+    about 16 ns, a call of a helper written for every layout, and the per-pose kernels made
+    some twenty of them per pose.
+    """
+    size = flat.itemsize
+    return np.lib.stride_tricks.as_strided(flat, shape=(len(flat) // width, width),
+                                           strides=(width * size, size))

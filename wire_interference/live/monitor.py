@@ -50,7 +50,7 @@ from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import (contact_state, CROSSED_CODE, ERROR_LEVEL,
                                                length_level, length_state, Level, OK_LEVEL,
                                                State, state_level)
-from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack
+from wire_interference.geometry.jit import entry, floats_table, ints_table, kernel, pack, rows
 from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import (matrix_to_quaternion, quaternion_matrix_into,
                                                  quaternion_message, QUATERNION_OK,
@@ -403,8 +403,8 @@ class Monitor(_Freshness):
             flags |= BRIDGED
         if self.counters.errors_since_reset:
             flags |= ERRORS
-        code = monitor_step(self._floats, self._ints, self._bytes, flags, x, y, z, qx, qy, qz,
-                            qw, stamp, now)
+        code = _step(self._floats, self._ints, self._bytes, flags, x, y, z, qx, qy, qz, qw,
+                     stamp, now)
         if code & REFUSAL != ACCEPTED:
             self.reject(self._rejection(code & REFUSAL, (x, y, z), (qx, qy, qz, qw), stamp,
                                         now))
@@ -619,6 +619,14 @@ class Monitor(_Freshness):
 
 
 @kernel(inline=True)
+def _pose(floats, ints, k):
+    """Return buffer k (0 or 1) of the monitor's pose figures (POSE)."""
+    poses = field(floats_table(floats, ints, STATE), ints_table(ints, FLOAT_FIELDS), POSES)
+    size = len(poses) // 2
+    return poses[k * size:(k + 1) * size]
+
+
+@kernel(inline=True)
 def _buffer(marks, ints, which, k):
     """Return buffer k (0 or 1) of the monitor's verdicts or judgements (``which``)."""
     buffers = field(marks, ints_table(ints, BYTE_FIELDS), which)
@@ -642,13 +650,13 @@ def _crossings_into(floats, ints, previous, values, moves, marks):
     contact) of touching can have met on the way (``wires.crossing.pair_crossed``).
     """
     n, p, b = ints_table(ints, SIZES)
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    pairs = ints_table(ints, PAIRS).reshape((p, 2))
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    pairs = rows(ints_table(ints, PAIRS), 2)
     constants = floats_table(floats, ints, CONSTANTS)
     touch = constants[CONTACT]
     fields = ints_table(ints, POSE_FIELDS)
-    before = field(previous, fields, ATTACHMENT_POINTS).reshape((n, 3))
-    after = field(values, fields, ATTACHMENT_POINTS).reshape((n, 3))
+    before = rows(field(previous, fields, ATTACHMENT_POINTS), 3)
+    after = rows(field(values, fields, ATTACHMENT_POINTS), 3)
     start, end = field(previous, fields, POSITION), field(values, fields, POSITION)
     distances = field(previous, fields, PAIR_DISTANCES)
     latched = field(_memory(marks, ints), ints_table(ints, MEMORY_FIELDS), LATCHED)
@@ -681,8 +689,7 @@ def states_into(floats, ints, marks, k, errors):
     state_fields = ints_table(ints, FLOAT_FIELDS)
     limits = field(state, state_fields, LIMIT_VALUES)
     warning = limits[_LIMIT_OFFSETS[WARNING_DISTANCE]]
-    pose_size = ints_table(ints, POSE_FIELDS)[-1]
-    values = field(state, state_fields, POSES).reshape((2, pose_size))[k]
+    values = _pose(floats, ints, k)
     fields, marks_fields = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
     verdicts = _buffer(marks, ints, VERDICT_BUFFERS, k)
     judgement = _buffer(marks, ints, JUDGEMENT_BUFFERS, k)
@@ -761,9 +768,7 @@ def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now
     if skew > 0.0 and abs(now - stamp) > skew:
         return STAMP_SKEWED
     n, p, b = ints_table(ints, SIZES)
-    pose_size = ints_table(ints, POSE_FIELDS)[-1]
-    poses = field(state, state_fields, POSES).reshape((2, pose_size))
-    values = poses[spare]
+    values = _pose(floats, ints, spare)
     fields = ints_table(ints, POSE_FIELDS)
     position = field(values, fields, POSITION)
     position[0], position[1], position[2] = x, y, z
@@ -772,7 +777,7 @@ def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now
     interfering = evaluate_into(floats, ints, values, verdicts,
                                 limits[limit_fields[WARNING_DISTANCE]])
     code = ACCEPTED
-    if flags & BRIDGED and _crossings_into(floats, ints, poses[1 - spare], values,
+    if flags & BRIDGED and _crossings_into(floats, ints, _pose(floats, ints, 1 - spare), values,
                                            field(state, state_fields, MOVES), marks):
         code |= NEWLY_CROSSED
     if states_into(floats, ints, marks, spare, flags & ERRORS != 0) or interfering:
@@ -791,3 +796,8 @@ def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now
                     k == summary and published[k] <= OK_LEVEL)):
                 code |= ESCALATION
     return code
+
+
+#: ``monitor_step`` called past numba's dispatcher (``geometry.jit.entry``): its arrays are
+#: a monitor's own, made of the signature's types.
+_step = entry(monitor_step)
