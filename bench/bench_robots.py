@@ -9,6 +9,7 @@ import numpy as np
 from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.analysis.robot import Obstacle, WireRobot
 from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
+from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config'
@@ -90,3 +91,15 @@ def pose_robots():
     robots = {n: ring_robot(n, box) for n in (6, 12, 16, 32)}
     robots[8] = box_frame_robot(box)
     return dict(sorted(robots.items()))
+
+
+def pose_path(count, seed=1):
+    """Return ``count`` poses along a smooth path: C on a wavy loop, the platform turning."""
+    rng = np.random.default_rng(seed)
+    phase = rng.uniform(0.0, 2.0 * math.pi)
+    t = np.linspace(0.0, 2.0 * math.pi, count)
+    positions = np.column_stack([0.6 * np.cos(t + phase), 0.4 * np.sin(2 * t),
+                                 0.3 * np.sin(3 * t)])
+    quaternions = [matrix_to_quaternion(euler_zxz_to_matrix(10 * np.sin(s), 8 * np.cos(s), 0))
+                   for s in t]
+    return positions, quaternions

@@ -36,7 +36,7 @@ import sys
 import tempfile
 import time
 
-from bench_robots import (box_frame_robot, path_robot, pose_robots, ring_robot,
+from bench_robots import (box_frame_robot, path_robot, pose_path, pose_robots, ring_robot,
                           section_robots, sphere_robot, twelve_facet_box)
 import numba
 import numpy as np
@@ -133,18 +133,6 @@ def _sampling_errors(analysis, sampled):
     if not distances:
         return math.nan, math.nan
     return float(np.max(distances)), float(np.median(distances))
-
-
-def pose_path(count, seed=1):
-    """Return ``count`` poses along a smooth path: C on a wavy loop, the platform turning."""
-    rng = np.random.default_rng(seed)
-    phase = rng.uniform(0.0, 2.0 * math.pi)
-    t = np.linspace(0.0, 2.0 * math.pi, count)
-    positions = np.column_stack([0.6 * np.cos(t + phase), 0.4 * np.sin(2 * t),
-                                 0.3 * np.sin(3 * t)])
-    quaternions = [matrix_to_quaternion(euler_zxz_to_matrix(10 * np.sin(s), 8 * np.cos(s), 0))
-                   for s in t]
-    return positions, quaternions
 
 
 def bench_per_pose(smoke):
