@@ -13,7 +13,7 @@ BIN := $(VENV)/bin
 SOURCES := setup.py setup.cfg package.xml $(wildcard wire_interference/*.py wire_interference/*/*.py) \
            $(wildcard config/*.yaml config/*.csv config/*.rviz) $(wildcard launch/*.py) resource/wire_interference
 
-.PHONY: venv demo test test-core test-numba-oldest lint bench bench-smoke soak clean
+.PHONY: venv demo test test-core test-numba-oldest lint bench bench-smoke bench-against soak clean
 
 venv: $(VENV)/.package
 
@@ -102,6 +102,11 @@ bench: venv
 bench-smoke: venv
 	mkdir -p out
 	cd bench && ../$(BIN)/python run.py --smoke --output ../out/bench-smoke.json
+
+# Monitor.pose beside the package of another revision (git history needed), alternating.
+REV ?= 71bb45f
+bench-against: venv
+	cd bench && ../$(BIN)/python side_by_side.py $(REV)
 
 clean:
 	rm -rf $(VENV) $(OLDEST) build install log out *.egg-info .pytest_cache .hypothesis
