@@ -9,13 +9,14 @@ worker thread (``worker.Worker``), which waits for the answer without the lock.
 The child is a fresh interpreter (not a fork, which would copy the state of the node's DDS
 threads) in a process group of its own, so that a terminal's Ctrl-C or a signal to the node's
 process group reaches the node alone, which then ends the child; it runs in the idle
-scheduling class (SCHED_IDLE: only on a core that nothing else wants, so that the node and
-the controller beside it always come first), and dies with the node however the node ends
-(``PR_SET_PDEATHSIG``, and its pipe's end). It stays in the node's session: Linux's
+scheduling class (SCHED_IDLE: only on a core that nothing else of its session wants, so that
+the node, and a controller launched with it, come first), and dies with the node however the
+node ends (``PR_SET_PDEATHSIG``, and its pipe's end). It stays in the node's session: Linux's
 scheduler puts each session in an autogroup of its own (``sched_autogroup_enabled``) and
 weighs autogroups against each other whatever their tasks' classes, so a child in a session
 of its own took as much of a core as the whole node while it checked a path (pose p99 3.4 to
-7.7 ms against 1.9 ms in the node's session, docs/performance.md).
+7.7 ms against 1.9 ms in the node's session, docs/performance.md). A process of another
+session meets the node's session as an equal, the child's work included.
 
 A child that dies is started again at the next call, which raises OffloadError meanwhile;
 an exception in the child is raised in the caller as OffloadError with the child's message.
