@@ -220,8 +220,8 @@ sys.meta_path.insert(0, NoNumba())
 import json
 sys.path.insert(0, 'test')
 from robots import paper_robot, CLEAR_POSE
-from wire_interference.geometry.jit import COMPILED, rows
-from wire_interference.live.monitor import Monitor, monitor_step
+from wire_interference.geometry.jit import COMPILED
+from wire_interference.live.monitor import Monitor
 update = Monitor(paper_robot()).pose('world', 1.0, 1.0, *CLEAR_POSE)
 print(json.dumps([COMPILED, update.report.values.tolist(), update.report.pair_margins.tolist()]))
 """

@@ -379,7 +379,6 @@ def pair_margins_into(floats, ints, values, margins, kinds, wanted):
     The region is two wedges (apexes A_j - p_i and A_i - p_j, edges d, e and -d, -e), two
     rays for a parallel pair; an antiparallel pair crosses everywhere (margin 0).
     """
-    n, p, b = ints_table(ints, SIZES)
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
     pairs = rows(ints_table(ints, PAIRS), 2)
     fields = ints_table(ints, POSE_FIELDS)

@@ -529,8 +529,7 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                 if bound > limits[k]:
                     active[k] = False
                     open_interval[k] = -1
-                elif k < p and _crossed_on_chord(floats, ints, left_values, right_values, k,
-                                                 n, p):
+                elif k < p and _crossed_on_chord(floats, ints, left_values, right_values, k):
                     open_interval[k] = -1
                     listed, total = _record(records, listed, total, segment, left_s, right_s,
                                             PAIR_CROSSING, k, min(left_margins[k],
@@ -618,7 +617,7 @@ def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, 
 
 
 @kernel
-def _crossed_on_chord(floats, ints, left, right, k, n, p):
+def _crossed_on_chord(floats, ints, left, right, k):
     """Whether pair k's wires pass through each other on the chord between two poses."""
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
     pairs = rows(ints_table(ints, PAIRS), 2)
