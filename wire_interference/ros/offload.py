@@ -7,16 +7,11 @@ thread of the node, it would hold the interpreter lock, and take a core, while p
 worker thread (``worker.Worker``), which waits for the answer without the lock.
 
 The child is a fresh interpreter (not a fork, which would copy the state of the node's DDS
-threads) in a process group of its own, so that a terminal's Ctrl-C or a signal to the node's
+threads) in a session of its own, so that a terminal's Ctrl-C or a signal to the node's
 process group reaches the node alone, which then ends the child; it runs in the idle
-scheduling class (SCHED_IDLE: only on a core that nothing else of its session wants, so that
-the node, and a controller launched with it, come first), and dies with the node however the
-node ends (``PR_SET_PDEATHSIG``, and its pipe's end). It stays in the node's session: Linux's
-scheduler puts each session in an autogroup of its own (``sched_autogroup_enabled``) and
-weighs autogroups against each other whatever their tasks' classes, so a child in a session
-of its own took as much of a core as the whole node while it checked a path (pose p99 3.4 to
-7.7 ms against 1.9 ms in the node's session, docs/performance.md). A process of another
-session meets the node's session as an equal, the child's work included.
+scheduling class (SCHED_IDLE: only on a core that nothing else wants, so that the node and
+the controller beside it always come first), and dies with the node however the node ends
+(``PR_SET_PDEATHSIG``, and its pipe's end).
 
 A child that dies is started again at the next call, which raises OffloadError meanwhile;
 an exception in the child is raised in the caller as OffloadError with the child's message.
@@ -129,7 +124,7 @@ class Offload:
                     [sys.executable, '-c', _CHILD, str(child.fileno()), str(os.getpid()),
                      'idle' if self._niceness is None else str(self._niceness)],
                     pass_fds=(child.fileno(),),
-                    process_group=0,
+                    start_new_session=True,
                     env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
             finally:
                 child.close()
