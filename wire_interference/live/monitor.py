@@ -619,19 +619,23 @@ class Monitor(_Freshness):
 
 
 @kernel(inline=True)
+def _half(buffers, k):
+    """Return buffer k (0 or 1) of a field that holds two buffers one after the other."""
+    size = len(buffers) // 2
+    return buffers[k * size:(k + 1) * size]
+
+
+@kernel(inline=True)
 def _pose(floats, ints, k):
     """Return buffer k (0 or 1) of the monitor's pose figures (POSE)."""
-    poses = field(floats_table(floats, ints, STATE), ints_table(ints, FLOAT_FIELDS), POSES)
-    size = len(poses) // 2
-    return poses[k * size:(k + 1) * size]
+    return _half(field(floats_table(floats, ints, STATE), ints_table(ints, FLOAT_FIELDS),
+                       POSES), k)
 
 
 @kernel(inline=True)
 def _buffer(marks, ints, which, k):
     """Return buffer k (0 or 1) of the monitor's verdicts or judgements (``which``)."""
-    buffers = field(marks, ints_table(ints, BYTE_FIELDS), which)
-    size = len(buffers) // 2
-    return buffers[k * size:(k + 1) * size]
+    return _half(field(marks, ints_table(ints, BYTE_FIELDS), which), k)
 
 
 @kernel(inline=True)
