@@ -528,12 +528,6 @@ class Monitor(_Freshness):
             return (Level.STALE,)
         return tuple(self._level_codes(now).tolist())
 
-    def levels_changed(self, now):
-        """Return whether the levels differ from those of the statuses last published."""
-        published = tuple(self._memory['published'].tolist())
-        levels = self.levels(now)
-        return levels != published if len(levels) > 1 else published[0] != STALE_PUBLISHED
-
     def escalated(self, now):
         """
         Return whether, at ``now``, statuses are worse than published for want of a pose.
