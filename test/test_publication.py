@@ -137,7 +137,7 @@ def test_an_escalation_carries_the_rises_and_leaves_the_falls_to_their_window():
     monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
     recorder = Recorder()
     publication = publication_of(monitor, recorder)
-    publication.watch(10.0)  # stale at start: everything goes out at once
+    publication.watch(10.0)  # stale at start: the summary at once
     assert set(recorder.published_levels().values()) == {Level.STALE}
     update = monitor.pose('world', 10.0, 10.0, [0.0, AT_CONTACT - 1e-3, 0.0], QUATERNION)
     assert update.code & ESCALATION, 'from STALE to ERROR: escalated'
@@ -155,6 +155,34 @@ def test_an_escalation_carries_the_rises_and_leaves_the_falls_to_their_window():
     assert recorder.published_levels()[BODIES] == Level.OK
 
 
+SUMMARY = 'wire_interference: summary'
+
+
+def test_at_once_goes_the_summary_with_the_errors_alone_and_the_rest_with_the_window():
+    """A stream's start or end changes every status: a few go at once, whatever the robot."""
+    monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
+    recorder = Recorder()
+    publication = publication_of(monitor, recorder)
+    publication.watch(10.0)
+    assert [(levels, at_once) for _, levels, at_once in recorder.publications] == [
+        ({SUMMARY: Level.STALE}, True)]
+    update = at(monitor, publication, 10.0, AT_CONTACT - 1e-3)
+    assert update.code & ESCALATION
+    assert recorder.publications[-1][1:] == ({BODIES: Level.ERROR, SUMMARY: Level.ERROR}, True)
+    assert not recorder.away, 'the rises below ERROR wait for the window'
+    at(monitor, publication, 10.001, AT_CONTACT - 1e-3)
+    recorder.deliver(publication)
+    assert recorder.published_levels() == {s.name: s.level for s in monitor.statuses(10.001)}
+    # The stream ends: the summary goes stale at once, the others with the window.
+    count, end = len(recorder.publications), 10.001 + 2 * monitor.settings.pose_timeout
+    watch(publication, recorder, end)
+    assert recorder.publications[count:] == [(None, {SUMMARY: Level.STALE}, True)]
+    watch(publication, recorder, end + INTERVAL)
+    watch(publication, recorder, end + INTERVAL)
+    assert set(recorder.published_levels().values()) == {Level.STALE}
+    assert all(not at_once for _, _, at_once in recorder.publications[count + 1:])
+
+
 def test_the_statuses_of_a_snapshot_are_those_of_the_monitor_then():
     """The full array is built from a snapshot in another process: the same statuses."""
     from wire_interference.analysis.evaluation import PoseEvaluator
@@ -170,13 +198,21 @@ def test_the_statuses_of_a_snapshot_are_those_of_the_monitor_then():
 
 
 def started(y):
-    """Return a monitor published live at 10.0 (stale, then a pose at y) and its callbacks."""
+    """
+    Return a monitor published live (stale, then a pose at y) and its callbacks.
+
+    Its stream starts a window before 10.0, and its statuses have all gone out by then.
+    """
     monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
     recorder = Recorder()
     publication = publication_of(monitor, recorder)
-    publication.watch(10.0)  # stale: at once
-    publication.after_pose(monitor.pose('world', 10.0, 10.0, [0.0, y, 0.0], QUATERNION), 10.0)
-    assert not recorder.away, 'out of STALE: at once'
+    start = 10.0 - INTERVAL
+    publication.watch(start)  # stale: the summary at once
+    publication.after_pose(monitor.pose('world', start, start, [0.0, y, 0.0], QUATERNION),
+                           start)  # out of STALE: the summary at once
+    publication.end_window(start)  # the rises from STALE
+    recorder.deliver(publication)
+    assert recorder.published_levels() == {s.name: s.level for s in monitor.statuses(start)}
     return monitor, recorder, publication
 
 

@@ -93,8 +93,9 @@ _LIMIT_OFFSETS = LIMITS.offsets({})
 #: ``monitor_step``'s flags: the buffer to fill (the other holds the pose before), whether
 #: the motion from that pose is checked for crossings, whether a callback error is latched.
 SPARE, BRIDGED, ERRORS = 1, 2, 4
-#: Which falls of level ``Monitor.changes`` publishes.
-NONE, SETTLED, ALL = range(3)
+#: Which statuses ``Monitor.changes`` publishes: the escalations alone, or the rises with the
+#: settled falls, or with every fall.
+ESCALATIONS, SETTLED, ALL = range(3)
 
 #: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
 #: in the order it checks; an accepted pose's code carries the flags below.
@@ -538,28 +539,35 @@ class Monitor(_Freshness):
         """
         published = self._memory['published']
         if self.stale(now):
-            return published[0] != STALE_PUBLISHED
+            return published[-1] != STALE_PUBLISHED
         return bool(self.counters.errors_since_reset) and published[-1] < Level.ERROR
 
     def changes(self, now, falls=SETTLED):
         """
         Return which statuses to publish at ``now`` for a change: a mask over all of them.
 
-        Those above their published level, and of those below it: none (``falls=NONE``: an
-        escalation brings only the rises), those whose worst level over the window was below
-        it too (SETTLED: a status flickering at a threshold keeps its worse level out), or
-        all (ALL). Stale statuses: all of them. The summary's entry (the last) is set with
-        any other, or for its own level.
+        ``falls=ESCALATIONS``: the summary, and the statuses that rose to ERROR above their
+        published level (stale: the summary alone). Else those above their published level,
+        and of those below it: those whose worst level over the window was below it too
+        (SETTLED: a status flickering at a threshold keeps its worse level out), or all (ALL);
+        stale, those not published stale. The summary's entry (the last) is set with any
+        other, or for its own level.
         """
-        published = self._memory['published']
-        if self.stale(now):
-            return np.full(len(published), published[0] != STALE_PUBLISHED)
-        levels = self._level_codes(now)
-        mask = levels > published
-        if falls == SETTLED:
-            mask |= (levels < published) & (self._memory['worst'] < published)
-        elif falls == ALL:
-            mask |= levels < published
+        published, stale = self._memory['published'], self.stale(now)
+        levels = None if stale else self._level_codes(now)
+        if falls == ESCALATIONS:
+            mask = (np.zeros(len(published), dtype=bool) if stale else
+                    (levels > published) & (levels >= ERROR_LEVEL))
+            mask[-1] = True
+            return mask
+        if stale:
+            mask = published != STALE_PUBLISHED
+        else:
+            mask = levels > published
+            if falls == SETTLED:
+                mask |= (levels < published) & (self._memory['worst'] < published)
+            else:
+                mask |= levels < published
         mask[-1] = mask.any()
         return mask
 

@@ -5,9 +5,11 @@ A margin hovering at the warning distance changes levels at every pose; publishi
 each time would starve the monitor and flood /diagnostics. So:
 
 - **An escalation is published at once**, within the pose (or the watchdog tick) that brings
-  it: a status rising to ERROR or STALE above its published level, or the summary rising
-  from a published OK (the flag ESCALATION of a pose's code, ``Monitor.escalated``). It
-  carries the statuses above their published levels; falls wait for their window.
+  it: a status rising to ERROR above its published level, the summary rising from a
+  published OK, or the stream going stale (the flag ESCALATION of a pose's code,
+  ``Monitor.escalated``). It carries the summary and the statuses that rose to ERROR: a few
+  statuses however many wires, though a stream's start or end changes every status. The
+  other rises, the falls and the other statuses going stale wait for their window.
 - **Any other change waits for the end of its window**: windows of ``status_min_interval``
   follow each other; at the end of one, the statuses above their published level go out,
   and those below it only if they stayed below it the whole window (their worst level of the
@@ -31,7 +33,8 @@ A publication carries the statuses it names and the summary.
 
 import math
 
-from wire_interference.live.monitor import ALL, ESCALATION, LEVELS_CHANGED, NONE, SETTLED
+from wire_interference.live.monitor import (ALL, ESCALATION, ESCALATIONS, LEVELS_CHANGED,
+                                            SETTLED)
 
 
 class StatusPublication:
@@ -62,14 +65,14 @@ class StatusPublication:
     def after_pose(self, update, now):
         """Publish what the pose's update calls for: an escalation now, a change at its slot."""
         if update.code & ESCALATION:
-            self._send(now, self.monitor.changes(now, NONE))
+            self._send(now, self.monitor.changes(now, ESCALATIONS))
         elif update.code & LEVELS_CHANGED and now - self._window >= self.min_interval:
             self.end_window(now)
 
     def watch(self, now):
         """Publish what time calls for: staleness, a latched error, the end of a window."""
         if self.monitor.escalated(now):
-            self._send(now, self.monitor.changes(now, NONE))
+            self._send(now, self.monitor.changes(now, ESCALATIONS))
         elif now - self._window >= self.min_interval:
             self.end_window(now)
 
