@@ -26,6 +26,7 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
 
 import argparse
 import dataclasses
+import itertools
 import json
 import math
 import os
@@ -258,6 +259,10 @@ def flipping_poses(robot, offset=FLIP_OFFSET):
     raise RuntimeError(f'no flipping poses on the path of {robot.wire_count} wires')
 
 
+#: The streams of ``bench_statuses``: its start (stale, then a first pose), then two.
+STATUS_STREAMS = ('start', 'moving', 'flipping')
+
+
 def bench_statuses(smoke):
     """
     Time what publishing statuses costs the node's executor thread (ring robots).
@@ -269,8 +274,8 @@ def bench_statuses(smoke):
     comes back before the next pose. The bench's moving path, whose levels change as it
     goes, then the stream flipping at the warning distance; every period, the snapshot of
     every status. Beside them, every status rendered and serialised, as the node's executor
-    did before. The publication of the start (every status) is made before the timing, as
-    the node makes it at start-up.
+    did before. The stream's start comes first: the stale statuses, then the first pose,
+    which changes every status.
     """
     rows = []
     count = 500 if smoke else 20000
@@ -299,23 +304,26 @@ def bench_statuses(smoke):
                 built.append(time.perf_counter() - start)
                 publication.arrived(snapshot)
 
-        publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish,
-                                        hand_off)
-        monitor.pose('world', 1.0, 1.0, path[0][0], path[1][0])
-        publication.now(1.0)
-        times = {(stream, how): [] for stream in ('moving', 'flipping')
-                 for how in ('at once', 'handed off')}
-        for k in range(1, 2 * count):
-            now = 1.0 + 1e-3 * k
-            stream = 'moving' if k < count else 'flipping'
-            position, quaternion = ((path[0][k], path[1][k]) if k < count else
-                                    (flipping[0][k % 2], flipping[1][k % 2]))
-            update = monitor.pose('world', now, now, position, quaternion)
+        def timing(stream, publishing, *args):
+            """Run ``publishing(*args)``; time what it published as the ``stream``'s."""
             start, published = time.perf_counter(), len(sent)
-            publication.after_pose(update, now)
+            publishing(*args)
             if len(sent) > published:
                 how, size = sent[-1]
                 times[stream, how].append((time.perf_counter() - start, size))
+
+        publication = StatusPublication(monitor, monitor.settings.status_min_interval, publish,
+                                        hand_off)
+        times = {(stream, how): [] for stream in STATUS_STREAMS
+                 for how in ('at once', 'handed off')}
+        timing('start', publication.watch, 1.0)
+        for k in range(2 * count):
+            now = 1.0 + 1e-3 * k
+            stream = 'start' if k == 0 else 'moving' if k < count else 'flipping'
+            position, quaternion = ((path[0][k], path[1][k]) if k < count else
+                                    (flipping[0][k % 2], flipping[1][k % 2]))
+            update = monitor.pose('world', now, now, position, quaternion)
+            timing(stream, publication.after_pose, update, now)
             deliver()
         row_poses = _pose_and_publication_us(monitor, publication, flipping, count, deliver)
         now = 1.0 + 2e-3 * count
@@ -854,9 +862,10 @@ def table(results):
     lines += ['', '| statuses, executor thread | poses | publications | statuses each '
               '| median (ms) | max (ms) |', '|' + ' --- |' * 6]
     for row in results['statuses']:
-        for stream, how in (('moving', 'at once'), ('moving', 'handed off'),
-                            ('flipping', 'at once'), ('flipping', 'handed off')):
+        for stream, how in itertools.product(STATUS_STREAMS, ('at once', 'handed off')):
             figures = row[stream][how]
+            if not figures['publications']:
+                continue
             lines.append(f'| {row["wires"]} wires, {stream} stream, {how} | '
                          f'{row["poses_per_stream"]} | {figures["publications"]} | '
                          f'{figures["statuses_per_publication"]:.0f} | '
