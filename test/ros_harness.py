@@ -22,11 +22,6 @@ from wire_interference.ros.node import InterferenceMonitor
 LEVELS = {b'\x00': 'OK', b'\x01': 'WARN', b'\x02': 'ERROR', b'\x03': 'STALE'}
 
 
-def every_level(level):
-    """Return a predicate on levels: statuses received, and all at ``level``."""
-    return lambda levels: bool(levels) and set(levels.values()) == {level}
-
-
 class Harness:
     """The monitor node under test, a probe node and helpers to drive them."""
 
@@ -132,6 +127,13 @@ class Harness:
     def values(self, suffix):
         """Return the key-values of the last received status whose name ends with ``suffix``."""
         return {kv.key: kv.value for kv in self.status(suffix).values}
+
+    def every(self, level):
+        """Return a predicate on levels: every status of the monitor received, all at ``level``."""
+        def every_status_at(levels):
+            count = len(self.monitor.monitor.statuses(self.monitor._now()))
+            return len(levels) == count and set(levels.values()) == {level}
+        return every_status_at
 
     def wait_levels(self, predicate, timeout=10.0):
         """Spin until the latest diagnostics satisfy ``predicate(levels)``."""

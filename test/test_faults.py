@@ -6,7 +6,7 @@ import time
 import pytest
 from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE
-from ros_harness import every_level, Harness
+from ros_harness import Harness
 
 pytestmark = pytest.mark.ros
 
@@ -37,13 +37,13 @@ def test_a_bad_pose_is_counted_reported_and_never_used(ros, stamp, quaternion, r
 
 def test_a_restarted_publisher_brings_the_statuses_back_from_stale(ros):
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(every_level('OK'))
+    assert ros.wait_levels(ros.every('OK'))
     ros.probe.destroy_publisher(ros.poses)
-    assert ros.wait_levels(every_level('STALE'), timeout=3.0), 'stale within pose_timeout'
+    assert ros.wait_levels(ros.every('STALE'), timeout=3.0), 'stale within pose_timeout'
     ros.poses = ros.probe.create_publisher(ros.poses.msg_type, '/pose', 10)
     assert ros.spin_until(lambda: ros.poses.get_subscription_count() > 0)
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(every_level('OK'), timeout=3.0)
+    assert ros.wait_levels(ros.every('OK'), timeout=3.0)
 
 
 class RecordingLogger:
@@ -87,7 +87,7 @@ def test_an_exception_in_a_callback_is_caught_logged_once_and_an_error(ros, monk
     assert ros.wait_levels(lambda levels: levels.get(SUMMARY) == 'ERROR'), 'until ~/reset'
     assert ros.spin_until(ros.reset.service_is_ready)
     ros.call(ros.reset.call_async(ros.reset.srv_type.Request()))
-    assert ros.wait_levels(every_level('OK'))
+    assert ros.wait_levels(ros.every('OK'))
     ros.expected_errors = ros.monitor.monitor.counters.errors
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
-from ros_harness import every_level, Harness
+from ros_harness import Harness
 from visualization_msgs.msg import Marker
 
 from wire_interference.analysis.crossing_path import crossing_path
@@ -23,12 +23,9 @@ ON_LINE = 0.5 * (START + END)
 PAIR = 'wires 3-4'
 
 
-all_ok = every_level('OK')
-
-
 def test_a_clear_pose_gives_ok_everywhere(ros):
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(all_ok)
+    assert ros.wait_levels(ros.every('OK'))
     assert len(ros.latest_levels()) == 15 + 6 + 2
     assert ros.spin_until(lambda: ros.interference and not ros.interference[-1].data)
     assert ros.spin_until(lambda: ros.margins), 'margins and interference are separate topics'
@@ -78,10 +75,10 @@ def test_a_reliable_publisher_is_received():
 
 def test_stale_input_gives_stale_and_resumed_input_comes_back(ros):
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(all_ok)
-    assert ros.wait_levels(lambda levels: set(levels.values()) == {'STALE'}, timeout=3.0)
+    assert ros.wait_levels(ros.every('OK'))
+    assert ros.wait_levels(ros.every('STALE'), timeout=3.0)
     assert ros.send_until_accepted(*CLEAR)
-    assert ros.wait_levels(all_ok, timeout=3.0)
+    assert ros.wait_levels(ros.every('OK'), timeout=3.0)
 
 
 @pytest.mark.parametrize('position, quaternion, frame, reason', [
@@ -304,6 +301,8 @@ def test_changes_handed_off_are_built_in_the_status_process(ros, monkeypatch):
     """A window's changes go out as the status process built them: those named, the summary."""
     node = ros.monitor
     assert ros.send_until_accepted(*CLEAR)
+    # The stream ends and its stale statuses go out: no other change is handed off after.
+    assert ros.wait_levels(ros.every('STALE'))
     only = np.zeros(len(node.monitor.statuses(node._now())), dtype=bool)
     only[[1, -1]] = True
     snapshot = node.monitor.snapshot(node._now(), only)
