@@ -16,6 +16,7 @@ from node_process import Client, STOP_ALLOWANCE, wait_until
 import pytest
 from robots import CLEAR_POSE, PAPER_FILE
 
+from wire_interference.ros.offload import autogroup_nice, OFFLOAD_AUTOGROUP_NICE
 from wire_interference.ros.offload import Offload, OffloadError
 
 pytestmark = pytest.mark.ros
@@ -36,6 +37,11 @@ class Probe:
         """Take a while."""
         time.sleep(seconds)
         return seconds
+
+    def wait_for(self, path):
+        """Return once ``path`` exists."""
+        while not os.path.exists(path):
+            time.sleep(0.01)
 
 
 @pytest.fixture
@@ -71,6 +77,46 @@ def test_the_child_answers_at_a_lower_priority_in_a_session_of_its_own(offload):
     assert pid != os.getpid() and pid == offload.pid()
     assert policy == os.SCHED_IDLE
     assert session == pid != os.getsid(0)
+
+
+#: The test process's autogroup nice value, None where there are no autogroups.
+PEER = autogroup_nice(os.getpid())
+needs_autogroups = pytest.mark.skipif(PEER in (None, OFFLOAD_AUTOGROUP_NICE),
+                                      reason='no autogroups, or ours is already as low')
+
+
+@needs_autogroups
+@pytest.mark.parametrize('niceness', [None, 5], ids=['idle', 'nice 5'])
+def test_the_childs_autogroup_is_lowered_below_the_nodes(niceness):
+    offload = Offload(Probe, 'probe', niceness)
+    try:
+        pid = offload.call('where')[0]
+        offload.call('sleep', 0.3)  # a tick or more: a change the kernel put off is retried
+        assert autogroup_nice(pid) == (OFFLOAD_AUTOGROUP_NICE if niceness is None
+                                       else min(OFFLOAD_AUTOGROUP_NICE, PEER + niceness))
+    finally:
+        offload.close()
+
+
+@needs_autogroups
+def test_a_call_that_outwaits_its_patience_raises_the_childs_autogroup_until_answered(
+        tmp_path):
+    patience, go = 0.5, tmp_path / 'go'
+    offload = Offload(Probe, 'probe', patience=patience)
+    try:
+        pid = offload.call('where')[0]
+        start = time.monotonic()
+        thread = threading.Thread(target=offload.call, args=('wait_for', str(go)))
+        thread.start()
+        assert wait_until(lambda: autogroup_nice(pid) == PEER, PROCESS_TIMEOUT)
+        assert time.monotonic() - start >= patience
+        go.touch()
+        thread.join(PROCESS_TIMEOUT)
+        assert not thread.is_alive()
+        offload.call('sleep', 0.3)
+        assert autogroup_nice(pid) == OFFLOAD_AUTOGROUP_NICE
+    finally:
+        offload.close()
 
 
 def test_an_exception_in_the_child_is_raised_with_its_message_and_the_child_goes_on(offload):

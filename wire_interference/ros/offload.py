@@ -13,19 +13,38 @@ scheduling class (SCHED_IDLE: only on a core that nothing else wants, so that th
 the controller beside it always come first), and dies with the node however the node ends
 (``PR_SET_PDEATHSIG``, and its pipe's end).
 
+A session of its own is also an autogroup of its own where Linux has them (the default for
+processes outside a cgroup of their own), and the scheduler shares a core between autogroups
+by their nice values alone, whatever the classes of their tasks: a child at idle priority in
+an autogroup of nice 0 takes as much of a core as the node's whole session. So the parent
+puts the idle child's autogroup at ``OFFLOAD_AUTOGROUP_NICE`` (a weight of 15 against the
+1024 of nice 0), and raises it to the node's own autogroup's nice value, a peer as before,
+while a call has waited longer than ``patience``: on a machine whose other sessions take
+every core, the child still gets through its work, a patience late. A child with a
+``niceness`` has its autogroup that many steps below the node's, throughout.
+
 A child that dies is started again at the next call, which raises OffloadError meanwhile;
 an exception in the child is raised in the caller as OffloadError with the child's message.
 """
 
+import errno
 import multiprocessing.connection
 import os
 import subprocess
 import sys
 import threading
+import time
 
 #: How much lower than the node's the child's priority is (``nice`` steps), where the idle
 #: scheduling class (run only on a core nobody else wants) is not available.
 OFFLOAD_NICENESS = 19
+#: The nice value of an idle child's autogroup while no call has waited longer than its patience.
+OFFLOAD_AUTOGROUP_NICE = 19
+#: How long (s) a call to an idle child waits before the child's autogroup is raised.
+OFFLOAD_PATIENCE = 1.0
+#: How often (s) a waiting call looks at its patience, and retries an autogroup change that
+#: the kernel refused for now (one change in 100 ms system-wide, unless privileged).
+_TICK = 0.1
 #: prctl's option that signals a process when its parent ends (linux/prctl.h).
 _PR_SET_PDEATHSIG = 1
 #: What the child runs, with the descriptor and the parent's pid as arguments: it asks to die
@@ -52,12 +71,23 @@ class Offload:
     """
     An object made by ``factory()`` in a child process; ``call`` runs its methods.
 
-    The child runs in the idle scheduling class, or with ``niceness`` (``nice`` steps below
-    the node) for work that must go on when other processes take every core.
+    The child runs in the idle scheduling class, its autogroup lowered until a call waits
+    longer than ``patience`` seconds, or with ``niceness`` (``nice`` steps below the node, and
+    its autogroup as many below the node's) for work that must go on when other processes
+    take every core.
     """
 
-    def __init__(self, factory, name, niceness=None):
+    def __init__(self, factory, name, niceness=None, patience=OFFLOAD_PATIENCE):
         self._factory, self._name, self._niceness = factory, name, niceness
+        self._patience = patience
+        # The nice values of the child's autogroup: while calls wait within their patience
+        # and beyond it (None: no autogroups here), and the one it has (a new session's, 0).
+        self._nices, self._autogroup = None, 0
+        node = autogroup_nice(os.getpid())
+        if node is not None:
+            low = (OFFLOAD_AUTOGROUP_NICE if niceness is None
+                   else min(OFFLOAD_AUTOGROUP_NICE, node + niceness))
+            self._nices = low, node if niceness is None else low
         # _lock: one call at a time; _state: the child's start and end (close takes only it).
         self._lock, self._state = threading.Lock(), threading.Lock()
         self._process = self._connection = None
@@ -79,7 +109,7 @@ class Offload:
                 self._start()
             try:
                 self._connection.send((method, args))
-                ok, result = self._connection.recv()
+                ok, result = self._answer()
             except (EOFError, OSError) as error:
                 code = self._stop()
                 raise OffloadError(f'{self._name}: the process ended (exit code {code})'
@@ -130,6 +160,26 @@ class Offload:
                 child.close()
         # The first message: what the child is to make (pickled by reference).
         self._connection.send(self._factory)
+        self._autogroup = 0
+        self._autogroup_low(True)
+
+    def _answer(self):
+        """Wait for the answer to the call just sent: see the module's note on autogroups."""
+        sent = time.monotonic()
+        self._autogroup_low(True)
+        while not self._connection.poll(_TICK):
+            self._autogroup_low(time.monotonic() - sent < self._patience)
+        answer = self._connection.recv()
+        self._autogroup_low(True)
+        return answer
+
+    def _autogroup_low(self, low):
+        """Put the child's autogroup at its nice value within patience (``low``) or beyond."""
+        pid = self.pid()
+        if self._nices is not None and pid is not None:
+            nice = self._nices[0 if low else 1]
+            if self._autogroup != nice and set_autogroup_nice(pid, nice):
+                self._autogroup = nice
 
     def _stop(self):
         """Forget a child that ended; return its exit code."""
@@ -139,6 +189,30 @@ class Offload:
         process.kill()
         process.wait(5.0)
         return process.returncode
+
+
+def autogroup_nice(pid):
+    """Return the nice value of process ``pid``'s autogroup, None where there is none."""
+    try:
+        with open(f'/proc/{pid}/autogroup') as autogroup:
+            return int(autogroup.read().split()[-1])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def set_autogroup_nice(pid, nice):
+    """
+    Set the nice value of process ``pid``'s autogroup; return False if the kernel said later.
+
+    Where the change is not allowed (a value below 0, unprivileged), there is nothing to
+    retry: True as well.
+    """
+    try:
+        with open(f'/proc/{pid}/autogroup', 'w') as autogroup:
+            autogroup.write(str(nice))
+    except OSError as error:
+        return error.errno != errno.EAGAIN
+    return True
 
 
 def serve(descriptor, niceness):
