@@ -237,13 +237,19 @@ def test_no_parameter_makes_the_node_read_or_write_a_file(monkeypatch, tmp_path)
         while time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         executor.shutdown()
+        helpers = {str(helper.pid()) for helper in (node._offload, node._paths, node._printer)}
     finally:
         stop_node(context, node)
     assert not os.path.exists(target)
     # Only rclpy's own package files are read (rosidl's grammar, on first use); an open of
-    # a number is of a file descriptor, the pipe to the node's drawing process.
-    assert all((path.startswith(sys.prefix) and not _writes(mode)) or path.isdigit()
-               for path, mode in opened), opened
+    # a number is of a file descriptor, the pipe to the node's drawing process; the node
+    # reads its own autogroup's nice value and sets its helpers' (``ros.offload``).
+    autogroups = {(f'/proc/{os.getpid()}/autogroup', False)} | {
+        (f'/proc/{pid}/autogroup', True) for pid in helpers}
+    unexpected = [(path, mode) for path, mode in opened
+                  if not (path.startswith(sys.prefix) and not _writes(mode)) and not
+                  path.isdigit() and (path, _writes(mode)) not in autogroups]
+    assert not unexpected
 
 
 def _writes(mode):
