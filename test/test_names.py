@@ -47,15 +47,25 @@ def test_two_monitors_publish_distinct_statuses_that_never_mix(tmp_path):
             if client.wait_for(left_live, 0.1):
                 break
         assert left_live(), nodes[0].report()
-        by_monitor = {}
-        for array in client.diagnostics:
-            prefixes = {prefix(s.name) for s in array.status}
-            assert len(prefixes) == 1, f'one array mixes {prefixes}'
-            assert prefixes <= set(MONITORS.values()), prefixes
-            by_monitor.setdefault(prefixes.pop(), []).append(array)
-        tasks = [{s.name.split(': ', 1)[1] for a in arrays for s in a.status}
-                 for arrays in by_monitor.values()]
-        assert tasks[0] == tasks[1] and 'summary' in tasks[0]
+
+        def arrays_by_monitor():
+            arrays = {}
+            for array in list(client.diagnostics):
+                prefixes = {prefix(s.name) for s in array.status}
+                assert len(prefixes) == 1, f'one array mixes {prefixes}'
+                assert prefixes <= set(MONITORS.values()), prefixes
+                arrays.setdefault(prefixes.pop(), []).append(array)
+            return arrays
+
+        def tasks():
+            return [{s.name.split(': ', 1)[1] for a in arrays for s in a.status}
+                    for arrays in arrays_by_monitor().values()]
+
+        # A monitor's statuses other than the summary go out a window after it goes stale.
+        assert client.wait_for(lambda: len(tasks()) == 2 and tasks()[0] == tasks()[1],
+                               60.0), tasks()
+        assert 'summary' in tasks()[0]
+        by_monitor = arrays_by_monitor()
         # The right monitor never had a pose: all its statuses are STALE.
         assert {LEVELS[s.level] for a in by_monitor['right/wire_interference: ']
                 for s in a.status} == {'STALE'}
