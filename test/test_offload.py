@@ -87,13 +87,13 @@ needs_autogroups = pytest.mark.skipif(PEER in (None, OFFLOAD_AUTOGROUP_NICE),
 
 @needs_autogroups
 @pytest.mark.parametrize('niceness', [None, 5], ids=['idle', 'nice 5'])
-def test_the_childs_autogroup_is_lowered_below_the_nodes(niceness):
+def test_an_idle_childs_autogroup_is_lowered_below_the_nodes_and_a_nice_ones_is_a_peer(
+        niceness):
     offload = Offload(Probe, 'probe', niceness)
     try:
         pid = offload.call('where')[0]
         offload.call('sleep', 0.3)  # a tick or more: a change the kernel put off is retried
-        assert autogroup_nice(pid) == (OFFLOAD_AUTOGROUP_NICE if niceness is None
-                                       else min(OFFLOAD_AUTOGROUP_NICE, PEER + niceness))
+        assert autogroup_nice(pid) == (OFFLOAD_AUTOGROUP_NICE if niceness is None else PEER)
     finally:
         offload.close()
 

@@ -21,7 +21,7 @@ puts the idle child's autogroup at ``OFFLOAD_AUTOGROUP_NICE`` (a weight of 15 ag
 1024 of nice 0), and raises it to the node's own autogroup's nice value, a peer as before,
 while a call has waited longer than ``patience``: on a machine whose other sessions take
 every core, the child still gets through its work, a patience late. A child with a
-``niceness`` has its autogroup that many steps below the node's, throughout.
+``niceness`` works on a stream that must keep up: its autogroup is left a peer of the node's.
 
 A child that dies is started again at the next call, which raises OffloadError meanwhile;
 an exception in the child is raised in the caller as OffloadError with the child's message.
@@ -72,9 +72,9 @@ class Offload:
     An object made by ``factory()`` in a child process; ``call`` runs its methods.
 
     The child runs in the idle scheduling class, its autogroup lowered until a call waits
-    longer than ``patience`` seconds, or with ``niceness`` (``nice`` steps below the node, and
-    its autogroup as many below the node's) for work that must go on when other processes
-    take every core.
+    longer than ``patience`` seconds, or with ``niceness`` (``nice`` steps below the node, its
+    autogroup a peer of the node's) for work that must go on when other processes take every
+    core.
     """
 
     def __init__(self, factory, name, niceness=None, patience=OFFLOAD_PATIENCE):
@@ -85,9 +85,7 @@ class Offload:
         self._nices, self._autogroup = None, 0
         node = autogroup_nice(os.getpid())
         if node is not None:
-            low = (OFFLOAD_AUTOGROUP_NICE if niceness is None
-                   else min(OFFLOAD_AUTOGROUP_NICE, node + niceness))
-            self._nices = low, node if niceness is None else low
+            self._nices = (OFFLOAD_AUTOGROUP_NICE if niceness is None else node), node
         # _lock: one call at a time; _state: the child's start and end (close takes only it).
         self._lock, self._state = threading.Lock(), threading.Lock()
         self._process = self._connection = None
