@@ -38,8 +38,18 @@ FLAT_WEDGE = (WireRobot(np.array([[1.0, 1.192092896e-07, 0.0], [2.0, 0.0, 0.0]])
               np.eye(3), np.array([0.0, 2.0, 0.0]))
 
 
+#: Two wires, one attached 1e-3 from C with a component of 6e-11, C 2 from the origin (found by
+#: hypothesis): R b recovered as B - C lost that component's digits to C's, and the margin 2e-6.
+SMALL_ATTACHMENT = (WireRobot(np.array([[0.0, 1e-3, 0.0], [0.0, 0.0, 0.0]]),
+                              np.array([[0.0, 9.999999999999983e-04, 5.960464477539052e-11],
+                                        [0.0, 0.0, 0.0]]), 0.2, 8.0),
+                    np.array([[-0.6, 0.0, 0.8], [0.0, -1.0, 0.0], [0.8, 0.0, 0.6]]),
+                    np.array([0.0, 0.0, 2.0]))
+
+
 @given(random_robots(max_wires=10), rotations(), points, st.randoms(use_true_random=False))
 @example(*FLAT_WEDGE, None)
+@example(*SMALL_ATTACHMENT, None)
 def test_translational_margins_are_the_distances_to_the_regions(
         robot, rotation, position, random):
     report = PoseEvaluator(robot).evaluate(position, rotation)

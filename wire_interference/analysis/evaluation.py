@@ -35,7 +35,8 @@ from wire_interference.geometry.jit import floats_table, ints_table, kernel, pac
 from wire_interference.geometry.layout import field, FieldViews, Layout, places
 from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import cross, difference, dot, scaled, vector
+from wire_interference.geometry.vectors import (cross, difference, dot, rotated, scaled, sum_of,
+                                                vector)
 from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, pair_kind
 
 #: A pose's figures (float64): C and R (row-major) as given, then what ``evaluate_into``
@@ -380,15 +381,16 @@ def pair_margins_into(floats, ints, values, margins, kinds, wanted):
     rays for a parallel pair; an antiparallel pair crosses everywhere (margin 0).
     """
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
     pairs = rows(ints_table(ints, PAIRS), 2)
     fields = ints_table(ints, POSE_FIELDS)
-    position = vector(field(values, fields, POSITION))
-    points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
+    position, r = vector(field(values, fields, POSITION)), field(values, fields, ROTATION)
     for k in wanted:
         i, j = pairs[k, 0], pairs[k, 1]
-        a_i, a_j, b_i, b_j = (vector(anchors[i]), vector(anchors[j]), vector(points[i]),
-                              vector(points[j]))
-        d, e = difference(a_j, a_i), difference(b_j, b_i)
+        # p = R b itself, not B - C: C's size would take the digits of a small p.
+        a_i, a_j = vector(anchors[i]), vector(anchors[j])
+        p_i, p_j = rotated(r, attachments[i]), rotated(r, attachments[j])
+        d, e = difference(a_j, a_i), difference(p_j, p_i)
         kinds[k] = pair_kind(d, e)
         if kinds[k] == ANTIPARALLEL_CODE:
             margins[k] = 0.0
@@ -396,9 +398,9 @@ def pair_margins_into(floats, ints, values, margins, kinds, wanted):
         degenerate = kinds[k] != GENERAL_CODE
         normal = cross(d, e)
         safe = 1.0 if degenerate else dot(normal, normal)
-        # C relative to the apexes A_j - p_i and A_i - p_j, with p = B - C.
-        near = difference(position, difference(a_j, difference(b_i, position)))
-        far = difference(position, difference(a_i, difference(b_j, position)))
+        # C relative to the apexes A_j - p_i and A_i - p_j.
+        near = sum_of(difference(position, a_j), p_i)
+        far = sum_of(difference(position, a_i), p_j)
         margins[k] = min(_wedge_distance(near, d, e, normal, safe, degenerate),
                          _wedge_distance(far, scaled(d, -1.0), scaled(e, -1.0), normal, safe,
                                          degenerate))

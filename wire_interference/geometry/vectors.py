@@ -42,3 +42,10 @@ def sum_of(a, b):
 def scaled(a, s):
     """Return s a."""
     return s * a[0], s * a[1], s * a[2]
+
+
+@kernel(inline=True)
+def rotated(r, b):
+    """Return R b for R as a row-major (9,) array."""
+    return (r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+            r[6] * b[0] + r[7] * b[1] + r[8] * b[2])
