@@ -8,16 +8,18 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
    cells; and the interference lines alone) beside a sampling baseline on a grid
    (``sampling.py``), in the same run.
 2. The per-pose work of the monitor's core (``Monitor.pose``: checks, lengths, distances,
-   end-effector, crossing check, states) without ROS, against a 12-facet end-effector; and
-   the start-up: the kernels compiled on an empty cache, then loaded from it.
+   end-effector, crossing check, states) without ROS, against a 12-facet end-effector; the
+   start-up: the kernels compiled on an empty cache, then loaded from it; and how much slower
+   one CPU runs while the other is busy.
 3. The statuses: what a publication costs the node's executor thread (``StatusPublication``
    on a stream flipping at the warning distance, and the snapshot of the full arrays) beside
    building every status there, as the node did before.
 4. The node end to end with the real rclpy on loopback, beside the floor (``floor_node.py``,
    the same topics and QoS and no work) driven by the same client in the same run: poses at
    fixed rates, latency from publish to receipt of ``~/min_margin``, drops, CPU, the
-   highest rate without a drop; the latency while the section markers are redrawn and while
-   paths are checked; and a stream flipping at the warning distance beside a steady one.
+   highest rate without a drop; the latency while the section markers are redrawn, while
+   paths are checked, and beside a process spinning at the path process's priority; and a
+   stream flipping at the warning distance beside a steady one.
 5. The example design sweep on a local Dask cluster of 1 and of 2 workers, the scheduler's
    cost per task, and what a 10 000-case study would take on more workers (projected).
 
@@ -25,6 +27,7 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
 """
 
 import argparse
+import contextlib
 import dataclasses
 import itertools
 import json
@@ -35,10 +38,12 @@ import platform
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 from bench_robots import (box_frame_robot, path_robot, pose_path, pose_robots, ring_robot,
                           section_robots, sphere_robot, twelve_facet_box)
+from idle_load import IdleLoad
 import numba
 import numpy as np
 from parameter_files import write_parameter_file
@@ -56,6 +61,7 @@ from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.ros.messages import diagnostic_bytes
+from wire_interference.ros.offload import Offload
 from wire_interference.sweeps.engine import run_sweep
 from wire_interference.sweeps.spec import load_sweep
 from wire_interference.wires.interference_lines import pair_sections
@@ -716,15 +722,18 @@ def _path_runs(rate, duration, folder, rounds=3, poses=10_000):
     Pose latency while the node checks a 10 000-pose path, against runs without.
 
     A planner process (``path_publisher.py``) sends the path every 0.25 s during the busy
-    runs, faster than it is checked, so that the node's path process is never idle; idle
-    and busy runs alternate, and an idle run waits until the paths still queued are done.
+    runs, faster than it is checked, so that the node's path process is never idle; an idle
+    run waits until the paths still queued are done. The third kind of run has no path: a
+    process placed as the path process is spins beside the node (``_idle_load``), so that
+    the checking runs can be told from what any work at that priority costs on this machine.
+    The three kinds alternate.
     """
     robot = node_robot(path_robot())
     path_file = pathlib.Path(folder) / 'path.npy'
     positions, quaternions = planned_path(poses)
     np.save(path_file, np.column_stack([positions, quaternions]))
     node = NodeUnderTest('monitor', robot, pathlib.Path(folder) / 'paths', _domain_id(4))
-    runs = {'idle': [], 'checking': []}
+    runs = {'idle': [], 'checking': [], 'idle_load': []}
     try:
         for _ in range(rounds):
             runs['idle'].append(node.run(*run_path(int(rate * duration)), rate))
@@ -741,10 +750,37 @@ def _path_runs(rate, duration, folder, rounds=3, poses=10_000):
             busy['paths_checked'] = int(node.client.summary.get('paths_checked', 0)) - checked
             runs['checking'].append(busy)
             _paths_drained(node.client)
+            with _idle_load():
+                runs['idle_load'].append(node.run(*run_path(int(rate * duration)), rate))
     finally:
         node.close()
     return {'wires': robot.wire_count, 'path_poses': poses, 'rounds': rounds,
             **{name: _median_run(results) for name, results in runs.items()}}
+
+
+#: How long each call of the idle load spins (s): about one path check of the path bench.
+IDLE_LOAD_CALL = 0.15
+
+
+@contextlib.contextmanager
+def _idle_load():
+    """Keep an ``IdleLoad`` busy, one call after another, while the block runs."""
+    load = Offload(IdleLoad, 'bench idle load')
+    load.call('spin', 0.0)  # the child is up
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            load.call('spin', IDLE_LOAD_CALL)
+
+    thread = threading.Thread(target=spin, name='idle load', daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+        load.close()
 
 
 def _paths_drained(client, quiet=2.0, timeout=60.0):
@@ -786,6 +822,52 @@ def bench_startup():
             rows[name] = {'process_s': time.perf_counter() - start, 'import_s': imported,
                           'monitor_s': built, 'kernels_s': warmed}
     return rows
+
+
+#: ``bench_core_sharing``'s timed loop: pinned to the first CPU, prints its times (s).
+TIMED_LOOP = """
+import os, time
+os.sched_setaffinity(0, {0})
+for _ in range(5):
+    start = time.perf_counter()
+    total = 0
+    for k in range(2_000_000):
+        total += k * k
+    print(time.perf_counter() - start)
+"""
+#: What spins beside it, pinned to the second CPU.
+SPINNER = 'import os\nos.sched_setaffinity(0, {1})\nwhile True:\n    pass'
+
+
+def bench_core_sharing(smoke):
+    """
+    Return how much slower one CPU's work runs while the other CPU is busy (ratio of medians).
+
+    A pure-Python loop pinned to the first CPU, alone and with a loop spinning on the second,
+    in alternation (``rounds`` each). Where the two are hyperthreads of one core (on a VM,
+    the host's placement of its vCPUs decides, and may change), work on the other CPU slows
+    the node whatever its priority: the path process's, say (docs/performance.md). None on a
+    machine of one CPU or without affinities.
+    """
+    if os.cpu_count() < 2 or not hasattr(os, 'sched_setaffinity'):
+        return None
+    rounds = 1 if smoke else 3
+    times = {'alone': [], 'beside_a_spinner': []}
+    for _ in range(rounds):
+        for name in times:
+            spinner = (None if name == 'alone' else
+                       subprocess.Popen([sys.executable, '-c', SPINNER]))
+            try:
+                result = subprocess.run([sys.executable, '-c', TIMED_LOOP], check=True,
+                                        capture_output=True, text=True)
+            finally:
+                if spinner is not None:
+                    spinner.kill()
+                    spinner.wait()
+            times[name] += [float(value) for value in result.stdout.split()]
+    medians = {f'{name}_ms': 1e3 * float(np.median(values)) for name, values in times.items()}
+    return {'rounds': rounds, **medians,
+            'ratio': medians['beside_a_spinner_ms'] / medians['alone_ms']}
 
 
 def machine():
@@ -830,6 +912,12 @@ def table(results):
         lines.append(f'| {name.replace("_", " ")} | {row["process_s"]:.2f} | '
                      f'{row["import_s"]:.2f} | {row["monitor_s"]:.3f} | '
                      f'{row["kernels_s"]:.2f} |')
+    sharing = results['core_sharing']
+    if sharing is not None:
+        lines += ['', '| a pure-Python loop on one CPU | alone (ms) | beside a loop on the '
+                  'other CPU (ms) | ratio |', '|' + ' --- |' * 4,
+                  f'| median of {5 * sharing["rounds"]} | {sharing["alone_ms"]:.1f} | '
+                  f'{sharing["beside_a_spinner_ms"]:.1f} | {sharing["ratio"]:.2f} |']
     path = results['path_check']
     lines += ['', '| path check | poses | turn | pieces | verdict | total (ms) '
               '| per segment (us) |',
@@ -853,7 +941,10 @@ def table(results):
         checking = (f'checking {checks["checking"]["paths_checked"]:.0f} paths of '
                     f'{checks["path_poses"]} poses')
         runs += [(f'monitor, {checks["wires"]} wires, {label} (median of {checks["rounds"]} runs)',
-                  checks[name]) for name, label in (('idle', 'idle'), ('checking', checking))]
+                  checks[name]) for name, label in (
+                      ('idle', 'idle'), ('checking', checking),
+                      ('idle_load', 'no path, beside a process spinning at the priority of '
+                                    'the path process'))]
     for name, run in runs:
         lines.append(f'| {name} | {run["rate_hz"]:.0f} | {run["sent"]:.0f} | '
                      f'{run["dropped"]:.0f} | '
@@ -941,6 +1032,7 @@ def main():
                'per_pose': bench_per_pose(arguments.smoke),
                'lookahead': bench_lookahead(arguments.smoke),
                'startup': bench_startup(),
+               'core_sharing': bench_core_sharing(arguments.smoke),
                'path_check': bench_path_check(arguments.smoke),
                'workspace': bench_workspace(arguments.smoke),
                'sweep': bench_sweep(arguments.smoke),
