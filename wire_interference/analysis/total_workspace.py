@@ -38,8 +38,8 @@ from wire_interference.analysis.orientation_sets import (chord, margin_levers_in
                                                          representative_into,
                                                          set_rotation_into)
 from wire_interference.analysis.workspace import (checked_box, checked_positive, components,
-                                                  leaf_table, leaves_of, length_state,
-                                                  MAX_LEAVES, push_children,
+                                                  leaf_table, LeafTree, leaves_of,
+                                                  length_state, MAX_LEAVES, push_children,
                                                   subdivision_levels)
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
@@ -67,7 +67,7 @@ class Piece:
 
 
 @dataclass(frozen=True, eq=False)
-class TotalWorkspace:
+class TotalWorkspace(LeafTree):
     """
     The certified total orientation workspace of a robot over ``orientations``.
 
@@ -87,11 +87,6 @@ class TotalWorkspace:
     pieces: tuple
     evaluations: int
     seconds: float
-
-    def leaf_at(self, point):
-        """Return the index of a leaf whose closed box holds ``point`` (3,), or None."""
-        leaf = int(leaves_of(self.leaves, point)[0])
-        return None if leaf < 0 else leaf
 
     def place(self, point):
         """Return what the leaf of ``point`` is (a leaf class or 'outside the box')."""

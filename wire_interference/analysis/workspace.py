@@ -110,8 +110,17 @@ class Cell:
     pieces: np.ndarray
 
 
+class LeafTree:
+    """What an analysis whose ``leaves`` are a tree of boxes (``leaves_of``) answers of them."""
+
+    def leaf_at(self, point):
+        """Return the index of a leaf whose closed box holds ``point`` (3,), or None."""
+        leaf = int(leaves_of(self.leaves, point)[0])
+        return None if leaf < 0 else leaf
+
+
 @dataclass(frozen=True, eq=False)
-class WorkspaceAnalysis:
+class WorkspaceAnalysis(LeafTree):
     """The certified constant-orientation workspace of a robot (see the module doc)."""
 
     rotation: np.ndarray
@@ -124,11 +133,6 @@ class WorkspaceAnalysis:
     crossing_everywhere: tuple
     seconds: float
     pieces: dict
-
-    def leaf_at(self, point):
-        """Return the index of a leaf whose closed box holds ``point`` (3,), or None."""
-        leaf = int(leaves_of(self.leaves, point)[0])
-        return None if leaf < 0 else leaf
 
     def piece_at(self, point):
         """Return the index of the piece that holds ``point`` strictly, or None."""
