@@ -189,10 +189,10 @@ def test_the_statuses_of_a_snapshot_are_those_of_the_monitor_then():
     monitor = Monitor(ROBOT, MonitorSettings(warning_distance=WARNING, max_stamp_skew=0.0))
     monitor.pose('world', 10.0, 10.0, [0.0, AT_WARNING - 1e-3, 0.0], QUATERNION)
     monitor.record_error('pose', ValueError('test'))
-    snapshot = monitor.snapshot(10.0)
+    snapshot, levels = monitor.snapshot(10.0), monitor.levels(10.0)
     monitor.pose('world', 10.1, 10.1, [0.0, 0.0, 0.0], QUATERNION)  # afterwards: not in it
     statuses = snapshot.statuses(PoseEvaluator(ROBOT))
-    assert [s.level for s in statuses] == list(snapshot.levels)
+    assert [s.level for s in statuses] == list(levels)
     assert dict(statuses[-1].values)['poses_accepted'] == '1'
     assert np.array_equal(snapshot.crossed, monitor.crossed)
 

@@ -178,8 +178,8 @@ class StatusSnapshot:
     Small and picklable (the robot is not in it), so that the statuses can be built in
     another process (the node builds all of them so every ``diagnostic_period``, and the
     changes of a window): ``pose`` is the newest pose's values, verdicts, judgement and code
-    (None before one), ``levels`` the levels that the statuses will have, ``approach`` the
-    newest look-ahead, ``only`` the mask of the statuses it names (None: all of them).
+    (None before one), ``approach`` the newest look-ahead, ``only`` the mask of the statuses
+    it names (None: all of them).
     """
 
     now: float
@@ -190,7 +190,6 @@ class StatusSnapshot:
     pose: tuple
     crossed: np.ndarray
     counters: object
-    levels: tuple
     approach: object
     only: np.ndarray = None
 
@@ -616,8 +615,7 @@ class Monitor(_Freshness):
                                           last.code)
         return StatusSnapshot(now, self.prefix, self.settings, self.last_time,
                               self.last_stamp, pose, self.crossed.copy(),
-                              dataclasses.replace(self.counters), self.levels(now),
-                              self.approach, only)
+                              dataclasses.replace(self.counters), self.approach, only)
 
 
 @kernel(inline=True)
