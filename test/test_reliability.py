@@ -29,6 +29,7 @@ from updates import random_update
 
 from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS, robot_from_parameters
 from wire_interference.errors import InputError
+from wire_interference.geometry.jit import CACHE_DIRECTORY
 from wire_interference.live.settings import MONITOR_PARAMETERS, monitor_settings_from_parameters
 from wire_interference.ros import parameters as ros_parameters
 from wire_interference.ros.node import InterferenceMonitor
@@ -243,12 +244,16 @@ def test_no_parameter_makes_the_node_read_or_write_a_file(monkeypatch, tmp_path)
     assert not os.path.exists(target)
     # Only rclpy's own package files are read (rosidl's grammar, on first use); an open of
     # a number is of a file descriptor, the pipe to the node's drawing process; the node
-    # reads its own autogroup's nice value and sets its helpers' (``ros.offload``).
+    # reads its own autogroup's nice value and sets its helpers' (``ros.offload``); numba
+    # loads (or files) the kernels in the package's cache, a folder no parameter names (this
+    # test alone is the first in its process to run them).
     autogroups = {(f'/proc/{os.getpid()}/autogroup', False)} | {
         (f'/proc/{pid}/autogroup', True) for pid in helpers}
+    cache = None if CACHE_DIRECTORY is None else os.path.join(str(CACHE_DIRECTORY), '')
     unexpected = [(path, mode) for path, mode in opened
                   if not (path.startswith(sys.prefix) and not _writes(mode)) and not
-                  path.isdigit() and (path, _writes(mode)) not in autogroups]
+                  path.isdigit() and (path, _writes(mode)) not in autogroups
+                  and not (cache is not None and path.startswith(cache))]
     assert not unexpected
 
 
