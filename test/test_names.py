@@ -61,9 +61,12 @@ def test_two_monitors_publish_distinct_statuses_that_never_mix(tmp_path):
             return [{s.name.split(': ', 1)[1] for a in arrays for s in a.status}
                     for arrays in arrays_by_monitor().values()]
 
+        def same_tasks():
+            found = tasks()  # one look at the arrays received so far
+            return len(found) == 2 and found[0] == found[1]
+
         # A monitor's statuses other than the summary go out a window after it goes stale.
-        assert client.wait_for(lambda: len(tasks()) == 2 and tasks()[0] == tasks()[1],
-                               60.0), tasks()
+        assert client.wait_for(same_tasks, 60.0), tasks()
         assert 'summary' in tasks()[0]
         by_monitor = arrays_by_monitor()
         # The right monitor never had a pose: all its statuses are STALE.
