@@ -61,7 +61,7 @@ from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.ros.messages import diagnostic_bytes
-from wire_interference.ros.offload import Offload
+from wire_interference.ros.offload import Offload, OffloadError
 from wire_interference.sweeps.engine import run_sweep
 from wire_interference.sweeps.spec import load_sweep
 from wire_interference.wires.interference_lines import pair_sections
@@ -764,14 +764,21 @@ IDLE_LOAD_CALL = 0.15
 
 @contextlib.contextmanager
 def _idle_load():
-    """Keep an ``IdleLoad`` busy, one call after another, while the block runs."""
+    """
+    Keep an ``IdleLoad`` busy, one call after another, while the block runs.
+
+    Raises the OffloadError of a call that failed meanwhile: the run had no load throughout.
+    """
     load = Offload(IdleLoad, 'bench idle load')
     load.call('spin', 0.0)  # the child is up
-    stop = threading.Event()
+    stop, failures = threading.Event(), []
 
     def spin():
-        while not stop.is_set():
-            load.call('spin', IDLE_LOAD_CALL)
+        try:
+            while not stop.is_set():
+                load.call('spin', IDLE_LOAD_CALL)
+        except OffloadError as error:
+            failures.append(error)
 
     thread = threading.Thread(target=spin, name='idle load', daemon=True)
     thread.start()
@@ -781,6 +788,8 @@ def _idle_load():
         stop.set()
         thread.join()
         load.close()
+    if failures:
+        raise failures[0]
 
 
 def _paths_drained(client, quiet=2.0, timeout=60.0):
@@ -824,10 +833,10 @@ def bench_startup():
     return rows
 
 
-#: ``bench_core_sharing``'s timed loop: pinned to the first CPU, prints its times (s).
+#: ``bench_core_sharing``'s timed loop: pinned to a CPU (``{cpu}``), prints its times (s).
 TIMED_LOOP = """
 import os, time
-os.sched_setaffinity(0, {0})
+os.sched_setaffinity(0, {{{cpu}}})
 for _ in range(5):
     start = time.perf_counter()
     total = 0
@@ -835,31 +844,32 @@ for _ in range(5):
         total += k * k
     print(time.perf_counter() - start)
 """
-#: What spins beside it, pinned to the second CPU.
-SPINNER = 'import os\nos.sched_setaffinity(0, {1})\nwhile True:\n    pass'
+#: What spins beside it, pinned to another CPU (``{cpu}``).
+SPINNER = 'import os\nos.sched_setaffinity(0, {{{cpu}}})\nwhile True:\n    pass'
 
 
 def bench_core_sharing(smoke):
     """
     Return how much slower one CPU's work runs while the other CPU is busy (ratio of medians).
 
-    A pure-Python loop pinned to the first CPU, alone and with a loop spinning on the second,
-    in alternation (``rounds`` each). Where the two are hyperthreads of one core (on a VM,
-    the host's placement of its vCPUs decides, and may change), work on the other CPU slows
-    the node whatever its priority: the path process's, say (docs/performance.md). None on a
-    machine of one CPU or without affinities.
+    A pure-Python loop pinned to the first CPU this process may use, alone and with a loop
+    spinning on the second, in alternation (``rounds`` each). Where the two are hyperthreads
+    of one core (on a VM, the host's placement of its vCPUs decides, and may change), work on
+    the other CPU slows the node whatever its priority: the path process's, say
+    (docs/performance.md). None with fewer than two CPUs, or without affinities.
     """
-    if os.cpu_count() < 2 or not hasattr(os, 'sched_setaffinity'):
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else []
+    if len(cpus) < 2:
         return None
     rounds = 1 if smoke else 3
     times = {'alone': [], 'beside_a_spinner': []}
     for _ in range(rounds):
         for name in times:
             spinner = (None if name == 'alone' else
-                       subprocess.Popen([sys.executable, '-c', SPINNER]))
+                       subprocess.Popen([sys.executable, '-c', SPINNER.format(cpu=cpus[1])]))
             try:
-                result = subprocess.run([sys.executable, '-c', TIMED_LOOP], check=True,
-                                        capture_output=True, text=True)
+                result = subprocess.run([sys.executable, '-c', TIMED_LOOP.format(cpu=cpus[0])],
+                                        check=True, capture_output=True, text=True)
             finally:
                 if spinner is not None:
                     spinner.kill()
