@@ -273,13 +273,10 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
     lengths, margins = field(values, fields, LENGTHS), field(values, fields, LENGTH_MARGINS)
     distances = field(values, fields, PAIR_DISTANCES)
     contacts = field(verdicts, marks, PAIR_INTERFERING)
-    cx, cy, cz = position[0], position[1], position[2]
+    c = vector(position)
     minimum = math.inf
     for k in range(n):
-        bx, by, bz = attachments[k, 0], attachments[k, 1], attachments[k, 2]
-        px = cx + r[0] * bx + r[1] * by + r[2] * bz
-        py = cy + r[3] * bx + r[4] * by + r[5] * bz
-        pz = cz + r[6] * bx + r[7] * by + r[8] * bz
+        px, py, pz = sum_of(c, rotated(r, attachments[k]))
         points[k, 0], points[k, 1], points[k, 2] = px, py, pz
         ux, uy, uz = px - anchors[k, 0], py - anchors[k, 1], pz - anchors[k, 2]
         length = math.sqrt(ux * ux + uy * uy + uz * uz)
