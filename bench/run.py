@@ -60,6 +60,7 @@ from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_q
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.live.statuses import monitor_statuses
 from wire_interference.ros.messages import diagnostic_bytes
 from wire_interference.ros.offload import Offload, OffloadError
 from wire_interference.sweeps.engine import run_sweep
@@ -306,7 +307,7 @@ def bench_statuses(smoke):
             while away:
                 snapshot = away.pop()
                 start = time.perf_counter()
-                diagnostic_bytes(snapshot.statuses(monitor.evaluator), 0, 'bench')
+                diagnostic_bytes(monitor_statuses(snapshot, monitor.evaluator), 0, 'bench')
                 built.append(time.perf_counter() - start)
                 publication.arrived(snapshot)
 

@@ -3,14 +3,14 @@
 import dataclasses
 import functools
 
-from bodies import sphere_parameters
+from bodies import prism_parameters, SHAPES, sphere_parameters
 from conftest import CONFIG
 from hypothesis import assume, strategies as st
 import numpy as np
 
 from wire_interference.analysis.parameter_file import load_robot
-from wire_interference.analysis.robot import WireRobot
-from wire_interference.bodies.polyhedron import make_polyhedron
+from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import (euler_zxz_to_matrix, matrix_to_quaternion,
                                                  quaternion_to_matrix)
@@ -77,6 +77,43 @@ def random_robots(draw, min_wires=6, max_wires=16):
         st.tuples(small, small, small), min_size=n, max_size=n))))
     try:
         return WireRobot(anchors, attachments, 0.2, 8.0)
+    except InputError:
+        assume(False)
+
+
+@st.composite
+def robots_with_bodies(draw):
+    """
+    Draw a random robot, an end-effector and up to two box obstacles.
+
+    The end-effector is a box (then, half the time, every attachment is moved onto its
+    surface: its region is a tangent cone) or a small non-convex prism.
+    """
+    robot = draw(random_robots(max_wires=10))
+    attachments = robot.attachments.copy()
+    platform = None
+    shape = draw(st.sampled_from(['none', 'box', 'ell', 'you']))
+    if shape == 'box':
+        half = np.array(draw(st.tuples(*[st.floats(0.05, 0.4)] * 3)))
+        platform = box_polyhedron(-half, half, 'platform_vertices')
+        if draw(st.booleans()):
+            # Onto the surface: the largest coordinate relative to the box goes to its face.
+            ratios = attachments / half
+            axis = np.argmax(np.abs(ratios), axis=1)
+            scale = np.abs(ratios[np.arange(len(ratios)), axis])[:, None]
+            attachments = attachments / np.maximum(scale, 1e-9)
+    elif shape != 'none':
+        polygon = [(0.15 * x - 0.2, 0.15 * y - 0.2) for x, y in SHAPES[shape][0]]
+        vertices, facets = prism_parameters(polygon, -0.1, 0.1)
+        platform = make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
+    obstacles = []
+    for k in range(draw(st.integers(0, 2))):
+        low = np.array(draw(st.tuples(*[st.floats(-2.0, 1.5)] * 3)))
+        size = np.array(draw(st.tuples(*[st.floats(0.05, 1.0)] * 3)))
+        obstacles.append(Obstacle(f'o{k}', box_polyhedron(low, low + size, 'b')))
+    try:
+        return WireRobot(robot.anchors, attachments, robot.min_lengths, robot.max_lengths,
+                         platform=platform, obstacles=tuple(obstacles))
     except InputError:
         assume(False)
 

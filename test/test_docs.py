@@ -15,9 +15,8 @@ from wire_interference.analysis.parameters import GEOMETRY_PARAMETERS, obstacle_
 from wire_interference.analysis.path_check import MAX_PIECES
 from wire_interference.analysis.robot import MAX_WIRES
 from wire_interference.bodies.polyhedron import MAX_FACET_INDICES, MAX_FACETS, MAX_VERTICES
-from wire_interference.geometry.tolerances import QUATERNION_NORM_TOLERANCE
+from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
 from wire_interference.live.log_throttle import LOG_PERIOD, MAX_CAUSES, MAX_MESSAGE_LENGTH
-from wire_interference.live.monitor import MAX_REACH
 from wire_interference.live.settings import MAX_SECTION_HEIGHTS, MONITOR_PARAMETERS
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -34,7 +34,8 @@ PROGRAM = """
 import json, sys
 from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry import jit
-from wire_interference.live.monitor import Monitor, monitor_step
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.step import monitor_step
 
 note = jit.kernels_note()
 monitor = Monitor(load_robot(sys.argv[1]))

@@ -11,68 +11,30 @@ import json
 import subprocess
 import sys
 
-from bodies import prism_parameters, SHAPES
 from brute_force import wire_distance
 from conftest import PROCESS_TIMEOUT
 from hypothesis import assume, example, given, strategies as st
 import numpy as np
 import pytest
 from reference_evaluation import body_contact, crossed_pairs, ReferencePose
-from robots import box_frame_robot, paper_robot, random_robots, rotations
+from robots import box_frame_robot, paper_robot, random_robots, robots_with_bodies, rotations
 
 from wire_interference.analysis.evaluation import PoseEvaluator
-from wire_interference.analysis.robot import Obstacle, WireRobot
+from wire_interference.analysis.robot import WireRobot
 from wire_interference.analysis.states import (contact_state, interference_states, length_level,
                                                length_state, length_states, LengthState, Level,
                                                State, state_level)
 from wire_interference.bodies.interference import body_interference, CONES
-from wire_interference.bodies.polyhedron import box_polyhedron, make_polyhedron
-from wire_interference.errors import InputError
+from wire_interference.bodies.polyhedron import box_polyhedron
 from wire_interference.geometry.jit import COMPILED, rows
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.live.monitor import Monitor, monitor_step
+from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.live.step import monitor_step
 from wire_interference.wires.pair import PairKind
 
 positions = st.tuples(*[st.floats(-1.5, 1.5)] * 3).map(np.array)
-
-
-@st.composite
-def robots_with_bodies(draw):
-    """
-    Draw a random robot, an end-effector and up to two box obstacles.
-
-    The end-effector is a box (then, half the time, every attachment is moved onto its
-    surface: its region is a tangent cone) or a small non-convex prism.
-    """
-    robot = draw(random_robots(max_wires=10))
-    attachments = robot.attachments.copy()
-    platform = None
-    shape = draw(st.sampled_from(['none', 'box', 'ell', 'you']))
-    if shape == 'box':
-        half = np.array(draw(st.tuples(*[st.floats(0.05, 0.4)] * 3)))
-        platform = box_polyhedron(-half, half, 'platform_vertices')
-        if draw(st.booleans()):
-            # Onto the surface: the largest coordinate relative to the box goes to its face.
-            ratios = attachments / half
-            axis = np.argmax(np.abs(ratios), axis=1)
-            scale = np.abs(ratios[np.arange(len(ratios)), axis])[:, None]
-            attachments = attachments / np.maximum(scale, 1e-9)
-    elif shape != 'none':
-        polygon = [(0.15 * x - 0.2, 0.15 * y - 0.2) for x, y in SHAPES[shape][0]]
-        vertices, facets = prism_parameters(polygon, -0.1, 0.1)
-        platform = make_polyhedron(vertices, facets, 'platform_vertices', 'platform_facets')
-    obstacles = []
-    for k in range(draw(st.integers(0, 2))):
-        low = np.array(draw(st.tuples(*[st.floats(-2.0, 1.5)] * 3)))
-        size = np.array(draw(st.tuples(*[st.floats(0.05, 1.0)] * 3)))
-        obstacles.append(Obstacle(f'o{k}', box_polyhedron(low, low + size, 'b')))
-    try:
-        return WireRobot(robot.anchors, attachments, robot.min_lengths, robot.max_lengths,
-                         platform=platform, obstacles=tuple(obstacles))
-    except InputError:
-        assume(False)
 
 
 def assert_matches_reference(robot, position, rotation):
@@ -344,5 +306,6 @@ def test_a_monitor_calls_its_kernel_with_arrays_of_its_signature(robot):
     numba = pytest.importorskip('numba')
     monitor = Monitor(robot)
     for successor in (monitor, monitor.replace(robot, MonitorSettings(warning_distance=0.1))):
-        arrays = (successor._floats, successor._ints, successor._bytes)
+        step = successor._arrays
+        arrays = (step._floats, step._ints, step._bytes)
         assert tuple(numba.typeof(a) for a in arrays) == monitor_step.signatures[0][:3]

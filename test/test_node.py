@@ -1,5 +1,7 @@
 """The node with the real rclpy: topics, service, parameters, QoS, markers, start-up errors."""
 
+import json
+import pathlib
 import subprocess
 import sys
 
@@ -9,10 +11,13 @@ import pytest
 from rclpy.parameter import Parameter
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
 from ros_harness import Harness
+from std_msgs.msg import Bool
 from visualization_msgs.msg import Marker
 
 from wire_interference.analysis.crossing_path import crossing_path
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+from wire_interference.live.statuses import monitor_statuses
+from wire_interference.ros.node import safe_qos
 
 pytestmark = pytest.mark.ros
 
@@ -130,6 +135,89 @@ def test_an_invalid_update_is_refused_with_its_reason_and_changes_nothing(ros, p
     assert ros.send_until_accepted(*CLEAR)
 
 
+def test_diagnostics_describe_the_newest_pose_as_check_does(ros):
+    """Three poses, then the first full array after them: the last pose's, as ``check`` says."""
+    rotation = euler_zxz_to_matrix(70.0, 30.0, 0.0)
+    quaternion = matrix_to_quaternion(rotation)
+    for position in ([0.0, 0.0, 0.0], [0.3, 0.2, 0.1], [0.6, -0.4, 0.5]):
+        assert ros.send_until_accepted(position, quaternion)
+    accepted = str(ros.monitor.monitor.counters.accepted)
+    full = len(ros.monitor.monitor.statuses(ros.monitor._now()))
+
+    def newest():
+        for array in reversed(ros.diagnostics):
+            values = {s.name: {kv.key: kv.value for kv in s.values} for s in array.status}
+            summary = values.get('wire_interference: summary', {})
+            if len(array.status) == full and summary.get('poses_accepted') == accepted:
+                return values
+        return None
+
+    assert ros.spin_until(lambda: newest() is not None, 30.0)
+    statuses = newest()
+    settings = ros.monitor.monitor.settings
+    result = subprocess.run(
+        [str(pathlib.Path(sys.executable).with_name('wire-interference')), 'check',
+         '--params-file', str(PAPER_FILE), '--pose', '0.6', '-0.4', '0.5', '--euler', '70',
+         '30', '0', '--warning-distance', repr(settings.warning_distance), '--json'],
+        capture_output=True, text=True, timeout=PROCESS_TIMEOUT)
+    assert result.returncode in (0, 1), result.stderr
+    document = json.loads(result.stdout)
+    for pair in document['pairs']:
+        values = statuses[f'wire_interference: wires {pair["name"]}']
+        assert values['state'] == pair['state'] and values['kind'] == pair['kind']
+        assert float(values['distance']) == pytest.approx(pair['distance'], rel=1e-8, abs=1e-12)
+        margin = float(values['translational_margin'])
+        assert margin == pytest.approx(pair['margin'], rel=1e-8, abs=1e-12)
+    lengths = statuses['wire_interference: wire lengths']
+    for wire in document['wires']:
+        name = wire['name']
+        assert float(lengths[f'{name}.length']) == pytest.approx(wire['length'], rel=1e-8)
+        assert lengths[f'{name}.state'] == wire['length_state']
+        bodies = statuses[f'wire_interference: wire {name} bodies']
+        assert bodies['end_effector.state'] == wire['platform']['state']
+        assert float(bodies['end_effector.margin']) == pytest.approx(
+            wire['platform']['margin'], rel=1e-8, abs=1e-12)
+    summary = statuses['wire_interference: summary']
+    assert float(summary['min_margin']) == pytest.approx(document['min_margin'], rel=1e-8)
+
+
+def test_an_update_keeps_the_sight_of_a_slow_stream():
+    """
+    A stream of a pose every half second: updates between poses never make ~/safe false.
+
+    The newest pose is judged again at each accepted update; one that makes it violate a
+    limit turns ~/safe false and publishes its ~/min_margin at once, before any new pose.
+    """
+    harness = Harness(PAPER_FILE, overrides=[('pose_timeout', '2.0')])
+    beats = []
+    harness.probe.create_subscription(Bool, '/wire_interference/safe',
+                                      lambda message: beats.append(message.data),
+                                      safe_qos(harness.monitor.monitor.settings.safe_period))
+    try:
+        assert harness.send_until_accepted(*CLEAR)
+        assert harness.spin_until(lambda: beats and beats[-1])
+        first = len(beats)
+        for distance in (0.1, 0.2, 0.07):
+            harness.spin_for(0.25)
+            [result] = set_parameters(harness, [Parameter('warning_distance', value=distance)])
+            assert result.successful
+            harness.spin_for(0.25)
+            harness.send(*CLEAR)
+        harness.spin_for(0.25)
+        assert harness.monitor.monitor.counters.updates_accepted == 3
+        assert len(beats) > first + 10 and all(beats[first:]), 'no false beat'
+        longest = float(harness.monitor.monitor.last.report.lengths.max())
+        margins, accepted = len(harness.margins), harness.monitor.monitor.counters.accepted
+        [result] = set_parameters(harness, [Parameter('max_wire_length',
+                                                      value=longest - 0.01)])
+        assert result.successful
+        assert harness.spin_until(lambda: len(harness.margins) > margins and not beats[-1])
+        assert harness.margins[-1].data == pytest.approx(-0.01, abs=1e-9)
+        assert harness.monitor.monitor.counters.accepted == accepted, 'judged before a new pose'
+    finally:
+        harness.close()
+
+
 def test_anchors_and_attachments_change_together_atomically(ros):
     anchors = list(np.ravel(ROBOT.anchors)) + [0.0, 0.0, 2.5]
     attachments = list(np.ravel(ROBOT.attachments)) + [0.0, 0.0, 0.0]
@@ -234,7 +322,7 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
     """
     from pose_messages import pose_message
     from robots import plate_thresholds
-    from wire_interference.live.monitor import ESCALATION
+    from wire_interference.live.step import ESCALATION
     node = ros.monitor
     at_warning, at_contact = plate_thresholds(node.monitor.settings.warning_distance)
     interval = node.monitor.settings.status_min_interval
@@ -284,7 +372,7 @@ def test_a_pose_that_escalates_beats_the_heartbeat_at_once(ros, monkeypatch):
     """Into ERROR at the plate: ``~/safe`` says false within the pose, not at its next beat."""
     from pose_messages import pose_message
     from robots import plate_thresholds
-    from wire_interference.live.monitor import ESCALATION
+    from wire_interference.live.step import ESCALATION
     node = ros.monitor
     assert ros.send_until_accepted(*CLEAR)
     node._publication.now(node._now())  # what was published is the clear pose's
@@ -310,7 +398,7 @@ def test_changes_handed_off_are_built_in_the_status_process(ros, monkeypatch):
     monkeypatch.setattr(node._publication, 'arrived', lambda s: back.append(s) or s is snapshot)
     count = len(ros.diagnostics)
     node._hand_off(snapshot)
-    expected = [s.name for s in snapshot.statuses(node.monitor.evaluator)]
+    expected = [s.name for s in monitor_statuses(snapshot, node.monitor.evaluator)]
     assert len(expected) == 2
     assert ros.spin_until(lambda: expected in [[s.name for s in array.status]
                                                for array in ros.diagnostics[count:]], 30.0)

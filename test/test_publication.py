@@ -17,9 +17,11 @@ from robots import CLEAR_POSE, paper_robot, plate_thresholds
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.states import Level
-from wire_interference.live.monitor import ESCALATION, Monitor
+from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.settings import MonitorSettings
+from wire_interference.live.statuses import monitor_statuses
+from wire_interference.live.step import ESCALATION
 
 ROBOT = paper_robot()
 QUATERNION = CLEAR_POSE[1]
@@ -53,7 +55,7 @@ class Recorder:
         """Build what is away, as the status process does; publish what ``arrived`` says."""
         away, self.away = self.away, []
         for snapshot in away:
-            statuses = snapshot.statuses(self._evaluator)
+            statuses = monitor_statuses(snapshot, self._evaluator)
             if publication.arrived(snapshot):
                 self._record(statuses, False)
 
@@ -191,7 +193,7 @@ def test_the_statuses_of_a_snapshot_are_those_of_the_monitor_then():
     monitor.record_error('pose', ValueError('test'))
     snapshot, levels = monitor.snapshot(10.0), monitor.levels(10.0)
     monitor.pose('world', 10.1, 10.1, [0.0, 0.0, 0.0], QUATERNION)  # afterwards: not in it
-    statuses = snapshot.statuses(PoseEvaluator(ROBOT))
+    statuses = monitor_statuses(snapshot, PoseEvaluator(ROBOT))
     assert [s.level for s in statuses] == list(levels)
     assert dict(statuses[-1].values)['poses_accepted'] == '1'
     assert np.array_equal(snapshot.crossed, monitor.crossed)

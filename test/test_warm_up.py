@@ -7,7 +7,7 @@ first start, past ``pose_timeout``, so that the monitor goes STALE and misses a 
 a fresh interpreter, every kernel of the package is counted before and after what the
 node's thread does with poses: a drive across an interference line (the demo's), the
 publication of its statuses, every status, a few of them (an escalation's), a refused pose, a
-reset and the look-ahead.
+callback error, a reset, a parameter update and the look-ahead.
 """
 
 import json
@@ -31,7 +31,6 @@ from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
-from wire_interference.live.statuses import monitor_statuses
 
 
 def signatures():
@@ -65,16 +64,19 @@ for k, s in enumerate([0.0, 0.15, 0.3, 0.45, 0.55, 1.0]):
         publication.after_pose(update, t)
     publication.watch(t)
     publication.every(t)
-    monitor_statuses(monitor, t)
+    monitor.statuses(t)
     only = np.zeros(len(robot.pairs) + robot.wire_count + 2, dtype=bool)
     only[[0, -2]] = True
-    monitor_statuses(monitor, t, only)
+    monitor.statuses(t, only)
     job = monitor.approach_job(t)
     if job is not None:
         monitor.look_ahead(job)
 monitor.pose('elsewhere', t, t, tuple(end), quaternion)
+monitor.record_error('test', RuntimeError('test'))
+publication.watch(t)
 monitor.reset()
-monitor_statuses(monitor, t + 10.0)
+monitor = monitor.replace(robot, monitor.settings)
+monitor.statuses(t + 10.0)
 after = signatures()
 print(json.dumps({'crossed': crossed, 'kernels': len(after),
                   'late': sorted(k for k in after if after[k] > before.get(k, 0))}))
@@ -98,5 +100,5 @@ def test_after_the_warm_up_no_pose_status_or_look_ahead_compiles_a_kernel():
 def test_without_it_the_first_pose_and_statuses_compile_their_kernels():
     # The count above can fail: without the warm-up it finds the kernels of a pose.
     answer = _late_kernels('cold')
-    assert 'wire_interference.live.monitor.states_into' in answer['late']
+    assert 'wire_interference.live.step.states_into' in answer['late']
     assert 'wire_interference.analysis.orientation_sets.margin_levers_into' in answer['late']

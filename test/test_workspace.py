@@ -124,14 +124,18 @@ def test_a_wall_across_a_small_box_makes_two_cells_no_straight_motion_joins():
     whole = analyse_workspace(robot, rotation, resolution=RESOLUTION)
     split = np.flatnonzero(whole.leaves['class'] == SPLIT)
     sizes = (whole.leaves['upper'] - whole.leaves['lower'])[split, 0]
-    leaf = split[np.argmax(sizes)]
-    plane = whole.pieces['plane'][whole.pieces['first'][leaf]]
-    middle = 0.5 * (whole.leaves['lower'][leaf] + whole.leaves['upper'][leaf])
-    # The point of the wall's plane nearest the box's centre: the wall covers the whole
-    # section of that box, so a box a fifth of its size around that point is crossed.
-    centre = middle - (plane[:3] @ middle + plane[3]) / (plane[:3] @ plane[:3]) * plane[:3]
-    half = 0.1 * sizes.max()
-    assert np.all(np.abs(centre - middle) + half < 0.5 * sizes.max())
+    planes = whole.pieces['plane'][whole.pieces['first'][split]]
+    middles = 0.5 * (whole.leaves['lower'][split] + whole.leaves['upper'][split])
+    # The point of each wall's plane nearest its box's centre; the wall covers the whole
+    # section of its box, so a box around that point, inside the leaf, is crossed: the
+    # leaf where that point lies deepest.
+    heights = np.einsum('ij,ij->i', planes[:, :3], middles) + planes[:, 3]
+    centres = middles - (heights / np.einsum('ij,ij->i', planes[:, :3], planes[:, :3]))[
+        :, None] * planes[:, :3]
+    depths = 0.5 * sizes - np.abs(centres - middles).max(axis=1)
+    best = np.argmax(depths)
+    centre, half = centres[best], min(0.1 * sizes[best], 0.5 * depths[best])
+    assert half > 0.02 * sizes.max()
     analysis = analyse_workspace(robot, rotation, (*(centre - half), *(centre + half)),
                                  resolution=half / 4)
     assert len(analysis.cells) == 2 and analysis.connecting_volume == 0.0

@@ -7,21 +7,18 @@ its figures (laid out by ``POSE``) and its verdicts (``VERDICTS``): the per-pose
 monitor, of the path check and of ``wire-interference check``. Whoever evaluates owns the
 arrays; ``PoseReport`` reads them by the layouts' names.
 
-Figures, all in the frame's units:
+The figures are the margins of ``analysis.margins`` (lengths, pairs, bodies: what each
+measures, its contact rule and its lever are declared there; ``item_values_into`` gives
+them in the model's order), all in the frame's units, and two more:
 
-- length margin of wire i: ``min(l_i - l_min, l_max - l_i)``, negative outside the limits;
-- wire distance of a pair: the distance between the two wire segments minus
-  ``wire_diameter``; the pair is *interfering* when it is at most RELATIVE_TOLERANCE x the
-  robot's scale (contact);
 - translational margin of a pair: the distance from C to the pair's interference region at
   the current orientation (§3): how far the platform can translate before the wires meet; 0
   for a pair crossing everywhere. It is never below the wire distance (the wires' points
   move by at most the translation), so it decides no state and no minimum margin, and it is
   computed when first read (diagnostics, ``check``) rather than at every pose;
-- end-effector and obstacle margins of a wire: the distance the platform can translate before
-  the wire touches the body (``bodies.interference``), 0 when it does. The live monitor has a
-  margin that cannot matter to the pose (a lower bound of it beyond the warning distance and
-  the pose's smaller margins: ``evaluate_into``'s ``needed_below``) left as minus that bound;
+- the smallest margin of the pose. A body margin that cannot matter to the pose (a lower
+  bound of it beyond ``evaluate_into``'s ``needed_below`` and the pose's smaller margins, by
+  the contact limit and the proof allowance) is left as minus that bound;
   ``PoseReport.body_margins`` computes such margins when first read.
 """
 
@@ -30,11 +27,11 @@ import math
 
 import numpy as np
 
+from wire_interference.analysis.margins import ItemTable, touching
 from wire_interference.bodies.interference import body_interference, wire_body_contact
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack, rows
 from wire_interference.geometry.layout import field, FieldViews, Layout, places
 from wire_interference.geometry.segments import offset_segment_distance
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import (cross, difference, dot, rotated, scaled, sum_of,
                                                 vector)
 from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, pair_kind
@@ -49,16 +46,19 @@ POSE = Layout(position=3, rotation=(3, 3), attachment_points=('n', 3), lengths='
 VERDICTS = Layout(pair_interfering='p', body_interfering=('b', 'n'))
 PAIR_INTERFERING, BODY_INTERFERING = range(len(VERDICTS.names))
 
-#: Float tables of the evaluator's pack ...
+#: Float tables of the evaluator's pack, the margin model's limits and levers among them ...
 (ANCHORS, ATTACHMENTS, MIN_LENGTHS, MAX_LENGTHS, CONSTANTS, APEXES, TRIANGLES, TRIANGLE_PIECES,
- SHADOW_PIECES, CONE_NORMALS, TOLERANCES) = range(11)
+ SHADOW_PIECES, CONE_NORMALS, ITEM_LIMITS, ITEM_LEVERS) = range(12)
 #: ... and its int tables: sizes (n, p, b), pairs (p, 2), the frame of each body row, each
 #: row's offsets into the body tables, each wire's ranges in its row (bodies.interference),
-#: and the field offsets of the two per-pose layouts for this robot.
-(SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED, POSE_FIELDS,
- VERDICT_FIELDS) = range(11, 20)
-#: CONSTANTS: the contact distance, the wire diameter, the robot's scale.
-CONTACT, DIAMETER, SCALE = range(3)
+#: which items are anchored (``margins.ItemTable``), and the field offsets of the two
+#: per-pose layouts for this robot.
+(SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED, ITEM_ANCHORED,
+ POSE_FIELDS, VERDICT_FIELDS) = range(12, 22)
+#: How many tables the evaluator packs: a kernel that needs more packs them after these.
+TABLE_COUNT = 22
+#: CONSTANTS: the proof allowance (``margins``), the wire diameter, the robot's scale.
+ALLOWANCE, DIAMETER, SCALE = range(3)
 #: A body row's frame: the end-effector's (free end ``R^T (A_j - C)``), or the base frame.
 PLATFORM_FRAME, BASE_FRAME = 0, 1
 #: Row offsets: pairs (start, end) into triangles (and their pieces), shadows, cone normals,
@@ -90,16 +90,24 @@ class PoseReport:
     ``body_margins`` (b, n), row k for ``body_rows[k]`` (the end-effector first, then the
     obstacles); ``min_margin`` is a number. ``pair_margins`` and ``pair_kinds`` (p,; kinds as
     PairKind codes) are computed when first read.
+
+    What is computed when first read (translational margins, body margins the evaluation
+    left as bounds) is kept by the report, never written into its arrays, which belong to
+    whoever evaluates: the monitor reuses its arrays for the next pose and calls ``renew``.
     """
 
-    __slots__ = ('_evaluator', 'values', 'verdicts', 'fields', '_translational')
+    __slots__ = ('_evaluator', 'values', 'verdicts', 'fields', '_translational', '_bodies')
 
     def __init__(self, evaluator, values, verdicts):
         self._evaluator, self.values, self.verdicts = evaluator, values, verdicts
         #: Every field of the two arrays by name, in its shape (verdicts as booleans), each
         #: view made when first read: a report per pose reads a few of them.
         self.fields = FieldViews((values, verdicts.view(np.bool_)), evaluator.places)
-        self._translational = None
+        self._translational = self._bodies = None
+
+    def renew(self):
+        """Forget what was computed from the arrays: they now hold another pose."""
+        self._translational = self._bodies = None
 
     @property
     def evaluator(self):
@@ -108,11 +116,15 @@ class PoseReport:
 
     @property
     def body_margins(self):
-        """Return the body margins (b, n), computing those left as bounds (``evaluate_into``)."""
+        """Return the body margins (b, n), those left as bounds (``evaluate_into``) computed."""
         margins = self.fields['body_margins']
-        if margins.size and margins.min() < 0.0:
-            complete_body_margins(self._evaluator.floats, self._evaluator.ints, self.values)
-        return margins
+        if not margins.size or margins.min() >= 0.0:
+            return margins
+        if self._bodies is None:
+            values = self.values.copy()
+            complete_body_margins(self._evaluator.floats, self._evaluator.ints, values)
+            self._bodies = POSE.views(values, self._evaluator.sizes)['body_margins']
+        return self._bodies
 
     @property
     def body_rows(self):
@@ -123,8 +135,8 @@ class PoseReport:
         """
         Return (margins, kinds) of the pairs, (p,) each (``pair_margins``, ``pair_kinds``).
 
-        Each pair's are computed once, when first asked for: of every pair, or only of those
-        ``wanted`` (indices, (k,)), whose entries alone are then meaningful.
+        Each pair's are computed once per pose, when first asked for: of every pair, or only
+        of those ``wanted`` (indices, (k,)), whose entries alone are then meaningful.
         """
         if self._translational is None:
             p = self._evaluator.sizes['p']
@@ -201,23 +213,27 @@ class PoseEvaluator:
         #: Where each field of a report's two arrays lies (``layout.FieldViews``).
         self.places = places((POSE, VERDICTS), self.sizes)
         self._lengths = POSE.size(self.sizes), VERDICTS.size(self.sizes)
-        self.contact = RELATIVE_TOLERANCE * robot.scale
+        #: The margin model's items of this robot (``margins.ItemTable``).
+        self.items = ItemTable(robot, [r.body.diagonal for r in regions],
+                               {row for row, frame in enumerate(frames)
+                                if frame == PLATFORM_FRAME})
         #: The tables of the pack (``geometry.jit.pack``), numbered as the constants above;
         #: a kernel that needs more packs them after these (the monitor does).
         self.tables = [np.asarray(table, dtype=np.float64) for table in (
             robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
-            [self.contact, robot.wire_diameter, robot.scale],
+            [self.items.allowance, robot.wire_diameter, robot.scale],
             _stacked([r.apexes for r in regions], (0, 3)),
             _stacked([r.triangles for r in regions], (0, 9)),
             _stacked([r.triangle_pieces for r in regions], (0, 39)),
             _stacked([r.shadow_pieces for r in regions], (0, 39)),
             _stacked([r.cone_normals for r in regions], (0, 3)),
-            [r.tolerance for r in regions])] + [np.asarray(table, dtype=np.int64) for table in (
-                [n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
-                frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
-                _stacked([r.triangle_list for r in regions], (0,)),
-                _stacked([r.excluded for r in regions], (0,)),
-                POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
+            self.items.limits, self.items.levers)] + [
+                np.asarray(table, dtype=np.int64) for table in (
+                    [n, p, len(regions)], np.array(robot.pairs, dtype=np.int64).reshape(-1, 2),
+                    frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
+                    _stacked([r.triangle_list for r in regions], (0,)),
+                    _stacked([r.excluded for r in regions], (0,)), self.items.anchored,
+                    POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
         self.floats, self.ints = pack(self.tables)
 
     def evaluate(self, position, rotation):
@@ -255,10 +271,11 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
 
     ``values`` laid out by POSE, ``verdicts`` by VERDICTS (the field offsets are tables of
     the pack): lengths and their margins, every pair's wire distance and contact, every wire
-    against every body (``bodies.interference.wire_body_contact``), the smallest margin. A
-    body margin whose lower bound exceeds ``needed_below`` and the smaller margins before it
-    decides nothing of the pose and is left as minus the bound (``inf``: every margin
-    computed; the monitor gives its warning distance).
+    against every body (``bodies.interference.wire_body_contact``), the smallest margin; the
+    contacts by the margin model's rules (``margins.touching``, its limits a table of the
+    pack). A body margin proved clear beyond ``needed_below`` and the smaller margins before
+    it (``margins.proved_clear``) decides nothing of the pose and is left as minus its lower
+    bound (``inf``: every margin computed; the monitor gives its warning distance).
     """
     n, p, b = ints_table(ints, SIZES)
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
@@ -266,6 +283,7 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
     min_lengths = floats_table(floats, ints, MIN_LENGTHS)
     max_lengths = floats_table(floats, ints, MAX_LENGTHS)
     constants = floats_table(floats, ints, CONSTANTS)
+    limits = floats_table(floats, ints, ITEM_LIMITS)
     pairs = rows(ints_table(ints, PAIRS), 2)
     fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
@@ -293,7 +311,7 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
             points[j, 0] - anchors[j, 0], points[j, 1] - anchors[j, 1],
             points[j, 2] - anchors[j, 2]) - constants[DIAMETER]
         distances[k] = distance
-        contacts[k] = distance <= constants[CONTACT]
+        contacts[k] = touching(distance, limits[n + k], False)
         interfering = interfering or contacts[k] != 0
         minimum = min(minimum, distance)
     minimum, bodies_interfering = _bodies_into(
@@ -301,6 +319,30 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
         field(verdicts, marks, BODY_INTERFERING), n, b, needed_below, minimum, False)
     field(values, fields, MIN_MARGIN)[0] = minimum
     return interfering or bodies_interfering
+
+
+@kernel
+def item_values_into(floats, ints, values, margins, violated):
+    """
+    Write a pose's margins in the model's order (``margins``), and which are touching.
+
+    ``margins`` and ``violated`` (items,): the lengths' margins, the pairs' distances, the
+    body margins (a margin left as minus a lower bound gives that bound, a lower bound too).
+    """
+    n, p, b = ints_table(ints, SIZES)
+    fields = ints_table(ints, POSE_FIELDS)
+    limits = floats_table(floats, ints, ITEM_LIMITS)
+    lengths = field(values, fields, LENGTH_MARGINS)
+    distances = field(values, fields, PAIR_DISTANCES)
+    bodies = field(values, fields, BODY_MARGINS)
+    for k in range(n):
+        margins[k] = lengths[k]
+    for k in range(p):
+        margins[n + k] = distances[k]
+    for k in range(b * n):
+        margins[n + p + k] = abs(bodies[k])
+    for k in range(n + p + b * n):
+        violated[k] = touching(margins[k], limits[k], k < n)
 
 
 @kernel
@@ -319,8 +361,9 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
     Fill the body rows of a pose (margins and contacts (b n,)); return (minimum, contact).
 
     ``minimum`` is the pose's smallest margin so far; a margin is left as a bound where it
-    cannot be the smallest nor below ``needed_below`` (``wire_body_contact``). With
-    ``only_bounds``, only the margins left as bounds before are computed.
+    is proved clear (``margins.proved_clear``) beyond it and beyond ``needed_below``
+    (``wire_body_contact``). With ``only_bounds``, only the margins left as bounds before
+    are computed.
     """
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
     apexes = rows(floats_table(floats, ints, APEXES), 3)
@@ -328,7 +371,8 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
     triangle_pieces = rows(floats_table(floats, ints, TRIANGLE_PIECES), 39)
     shadow_pieces = rows(floats_table(floats, ints, SHADOW_PIECES), 39)
     cone_normals = rows(floats_table(floats, ints, CONE_NORMALS), 3)
-    tolerances = floats_table(floats, ints, TOLERANCES)
+    limits = floats_table(floats, ints, ITEM_LIMITS)
+    allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
     frames = ints_table(ints, ROW_FRAMES)
     offsets = rows(ints_table(ints, ROW_OFFSETS), ROW_WIDTH)
     ranges = rows(ints_table(ints, RANGES), 8)
@@ -337,8 +381,9 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
     fields = ints_table(ints, POSE_FIELDS)
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
     points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
+    items = len(limits) - b * n  # the body items come after the lengths and the pairs
     cx, cy, cz = position[0], position[1], position[2]
-    touching = False
+    touching_any = False
     for row in range(b):
         o = offsets[row]
         row_triangles, row_pieces = triangles[o[0]:o[1]], triangle_pieces[o[0]:o[1]]
@@ -357,16 +402,17 @@ def _bodies_into(floats, ints, values, margins, contacts, n, b, needed_below, mi
                 qz = r[2] * ax + r[5] * ay + r[8] * az
             else:
                 qx, qy, qz = points[k, 0], points[k, 1], points[k, 2]
+            limit = limits[items + row * n + k]
             hit, margin = wire_body_contact(
-                row_apexes, k, qx, qy, qz, tolerances[row], row_triangles, row_pieces,
-                row_shadows, row_cones, row_lists, row_excluded, row_ranges,
-                max(needed_below, minimum))
+                row_apexes, k, qx, qy, qz, limit, row_triangles, row_pieces, row_shadows,
+                row_cones, row_lists, row_excluded, row_ranges,
+                max(needed_below, minimum) + limit + allowance)
             margins[row * n + k] = margin
             contacts[row * n + k] = hit
             if margin >= 0.0:
                 minimum = min(minimum, margin)
-            touching = touching or hit
-    return minimum, touching
+            touching_any = touching_any or hit
+    return minimum, touching_any
 
 
 @kernel

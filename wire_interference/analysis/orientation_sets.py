@@ -15,9 +15,10 @@ A set is a box of three parameters q, ``lower`` to ``upper`` (3,), and a map q -
 
 ``representative_into`` picks, in a box of parameters, one that lies in the set and bounds the
 angle from it to every R of the box. A turn by an angle a moves a vector v by at most
-``2 sin(a/2) |v|`` (the *chord*), so with the pose's margins beyond contact and their levers
-(``margin_levers_into``) a displacement bound proves a whole box of poses free, and a pose
-alone gives ``orientation_margin``: how far the platform may turn about any axis through C.
+``2 sin(a/2) |v|`` (the *chord*, ``margins.chord``), so with the pose's margins and their
+levers (``margin_levers_into``, the margin model's) a displacement bound proves a whole box of
+poses free, and a pose alone gives ``orientation_margin``: how far the platform may turn
+about any axis through C.
 """
 
 from dataclasses import dataclass
@@ -25,12 +26,10 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, BODY_INTERFERING,
-                                                   CONSTANTS, CONTACT,
-                                                   LENGTH_MARGINS, PAIR_DISTANCES,
-                                                   PAIR_INTERFERING, PAIRS, PLATFORM_FRAME,
-                                                   POSE_FIELDS, POSITION, ROW_FRAMES, SIZES,
-                                                   TOLERANCES, VERDICT_FIELDS)
+from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, CONSTANTS, ITEM_ANCHORED,
+                                                   ITEM_LEVERS, ITEM_LIMITS, item_values_into,
+                                                   POSE, POSE_FIELDS, POSITION, SIZES)
+from wire_interference.analysis.margins import turn_lever
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
@@ -124,12 +123,6 @@ def _finite_angles(degrees, parameter):
     return values
 
 
-@kernel(inline=True)
-def chord(angle):
-    """Return 2 sin(a/2): how far a turn by ``angle`` (radians) moves a unit vector, at most."""
-    return 2.0 * math.sin(0.5 * min(angle, math.pi))
-
-
 def orientation_margin(report):
     """
     Return a certified lower bound of the angle (rad) the platform may turn about C.
@@ -139,76 +132,52 @@ def orientation_margin(report):
     no turn can. 0 when the pose is not free.
     """
     evaluator = report.evaluator
-    n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
-    margins, levers = np.empty(n + p + b * n), np.empty(n + p + b * n)
-    moving = np.empty(n + p + b * n, dtype=np.bool_)
-    if margin_levers_into(evaluator.floats, evaluator.ints, report.values, report.verdicts,
-                          report.body_margins.ravel(), margins, levers, moving):
+    items = evaluator.items.count
+    room, levers = np.empty(items), np.empty(items)
+    violated = np.empty(items, dtype=np.bool_)
+    values = report.values.copy()  # with every body margin computed, none left as a bound
+    POSE.views(values, evaluator.sizes)['body_margins'][:] = report.body_margins
+    if margin_levers_into(evaluator.floats, evaluator.ints, values, room, levers, violated):
         return 0.0
     turns = levers > 0.0
     if not turns.any():
         return math.pi
-    reach = float(np.min(margins[turns] / levers[turns]))
+    reach = float(np.min(np.maximum(room[turns], 0.0) / levers[turns]))
     return math.pi if reach >= 2.0 else 2.0 * math.asin(reach / 2.0)
 
 
 @kernel
-def margin_levers_into(floats, ints, values, verdicts, bodies, margins, levers, moving):
+def margin_levers_into(floats, ints, values, room, levers, violated):
     """
-    Fill each margin beyond contact of a pose, and its lever; return whether it violates.
+    Fill each item's room and lever at a pose (the margin model's); return whether it violates.
 
-    ``bodies`` (b n,) are the pose's body margins, some maybe left as bounds.
-
-    Entries (n + p + b n,): the lengths, the pairs, the wires against the bodies, in the
-    order of the pose's layout. A move of C by at most h and a turn by a chord s moves what
-    entry k measures by at most ``h + s (levers[k] + (h if moving[k] else 0))``: |b_i| for a
-    length and an obstacle, max(|b_i|, |b_j|, |b_i - b_j|) for a pair (each point of a wire
-    moves by its share of its free end's move), and |A_i - C| for the end-effector, whose
-    wire is seen from the platform (``q = R^T (A_i - C)``, ``bodies.interference``). Each
-    margin is 1-Lipschitz in what it measures. A violation (a length outside its limits, a
-    contact) leaves the arrays unfilled.
+    ``room`` (items,): how much the item's margin may shrink and stay proved clear
+    (``margins.proved_clear``: its value less its contact limit and the proof allowance);
+    ``levers`` (items,): its lever of a turn at this C (``margins.turn_lever``, |A_i - C| for
+    the end-effector's items). Over a box of C of half diagonal h and a turn of chord s an
+    item stays clear when ``room > margins.displacement(h, s, ...)``. A body margin left as
+    minus a lower bound gives that bound. ``violated`` is scratch room (items,).
     """
     n, p, b = ints_table(ints, SIZES)
-    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
-    lengths = field(values, fields, LENGTH_MARGINS)
-    if lengths.min() < 0.0 or field(verdicts, marks, PAIR_INTERFERING).any() or field(
-            verdicts, marks, BODY_INTERFERING).any():
-        return True
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
-    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
-    contact = floats_table(floats, ints, CONSTANTS)[CONTACT]
-    tolerances = floats_table(floats, ints, TOLERANCES)
-    frames = ints_table(ints, ROW_FRAMES)
-    pairs = rows(ints_table(ints, PAIRS), 2)
-    distances = field(values, fields, PAIR_DISTANCES)
-    position = field(values, fields, POSITION)
-    moving[:] = False
-    for k in range(n):
-        margins[k] = lengths[k]
-        levers[k] = _norm(attachments[k, 0], attachments[k, 1], attachments[k, 2])
-    for k in range(p):
-        i, j = pairs[k, 0], pairs[k, 1]
-        margins[n + k] = distances[k] - contact
-        levers[n + k] = max(levers[i], levers[j], _norm(
-            attachments[i, 0] - attachments[j, 0], attachments[i, 1] - attachments[j, 1],
-            attachments[i, 2] - attachments[j, 2]))
-    for row in range(b):
-        for k in range(n):
-            at = n + p + row * n + k
-            # A margin left as minus a lower bound of it (``evaluate_into``) gives that bound.
-            margins[at] = abs(bodies[row * n + k]) - 2.0 * tolerances[row]
-            if frames[row] == PLATFORM_FRAME:
-                levers[at] = _norm(anchors[k, 0] - position[0], anchors[k, 1] - position[1],
-                                   anchors[k, 2] - position[2])
-                moving[at] = True
-            else:
-                levers[at] = levers[k]
-    return False
-
-
-@kernel(inline=True)
-def _norm(x, y, z):
-    return math.sqrt(x * x + y * y + z * z)
+    limits = floats_table(floats, ints, ITEM_LIMITS)
+    item_levers = floats_table(floats, ints, ITEM_LEVERS)
+    anchored = ints_table(ints, ITEM_ANCHORED)
+    allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
+    position = field(values, ints_table(ints, POSE_FIELDS), POSITION)
+    item_values_into(floats, ints, values, room, violated)
+    touching = False
+    for k in range(len(room)):
+        touching = touching or violated[k]
+        room[k] -= limits[k] + allowance
+        distance = 0.0
+        if anchored[k]:
+            wire = (k - n - p) % n
+            distance = math.sqrt((anchors[wire, 0] - position[0]) ** 2
+                                 + (anchors[wire, 1] - position[1]) ** 2
+                                 + (anchors[wire, 2] - position[2]) ** 2)
+        levers[k] = turn_lever(item_levers[k], anchored[k], distance)
+    return touching
 
 
 @kernel

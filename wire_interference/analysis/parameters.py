@@ -82,6 +82,15 @@ GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
 
 #: Pattern of an obstacle name: it becomes part of parameter names.
 OBSTACLE_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*')
+#: The fields of an obstacle's parameters, ``obstacles.<name>.<field>``.
+OBSTACLE_FIELDS = ('box', 'vertices', 'facets')
+
+
+def is_obstacle_parameter(name):
+    """Return whether ``name`` is a parameter of an obstacle: ``obstacles.<name>.<field>``."""
+    parts = name.split('.')
+    return (len(parts) == 3 and parts[0] == 'obstacles'
+            and OBSTACLE_NAME.fullmatch(parts[1]) is not None and parts[2] in OBSTACLE_FIELDS)
 
 
 def obstacle_parameters(name):

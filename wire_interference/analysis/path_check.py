@@ -10,26 +10,23 @@ exact slerp at every angle, and theta_k is bounded above, its rounding included,
 
 **Guarantee.** ``valid`` means that along the whole motion no two wires touch or cross, no
 wire touches the end-effector or an obstacle, and every wire length stays within its limits.
-It rests on a bound, not on samples: every margin of the evaluation (``evaluation.py``) is
-1-Lipschitz in the displacement of the points it depends on, the attachment points B_j
-(pairs, lengths, obstacles) or the anchors seen from the platform R^T (A_j - C) (the
-end-effector), and on a piece of length h those move by at most
-
-- ``(|dC| + |b_j| theta) h`` for B_j = C + R b_j (a chord is never longer than its arc),
-- ``(|dC| + max |A_j - C| theta) h`` for R^T (A_j - C), the maximum over the segment's ends
-  (|A_j - C(s)| is convex in s),
-
-with |dC| and theta per unit s. A margin m with values m0 and m1 at the piece's ends and rate
-r is therefore at least ``min(m0, m1, (m0 + m1 - r h) / 2)`` on the whole piece. A piece
-where every margin's bound is clear is certified; otherwise it is halved, the new pose
-evaluated exactly, until either a pose in violation is found or the piece is within
-``resolution`` of motion (the largest such displacement over the piece). There, a pair is
-tested for crossing on the piece's chord with the exact test of the live monitor
-(``wires.crossing``: exact at constant orientation, within ``|b| (theta h)^2 / 8`` of the
-arc otherwise), and any margin still not certified is reported ``unresolved`` with its
-interval, unless it lies within ``resolution`` of a violation of the same item found on its
-segment (the pieces beside a crossing cannot be proved clear either: they locate it). The
-check never says valid without a proof for every piece.
+It rests on a bound, not on samples: every margin item of ``analysis.margins`` is
+1-Lipschitz in the displacement of the points it measures, and on a piece of length h
+those move by at most ``(|dC| + lever theta) h`` (a chord is never longer than its arc), with
+|dC| and theta per unit s and the item's lever of a turn (for the end-effector's items
+|A_j - C|, its maximum over the segment's ends: |A_j - C(s)| is convex in s). A margin m with
+values m0 and m1 at the piece's ends and rate r is therefore at least
+``min(m0, m1, (m0 + m1 - r h) / 2)`` on the whole piece. A piece where every margin's bound
+proves its item clear (``margins.proved_clear``: beyond its contact limit by the proof
+allowance) is certified; otherwise it is halved, the new pose evaluated exactly, until
+either a pose in violation is found or the piece is within ``resolution`` of motion (the
+largest such displacement over the piece). There, a pair is tested for crossing on the
+piece's chord with the exact test of the live monitor (``wires.crossing``: exact at
+constant orientation, within ``|b| (theta h)^2 / 8`` of the arc otherwise), and any margin
+still not proved is reported ``unresolved`` with its interval, unless it lies within
+``resolution`` of a violation of the same item found on its segment (the pieces beside a
+crossing cannot be proved clear either: they locate it). The check never says valid without
+a proof for every piece.
 
 **Violations** are reported where they start, in path order: a pair touching (at a pose)
 or crossing (within a piece of at most ``resolution``), a wire touching the end-effector or
@@ -45,14 +42,14 @@ import math
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, ATTACHMENTS,
-                                                   BODY_INTERFERING, BODY_MARGINS, CONSTANTS,
-                                                   CONTACT, DIAMETER, evaluate_into,
-                                                   LENGTH_MARGINS, LENGTHS, MIN_LENGTHS,
-                                                   PAIR_DISTANCES, PAIR_INTERFERING, PAIRS,
+from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENT_POINTS,
+                                                   CONSTANTS, DIAMETER, evaluate_into,
+                                                   ITEM_ANCHORED, ITEM_LEVERS, ITEM_LIMITS,
+                                                   item_values_into, LENGTHS, MIN_LENGTHS, PAIRS,
                                                    PLATFORM_FRAME, POSE_FIELDS, PoseEvaluator,
                                                    POSITION, ROTATION, ROW_FRAMES, SCALE, SIZES,
-                                                   TOLERANCES, VERDICT_FIELDS)
+                                                   VERDICT_FIELDS)
+from wire_interference.analysis.margins import Item, proved_clear, turn_lever
 from wire_interference.analysis.states import Labelled
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
@@ -74,7 +71,8 @@ _DEPTH = 60
 #: A record of the check (float64, a row per violation): its segment, the start and end
 #: fraction of its piece, its ViolationKind, its item (a pair, a body row's wire, a length,
 #: as ``check_path_into`` numbers them), its value, and the fraction of the segment's last
-#: pose before it found clear of the item (-1: none, the path's first pose).
+#: pose before it found clear of the item (-1: none, the path's first pose). Items are the
+#: margin model's (``margins``: lengths, pairs, body rows).
 RECORD = Layout(segment=1, start=1, end=1, kind=1, item=1, value=1, clear=1)
 SEGMENT, START, END, KIND, ITEM, VALUE, CLEAR = range(len(RECORD.names))
 #: The check's summary (float64): the smallest margin at an evaluated pose, its segment and
@@ -313,21 +311,20 @@ def _violation(robot, evaluator, positions, quaternions, row):
     clear = None if row[CLEAR] < 0.0 else float(row[CLEAR])
     kind, item = ViolationKind(int(row[KIND])), int(row[ITEM])
     position, quaternion = pose_along(positions, quaternions, segment, fraction)
-    n, p = evaluator.sizes['n'], evaluator.sizes['p']
-    b = evaluator.sizes['b']
+    subject, index = evaluator.items.subject(item)
     details = {}
-    if item < p:
+    if subject == Item.PAIR:
         details['subject'] = 'pair'
-        details['wires'] = tuple(int(w) for w in robot.pairs[item])
-    elif item < p + b * n:
-        body, wire = divmod(item - p, n)
+        details['wires'] = tuple(int(w) for w in robot.pairs[index])
+    elif subject == Item.BODY:
+        body, wire = index
         obstacle = evaluator.body_rows[body].obstacle
         details['subject'] = 'end_effector' if obstacle is None else 'obstacle'
         details['wire'] = wire
         details['obstacle'] = obstacle
     else:
         details['subject'] = 'length'
-        details['wire'] = item - p - b * n
+        details['wire'] = index
     if kind == ViolationKind.UNRESOLVED:
         details['fraction_end'] = float(end)
     return PathViolation(segment, float(fraction), kind, float(value), position, quaternion,
@@ -402,28 +399,16 @@ def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, verdi
 
 
 @kernel
-def _margins_into(ints, values, verdicts, limits, min_lengths, margins, bad, below):
+def _margins_into(floats, ints, values, min_lengths, margins, bad, below):
     """
-    Copy a pose's margins item by item (pairs, body rows, lengths) and their verdicts.
+    Copy a pose's margins in the model's order (``item_values_into``) and their verdicts.
 
-    ``bad`` marks an item in violation at this pose (``limits``: what a length margin must
-    not go below); ``below`` a wire shorter than its minimum.
+    ``bad`` marks an item in violation at this pose, ``below`` a wire shorter than its
+    minimum.
     """
-    n, p, b = ints_table(ints, SIZES)
-    fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
-    distances, contacts = field(values, fields, PAIR_DISTANCES), field(verdicts, marks,
-                                                                       PAIR_INTERFERING)
-    for k in range(p):
-        margins[k], bad[k] = distances[k], contacts[k] != 0
-    body_margins = field(values, fields, BODY_MARGINS)
-    body_contacts = field(verdicts, marks, BODY_INTERFERING)
-    for k in range(b * n):
-        margins[p + k], bad[p + k] = body_margins[k], body_contacts[k] != 0
-    lengths, length_margins = field(values, fields, LENGTHS), field(values, fields,
-                                                                    LENGTH_MARGINS)
-    for k in range(n):
-        margins[p + b * n + k] = length_margins[k]
-        bad[p + b * n + k] = length_margins[k] < limits[p + b * n + k]
+    item_values_into(floats, ints, values, margins, bad)
+    lengths = field(values, ints_table(ints, POSE_FIELDS), LENGTHS)
+    for k in range(len(below)):
         below[k] = lengths[k] < min_lengths[k]
 
 
@@ -434,8 +419,8 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     Check every segment of a path (module documentation); return (listed, total, pieces).
 
     ``records`` (r, 6) gets the violations in path order (segment, fraction, end fraction,
-    ViolationKind, item, value; items are the pairs, then the body rows b n, then the
-    lengths), at most r of them, ``total`` counting all; ``summary`` (4) the smallest margin
+    ViolationKind, item, value; items in the margin model's order: lengths, pairs, body
+    rows), at most r of them, ``total`` counting all; ``summary`` (4) the smallest margin
     at an evaluated pose, its segment and fraction, and the number of unresolved intervals;
     ``speeds`` (m - 1) each segment's largest displacement per unit s; ``waypoints`` (m) the
     smallest margin at each pose of the path and ``violated`` (m) whether one is violated.
@@ -443,28 +428,19 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     is reported unresolved.
     """
     n, p, b = ints_table(ints, SIZES)
-    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
-    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
     min_lengths = floats_table(floats, ints, MIN_LENGTHS)
-    constants = floats_table(floats, ints, CONSTANTS)
-    tolerances = floats_table(floats, ints, TOLERANCES)
+    limits = floats_table(floats, ints, ITEM_LIMITS)
+    allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
     frames = ints_table(ints, ROW_FRAMES)
-    pairs = rows(ints_table(ints, PAIRS), 2)
     size, verdict_size = ints_table(ints, POSE_FIELDS)[-1], ints_table(ints, VERDICT_FIELDS)[-1]
-    items = p + b * n + n
-    # What each item's margin must stay above: the contact distance for pairs, the body's
-    # tolerance for body rows, 0 for lengths; and each item's kind when a pose violates it.
-    limits, kinds = np.zeros(items), np.empty(items, dtype=np.int64)
-    for k in range(p):
-        limits[k], kinds[k] = constants[CONTACT], PAIR_TOUCHING
+    items = n + p + b * n
+    # Each item's kind when a pose violates it (a length's: below or above, at the pose).
+    kinds = np.empty(items, dtype=np.int64)
+    kinds[:n] = LENGTH_ABOVE
+    kinds[n:n + p] = PAIR_TOUCHING
     for row in range(b):
-        for k in range(n):
-            limits[p + row * n + k] = tolerances[row]
-            kinds[p + row * n + k] = END_EFFECTOR if frames[row] == PLATFORM_FRAME else OBSTACLE
-    reach = np.empty(n)
-    for k in range(n):
-        reach[k] = math.sqrt(attachments[k, 0] ** 2 + attachments[k, 1] ** 2
-                             + attachments[k, 2] ** 2)
+        kinds[n + p + row * n:n + p + (row + 1) * n] = (
+            END_EFFECTOR if frames[row] == PLATFORM_FRAME else OBSTACLE)
     left_values, left_flags = np.empty(size), np.zeros(verdict_size, dtype=np.int8)
     stack_s = np.empty(_DEPTH + 1)
     stack_values = np.empty((_DEPTH + 1, size))
@@ -482,14 +458,12 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
     summary[MIN_MARGIN_FRACTION], summary[UNRESOLVED_COUNT] = 0.0, 0.0
     _evaluate_at(floats, ints, positions, quaternions, 0, 0.0, left_values, left_flags,
                  quaternion)
-    _margins_into(ints, left_values, left_flags, limits, min_lengths, left_margins, left_bad,
-                  below)
+    _margins_into(floats, ints, left_values, min_lengths, left_margins, left_bad, below)
     listed, total = _sample_into(records, listed, total, active, left_bad, left_margins,
-                                 below, kinds, 0, 0.0, -1.0, summary, p, b, n)
+                                 below, kinds, 0, 0.0, -1.0, summary, n)
     waypoints[0], violated[0] = _waypoint(left_margins, left_bad)
     for segment in range(len(positions) - 1):
-        fastest = _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment,
-                              rates, n, p, b)
+        fastest = _rates_into(floats, ints, positions, quaternions, segment, rates)
         speeds[segment] = fastest
         left_s = 0.0
         depth = 0
@@ -499,8 +473,8 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
         while depth >= 0:
             right_s = stack_s[depth]
             right_values, right_flags = stack_values[depth], stack_flags[depth]
-            _margins_into(ints, right_values, right_flags, limits, min_lengths, right_margins,
-                          right_bad, below)
+            _margins_into(floats, ints, right_values, min_lengths, right_margins, right_bad,
+                          below)
             h = right_s - left_s
             pieces += 1
             fine = fastest * h <= resolution or depth == _DEPTH or pieces >= max_pieces
@@ -511,8 +485,8 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                 # Not proved clear, or a violation begins on the piece: where, to within
                 # the resolution.
                 halve = (right_bad[k] and not left_bad[k]) or (
-                    not (left_bad[k] or right_bad[k]) and _bound(
-                        left_margins[k], right_margins[k], rates[k], h) <= limits[k])
+                    not (left_bad[k] or right_bad[k]) and not proved_clear(_bound(
+                        left_margins[k], right_margins[k], rates[k], h), limits[k], allowance))
             if halve:
                 # Not proved yet: halve the piece; the left half is checked first.
                 depth += 1
@@ -526,10 +500,11 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                     open_interval[k] = -1  # reported at its pose
                     continue
                 bound = _bound(left_margins[k], right_margins[k], rates[k], h)
-                if bound > limits[k]:
+                if proved_clear(bound, limits[k], allowance):
                     active[k] = False
                     open_interval[k] = -1
-                elif k < p and _crossed_on_chord(floats, ints, left_values, right_values, k):
+                elif n <= k < n + p and _crossed_on_chord(floats, ints, left_values,
+                                                          right_values, k - n):
                     open_interval[k] = -1
                     listed, total = _record(records, listed, total, segment, left_s, right_s,
                                             PAIR_CROSSING, k, min(left_margins[k],
@@ -549,7 +524,7 @@ def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces
                                             UNRESOLVED, k, bound, left_s)
             listed, total = _sample_into(records, listed, total, active, right_bad,
                                          right_margins, below, kinds, segment, right_s,
-                                         left_s, summary, p, b, n)
+                                         left_s, summary, n)
             if depth == 0:
                 waypoints[segment + 1], violated[segment + 1] = _waypoint(right_margins,
                                                                           right_bad)
@@ -581,14 +556,17 @@ def _bound(left, right, rate, h):
 
 
 @kernel
-def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, rates, n, p,
-                b):
+def _rates_into(floats, ints, positions, quaternions, segment, rates):
     """
     Fill each item's rate per unit s on a segment (module documentation).
 
     Return the largest displacement rate, which decides when a piece is within the
     resolution.
     """
+    n, p, b = ints_table(ints, SIZES)
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    levers = floats_table(floats, ints, ITEM_LEVERS)
+    anchored = ints_table(ints, ITEM_ANCHORED)
     dx = positions[segment + 1, 0] - positions[segment, 0]
     dy = positions[segment + 1, 1] - positions[segment, 1]
     dz = positions[segment + 1, 2] - positions[segment, 2]
@@ -596,38 +574,33 @@ def _rates_into(anchors, reach, frames, pairs, positions, quaternions, segment, 
     a, c = quaternions[segment], quaternions[segment + 1]
     theta = turn_bound(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3])
     fastest = 0.0
-    for k in range(n):
-        rate_b = step + reach[k] * theta
+    for k in range(n + p + b * n):
         far = 0.0
-        for end in range(2):
-            ex = anchors[k, 0] - positions[segment + end, 0]
-            ey = anchors[k, 1] - positions[segment + end, 1]
-            ez = anchors[k, 2] - positions[segment + end, 2]
-            far = max(far, math.sqrt(ex * ex + ey * ey + ez * ez))
-        rate_q = step + far * theta
-        rates[p + b * n + k] = rate_b
-        fastest = max(fastest, rate_b)
-        for row in range(b):
-            rate = rate_q if frames[row] == PLATFORM_FRAME else rate_b
-            rates[p + row * n + k] = rate
-            fastest = max(fastest, rate)
-    for k in range(p):
-        rates[k] = rates[p + b * n + pairs[k, 0]] + rates[p + b * n + pairs[k, 1]]
+        if anchored[k]:
+            wire = (k - n - p) % n
+            for end in range(2):
+                ex = anchors[wire, 0] - positions[segment + end, 0]
+                ey = anchors[wire, 1] - positions[segment + end, 1]
+                ez = anchors[wire, 2] - positions[segment + end, 2]
+                far = max(far, math.sqrt(ex * ex + ey * ey + ez * ez))
+        rates[k] = step + theta * turn_lever(levers[k], anchored[k], far)
+        fastest = max(fastest, rates[k])
     return fastest
 
 
 @kernel
 def _crossed_on_chord(floats, ints, left, right, k):
     """Whether pair k's wires pass through each other on the chord between two poses."""
+    n = ints_table(ints, SIZES)[0]
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
     pairs = rows(ints_table(ints, PAIRS), 2)
     constants = floats_table(floats, ints, CONSTANTS)
+    touch = floats_table(floats, ints, ITEM_LIMITS)[n + k] + constants[DIAMETER]
     fields = ints_table(ints, POSE_FIELDS)
     return pair_crossed(anchors, rows(field(left, fields, ATTACHMENT_POINTS), 3),
                         rows(field(right, fields, ATTACHMENT_POINTS), 3),
                         field(left, fields, POSITION), field(right, fields, POSITION),
-                        pairs[k, 0], pairs[k, 1], constants[CONTACT] + constants[DIAMETER],
-                        constants[SCALE])
+                        pairs[k, 0], pairs[k, 1], touch, constants[SCALE])
 
 
 @kernel(inline=True)
@@ -644,7 +617,7 @@ def _record(records, listed, total, segment, start, end, kind, item, value, clea
 
 @kernel
 def _sample_into(records, listed, total, active, bad, margins, below, kinds, segment, s,
-                 before, summary, p, b, n):
+                 before, summary, n):
     """
     Record the violations that start at an evaluated pose; track the smallest margin.
 
@@ -656,8 +629,8 @@ def _sample_into(records, listed, total, active, bad, margins, below, kinds, seg
             summary[MIN_MARGIN_FRACTION] = s
         if bad[k] and not active[k]:
             kind = kinds[k]
-            if k >= p + b * n:
-                kind = LENGTH_BELOW if below[k - p - b * n] else LENGTH_ABOVE
+            if k < n:
+                kind = LENGTH_BELOW if below[k] else LENGTH_ABOVE
             listed, total = _record(records, listed, total, segment, s, s, kind, k,
                                     margins[k], before)
         active[k] = bad[k]

@@ -96,6 +96,12 @@ def length_level(state):
     return state
 
 
+@kernel(inline=True)
+def summary_level(worst, errors):
+    """Return the Level of the summary: the worst of the others, ERROR after a callback error."""
+    return max(worst, ERROR_LEVEL) if errors else worst
+
+
 def interference_states(interfering, margins, warning_distance):
     """Return ``contact_state`` of arrays: INTERFERING, else WARNING below the distance."""
     margins = np.asarray(margins)

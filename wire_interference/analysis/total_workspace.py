@@ -30,17 +30,18 @@ import time
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENTS, BODY_MARGINS,
-                                                   CONSTANTS, CONTACT, evaluate_into,
-                                                   PAIR_DISTANCES, POSE_FIELDS, PoseEvaluator,
-                                                   POSITION, ROTATION, SIZES)
-from wire_interference.analysis.orientation_sets import (chord, margin_levers_into,
+from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENTS,
+                                                   CONSTANTS, evaluate_into, ITEM_ANCHORED,
+                                                   ITEM_LIMITS, PAIR_DISTANCES, POSE_FIELDS,
+                                                   PoseEvaluator, POSITION, ROTATION, SIZES)
+from wire_interference.analysis.margins import (chord, displacement, lengths_on_box,
+                                                proved_touching)
+from wire_interference.analysis.orientation_sets import (margin_levers_into,
                                                          representative_into,
                                                          set_rotation_into)
 from wire_interference.analysis.workspace import (checked_box, checked_positive, components,
-                                                  leaf_table, LeafTree, leaves_of,
-                                                  length_state, MAX_LEAVES, push_children,
-                                                  subdivision_levels)
+                                                  leaf_table, LeafTree, leaves_of, MAX_LEAVES,
+                                                  push_children, subdivision_levels)
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
@@ -199,13 +200,15 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
     n, p, b = ints_table(ints, SIZES)
     anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
     attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
-    contact = floats_table(floats, ints, CONSTANTS)[CONTACT]
+    limits = floats_table(floats, ints, ITEM_LIMITS)
+    anchored = ints_table(ints, ITEM_ANCHORED)
+    allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
     fields = ints_table(ints, POSE_FIELDS)
     position, rotation = field(values, fields, POSITION), field(values, fields, ROTATION)
-    distances, bodies = field(values, fields, PAIR_DISTANCES), field(values, fields, BODY_MARGINS)
+    distances = field(values, fields, PAIR_DISTANCES)
     entries = n + p + b * n
-    margins, levers = np.empty(entries), np.empty(entries)
-    moving = np.empty(entries, dtype=np.bool_)
+    room, levers = np.empty(entries), np.empty(entries)
+    violated = np.empty(entries, dtype=np.bool_)
     q, box, proof, centres = np.empty(3), np.empty(6), np.empty(6), np.empty((n, 3))
     if len(roots) > len(pool):
         return FULL_POOL, 0
@@ -251,8 +254,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
             # A body margin beyond any wire's bound is left as that bound (``evaluate_into``).
             evaluate_into(floats, ints, values, verdicts, h + s * (reach + h))
             evaluations += 1
-            if margin_levers_into(floats, ints, values, verdicts, bodies, margins, levers,
-                                  moving):
+            if margin_levers_into(floats, ints, values, room, levers, violated):
                 code = WITNESSED
                 for w in range(n):
                     for axis in range(3):
@@ -260,9 +262,11 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                             rotation[3 * axis] * attachments[w, 0]
                             + rotation[3 * axis + 1] * attachments[w, 1]
                             + rotation[3 * axis + 2] * attachments[w, 2])
-                if (length_state(centres, min_lengths, max_lengths, low, size) == -1
-                        or (p > 0 and distances.min() + h <= contact)):
+                if lengths_on_box(centres, min_lengths, max_lengths, low, size, allowance) == -1:
                     code = OUT
+                for pair in range(p):
+                    if proved_touching(distances[pair] + h, limits[n + pair], allowance):
+                        code = OUT
                 proof[:3], proof[3:] = middle, q
                 # The box of parameters and those not yet looked at go to the children.
                 if kept + left + 1 > len(pool):
@@ -272,7 +276,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                 break
             failing = -1
             for m in range(entries):
-                if margins[m] <= h + s * (levers[m] + (h if moving[m] else 0.0)):
+                if room[m] <= displacement(h, s, levers[m], anchored[m]):
                     failing = m
                     break
             if failing < 0:
@@ -280,7 +284,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
             # Turning less helps where the turn's part of the bound is the larger, or where
             # the box of C is at its resolution and its own part alone leaves room.
             if angle > angle_resolution and (s * levers[failing] >= h or (
-                    level == levels and margins[failing] > h)):
+                    level == levels and room[failing] > h)):
                 if left + 2 > len(work):
                     return FULL_WORK, evaluations
                 widest = np.argmax(box[3:] - box[:3])

@@ -45,16 +45,18 @@ or a length limit (``Cell``'s witness path). What is not proved (``undecided``, 
 from dataclasses import dataclass
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (BODY_MARGINS, evaluate_into,
-                                                   PAIR_DISTANCES, pair_margins_into,
+from wire_interference.analysis.evaluation import (ALLOWANCE, BODY_MARGINS, CONSTANTS,
+                                                   evaluate_into, ITEM_LIMITS, PAIR_DISTANCES,
                                                    POSE_FIELDS, PoseEvaluator, POSITION,
                                                    ROTATION, SIZES)
+from wire_interference.analysis.margins import lengths_on_box, proved_clear
 from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import ints_table, kernel
+from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
@@ -92,6 +94,54 @@ _EDGES = np.array([(c, c | bit) for bit in (1, 2, 4) for c in range(8) if not c 
                   dtype=np.int64)
 #: Wedge coordinates within this (relative) of a wedge's border are not decided.
 WEDGE_SLACK = 1e-9
+
+
+class BoxTables(NamedTuple):
+    """
+    What the subdivision kernel reads: the evaluator's pack, the geometry at R, the box.
+
+    ``values`` and ``verdicts`` are a pose's scratch arrays; ``centres`` (n, 3) the length
+    spheres' centres A_i - R b_i; ``walls`` (p, 12) and ``kinds`` (p,) the pairs' planes P
+    and wedges (``_wall_table``), ``thickness`` (p,) the half thickness of each pair's
+    contact slab (``_wall_table``); ``spaces``, ``ranges``, ``slacks`` the body regions
+    (``_region_table``); ``distances_only`` whether the walls are not cut (a wire of
+    positive diameter, a pair crossing everywhere). The root box is ``lower + [0, span]``,
+    subdivided at most ``levels`` times.
+    """
+
+    floats: np.ndarray
+    ints: np.ndarray
+    values: np.ndarray
+    verdicts: np.ndarray
+    rotation: np.ndarray
+    centres: np.ndarray
+    lower: np.ndarray
+    span: np.ndarray
+    levels: int
+    min_lengths: np.ndarray
+    max_lengths: np.ndarray
+    walls: np.ndarray
+    kinds: np.ndarray
+    thickness: np.ndarray
+    spaces: np.ndarray
+    ranges: np.ndarray
+    slacks: np.ndarray
+    distances_only: bool
+
+
+class LeafColumns(NamedTuple):
+    """
+    What the subdivision kernel writes, a row per leaf.
+
+    Its (level, i, j, k) ``keys`` (k, 4), its class code, for a split leaf its wall's pair
+    (``wall``, else -1), and the volumes of a border or undecided leaf proved free, outside
+    the limits and in a body (``border`` (k, 3)).
+    """
+
+    keys: np.ndarray
+    classes: np.ndarray
+    wall: np.ndarray
+    border: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +192,7 @@ class WorkspaceAnalysis(LeafTree):
         first = self.pieces['first'][leaf]
         for row in range(first, first + self.pieces['count'][leaf]):
             side = self.pieces['side'][row]
-            if side == 0 or side * _plane_value(self.pieces['plane'][row], point) > 0.0:
+            if side == 0 or _plane_value(self.pieces['plane'][row], point) > 0.0:
                 return row
         return None
 
@@ -230,13 +280,17 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
     resolution = checked_positive('resolution', resolution, RESOLUTION_FRACTION * robot.scale)
     evaluator = PoseEvaluator(robot)
     levels = subdivision_levels(lower, upper, resolution)
-    walls, kinds = _wall_table(robot, rotation)
+    walls, kinds, thickness = _wall_table(evaluator, rotation)
     everywhere = tuple(robot.pair_name(*robot.pairs[k]) for k in range(len(kinds))
                        if kinds[k] not in (GENERAL_CODE, PARALLEL_CODE))
-    leaves = _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds,
-                                _region_table(robot, rotation),
-                                robot.wire_diameter > 0.0 or bool(everywhere))
-    pieces = _pieces(leaves, walls)
+    report = evaluator.evaluate(lower, rotation)  # its arrays: the kernel's scratch pose
+    tables = BoxTables(
+        evaluator.floats, evaluator.ints, report.values, report.verdicts,
+        rotation.ravel().copy(), robot.anchors - robot.attachments @ rotation.T, lower,
+        upper - lower, levels, robot.min_lengths, robot.max_lengths, walls, kinds, thickness,
+        *_region_table(evaluator, rotation), robot.wire_diameter > 0.0 or bool(everywhere))
+    leaves = _classified_leaves(tables, lower, upper, levels)
+    pieces = _pieces(leaves, walls, thickness)
     cells, connecting = _cells(leaves, pieces)
     sizes = leaves['upper'] - leaves['lower']
     volume = np.prod(sizes, axis=1)
@@ -294,43 +348,55 @@ def subdivision_levels(lower, upper, resolution):
     return levels
 
 
-def _wall_table(robot, rotation):
+def _wall_table(evaluator, rotation):
     """
-    Return (walls (p, 12), kinds (p,)): per pair its plane P and wedges, and its kind code.
+    Return (walls (p, 12), kinds (p,), thickness (p,)): per pair its plane P and wedges.
 
     A row holds n = d x e, the apex A_j - R b_i of the first wedge, d and e; C lies on the
     first wedge where C - apex = alpha d + beta e with alpha, beta >= 0, on the second where
-    alpha, beta <= -1 (its apex A_i - R b_j is the first's minus d + e).
+    alpha, beta <= -1 (its apex A_i - R b_j is the first's minus d + e). ``kinds`` are the
+    pairs' kind codes.
+
+    The wires' lines are ``|n . (C - apex)| / |u x v|`` apart, u and v the wires (their
+    mixed product is ``-n . (C - apex)``, linear in C), and |u x v| <= l_i l_j: where the
+    lengths are within their maxima, the pair is proved clear (``margins.proved_clear``)
+    beyond ``|n . (C - apex)| > thickness = (contact limit + allowance) l_max,i l_max,j``.
     """
+    robot, items = evaluator.robot, evaluator.items
     points = robot.attachments @ rotation.T
     walls = np.zeros((len(robot.pairs), 12))
     kinds = np.zeros(len(robot.pairs), dtype=np.int64)
+    thickness = np.zeros(len(robot.pairs))
     for k, (i, j) in enumerate(robot.pairs):
         d = robot.anchors[j] - robot.anchors[i]
         e = points[j] - points[i]
         kinds[k] = pair_kind(d, e)
         walls[k] = np.concatenate([np.cross(d, e), robot.anchors[j] - points[i], d, e])
-    return walls, kinds
+        thickness[k] = ((items.limits[items.n + k] + items.allowance) * robot.max_lengths[i]
+                        * robot.max_lengths[j])
+    return walls, kinds, thickness
 
 
-def _region_table(robot, rotation):
+def _region_table(evaluator, rotation):
     """
     Return (spaces (q, 4), ranges (b n, 2), slacks (b n,)): the body regions, by rows.
 
     Region m is wire m % n with body m // n (the end-effector first, then the obstacles):
     ``g . C + g[3] <= 0`` for rows ``ranges[m, 0]`` to ``ranges[m, 1]`` of ``spaces``
-    (``bodies.sections.region_halfspaces``), widened by the body's contact tolerance
-    ``slacks[m]``. The range is (-1, -1) where the region is not known so: a non-convex
-    body, or a wire of positive diameter, whose regions are wider.
+    (``bodies.sections.region_halfspaces``; g of unit length, so that a row's value is a
+    distance), decided beyond ``slacks[m]``: the body item's contact limit and the proof
+    allowance (``margins``). The range is (-1, -1) where the region is not known so: a
+    non-convex body, or a wire of positive diameter, whose regions are wider.
     """
+    robot, items = evaluator.robot, evaluator.items
     regions = ([None] if robot.platform is not None else []) + list(robot.obstacles)
     blocks, ranges, slacks, total = [np.zeros((0, 4))], [], [], 0
-    for region in regions:
-        body = robot.platform if region is None else region.body
+    for row, region in enumerate(regions):
         for wire in range(robot.wire_count):
             known = None if robot.wire_diameter > 0.0 else region_halfspaces(
                 robot, rotation, wire, region)
-            slacks.append(2.0 * body.tolerance)
+            slacks.append(items.limits[items.n + items.p + row * items.n + wire]
+                          + items.allowance)
             if known is None:
                 ranges.append((-1, -1))
                 continue
@@ -341,33 +407,22 @@ def _region_table(robot, rotation):
             np.array(ranges, dtype=np.int64).reshape(-1, 2), np.array(slacks))
 
 
-def _classified_leaves(evaluator, rotation, lower, upper, levels, walls, kinds, regions,
-                       distances_only):
+def _classified_leaves(tables, lower, upper, levels):
     """Run the subdivision kernel, growing its output until every leaf fits."""
-    robot = evaluator.robot
-    centres = robot.anchors - robot.attachments @ rotation.T
-    report = evaluator.evaluate(lower, rotation)
-    margins = np.zeros(len(kinds))
-    pair_codes = np.zeros(len(kinds), dtype=np.int64)
-    nearby = np.zeros(len(kinds), dtype=np.int64)
     capacity = 1 << 20
     while True:
-        keys = np.zeros((capacity, 4), dtype=np.int64)
-        classes = np.zeros(capacity, dtype=np.int8)
-        wall_of = np.full(capacity, -1, dtype=np.int64)
-        border = np.zeros((capacity, 3))
-        count = _classify_into(
-            evaluator.floats, evaluator.ints, report.values, report.verdicts, margins,
-            pair_codes, nearby, rotation.ravel().copy(), centres, lower, upper - lower, levels,
-            robot.min_lengths, robot.max_lengths, walls, kinds, *regions, distances_only, keys,
-            classes, wall_of, border)
+        columns = LeafColumns(np.zeros((capacity, 4), dtype=np.int64),
+                              np.zeros(capacity, dtype=np.int8),
+                              np.full(capacity, -1, dtype=np.int64), np.zeros((capacity, 3)))
+        count = _classify_into(tables, columns)
         if count >= 0:
             break
         if capacity >= MAX_LEAVES:
             raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
         capacity = min(4 * capacity, MAX_LEAVES)
-    return leaf_table(keys[:count], lower, upper, levels, {
-        'class': classes[:count], 'wall': wall_of[:count], 'border': border[:count]})
+    return leaf_table(columns.keys[:count], lower, upper, levels, {
+        'class': columns.classes[:count], 'wall': columns.wall[:count],
+        'border': columns.border[:count]})
 
 
 def leaf_table(keys, lower, upper, levels, columns):
@@ -411,83 +466,84 @@ def leaves_of(leaves, points):
 
 
 @kernel
-def _classify_into(floats, ints, values, verdicts, margins, pair_codes, nearby, rotation,
-                   centres, lower, span, levels, min_lengths, max_lengths, walls, kinds,
-                   spaces, ranges, slacks, distances_only, keys, classes, wall_of, border):
+def _classify_into(t, columns):
     """
-    Subdivide the box ``lower + [0, span]`` depth first; return the leaf count, or -1.
+    Subdivide the box ``t.lower + [0, t.span]`` depth first; return the leaf count, or -1.
 
-    Writes each leaf's (level, i, j, k) into ``keys`` (its box is ``lower + (i, j, k) s``
-    to ``+ s``, s = span / 2^level), its class code, for a split leaf its wall's pair, and
-    for a length-border or undecided leaf the volumes of it proved free, outside the limits
-    and in a body (``border`` (k, 3)). -1: ``keys`` is too small.
+    Writes each leaf's row of ``columns`` (LeafColumns): its box is ``lower + (i, j, k) s``
+    to ``+ s``, s = span / 2^level. -1: the columns are too short.
     """
-    n, p, b = ints_table(ints, SIZES)
-    field(values, ints_table(ints, POSE_FIELDS), ROTATION)[:] = rotation
-    stack = np.zeros((8 * (levels + 1), 5), dtype=np.int64)
+    field(t.values, ints_table(t.ints, POSE_FIELDS), ROTATION)[:] = t.rotation
+    stack = np.zeros((8 * (t.levels + 1), 5), dtype=np.int64)
     top, count = 1, 0
     low, size = np.zeros(3), np.zeros(3)
     while top > 0:
         top -= 1
         level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
         for axis in range(3):
-            size[axis] = span[axis] / (1 << level)
-            low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
-        code = _inherited_code(centres, min_lengths, max_lengths, low, size, stack[top, 4])
+            size[axis] = t.span[axis] / (1 << level)
+            low[axis] = t.lower[axis] + stack[top, 1 + axis] * size[axis]
+        code = _inherited_code(t, low, size, stack[top, 4])
         if code == UNKNOWN:
-            code = _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby,
-                                 centres, low, size, min_lengths, max_lengths, walls, kinds,
-                                 spaces, ranges, slacks, distances_only, n, p, b)
+            code = _classify_box(t, low, size)
         within, outside, settled = 0.0, 0.0, code != BODY_BORDER
         if code == BODY_BORDER:
-            within, outside = _length_volumes(centres, min_lengths, max_lengths, low, size)
+            within, outside = _length_volumes(t, low, size)
             volume = size[0] * size[1] * size[2]
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
         if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER or not settled) and (
-                level < levels):
+                level < t.levels):
             inherited = (BODIES_FREE if code == LENGTH_BORDER else
                          IN_BODY if code == BODY_BORDER else NOTHING)
             top = push_children(stack, top, level, i, j, k, inherited)
             continue
-        if count == len(classes):
+        if count == len(columns.classes):
             return -1
+        keys = columns.keys
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
-        classes[count] = SPLIT if code < 0 else (UNDECIDED if code == BODY_BORDER else code)
-        wall_of[count] = -2 - code if code < 0 else -1
+        columns.classes[count] = SPLIT if code < 0 else (
+            UNDECIDED if code == BODY_BORDER else code)
+        columns.wall[count] = -2 - code if code < 0 else -1
+        border = columns.border
         if code == LENGTH_BORDER:
-            border[count, 0], border[count, 1] = _length_volumes(
-                centres, min_lengths, max_lengths, low, size)
+            border[count, 0], border[count, 1] = _length_volumes(t, low, size)
         elif code == BODY_BORDER:
             border[count, 1], border[count, 2] = outside, within
         elif code == UNDECIDED:
-            border[count, 0], border[count, 2] = _cut_volumes(
-                floats, ints, values, verdicts, centres, min_lengths, max_lengths, spaces,
-                ranges, slacks, low, size, n, b)
+            border[count, 0], border[count, 2] = _cut_volumes(t, low, size)
         count += 1
     return count
 
 
+@kernel(inline=True)
+def _allowance(t):
+    """Return the proof allowance (``margins``) of the robot of a BoxTables."""
+    return floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
+
+
 @kernel
-def _length_volumes(centres, min_lengths, max_lengths, low, size):
+def _length_volumes(t, low, size):
     """
     Return the volumes of a box proved within every length limit, and proved outside one.
 
     One limit crossing the box: its sphere between two planes (``_sphere_volumes``).
     Otherwise the box is split BORDER_LEVELS times more, by the exact length test alone
-    (``length_state``) of the wires whose limits cross the box (the others are within on
-    all of it); what neither proves stays undecided.
+    (``margins.lengths_on_box``) of the wires whose limits cross the box (the others are
+    within on all of it); what neither proves stays undecided.
     """
+    centres, min_lengths, max_lengths = t.centres, t.min_lengths, t.max_lengths
+    allowance = _allowance(t)
     crossing = np.zeros(len(centres), dtype=np.bool_)
     one = np.zeros((1, 3))
     for w in range(len(centres)):
         one[0] = centres[w]
-        crossing[w] = length_state(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
-                                   size) == 0
+        crossing[w] = lengths_on_box(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
+                                     size, allowance) == 0
     wires = np.flatnonzero(crossing)
     if len(wires) == 1:
         inside, outside = _sphere_volumes(centres[wires[0]], min_lengths[wires[0]],
-                                          max_lengths[wires[0]], low, size)
+                                          max_lengths[wires[0]], low, size, allowance)
         if inside >= 0.0:
             return inside, outside
     near, lower, upper = centres[wires], min_lengths[wires], max_lengths[wires]
@@ -501,7 +557,7 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
         for axis in range(3):
             step[axis] = size[axis] / (1 << level)
             start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
-        state = length_state(near, lower, upper, start, step)
+        state = lengths_on_box(near, lower, upper, start, step, allowance)
         volume = step[0] * step[1] * step[2]
         if state == 1:
             inside += volume
@@ -513,8 +569,7 @@ def _length_volumes(centres, min_lengths, max_lengths, low, size):
 
 
 @kernel
-def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengths, spaces,
-                 ranges, slacks, low, size, n, b):
+def _cut_volumes(t, low, size):
     """
     Return the volumes of an undecided box proved free and proved in a body region.
 
@@ -523,19 +578,16 @@ def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengt
     box or that one plane alone cuts, the same plane for all: each side of that plane then
     lies wholly in or out of every region (closed forms).
     """
-    if length_state(centres, min_lengths, max_lengths, low, size) != 1:
+    n, p, b = ints_table(t.ints, SIZES)
+    if lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t)) != 1:
         return 0.0, 0.0
-    fields = ints_table(ints, POSE_FIELDS)
-    position = field(values, fields, POSITION)
-    for axis in range(3):
-        position[axis] = low[axis] + 0.5 * size[axis]
-    half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
-    evaluate_into(floats, ints, values, verdicts, half_diagonal)
-    body_margins = field(values, fields, BODY_MARGINS)
+    spaces, ranges, slacks = t.spaces, t.ranges, t.slacks
+    half_diagonal = _evaluate_centre(t, low, size)
+    body_margins = field(t.values, ints_table(t.ints, POSE_FIELDS), BODY_MARGINS)
     cut, slack = -1, 0.0
     below, above = False, False  # a region holds the side where the cut is negative, positive
     for m in range(b * n):
-        if not _open(body_margins[m], half_diagonal) or _region_state(
+        if not _open(t, m, body_margins[m], half_diagonal) or _region_state(
                 spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == -1:
             continue
         if ranges[m, 0] < 0:
@@ -556,7 +608,7 @@ def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengt
         slack = max(slack, slacks[m])
     if cut < 0:
         return 0.0, 0.0
-    # The sides beyond the slack, where the widened regions are decided.
+    # The sides beyond the slack, where the regions are decided.
     plane = spaces[cut].copy()
     plane[3] -= slack
     positive = _half_volume(low, size, plane)
@@ -566,6 +618,18 @@ def _cut_volumes(floats, ints, values, verdicts, centres, min_lengths, max_lengt
     inside = (negative if below else 0.0) + (positive if above else 0.0)
     free = (positive if not above else 0.0) + (negative if not below else 0.0)
     return (0.0 if below and above else free), inside
+
+
+@kernel
+def _evaluate_centre(t, low, size):
+    """Evaluate the pose at the box's centre into ``t.values``; return its half diagonal."""
+    position = field(t.values, ints_table(t.ints, POSE_FIELDS), POSITION)
+    for axis in range(3):
+        position[axis] = low[axis] + 0.5 * size[axis]
+    half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
+    # A body margin proved clear beyond the half diagonal is left as a bound: decided.
+    evaluate_into(t.floats, t.ints, t.values, t.verdicts, half_diagonal)
+    return half_diagonal
 
 
 @kernel(inline=True)
@@ -597,15 +661,17 @@ def push_children(stack, top, level, i, j, k, inherited):
 
 
 @kernel
-def _sphere_volumes(centre, shortest, longest, low, size):
+def _sphere_volumes(centre, shortest, longest, low, size, allowance):
     """
     Return the volumes of a box proved within one wire's limits and proved outside them.
 
     (-1, -1) unless exactly one limit sphere |C - c| = r crosses the box and r and the
     distance rho from c to the box's centre m both exceed its half diagonal h. With n the
     direction from c to m and s = n . (C - c), |C - c|^2 = s^2 + t^2 where t <= h is the part
-    of C - m across n: s <= sqrt(r^2 - h^2) proves |C - c| <= r and s > r proves it
-    exceeds r; both are half-spaces, whose parts of the box are closed forms (``_half_volume``).
+    of C - m across n: s <= sqrt(r'^2 - h^2) proves |C - c| <= r' and s > r' proves it
+    exceeds r'; both are half-spaces, whose parts of the box are closed forms
+    (``_half_volume``). A limit is decided beyond the proof allowance: r' = r - allowance
+    for the part inside the sphere, r + allowance for the part outside it.
     """
     near, far, rho, half = 0.0, 0.0, 0.0, 0.0
     middle = np.zeros(3)
@@ -622,49 +688,25 @@ def _sphere_volumes(centre, shortest, longest, low, size):
     near, far, rho, half = math.sqrt(near), math.sqrt(far), math.sqrt(rho), math.sqrt(half)
     short, long = near < shortest, far > longest
     radius = longest if long else shortest
-    if short == long or rho <= half or radius <= half:
+    inner_radius = radius - allowance
+    if short == long or rho <= half or inner_radius <= half:
         return -1.0, -1.0
-    # Planes p . C + p[3] > 0: below = {s < sqrt(r^2 - h^2)}, beyond = {s > r}.
+    # Planes p . C + p[3] > 0: below = {s < sqrt(r'^2 - h^2)}, beyond = {s > r'}.
     below, beyond = np.zeros(4), np.zeros(4)
     offset = 0.0
     for axis in range(3):
         direction = middle[axis] / rho
         offset += direction * centre[axis]
         below[axis], beyond[axis] = -direction, direction
-    below[3] = offset + math.sqrt(radius * radius - half * half)
-    beyond[3] = -offset - radius
+    below[3] = offset + math.sqrt(inner_radius * inner_radius - half * half)
+    beyond[3] = -offset - (radius + allowance)
     inner, outer = _half_volume(low, size, below), _half_volume(low, size, beyond)
     # Within a maximum length inside its sphere, within a minimum one outside it.
     return (inner, outer) if long else (outer, inner)
 
 
 @kernel(inline=True)
-def length_state(centres, min_lengths, max_lengths, low, size):
-    """
-    Return -1 when a length is outside its limits on the whole box, 1 when all are within.
-
-    0 otherwise. The nearest and farthest points of the box from each sphere centre
-    c_i = A_i - R b_i are closed forms.
-    """
-    state = 1
-    for w in range(len(centres)):
-        near, far = 0.0, 0.0
-        for axis in range(3):
-            c, start, end = centres[w, axis], low[axis], low[axis] + size[axis]
-            gap = start - c if c < start else (c - end if c > end else 0.0)
-            reach = max(abs(c - start), abs(c - end))
-            near += gap * gap
-            far += reach * reach
-        near, far = math.sqrt(near), math.sqrt(far)
-        if far < min_lengths[w] or near > max_lengths[w]:
-            return -1
-        if near < min_lengths[w] or far > max_lengths[w]:
-            state = 0
-    return state
-
-
-@kernel(inline=True)
-def _inherited_code(centres, min_lengths, max_lengths, low, size, inherited):
+def _inherited_code(t, low, size, inherited):
     """
     Return a box's class from what its parent proved, or UNKNOWN when it must be classified.
 
@@ -675,7 +717,7 @@ def _inherited_code(centres, min_lengths, max_lengths, low, size, inherited):
     """
     if inherited == NOTHING:
         return UNKNOWN
-    lengths = length_state(centres, min_lengths, max_lengths, low, size)
+    lengths = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t))
     if lengths == -1:
         return OUT
     if inherited == IN_BODY:
@@ -684,34 +726,31 @@ def _inherited_code(centres, min_lengths, max_lengths, low, size, inherited):
 
 
 @kernel
-def _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby, centres, low,
-                  size, min_lengths, max_lengths, walls, kinds, spaces, ranges, slacks,
-                  distances_only, n, p, b):
+def _classify_box(t, low, size):
     """
     Return the class code of one box (-2 - pair for a split one; see the module doc).
 
     Body region m (wire m % n, body m // n) is ``g . C + g[3] <= 0`` for rows ``ranges[m]``
-    of ``spaces`` (q, 4) when they are known (``_region_table``). ``margins``, ``pair_codes``
-    and ``nearby`` (p,) are room for the pairs' margins and kinds and the pairs near the box.
+    of ``spaces`` (q, 4) when they are known (``_region_table``). A pair is clear on the box
+    when its distance at the centre proves it so (``margins.proved_clear``, the distance
+    being 1-Lipschitz in C at a fixed orientation) or the box lies beyond its contact slab
+    (``_wall_state``).
     """
-    fields = ints_table(ints, POSE_FIELDS)
-    position = field(values, fields, POSITION)
-    lengths = length_state(centres, min_lengths, max_lengths, low, size)
+    n, p, b = ints_table(t.ints, SIZES)
+    lengths = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t))
     if lengths == -1:
         return OUT
     lengths_free = lengths == 1
     if b == 0 and not lengths_free:
         return LENGTH_BORDER  # no body to decide, and walls do not matter there
-    for axis in range(3):
-        position[axis] = low[axis] + 0.5 * size[axis]
-    half_diagonal = 0.5 * math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
-    evaluate_into(floats, ints, values, verdicts, half_diagonal)
-    body_margins = field(values, fields, BODY_MARGINS)
+    half_diagonal = _evaluate_centre(t, low, size)
+    fields = ints_table(t.ints, POSE_FIELDS)
+    body_margins = field(t.values, fields, BODY_MARGINS)
     bodies_free = True
     for m in range(b * n):
-        if not _open(body_margins[m], half_diagonal):
+        if not _open(t, m, body_margins[m], half_diagonal):
             continue
-        state = _region_state(spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size)
+        state = _region_state(t.spaces, t.ranges[m, 0], t.ranges[m, 1], t.slacks[m], low, size)
         if state == 1:
             return BODY if lengths_free else BODY_BORDER
         bodies_free = bodies_free and state == -1
@@ -719,24 +758,16 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby, c
         return UNDECIDED
     if not lengths_free:
         return LENGTH_BORDER
-    distances = field(values, fields, PAIR_DISTANCES)
-    near = 0  # a pair's margin is never below its wire distance (``evaluation``)
-    for k in range(p):
-        if distances[k] <= half_diagonal:
-            nearby[near] = k
-            near += 1
-    if near == 0:
-        return FREE
-    if distances_only:
-        return WALLS
-    pair_margins_into(floats, ints, values, margins, pair_codes, nearby[:near])
+    distances = field(t.values, fields, PAIR_DISTANCES)
+    limits = floats_table(t.floats, t.ints, ITEM_LIMITS)
+    allowance = _allowance(t)
     crossing = -1
-    for k in nearby[:near]:
-        if margins[k] > half_diagonal:
+    for k in range(p):
+        if proved_clear(distances[k] - half_diagonal, limits[n + k], allowance):
             continue
-        if kinds[k] != GENERAL_CODE:
+        if t.distances_only or t.kinds[k] != GENERAL_CODE:
             return WALLS
-        state = _wall_state(walls[k], low, size)
+        state = _wall_state(t.walls[k], low, size, t.thickness[k])
         if state == 0:
             continue
         if state == 2 or crossing >= 0:
@@ -746,14 +777,17 @@ def _classify_box(floats, ints, values, verdicts, margins, pair_codes, nearby, c
 
 
 @kernel(inline=True)
-def _open(margin, half_diagonal):
+def _open(t, m, margin, half_diagonal):
     """
-    Return whether a body margin at a box's centre leaves its region open on the box.
+    Return whether body item m's margin at a box's centre leaves its region open on the box.
 
-    Evaluated with ``needed_below`` the half diagonal, a margin that cannot be below it is
-    left as minus a bound above it (``evaluation.evaluate_into``): closed too.
+    Open unless the margin, 1-Lipschitz in C at a fixed orientation, proves the item clear
+    on the box (``margins.proved_clear``). Evaluated with ``needed_below`` the half diagonal,
+    a margin so proved is left as minus a bound (``evaluation.evaluate_into``): closed too.
     """
-    return 0.0 <= margin <= half_diagonal
+    n, p, b = ints_table(t.ints, SIZES)
+    limit = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + p + m]
+    return margin >= 0.0 and not proved_clear(margin - half_diagonal, limit, _allowance(t))
 
 
 @kernel(inline=True)
@@ -788,15 +822,23 @@ def _row_range(row, low, size):
 
 
 @kernel
-def _wall_state(wall, low, size):
+def _wall_state(wall, low, size, thickness):
     """
-    Return 0 when a pair's wall misses the closed box, 1 when it crosses it whole, else 2.
+    Return 0 when a pair is clear on the closed box, 1 when its wall crosses it whole, else 2.
 
-    ``wall`` is a row of ``_wall_table``. The box meets P in a convex polygon whose vertices
-    are where P cuts the box's edges; the wall crosses the box whole when they all lie in
-    one wedge (the polygon then does), and misses it when the box lies on one side of P or
-    the vertices lie beyond one border line of each wedge.
+    ``wall`` is a row of ``_wall_table``, ``thickness`` its contact slab's half thickness:
+    clear when ``n . (C - apex)`` exceeds it in size on the whole box (a linear function: its
+    range over the box is its value at the centre, plus or minus the half widths). The box
+    meets P in a convex polygon whose vertices are where P cuts the box's edges; the wall
+    crosses the box whole when the box lies on both sides of P and the vertices all lie in
+    one wedge (the polygon then does); the pair is then clear on either side of its slab.
     """
+    centre, reach = 0.0, 0.0
+    for axis in range(3):
+        centre += wall[axis] * (low[axis] + 0.5 * size[axis] - wall[3 + axis])
+        reach += abs(wall[axis]) * 0.5 * size[axis]
+    if centre - reach > thickness or centre + reach < -thickness:
+        return 0
     values = np.zeros(8)
     above, below = False, False
     for corner in range(8):
@@ -808,13 +850,9 @@ def _wall_state(wall, low, size):
         above = above or value > 0.0
         below = below or value < 0.0
     if not (above and below):
-        for corner in range(8):
-            if values[corner] == 0.0:
-                return 2
-        return 0
+        return 2
     normal_squared = wall[0] ** 2 + wall[1] ** 2 + wall[2] ** 2
     in_first, in_second = True, True
-    first_alpha, first_beta, second_alpha, second_beta = True, True, True, True
     vertex = np.zeros(3)
     for edge in range(12):
         a, c = _EDGES[edge, 0], _EDGES[edge, 1]
@@ -830,15 +868,7 @@ def _wall_state(wall, low, size):
         beta = _triple(wall[6:9], vertex, wall[0:3]) / normal_squared
         in_first = in_first and alpha > WEDGE_SLACK and beta > WEDGE_SLACK
         in_second = in_second and alpha < -1.0 - WEDGE_SLACK and beta < -1.0 - WEDGE_SLACK
-        first_alpha = first_alpha and alpha < -WEDGE_SLACK
-        first_beta = first_beta and beta < -WEDGE_SLACK
-        second_alpha = second_alpha and alpha > -1.0 + WEDGE_SLACK
-        second_beta = second_beta and beta > -1.0 + WEDGE_SLACK
-    if in_first or in_second:
-        return 1
-    if (first_alpha or first_beta) and (second_alpha or second_beta):
-        return 0
-    return 2
+    return 1 if in_first or in_second else 2
 
 
 @kernel(inline=True)
@@ -848,13 +878,14 @@ def _triple(a, b, c):
             + (a[0] * b[1] - a[1] * b[0]) * c[2])
 
 
-def _pieces(leaves, walls):
+def _pieces(leaves, walls, thickness):
     """
     Return the pieces of the leaves and the faces that join them (see the module doc).
 
-    A free leaf is one piece, a split one two (side +1 and -1 of its wall's plane), an
-    undecided, walls or length-border leaf one *unknown* piece (its volume: less what is
-    proved outside the limits); out and body leaves have none.
+    A free leaf is one piece, a split one two: the parts of its box beyond its wall's
+    contact slab, ``plane . (C, 1) > 0`` for each piece's oriented ``plane`` (side +1 and
+    -1 of P); an undecided, walls or length-border leaf one *unknown* piece (its volume:
+    less what is proved outside the limits); out and body leaves have none.
     """
     classes = leaves['class']
     counts = np.where(classes == SPLIT, 2, np.where(
@@ -869,9 +900,11 @@ def _pieces(leaves, walls):
     planes = np.zeros((total, 4))
     wall = leaves['wall'][leaf]
     has_wall = wall >= 0
-    planes[has_wall, :3] = walls[wall[has_wall], :3]
-    planes[has_wall, 3] = -np.einsum('ij,ij->i', walls[wall[has_wall], :3],
-                                     walls[wall[has_wall], 3:6])
+    rows = walls[wall[has_wall]]
+    oriented = side[has_wall][:, None]
+    planes[has_wall, :3] = oriented * rows[:, :3]
+    planes[has_wall, 3] = (-oriented[:, 0] * np.einsum('ij,ij->i', rows[:, :3], rows[:, 3:6])
+                           - thickness[wall[has_wall]])
     capacity = 8 * max(total, 1)
     while True:
         ends = np.zeros((capacity, 2), dtype=np.int64)
@@ -898,7 +931,7 @@ def _piece_volumes(lower, upper, side, planes):
     volume = np.prod(size, axis=1)
     halves = np.flatnonzero(side != 0)
     for row in halves:
-        volume[row] = _half_volume(lower[row], size[row], side[row] * planes[row])
+        volume[row] = _half_volume(lower[row], size[row], planes[row])
     return volume
 
 
@@ -1014,16 +1047,16 @@ def _face_polygon(low, high, axis, step, polygon):
 
 @kernel(inline=True)
 def _clip(polygon, corners, plane, side, scratch):
-    """Clip a convex polygon in place to side * (plane . x + offset) >= 0; return its size."""
+    """Clip a convex polygon in place to ``plane . (x, 1) >= 0`` (side 0: not); return its size."""
     if side == 0:
         return corners
     kept = 0
     for c in range(corners):
         previous = (c + corners - 1) % corners
-        a = side * (plane[0] * polygon[previous, 0] + plane[1] * polygon[previous, 1]
-                    + plane[2] * polygon[previous, 2] + plane[3])
-        b = side * (plane[0] * polygon[c, 0] + plane[1] * polygon[c, 1]
-                    + plane[2] * polygon[c, 2] + plane[3])
+        a = (plane[0] * polygon[previous, 0] + plane[1] * polygon[previous, 1]
+             + plane[2] * polygon[previous, 2] + plane[3])
+        b = (plane[0] * polygon[c, 0] + plane[1] * polygon[c, 1] + plane[2] * polygon[c, 2]
+             + plane[3])
         if (a >= 0.0) != (b >= 0.0) and kept < 8:
             t = a / (a - b)
             for axis in range(3):
@@ -1096,10 +1129,9 @@ def _inner_point(leaves, pieces, piece):
     leaf = pieces['leaf'][piece]
     low, high = leaves['lower'][leaf], leaves['upper'][leaf]
     centre = 0.5 * (low + high)
-    side = pieces['side'][piece]
-    if side == 0:
+    if pieces['side'][piece] == 0:
         return centre
-    plane = side * pieces['plane'][piece]
+    plane = pieces['plane'][piece]
     corners = low + _CORNERS * (high - low)
     values = corners @ plane[:3] + plane[3]
     toward = corners[values > 0.0].mean(axis=0)

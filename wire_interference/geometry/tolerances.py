@@ -36,6 +36,12 @@ BARYCENTRIC_SLACK = 1e-12
 #: margin reports, not a crossing.
 IN_PLANE = 1e-12
 
+#: What a proof of the package leaves for rounding, as a fraction of the robot's scale: a
+#: margin is proved clear only when its lower bound exceeds its contact limit by this much
+#: (``analysis.margins``). About 4500 units in the last place of the robot's size: the
+#: evaluation of a pose and a proof's bound each take a few dozen roundings of such lengths.
+PROOF_ALLOWANCE = 1e-12
+
 #: A length or squared length below this is zero: far below any robot, far above underflow.
 TINY = 1e-300
 

@@ -33,8 +33,8 @@ A publication carries the statuses it names and the summary.
 
 import math
 
-from wire_interference.live.monitor import (ALL, ESCALATION, ESCALATIONS, LEVELS_CHANGED,
-                                            SETTLED)
+from wire_interference.live.published import ALL, ESCALATIONS, SETTLED
+from wire_interference.live.step import ESCALATION, LEVELS_CHANGED
 
 
 class StatusPublication:

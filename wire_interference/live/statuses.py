@@ -1,9 +1,12 @@
 """
 The monitor's diagnostic statuses as plain data: their names, levels, messages and values.
 
-``monitor_statuses(monitor, now)`` is a pure function of the monitor's state and the time:
-building the statuses changes nothing; whoever publishes them tells the monitor so
-(``Monitor.published``). Names, levels and key-values are the contract of docs/node.md.
+``monitor_statuses(snapshot, evaluator)`` is a pure function of a ``live.snapshot.StatusSnapshot``
+(the monitor's state at a moment, in arrays of the snapshot's own) and the robot's evaluator:
+building the statuses writes nothing but the snapshot's own derived figures; whoever
+publishes them tells the monitor so (``Monitor.published``). The levels are the judgement's
+(``live.step``, by ``analysis.states``' rules): nothing here decides one. Names, levels and
+key-values are the contract of docs/node.md.
 """
 
 from dataclasses import dataclass
@@ -11,9 +14,11 @@ import math
 
 import numpy as np
 
+from wire_interference.analysis.evaluation import PoseReport
 from wire_interference.analysis.orientation_sets import orientation_margin
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                Level, State)
+from wire_interference.live.step import PoseUpdate, step_sizes
 from wire_interference.wires.pair import PAIR_KINDS
 
 
@@ -37,38 +42,56 @@ def status_number(value):
     return f'{float(value):.9g}'
 
 
-def monitor_statuses(monitor, now, only=None):
-    """
-    Return the monitor's statuses at ``now``: pairs, wires against bodies, lengths, summary.
+class _Moment:
+    """What the statuses of a snapshot read: the snapshot, the robot, the newest pose."""
 
-    Without an accepted pose within ``pose_timeout`` every status is STALE. ``only``, a mask
-    over the statuses, keeps those it marks (the summary always, last), and builds no other.
+    def __init__(self, snapshot, evaluator):
+        self.snapshot, self.settings = snapshot, snapshot.settings
+        self.robot, self.body_rows, self.prefix = evaluator.robot, evaluator.body_rows, \
+            snapshot.prefix
+        self.crossed, self.counters = snapshot.crossed, snapshot.counters
+        self.last = None
+        if snapshot.pose is not None:
+            values, verdicts, judgement, code = snapshot.pose
+            self.last = PoseUpdate(PoseReport(evaluator, values, verdicts), judgement,
+                                   step_sizes(evaluator))
+            self.last.code = code
+
+
+def monitor_statuses(snapshot, evaluator):
     """
-    last = monitor.last
-    robot = monitor.robot
+    Return the statuses of a snapshot: pairs, wires against bodies, lengths, summary.
+
+    Without an accepted pose within ``pose_timeout`` every status is STALE. The snapshot's
+    ``only``, a mask over the statuses, keeps those it marks (the summary always, last), and
+    builds no other.
+    """
+    moment = _Moment(snapshot, evaluator)
+    last, robot, now = moment.last, moment.robot, snapshot.now
     n, p = robot.wire_count, len(robot.pairs)
-    w = n if monitor.body_rows else 0
+    w = n if moment.body_rows else 0
     # Indices as Python ints: a change renders a few statuses, and numpy calls on the whole
     # mask would cost more than they do.
+    only = snapshot.only
     keep = range(p + w + 2) if only is None else np.flatnonzero(only).tolist()
-    statuses = (_pair_statuses(monitor, last, [k for k in keep if k < p])
-                + _body_statuses(monitor, last, [k - p for k in keep if p <= k < p + w])
-                + ([_length_status(monitor, last)] if p + w in keep else []))
-    if monitor.stale(now):
-        age = ('no pose accepted yet' if monitor.last_time is None
-               else f'no pose accepted for {now - monitor.last_time:.3g} s')
+    statuses = (_pair_statuses(moment, last, [k for k in keep if k < p])
+                + _body_statuses(moment, last, [k - p for k in keep if p <= k < p + w])
+                + ([_length_status(moment, last)] if p + w in keep else []))
+    if snapshot.stale():
+        age = ('no pose accepted yet' if snapshot.last_time is None
+               else f'no pose accepted for {now - snapshot.last_time:.3g} s')
         statuses = [Status(Level.STALE, s.name, f'stale: {age}', s.values) for s in statuses]
-    statuses.append(_summary_status(monitor, statuses, now))
+    statuses.append(_summary_status(moment, statuses))
     return statuses
 
 
-def _pair_statuses(monitor, last, wanted):
+def _pair_statuses(moment, last, wanted):
     """Return the statuses of the pairs ``wanted`` (indices)."""
-    robot = monitor.robot
-    names = [f'{monitor.prefix}wires {robot.pair_name(*robot.pairs[k])}' for k in wanted]
+    robot = moment.robot
+    names = [f'{moment.prefix}wires {robot.pair_name(*robot.pairs[k])}' for k in wanted]
     if last is None or not wanted:
         return [Status(Level.OK, name, 'no pose yet') for name in names]
-    report, crossed = last.report, monitor.crossed
+    report, crossed = last.report, moment.crossed
     margins, kinds = report.translational_margins(np.array(wanted, dtype=np.int64))
     pair_states, pair_levels = last.pair_states, last.pair_levels
     distances = report.pair_distances
@@ -87,17 +110,17 @@ def _pair_statuses(monitor, last, wanted):
     return statuses
 
 
-def _body_statuses(monitor, last, wanted):
+def _body_statuses(moment, last, wanted):
     """Return the statuses of the wires ``wanted`` (indices) against the bodies."""
-    robot, rows = monitor.robot, monitor.body_rows
-    names = [f'{monitor.prefix}wire {robot.wire_names[k]} bodies' for k in wanted]
+    robot, rows = moment.robot, moment.body_rows
+    names = [f'{moment.prefix}wire {robot.wire_names[k]} bodies' for k in wanted]
     if last is None or not wanted:
         return [Status(Level.OK, name, 'no pose yet') for name in names]
     labels = [row.label for row in rows]
     report = last.report
     margins = report.body_margins[:, wanted]
     codes = interference_states(report.body_interfering[:, wanted], margins,
-                                monitor.settings.warning_distance)
+                                moment.settings.warning_distance)
     statuses = []
     for column, (k, name) in enumerate(zip(wanted, names)):
         states = [State(code) for code in codes[:, column]]
@@ -113,14 +136,14 @@ def _body_statuses(monitor, last, wanted):
     return statuses
 
 
-def _length_status(monitor, last):
-    robot = monitor.robot
-    name = f'{monitor.prefix}wire lengths'
+def _length_status(moment, last):
+    robot = moment.robot
+    name = f'{moment.prefix}wire lengths'
     if last is None:
         return Status(Level.OK, name, 'no pose yet')
     margins = last.report.length_margins
     states = [LengthState(code)
-              for code in length_states(margins, monitor.settings.warning_distance)]
+              for code in length_states(margins, moment.settings.warning_distance)]
     values = []
     for k, wire in enumerate(robot.wire_names):
         values += [(f'{wire}.length', status_number(last.report.lengths[k])),
@@ -133,23 +156,19 @@ def _length_status(monitor, last):
     return Status(level, name, message, tuple(values))
 
 
-def _summary_status(monitor, statuses, now):
-    robot, counters, last = monitor.robot, monitor.counters, monitor.last
-    if monitor.stale(now):
+def _summary_status(moment, statuses):
+    robot, counters, last = moment.robot, moment.counters, moment.last
+    if moment.snapshot.stale():
         level = Level.STALE
-    elif last is None:
-        level = Level.OK
     else:
-        level = Level(last.summary_level)
-    if counters.errors_since_reset:
-        level = max(level, Level.ERROR)
+        level = Level(last.summary_level)  # a callback error's ERROR included
     values = (
         ('interference', str(bool(last and last.interference)).lower()),
         ('min_margin', status_number(last.min_margin if last else math.nan)),
         ('orientation_margin', status_number(orientation_margin(last.report) if last
                                              else math.nan)),
         ('crossed_pairs', ', '.join(robot.pair_name(*robot.pairs[k])
-                                    for k in np.flatnonzero(monitor.crossed))),
+                                    for k in np.flatnonzero(moment.crossed))),
         ('poses_accepted', str(counters.accepted)),
         ('poses_rejected', str(counters.rejected)),
         ('last_rejection', counters.last_rejection),
@@ -161,27 +180,27 @@ def _summary_status(monitor, statuses, now):
         ('paths_checked', str(counters.paths_checked)),
         ('paths_refused', str(counters.paths_refused)),
         ('last_path_refusal', counters.last_path_refusal),
-    ) + _approach_values(monitor) + (
+    ) + _approach_values(moment) + (
         ('twists_rejected', str(counters.twists_rejected)),
         ('last_twist_rejection', counters.last_twist_rejection),
     )
     if level == Level.STALE:
         message = 'stale: no valid pose'
-    elif last and last.interference:
+    elif last.interference:
         message = 'INTERFERENCE'
     elif counters.errors_since_reset:
         message = f'internal error: {counters.last_error}'
     else:
         message = {Level.WARN: 'warning', Level.OK: 'ok'}.get(level, 'error')
-    return Status(level, f'{monitor.prefix}summary', message, values)
+    return Status(level, f'{moment.prefix}summary', message, values)
 
 
-def _approach_values(monitor):
+def _approach_values(moment):
     """Return the look-ahead's key-values: its time at the newest pose and what comes first."""
-    if monitor.settings.approach_horizon == 0.0:
+    if moment.settings.approach_horizon == 0.0:
         return (('time_to_interference', 'off'), ('first_interference', ''))
-    time = monitor.time_left()
+    time = moment.snapshot.time_left()
     if time is None:
         return (('time_to_interference', 'unknown'), ('first_interference', ''))
     return (('time_to_interference', status_number(time)),
-            ('first_interference', monitor.approach.what))
+            ('first_interference', moment.snapshot.approach.what))

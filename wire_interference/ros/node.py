@@ -26,15 +26,16 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from wire_interference.analysis.parameter_file import DEFAULT_NODE_NAME
-from wire_interference.analysis.parameters import (GEOMETRY_PARAMETER_NAMES, OBSTACLE_NAME,
-                                                   robot_from_parameters)
+from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
-from wire_interference.live.monitor import ESCALATION, Monitor
+from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
 from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
 from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
+from wire_interference.live.step import ESCALATION
+from wire_interference.live.updates import checked_update
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
@@ -390,55 +391,43 @@ class InterferenceMonitor(Node):
             return _rejected(f'internal error: {type(error).__name__}: {error}')
 
     def _check_parameters(self, parameters):
-        """Validate a whole update; keep the result for ``_apply_parameters``."""
+        """Validate a whole update (``live.updates``); keep it for ``_apply_parameters``."""
         self._pending = None
-        candidate = ros_parameters.values(self)
-        geometry = False
-        for parameter in parameters:
-            name = parameter.name
-            is_obstacle = name.startswith('obstacles.')
-            if not self.has_parameter(name) and not _obstacle_parameter(name):
-                return _rejected(f'{name}: not a parameter of this node')
-            if parameter.type_ == parameter.Type.NOT_SET:
-                return _rejected(f'{name}: parameters of this node cannot be deleted')
-            if name in GEOMETRY_PARAMETER_NAMES or is_obstacle:
-                if self.monitor.settings.lock_geometry:
-                    return _rejected(f'{name}: lock_geometry is true, the geometry is '
-                                     'read-only')
-                geometry = True
-            candidate[name] = ros_parameters.plain(parameter)
+        monitor = self.monitor
+        changes = [(p.name, ros_parameters.plain(p), self.has_parameter(p.name))
+                   for p in parameters]
         try:
-            settings = monitor_settings_from_parameters(candidate)
-            robot = robot_from_parameters(candidate) if geometry else self.monitor.robot
+            self._pending = checked_update(ros_parameters.values(self), changes, monitor.robot,
+                                           monitor.settings)
         except InputError as error:
             return _rejected(str(error))
-        self._pending = (robot, settings, geometry)
         return SetParametersResult(successful=True)
 
     def _apply_parameters(self, parameters):
-        if self._pending is None:
+        """
+        Apply a checked update: the monitor judges its newest pose again under it at once.
+
+        ``~/interference``, ``~/min_margin``, the statuses that changed and ``~/safe`` then
+        say what the new parameters mean for that pose, without waiting for the next one.
+        """
+        update, self._pending = self._pending, None
+        if update is None:
             return
-        robot, settings, geometry = self._pending
-        self._pending = None
-        periods_changed = any(getattr(settings, name) != getattr(self.monitor.settings, name)
-                              for name in ('diagnostic_period', 'marker_period',
-                                           'approach_period'))
-        self.monitor = self.monitor.replace(robot, settings)
-        self._publication.replace(self.monitor, settings.status_min_interval)
-        if periods_changed:
-            self._start_timers(settings)
+        self.monitor = self.monitor.replace(update.robot, update.settings)
+        self._publication.replace(self.monitor, update.settings.status_min_interval)
+        if update.periods_changed:
+            self._start_timers(update.settings)
         self._redraw()
         names = ', '.join(p.name for p in parameters)
         self._log('info', ('update accepted',), f'parameters accepted: {names}' + (
-            f' (geometry: {robot.wire_count} wires)' if geometry else ''))
+            f' (geometry: {update.robot.wire_count} wires)' if update.geometry else ''))
+        last = self.monitor.last
+        if last is not None:
+            self._interference.publish(Bool(data=last.interference))
+            self._min_margin.publish(Float64(data=last.min_margin))
         self._publish_markers()
         self._publication.now(self._now())
-
-
-def _obstacle_parameter(name):
-    parts = name.split('.')
-    return (len(parts) == 3 and parts[0] == 'obstacles' and OBSTACLE_NAME.fullmatch(parts[1])
-            is not None and parts[2] in ('box', 'vertices', 'facets'))
+        self._publish_safe()
 
 
 def _rejected(reason):

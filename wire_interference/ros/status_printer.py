@@ -1,7 +1,7 @@
 """
 The monitor's full DiagnosticArray, built and serialised in a process of its own.
 
-Every ``diagnostic_period`` the node takes a ``live.monitor.StatusSnapshot`` (arrays: some
+Every ``diagnostic_period`` the node takes a ``live.snapshot.StatusSnapshot`` (arrays: some
 tens of microseconds of its executor's thread) and hands it to its status worker; this
 child (``offload.Offload``, a few ``nice`` steps below the node, not at idle priority, so
 that the statuses go out when other processes take every core) builds every status
@@ -13,6 +13,7 @@ names them.
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.live.monitor import Monitor
+from wire_interference.live.statuses import monitor_statuses
 from wire_interference.ros import messages as ros_messages
 
 
@@ -32,5 +33,5 @@ class StatusPrinter:
 
     def statuses(self, snapshot, stamp, hardware_id):
         """Return the serialised DiagnosticArray of every status of a snapshot (stamp in ns)."""
-        return ros_messages.diagnostic_bytes(snapshot.statuses(self._evaluator), stamp,
-                                             hardware_id)
+        return ros_messages.diagnostic_bytes(monitor_statuses(snapshot, self._evaluator),
+                                             stamp, hardware_id)
