@@ -8,11 +8,12 @@ import pytest
 from robots import paper_robot
 
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
                                                          tilt_cone)
 from wire_interference.analysis.total_workspace import (analyse_total_workspace, FREE, OUT,
                                                         WITNESSED)
-from wire_interference.analysis.workspace import analyse_workspace, leaves_of
+from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.analysis.workspace import BODY as FIXED_BODY
 from wire_interference.analysis.workspace import FREE as FIXED_FREE
 from wire_interference.analysis.workspace import OUT as FIXED_OUT

@@ -5,9 +5,10 @@ import pytest
 from robots import paper_robot
 
 from wire_interference.analysis.evaluation import PoseEvaluator
+from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section
-from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE, leaves_of,
+from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE,
                                                   LENGTH_BORDER, OUT, SPLIT)
 from wire_interference.bodies.interference import body_interference
 from wire_interference.errors import InputError

@@ -36,12 +36,12 @@ from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMEN
                                                    PoseEvaluator, POSITION, ROTATION, SIZES)
 from wire_interference.analysis.margins import (chord, displacement, lengths_on_box,
                                                 proved_touching)
+from wire_interference.analysis.octree import (checked_box, checked_positive, components,
+                                               leaf_table, LeafTree, leaves_of, MAX_LEAVES,
+                                               push_children, subdivision_levels)
 from wire_interference.analysis.orientation_sets import (margin_levers_into,
                                                          representative_into,
                                                          set_rotation_into)
-from wire_interference.analysis.workspace import (checked_box, checked_positive, components,
-                                                  leaf_table, LeafTree, leaves_of, MAX_LEAVES,
-                                                  push_children, subdivision_levels)
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
@@ -105,7 +105,7 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     """
     Return the TotalWorkspace of ``robot`` over ``orientations`` (an OrientationSet).
 
-    ``box`` (x0, y0, z0, x1, y1, z1), by default ``workspace.default_box`` at the orientation of
+    ``box`` (x0, y0, z0, x1, y1, z1), by default ``octree.default_box`` at the orientation of
     the set's centre (a position free for the set is within the lengths there); ``resolution``
     the longest edge of C below which a box is not split (default RESOLUTION_FRACTION of the
     robot's scale), ``angle_resolution`` the angle bound (radians) below which a box of
