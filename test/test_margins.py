@@ -19,7 +19,7 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.orientation_sets import euler_box, orientation_margin
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.states import State
-from wire_interference.analysis.total_workspace import analyse_total_workspace, FREE
+from wire_interference.analysis.total_workspace import analyse_total_workspace, TotalLeaf
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
@@ -120,7 +120,7 @@ def test_a_wider_pair_contact_is_followed_by_every_analysis(wider_pair_contact):
     assert fixed.locate(point) is None, 'the fixed workspace'
     total = analyse_total_workspace(robot, euler_box((70.0, 30.0, 0.0), (0.0, 0.0, 0.0)), box,
                                     0.02 / 8)
-    assert total.leaves['class'][total.leaf_at(point)] != FREE, 'the total workspace'
+    assert total.leaves['class'][total.leaf_at(point)] != TotalLeaf.FREE, 'the total workspace'
 
 
 def test_without_the_wider_contact_the_same_point_is_clear():

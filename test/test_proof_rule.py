@@ -18,7 +18,7 @@ from robots import paper_robot
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.orientation_sets import euler_box
 from wire_interference.analysis.path_check import check_path
-from wire_interference.analysis.total_workspace import analyse_total_workspace, FREE
+from wire_interference.analysis.total_workspace import analyse_total_workspace, TotalLeaf
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -74,7 +74,7 @@ def test_a_point_within_contact_of_a_wall_is_in_no_cell_of_the_workspace():
             assert analysis.locate(point) is None, (pair, fraction, analysis.place(point))
             total = analyse_total_workspace(robot, euler_box(EULER, (0.0, 0.0, 0.0)),
                                             corner_box(point, normal), RESOLUTION)
-            assert total.leaves['class'][total.leaf_at(point)] != FREE
+            assert total.leaves['class'][total.leaf_at(point)] != TotalLeaf.FREE
             tried += 1
     assert tried >= 8
 

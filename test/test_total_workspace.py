@@ -11,13 +11,9 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
                                                          tilt_cone)
-from wire_interference.analysis.total_workspace import (analyse_total_workspace, FREE, OUT,
-                                                        WITNESSED)
+from wire_interference.analysis.total_workspace import analyse_total_workspace, TotalLeaf
 from wire_interference.analysis.workspace import analyse_workspace
-from wire_interference.analysis.workspace import BODY as FIXED_BODY
-from wire_interference.analysis.workspace import FREE as FIXED_FREE
-from wire_interference.analysis.workspace import OUT as FIXED_OUT
-from wire_interference.analysis.workspace import SPLIT as FIXED_SPLIT
+from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix
 
@@ -97,7 +93,7 @@ def test_free_leaves_are_free_for_every_orientation_of_the_set(case, robot):
     """10^5 draws of C in the free leaves and R in the set: no exception."""
     orientations, analysis = case
     assert analysis.volumes['free'] > 0.0
-    points = draws_in(analysis, FREE, 100_000, 1)
+    points = draws_in(analysis, TotalLeaf.FREE, 100_000, 1)
     parameters = orientations.sample(np.random.default_rng(2), len(points))
     evaluator = PoseEvaluator(robot)
     wrong = [(point, q) for point, q in zip(points, parameters)
@@ -111,7 +107,7 @@ def test_witnesses_really_violate(case, robot):
     orientations, analysis = case
     leaves = analysis.leaves
     evaluator = PoseEvaluator(robot)
-    proved = np.flatnonzero(np.isin(leaves['class'], (OUT, WITNESSED)))
+    proved = np.flatnonzero(np.isin(leaves['class'], (TotalLeaf.OUT, TotalLeaf.WITNESSED)))
     assert len(proved) > 0
     for leaf in proved:
         position, rotation = analysis.witness_pose(leaf)
@@ -126,7 +122,7 @@ def test_witnesses_really_violate(case, robot):
 def test_out_leaves_are_out_everywhere_at_their_orientation(case, robot):
     orientations, analysis = case
     evaluator = PoseEvaluator(robot)
-    points = draws_in(analysis, OUT, 20_000, 4)
+    points = draws_in(analysis, TotalLeaf.OUT, 20_000, 4)
     rows = leaves_of(analysis.leaves, points)
     assert not any(free_pose(evaluator.evaluate(point, analysis.witness_pose(row)[1]))
                    for point, row in zip(points, rows))
@@ -144,13 +140,13 @@ def test_a_set_of_spread_zero_agrees_with_the_fixed_orientation_analysis(robot):
     assert fixed.volumes['free'] <= total.volumes['free_upper']
     assert total.volumes['out'] <= fixed.volumes['out'] + fixed.volumes['body'] + (
         fixed.volumes['undecided'])
-    free_points = draws_in(total, FREE, 20_000, 5)
+    free_points = draws_in(total, TotalLeaf.FREE, 20_000, 5)
     fixed_classes = fixed.leaves['class'][leaves_of(fixed.leaves, free_points)]
-    assert not np.isin(fixed_classes, (FIXED_OUT, FIXED_BODY)).any()
-    out_points = draws_in(total, OUT, 20_000, 6)
+    assert not np.isin(fixed_classes, (WorkspaceLeaf.OUT, WorkspaceLeaf.BODY)).any()
+    out_points = draws_in(total, TotalLeaf.OUT, 20_000, 6)
     fixed_classes = fixed.leaves['class'][leaves_of(fixed.leaves, out_points)]
-    assert not np.isin(fixed_classes, (FIXED_FREE, FIXED_SPLIT)).any()
-    assert np.mean(fixed_classes == FIXED_OUT) > 0.5
+    assert not np.isin(fixed_classes, (WorkspaceLeaf.FREE, WorkspaceLeaf.SPLIT)).any()
+    assert np.mean(fixed_classes == WorkspaceLeaf.OUT) > 0.5
 
 
 @pytest.mark.slow
@@ -162,17 +158,19 @@ def test_the_total_workspace_shrinks_as_the_spread_grows(robot):
         assert wide.volumes['free'] <= narrow.volumes['free_upper']
         assert wide.volumes['free'] < narrow.volumes['free']
         assert wide.volumes['out'] >= narrow.volumes['out']
-        out_points = draws_in(narrow, OUT, 20_000, 7)
-        assert not np.any(wide.leaves['class'][leaves_of(wide.leaves, out_points)] == FREE)
-        witnessed = narrow.leaves['witness'][narrow.leaves['class'] == WITNESSED, :3]
-        assert not np.any(wide.leaves['class'][leaves_of(wide.leaves, witnessed)] == FREE)
+        out_points = draws_in(narrow, TotalLeaf.OUT, 20_000, 7)
+        classes = wide.leaves['class'][leaves_of(wide.leaves, out_points)]
+        assert not np.any(classes == TotalLeaf.FREE)
+        witnessed = narrow.leaves['witness'][narrow.leaves['class'] == TotalLeaf.WITNESSED, :3]
+        classes = wide.leaves['class'][leaves_of(wide.leaves, witnessed)]
+        assert not np.any(classes == TotalLeaf.FREE)
 
 
 def test_pieces_partition_the_free_leaves(case):
     orientations, analysis = case
     leaves = analysis.leaves
     members = np.concatenate([piece.leaves for piece in analysis.pieces])
-    assert sorted(members) == sorted(np.flatnonzero(leaves['class'] == FREE))
+    assert sorted(members) == sorted(np.flatnonzero(leaves['class'] == TotalLeaf.FREE))
     assert math.isclose(sum(piece.volume for piece in analysis.pieces),
                         analysis.volumes['free'])
     assert [piece.volume for piece in analysis.pieces] == sorted(

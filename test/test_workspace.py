@@ -8,8 +8,7 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section
-from wire_interference.analysis.workspace import (analyse_workspace, BODY, FREE,
-                                                  LENGTH_BORDER, OUT, SPLIT)
+from wire_interference.analysis.workspace import analyse_workspace, WorkspaceLeaf as Leaf
 from wire_interference.bodies.interference import body_interference
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
@@ -45,17 +44,18 @@ def test_every_proved_class_holds_at_random_points(case):
     evaluator = PoseEvaluator(robot)
     wrong = []
     for point, code in zip(points, classes):
-        if code not in (FREE, SPLIT, OUT, BODY, LENGTH_BORDER):
+        if code not in (Leaf.FREE, Leaf.SPLIT, Leaf.OUT, Leaf.BODY, Leaf.LENGTH_BORDER):
             continue
         report = evaluator.evaluate(point, rotation)
         within = bool(np.all(report.length_margins >= 0.0))
         in_body = bool(np.any(report.body_interfering))
-        if (code in (FREE, SPLIT) and not (within and not in_body)) or (
-                code == OUT and within) or (code == BODY and not (within and in_body)) or (
-                code == LENGTH_BORDER and in_body):
+        if (code in (Leaf.FREE, Leaf.SPLIT) and not (within and not in_body)) or (
+                code == Leaf.OUT and within) or (
+                code == Leaf.BODY and not (within and in_body)) or (
+                code == Leaf.LENGTH_BORDER and in_body):
             wrong.append((point, code))
     assert not wrong, wrong[:5]
-    assert np.count_nonzero(np.isin(classes, (FREE, SPLIT))) > 1000
+    assert np.count_nonzero(np.isin(classes, (Leaf.FREE, Leaf.SPLIT))) > 1000
 
 
 def test_the_volume_bounds_bracket_a_monte_carlo_estimate(case):
@@ -123,7 +123,7 @@ def test_a_wall_across_a_small_box_makes_two_cells_no_straight_motion_joins():
     robot = paper_robot(False)
     rotation = euler_zxz_to_matrix(70.0, 30.0, 0.0)
     whole = analyse_workspace(robot, rotation, resolution=RESOLUTION)
-    split = np.flatnonzero(whole.leaves['class'] == SPLIT)
+    split = np.flatnonzero(whole.leaves['class'] == Leaf.SPLIT)
     sizes = (whole.leaves['upper'] - whole.leaves['lower'])[split, 0]
     planes = whole.pieces['plane'][whole.pieces['first'][split]]
     middles = 0.5 * (whole.leaves['lower'][split] + whole.leaves['upper'][split])

@@ -42,17 +42,28 @@ from wire_interference.analysis.octree import (checked_box, checked_positive, co
 from wire_interference.analysis.orientation_sets import (margin_levers_into,
                                                          representative_into,
                                                          set_rotation_into)
+from wire_interference.analysis.states import Labelled
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
 
 #: Default resolutions: of positions, as a fraction of the robot's scale, and of angles, as a
 #: fraction of the set's spread.
-RESOLUTION_FRACTION = 1.0 / 32.0
+POSITION_FRACTION = 1.0 / 32.0
 ANGLE_FRACTION = 1.0 / 8.0
-#: The leaf classes, by code.
-LEAF_CLASSES = ('free', 'out', 'witnessed', 'undecided')
-FREE, OUT, WITNESSED, UNDECIDED = range(len(LEAF_CLASSES))
+
+
+class TotalLeaf(Labelled):
+    """What a leaf of the total orientation workspace is proved to be (module documentation)."""
+
+    FREE = 0
+    OUT = 1
+    WITNESSED = 2
+    UNDECIDED = 3
+
+
+#: The classes as the kernels' codes.
+_FREE, _OUT, _WITNESSED, _UNDECIDED = (int(leaf) for leaf in TotalLeaf)
 #: What the kernel returns when one of its arrays is too small, by array.
 FULL_LEAVES, FULL_POOL, FULL_WORK = -1, -2, -3
 
@@ -92,7 +103,7 @@ class TotalWorkspace(LeafTree):
     def place(self, point):
         """Return what the leaf of ``point`` is (a leaf class or 'outside the box')."""
         leaf = self.leaf_at(point)
-        return 'outside the box' if leaf is None else LEAF_CLASSES[self.leaves['class'][leaf]]
+        return 'outside the box' if leaf is None else TotalLeaf(self.leaves['class'][leaf]).label
 
     def witness_pose(self, leaf):
         """Return (C (3,), R (3, 3)): the pose that proves an out or witnessed leaf."""
@@ -107,7 +118,7 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
 
     ``box`` (x0, y0, z0, x1, y1, z1), by default ``octree.default_box`` at the orientation of
     the set's centre (a position free for the set is within the lengths there); ``resolution``
-    the longest edge of C below which a box is not split (default RESOLUTION_FRACTION of the
+    the longest edge of C below which a box is not split (default POSITION_FRACTION of the
     robot's scale), ``angle_resolution`` the angle bound (radians) below which a box of
     parameters is not (default ANGLE_FRACTION of the set's spread). Raise InputError for a
     bad box or resolution.
@@ -115,7 +126,7 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     started = time.perf_counter()
     centre = orientations.rotation(0.5 * (orientations.lower + orientations.upper))
     lower, upper = checked_box(robot, centre, box)
-    resolution = checked_positive('resolution', resolution, robot.scale * RESOLUTION_FRACTION)
+    resolution = checked_positive('resolution', resolution, robot.scale * POSITION_FRACTION)
     angle_resolution = checked_positive('angle_resolution', angle_resolution,
                                         orientations.spread * ANGLE_FRACTION, True)
     levels = subdivision_levels(lower, upper, resolution)
@@ -143,8 +154,8 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
                         {'class': classes[:count], 'witness': witnesses[:count]})
     volume = np.prod(leaves['upper'] - leaves['lower'], axis=1)
     volumes = {'box': float(np.prod(upper - lower))}
-    volumes.update({name: float(volume[leaves['class'] == code].sum())
-                    for code, name in enumerate(LEAF_CLASSES)})
+    volumes.update({leaf.label: float(volume[leaves['class'] == leaf].sum())
+                    for leaf in TotalLeaf})
     volumes['free_upper'] = volumes['free'] + volumes['witnessed'] + volumes['undecided']
     return TotalWorkspace(orientations, (*lower, *upper), resolution, angle_resolution, leaves,
                           volumes, _pieces(leaves, volume), int(evaluations),
@@ -153,7 +164,7 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
 
 def _pieces(leaves, volume):
     """Return the connected pieces of the free leaves: joined where they share a face."""
-    free = np.flatnonzero(leaves['class'] == FREE)
+    free = np.flatnonzero(leaves['class'] == _FREE)
     if free.size == 0:
         return ()
     step = leaves['span'] / (1 << leaves['levels']) / 4.0
@@ -168,7 +179,7 @@ def _pieces(leaves, volume):
             owners.append(free)
     found = leaves_of(leaves, np.concatenate(probes))
     owners = np.concatenate(owners)
-    joined = (found >= 0) & (leaves['class'][np.maximum(found, 0)] == FREE)
+    joined = (found >= 0) & (leaves['class'][np.maximum(found, 0)] == _FREE)
     label = components(len(leaves['class']), np.column_stack([owners, found])[joined])
     roots, members = np.unique(label[free], return_inverse=True)
     totals = np.bincount(members, weights=volume[free])
@@ -241,7 +252,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
         if left > len(work):
             return FULL_WORK, evaluations
         work[:left] = pool[start:end]
-        code = FREE
+        code = _FREE
         while left > 0:
             left -= 1
             box[:] = work[left]
@@ -255,7 +266,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
             evaluate_into(floats, ints, values, verdicts, h + s * (reach + h))
             evaluations += 1
             if margin_levers_into(floats, ints, values, room, levers, violated):
-                code = WITNESSED
+                code = _WITNESSED
                 for w in range(n):
                     for axis in range(3):
                         centres[w, axis] = anchors[w, axis] - (
@@ -263,10 +274,10 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                             + rotation[3 * axis + 1] * attachments[w, 1]
                             + rotation[3 * axis + 2] * attachments[w, 2])
                 if lengths_on_box(centres, min_lengths, max_lengths, low, size, allowance) == -1:
-                    code = OUT
+                    code = _OUT
                 for pair in range(p):
                     if proved_touching(distances[pair] + h, limits[n + pair], allowance):
-                        code = OUT
+                        code = _OUT
                 proof[:3], proof[3:] = middle, q
                 # The box of parameters and those not yet looked at go to the children.
                 if kept + left + 1 > len(pool):
@@ -299,9 +310,9 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                 return FULL_POOL, evaluations
             pool[kept] = box
             kept += 1
-        if code == FREE and kept > end:
-            code = UNDECIDED
-        if code != OUT and code != FREE and level < levels:
+        if code == _FREE and kept > end:
+            code = _UNDECIDED
+        if code != _OUT and code != _FREE and level < levels:
             first = top
             top = push_children(stack, top, level, i, j, k, end)
             stack[first:top, 5] = kept
@@ -310,7 +321,7 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
             return FULL_LEAVES, evaluations
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
         classes[count] = code
-        if code != FREE and code != UNDECIDED:
+        if code != _FREE and code != _UNDECIDED:
             witnesses[count] = proof
         count += 1
     return count, evaluations

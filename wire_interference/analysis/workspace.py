@@ -57,6 +57,7 @@ from wire_interference.analysis.margins import lengths_on_box, proved_clear
 from wire_interference.analysis.octree import (checked_box, checked_positive, components,
                                                leaf_table, LeafTree, MAX_LEAVES, MAX_LEVEL,
                                                push_children, subdivision_levels)
+from wire_interference.analysis.states import Labelled
 from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
@@ -68,16 +69,30 @@ from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
 #: that under 1 % of the paper's robot's length workspace stays undecided, and that the
 #: proofs beat a grid of poses at the same size 20 times over (docs/performance.md).
 RESOLUTION_FRACTION = 1.0 / 256.0
-#: The leaf classes, by code.
-LEAF_CLASSES = ('out', 'body', 'free', 'split', 'walls', 'undecided', 'length_border')
-OUT, BODY, FREE, SPLIT, WALLS, UNDECIDED, LENGTH_BORDER = range(len(LEAF_CLASSES))
+
+
+class WorkspaceLeaf(Labelled):
+    """What a leaf of the fixed-orientation workspace is proved to be (module documentation)."""
+
+    OUT = 0
+    BODY = 1
+    FREE = 2
+    SPLIT = 3
+    WALLS = 4
+    UNDECIDED = 5
+    LENGTH_BORDER = 6
+
+
+#: The classes as the kernels' codes.
+(_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER) = (int(leaf)
+                                                                    for leaf in WorkspaceLeaf)
 #: Levels by which a length-border leaf is split further, for its volumes only.
 BORDER_LEVELS = 4
 #: A box wholly in a body region that a length limit crosses (no free part: it is reported
 #: as undecided with its volumes) is split until at most this share of it is undecided.
 BODY_BORDER_SHARE = 1.0 / 128.0
 #: The kernel's code for such a box.
-BODY_BORDER = len(LEAF_CLASSES)
+BODY_BORDER = len(WorkspaceLeaf)
 #: What a box's children inherit from it: nothing, that no wire is in a body on it, that it
 #: lies wholly in a body region; and the code of a box that must still be classified.
 NOTHING, BODIES_FREE, IN_BODY = range(3)
@@ -271,8 +286,8 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
     cells, connecting = _cells(leaves, pieces)
     sizes = leaves['upper'] - leaves['lower']
     volume = np.prod(sizes, axis=1)
-    by_class = {name: float(volume[leaves['class'] == code].sum())
-                for code, name in enumerate(LEAF_CLASSES)}
+    by_class = {leaf.label: float(volume[leaves['class'] == leaf].sum())
+                for leaf in WorkspaceLeaf}
     within, outside, inside = leaves['border'].sum(axis=0)
     undecided = by_class['undecided'] + by_class['length_border'] - within - outside - inside
     free = by_class['free'] + by_class['split'] + by_class['walls'] + within
@@ -389,9 +404,9 @@ def _classify_into(t, columns):
             within, outside = _length_volumes(t, low, size)
             volume = size[0] * size[1] * size[2]
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
-        if (code == WALLS or code == UNDECIDED or code == LENGTH_BORDER or not settled) and (
+        if (code == _WALLS or code == _UNDECIDED or code == _LENGTH_BORDER or not settled) and (
                 level < t.levels):
-            inherited = (BODIES_FREE if code == LENGTH_BORDER else
+            inherited = (BODIES_FREE if code == _LENGTH_BORDER else
                          IN_BODY if code == BODY_BORDER else NOTHING)
             top = push_children(stack, top, level, i, j, k, inherited)
             continue
@@ -400,15 +415,15 @@ def _classify_into(t, columns):
         keys = columns.keys
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
-        columns.classes[count] = SPLIT if code < 0 else (
-            UNDECIDED if code == BODY_BORDER else code)
+        columns.classes[count] = _SPLIT if code < 0 else (
+            _UNDECIDED if code == BODY_BORDER else code)
         columns.wall[count] = -2 - code if code < 0 else -1
         border = columns.border
-        if code == LENGTH_BORDER:
+        if code == _LENGTH_BORDER:
             border[count, 0], border[count, 1] = _length_volumes(t, low, size)
         elif code == BODY_BORDER:
             border[count, 1], border[count, 2] = outside, within
-        elif code == UNDECIDED:
+        elif code == _UNDECIDED:
             border[count, 0], border[count, 2] = _cut_volumes(t, low, size)
         count += 1
     return count
@@ -600,10 +615,10 @@ def _inherited_code(t, low, size, inherited):
         return UNKNOWN
     lengths = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t))
     if lengths == -1:
-        return OUT
+        return _OUT
     if inherited == IN_BODY:
-        return BODY if lengths == 1 else BODY_BORDER
-    return UNKNOWN if lengths == 1 else LENGTH_BORDER
+        return _BODY if lengths == 1 else BODY_BORDER
+    return UNKNOWN if lengths == 1 else _LENGTH_BORDER
 
 
 @kernel
@@ -620,10 +635,10 @@ def _classify_box(t, low, size):
     n, p, b = ints_table(t.ints, SIZES)
     lengths = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t))
     if lengths == -1:
-        return OUT
+        return _OUT
     lengths_free = lengths == 1
     if b == 0 and not lengths_free:
-        return LENGTH_BORDER  # no body to decide, and walls do not matter there
+        return _LENGTH_BORDER  # no body to decide, and walls do not matter there
     half_diagonal = _evaluate_centre(t, low, size)
     fields = ints_table(t.ints, POSE_FIELDS)
     body_margins = field(t.values, fields, BODY_MARGINS)
@@ -633,12 +648,12 @@ def _classify_box(t, low, size):
             continue
         state = _region_state(t.spaces, t.ranges[m, 0], t.ranges[m, 1], t.slacks[m], low, size)
         if state == 1:
-            return BODY if lengths_free else BODY_BORDER
+            return _BODY if lengths_free else BODY_BORDER
         bodies_free = bodies_free and state == -1
     if not bodies_free:
-        return UNDECIDED
+        return _UNDECIDED
     if not lengths_free:
-        return LENGTH_BORDER
+        return _LENGTH_BORDER
     distances = field(t.values, fields, PAIR_DISTANCES)
     limits = floats_table(t.floats, t.ints, ITEM_LIMITS)
     allowance = _allowance(t)
@@ -647,14 +662,14 @@ def _classify_box(t, low, size):
         if proved_clear(distances[k] - half_diagonal, limits[n + k], allowance):
             continue
         if t.distances_only or t.kinds[k] != GENERAL_CODE:
-            return WALLS
+            return _WALLS
         state = _wall_state(t.walls[k], low, size, t.thickness[k])
         if state == 0:
             continue
         if state == 2 or crossing >= 0:
-            return WALLS
+            return _WALLS
         crossing = k
-    return FREE if crossing < 0 else -2 - crossing
+    return _FREE if crossing < 0 else -2 - crossing
 
 
 @kernel(inline=True)
@@ -769,15 +784,15 @@ def _pieces(leaves, walls, thickness):
     less what is proved outside the limits); out and body leaves have none.
     """
     classes = leaves['class']
-    counts = np.where(classes == SPLIT, 2, np.where(
-        np.isin(classes, (FREE, WALLS, UNDECIDED, LENGTH_BORDER)), 1, 0))
+    counts = np.where(classes == _SPLIT, 2, np.where(
+        np.isin(classes, (_FREE, _WALLS, _UNDECIDED, _LENGTH_BORDER)), 1, 0))
     first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     total = int(counts.sum())
     leaf = np.repeat(np.arange(len(classes)), counts)
     side = np.zeros(total, dtype=np.int64)
-    split_first = first[classes == SPLIT]
+    split_first = first[classes == _SPLIT]
     side[split_first], side[split_first + 1] = 1, -1
-    known = np.isin(classes[leaf], (FREE, SPLIT)) if total else np.zeros(0, dtype=bool)
+    known = np.isin(classes[leaf], (_FREE, _SPLIT)) if total else np.zeros(0, dtype=bool)
     planes = np.zeros((total, 4))
     wall = leaves['wall'][leaf]
     has_wall = wall >= 0

@@ -7,8 +7,8 @@ import numpy as np
 from wire_interference.analysis.section import clip_piece, wedge_polygon
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
                                                State)
-from wire_interference.analysis.total_workspace import LEAF_CLASSES as TOTAL_CLASSES
-from wire_interference.analysis.workspace import LEAF_CLASSES
+from wire_interference.analysis.total_workspace import TotalLeaf
+from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.wires.pair import PAIR_KINDS
 
@@ -125,8 +125,8 @@ def workspace_document(robot, analysis, euler=None):
         'resolution': analysis.resolution,
         'seconds': analysis.seconds,
         'leaf_count': int(len(leaves['class'])),
-        'leaf_counts': {name: int(np.count_nonzero(leaves['class'] == code))
-                        for code, name in enumerate(LEAF_CLASSES)},
+        'leaf_counts': {leaf.label: int(np.count_nonzero(leaves['class'] == leaf))
+                        for leaf in WorkspaceLeaf},
         'volumes': dict(analysis.volumes),
         'connecting_volume': analysis.connecting_volume,
         'crossing_everywhere': list(analysis.crossing_everywhere),
@@ -157,8 +157,8 @@ def total_workspace_document(robot, analysis):
         'seconds': analysis.seconds,
         'evaluations': analysis.evaluations,
         'leaf_count': int(len(leaves['class'])),
-        'leaf_counts': {name: int(np.count_nonzero(leaves['class'] == code))
-                        for code, name in enumerate(TOTAL_CLASSES)},
+        'leaf_counts': {leaf.label: int(np.count_nonzero(leaves['class'] == leaf))
+                        for leaf in TotalLeaf},
         'volumes': dict(analysis.volumes),
         'pieces': [{'volume': piece.volume, 'bounds': _floats(piece.bounds),
                     'point': _floats(piece.point), 'leaves': int(len(piece.leaves))}

@@ -225,8 +225,7 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     not resolved dark, the body regions orange and the undecided boxes grey.
     """
     from matplotlib.collections import LineCollection, PolyCollection
-    from wire_interference.analysis.workspace import (BODY, LENGTH_BORDER, OUT, SPLIT,
-                                                      UNDECIDED, WALLS)
+    from wire_interference.analysis.workspace import WorkspaceLeaf as Leaf
     leaves, pieces = analysis.leaves, analysis.pieces
     low, high = leaves['lower'], leaves['upper']
     z0, z1 = analysis.box[2], analysis.box[5]
@@ -237,17 +236,17 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     cell_of_leaf = np.full(len(low), -1)
     cell_of_leaf[pieces['leaf']] = pieces['cell']  # a split leaf: its second half's cell
     colours = colormaps['tab20']
-    fixed = {BODY: 'orange', WALLS: 'dimgrey', UNDECIDED: 'lightgrey',
-             LENGTH_BORDER: 'lightgrey'}
+    fixed = {Leaf.BODY: 'orange', Leaf.WALLS: 'dimgrey', Leaf.UNDECIDED: 'lightgrey',
+             Leaf.LENGTH_BORDER: 'lightgrey'}
     for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
-        shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != OUT))
+        shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != Leaf.OUT))
         rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
                        (high[k, 0], high[k, 1]), (low[k, 0], high[k, 1])] for k in shown]
         faces = [colours(cell_of_leaf[k] % colours.N) if cell_of_leaf[k] >= 0
                  else fixed[int(leaves['class'][k])] for k in shown]
         axes.add_collection(PolyCollection(rectangles, facecolors=faces, edgecolors='none'))
         walls = [_wall_trace(low[k], high[k], pieces['plane'][pieces['first'][k]], z)
-                 for k in shown if leaves['class'][k] == SPLIT]
+                 for k in shown if leaves['class'][k] == Leaf.SPLIT]
         axes.add_collection(LineCollection([w for w in walls if w is not None],
                                            colors='black', linewidths=0.8))
         axes.set_xlim(analysis.box[0], analysis.box[3])

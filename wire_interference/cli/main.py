@@ -35,8 +35,8 @@ from wire_interference.analysis.parameter_file import (DEFAULT_NODE_NAME, load_p
 from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.analysis.path_check import check_path, DEFAULT_RESOLUTION, describe
 from wire_interference.analysis.section import analyse_section, ARC_SEGMENTS
-from wire_interference.analysis.total_workspace import analyse_total_workspace, ANGLE_FRACTION
-from wire_interference.analysis.total_workspace import RESOLUTION_FRACTION as TOTAL_FRACTION
+from wire_interference.analysis.total_workspace import (analyse_total_workspace, ANGLE_FRACTION,
+                                                        POSITION_FRACTION)
 from wire_interference.analysis.workspace import analyse_workspace, RESOLUTION_FRACTION
 from wire_interference.cli.documents import (check_document, path_document, section_document,
                                              total_workspace_document, workspace_document)
@@ -348,7 +348,7 @@ def _parser():
                             'within the maximum lengths at the centre orientation)')
     total.add_argument('--resolution', type=float, metavar='R',
                        help='edge below which a box of positions is not split (default: '
-                            f"1/{round(1 / TOTAL_FRACTION)} of the robot's scale)")
+                            f"1/{round(1 / POSITION_FRACTION)} of the robot's scale)")
     total.add_argument('--angle-resolution', type=float, metavar='DEG',
                        help='angle bound below which a box of orientations is not split '
                             f"(default: 1/{round(1 / ANGLE_FRACTION)} of the set's spread)")
