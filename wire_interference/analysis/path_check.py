@@ -39,6 +39,7 @@ found clear of the same item) are at most ``resolution`` of motion apart.
 
 from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -81,6 +82,28 @@ SUMMARY = Layout(min_margin_found=1, min_margin_segment=1, min_margin_fraction=1
                  unresolved_count=1)
 MIN_MARGIN_FOUND, MIN_MARGIN_SEGMENT, MIN_MARGIN_FRACTION, UNRESOLVED_COUNT = range(
     len(SUMMARY.names))
+
+
+class PathArrays(NamedTuple):
+    """
+    The arrays of one check (``check_path_into``): the path, the resolution, the answers.
+
+    ``positions`` (m, 3) and unit ``quaternions`` (m, 4); ``resolution`` and ``max_pieces``
+    (module documentation); the kernel writes ``records`` (r, RECORD), ``summary``
+    (SUMMARY), ``speeds`` (m - 1) each segment's largest displacement per unit s,
+    ``waypoints`` (m) the smallest margin at each pose and ``violated`` (m) whether one is
+    violated there.
+    """
+
+    positions: np.ndarray
+    quaternions: np.ndarray
+    resolution: float
+    max_pieces: int
+    records: np.ndarray
+    summary: np.ndarray
+    speeds: np.ndarray
+    waypoints: np.ndarray
+    violated: np.ndarray
 
 
 class ViolationKind(Labelled):
@@ -208,13 +231,12 @@ def check_path(robot, positions, quaternions, resolution=DEFAULT_RESOLUTION,
         raise InputError('resolution', f'{resolution!r} is not a positive number')
     positions, quaternions = path_poses(positions, quaternions, labels)
     evaluator = PoseEvaluator(robot) if evaluator is None else evaluator
-    records = np.zeros((MAX_VIOLATIONS, RECORD.size({})))
-    summary, speeds = np.zeros(SUMMARY.size({})), np.zeros(len(positions) - 1)
-    waypoints = np.zeros(len(positions))
-    violated = np.zeros(len(positions), dtype=np.bool_)
-    listed, total, pieces = check_path_into(
-        evaluator.floats, evaluator.ints, positions, quaternions, float(resolution),
-        int(max_pieces), records, summary, speeds, waypoints, violated)
+    arrays = PathArrays(positions, quaternions, float(resolution), int(max_pieces),
+                        np.zeros((MAX_VIOLATIONS, RECORD.size({}))), np.zeros(SUMMARY.size({})),
+                        np.zeros(len(positions) - 1), np.zeros(len(positions)),
+                        np.zeros(len(positions), dtype=np.bool_))
+    listed, total, pieces = check_path_into(evaluator.floats, evaluator.ints, arrays)
+    records, summary, speeds = arrays.records, arrays.summary, arrays.speeds
     kept = _absorbed(records[:listed], speeds, resolution)
     unresolved = int(summary[UNRESOLVED_COUNT]) - (listed - len(kept))
     violations = tuple(_violation(robot, evaluator, positions, quaternions, row)
@@ -225,7 +247,7 @@ def check_path(robot, positions, quaternions, resolution=DEFAULT_RESOLUTION,
         violations=violations, min_margin=float(summary[MIN_MARGIN_FOUND]),
         min_margin_at=(int(summary[MIN_MARGIN_SEGMENT]), float(summary[MIN_MARGIN_FRACTION])),
         segments_checked=len(positions) - 1, pieces=int(pieces),
-        waypoint_margins=waypoints, waypoint_violated=violated,
+        waypoint_margins=arrays.waypoints, waypoint_violated=arrays.violated,
         violations_left_out=int(total - len(kept)))
 
 
@@ -413,20 +435,21 @@ def _margins_into(floats, ints, values, min_lengths, margins, bad, below):
 
 
 @kernel
-def check_path_into(floats, ints, positions, quaternions, resolution, max_pieces, records,
-                    summary, speeds, waypoints, violated):
+def check_path_into(floats, ints, path):
     """
     Check every segment of a path (module documentation); return (listed, total, pieces).
 
-    ``records`` (r, 6) gets the violations in path order (segment, fraction, end fraction,
-    ViolationKind, item, value; items in the margin model's order: lengths, pairs, body
-    rows), at most r of them, ``total`` counting all; ``summary`` (4) the smallest margin
-    at an evaluated pose, its segment and fraction, and the number of unresolved intervals;
-    ``speeds`` (m - 1) each segment's largest displacement per unit s; ``waypoints`` (m) the
-    smallest margin at each pose of the path and ``violated`` (m) whether one is violated.
-    Once ``max_pieces`` pieces are spent no piece is halved any more: what is left unproved
-    is reported unresolved.
+    ``path`` (PathArrays): ``records`` (r, RECORD) gets the violations in path order
+    (segment, fraction, end fraction, ViolationKind, item, value, clear; items in the margin
+    model's order: lengths, pairs, body rows), at most r of them, ``total`` counting all;
+    ``summary`` the smallest margin at an evaluated pose, its segment and fraction, and the
+    number of unresolved intervals. Once ``max_pieces`` pieces are spent no piece is halved
+    any more: what is left unproved is reported unresolved.
     """
+    positions, quaternions = path.positions, path.quaternions
+    resolution, max_pieces = path.resolution, path.max_pieces
+    records, summary, speeds = path.records, path.summary, path.speeds
+    waypoints, violated = path.waypoints, path.violated
     n, p, b = ints_table(ints, SIZES)
     min_lengths = floats_table(floats, ints, MIN_LENGTHS)
     limits = floats_table(floats, ints, ITEM_LIMITS)
