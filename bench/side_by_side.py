@@ -1,12 +1,13 @@
 """
-``make bench-against REV=<revision>``: ``Monitor.pose`` of this copy beside another revision's.
+``make bench-against REV=<revision>``: this copy beside another revision, side by side.
 
 The revision's package is exported (``git archive``) to a temporary folder; each round runs
 one process per copy, in turn, so that both meet the same state of a noisy machine. A process
 builds the per-pose benchmark's robots (``bench_robots``, built by its copy's package), warms
 its monitors up, and times each of 10 000 poses of ``bench_robots.pose_path``; its figure
 for a robot is the smallest median of a block of 1000 poses, the rest being the machine's
-interruptions.
+interruptions. Then the analyses on the paper's robot, each once to compile its kernels and
+then timed, the best of three: a path check, the fixed and the total workspace.
 The table gives the median over the rounds of each copy's figures and their ratio.
 """
 
@@ -51,6 +52,43 @@ def measure(poses):
             times[k] = time.perf_counter() - start
         blocks = times[:poses - poses % 1000].reshape(-1, 1000)
         figures[label] = 1e6 * float(np.median(blocks, axis=1).min())
+    figures.update(analyses())
+    return figures
+
+
+def analyses():
+    """Time the analyses of the copy first on the path; return {label: ms}."""
+    import dataclasses
+    import numpy as np
+    from wire_interference.analysis.orientation_sets import euler_box
+    from wire_interference.analysis.parameter_file import load_robot
+    from wire_interference.analysis.path_check import check_path
+    from wire_interference.analysis.total_workspace import analyse_total_workspace
+    from wire_interference.analysis.workspace import analyse_workspace
+    from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
+    robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
+    wires = dataclasses.replace(robot, platform=None)
+    rotation = euler_zxz_to_matrix(70.0, 30.0, 0.0)
+    path = np.array([[-1.0, 0.5, 0.0], [1.0, -0.5, 0.5], [0.5, 1.0, -0.5]])
+    quaternions = np.tile(matrix_to_quaternion(rotation), (3, 1))
+    runs = {
+        'path check, 2 segments, wires (ms)': lambda: check_path(wires, path, quaternions),
+        'workspace, wires, Fig. 1, scale / 64 (ms)': lambda: analyse_workspace(
+            wires, rotation, resolution=robot.scale / 64),
+        'workspace, plate, psi 20, scale / 64 (ms)': lambda: analyse_workspace(
+            robot, euler_zxz_to_matrix(20.0, 30.0, 0.0), resolution=robot.scale / 64),
+        'total workspace, wires, +-1 deg (ms)': lambda: analyse_total_workspace(
+            wires, euler_box((70.0, 30.0, 0.0), (1.0, 1.0, 1.0))),
+    }
+    figures = {}
+    for label, run in runs.items():
+        run()
+        times = []
+        for _ in range(3):
+            start = time.perf_counter()
+            run()
+            times.append(time.perf_counter() - start)
+        figures[label] = 1e3 * min(times)
     return figures
 
 
@@ -81,8 +119,8 @@ def main():
                 figures[name].append(run_copy(root, options.poses))
                 print(f'round {round_ + 1} of {options.rounds}: {name} measured',
                       file=sys.stderr)
-    print(f'| Monitor.pose (us, median of {options.rounds} rounds) | {options.revision} '
-          '| this copy | ratio |')
+    print(f'| Monitor.pose (us) and analyses (ms), median of {options.rounds} rounds '
+          f'| {options.revision} | this copy | ratio |')
     print('| --- | --- | --- | --- |')
     for label in figures['this copy'][0]:
         before, now = (float(np.median([run[label] for run in figures[name]]))

@@ -197,3 +197,20 @@ def test_the_interface_table_is_what_the_node_offers(ros):
     own = {(name, kind) for kind, endpoints in offered.items() for name in endpoints
            if name not in builtin | {'/rosout', '/parameter_events'}}
     assert own == {(full_name(name), kind) for name, kind, _, _ in rows}
+
+
+def test_the_architecture_names_every_module_of_the_package_once():
+    """docs/architecture.md's module table against the tree: none missing, none extra."""
+    text = (ROOT / 'docs' / 'architecture.md').read_text()
+    rows = table_rows(text.split('\n## ', 1)[0])
+    named = []
+    for row in rows:
+        room = ''
+        for name in re.findall(r'`([^`]+\.py)`', row[0]):
+            if '/' in name:
+                room, name = name.split('/')
+            named.append(f'{room}/{name}' if room else name)
+    package = ROOT / 'wire_interference'
+    modules = sorted(str(path.relative_to(package)) for path in package.rglob('*.py')
+                     if path.name != '__init__.py')
+    assert sorted(named) == modules

@@ -62,7 +62,8 @@ from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
-from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
+from wire_interference.geometry.tolerances import (FACE_AREA_SHARE, RELATIVE_TOLERANCE,
+                                                   SAME_PLANE, WEDGE_SLACK)
 from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
 
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``): fine enough
@@ -106,8 +107,6 @@ _CORNERS = np.array([[(c >> axis) & 1 for axis in range(3)] for c in range(8)],
 #: The twelve edges of a box, as pairs of corners differing in one bit.
 _EDGES = np.array([(c, c | bit) for bit in (1, 2, 4) for c in range(8) if not c & bit],
                   dtype=np.int64)
-#: Wedge coordinates within this (relative) of a wedge's border are not decided.
-WEDGE_SLACK = 1e-9
 
 
 class BoxTables(NamedTuple):
@@ -547,11 +546,12 @@ def _evaluate_centre(t, low, size):
 
 @kernel(inline=True)
 def _same_plane(first, second):
-    """Return 1 when two rows of unit g are one plane (within 1e-12), -1 when opposite, or 0."""
+    """Return 1 when two rows of unit g are one plane (SAME_PLANE), -1 when opposite, or 0."""
     same, opposite = True, True
     for axis in range(4):
-        same = same and abs(first[axis] - second[axis]) <= 1e-12 * (1.0 + abs(first[axis]))
-        opposite = opposite and abs(first[axis] + second[axis]) <= 1e-12 * (
+        same = same and abs(first[axis] - second[axis]) <= SAME_PLANE * (
+            1.0 + abs(first[axis]))
+        opposite = opposite and abs(first[axis] + second[axis]) <= SAME_PLANE * (
             1.0 + abs(first[axis]))
     return 1 if same else (-1 if opposite else 0)
 
@@ -969,14 +969,14 @@ def _clip(polygon, corners, plane, side, scratch):
 
 @kernel(inline=True)
 def _positive_area(polygon, corners, low, high, axis):
-    """Return whether a polygon in a face of the box has an area of at least 1e-9 of it."""
+    """Return whether a polygon in a face of the box has FACE_AREA_SHARE of its area."""
     u, v = (axis + 1) % 3, (axis + 2) % 3
     area = 0.0
     for c in range(corners):
         following = (c + 1) % corners
         area += polygon[c, u] * polygon[following, v] - polygon[following, u] * polygon[c, v]
     face = (high[u] - low[u]) * (high[v] - low[v])
-    return abs(area) > 2e-9 * face
+    return abs(area) > 2.0 * FACE_AREA_SHARE * face
 
 
 def _cells(leaves, pieces):

@@ -42,6 +42,17 @@ IN_PLANE = 1e-12
 #: evaluation of a pose and a proof's bound each take a few dozen roundings of such lengths.
 PROOF_ALLOWANCE = 1e-12
 
+#: The 3-D workspace: a point's coordinates in a pair's wedge (in units of its edges) within
+#: this of the wedge's border are not decided either way.
+WEDGE_SLACK = 1e-9
+#: Two unit half-space rows that agree to this (relative) are one plane, for the volume
+#: bounds of a box that one plane of the body regions cuts.
+SAME_PLANE = 1e-12
+#: Two pieces of the 3-D workspace are joined across a face only where their common part
+#: of it has at least this share of the face's area: a part of zero area, met in rounding,
+#: joins nothing.
+FACE_AREA_SHARE = 1e-9
+
 #: A length or squared length below this is zero: far below any robot, far above underflow.
 TINY = 1e-300
 

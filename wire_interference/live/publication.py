@@ -57,10 +57,16 @@ class StatusPublication:
         self._owed = None  # the statuses of snapshots dropped: a mask, True (all) or None
 
     def replace(self, monitor, min_interval):
-        """Follow a new monitor (a new geometry): what is away for the old one is dropped."""
+        """
+        Follow a new monitor (new parameters): what is away for the old one is dropped.
+
+        The statuses of what was dropped are owed: the new monitor may remember them as
+        published (``Monitor.replace``), and the next publication (``now``) sends them.
+        """
         self.monitor, self.min_interval = monitor, min_interval
+        for snapshot, _ in self._away.values():
+            self._owe(snapshot)
         self._away.clear()
-        self._owed = None
 
     def after_pose(self, update, now):
         """Publish what the pose's update calls for: an escalation now, a change at its slot."""
@@ -108,8 +114,12 @@ class StatusPublication:
             self._take(now, None)
 
     def now(self, now):
-        """Publish every change at once, settled or not (after ``~/reset``, say)."""
-        self._send(now, self.monitor.changes(now, ALL))
+        """Publish every change at once, settled or not, and what is owed (after ``~/reset``)."""
+        only = self.monitor.changes(now, ALL)
+        if self._owed is not None:
+            only |= self._owed
+            self._owed = None
+        self._send(now, only)
 
     def arrived(self, snapshot):
         """
