@@ -5,7 +5,9 @@ A root box ``lower`` to ``upper`` is halved along every axis; the box of key (le
 k) is ``lower + (i, j, k) s`` to ``+ s``, ``s = (upper - lower) / 2^level``. The analyses
 (``workspace``, ``total_workspace``) push children with ``push_children``, keep their leaves
 by key (``leaf_table``, ordered by ``packed_keys``), find the leaf of a point
-(``leaves_of``, ``LeafTree``) and the connected parts of a graph of pieces (``components``).
+(``leaves_of``, ``LeafTree``), the volume of a box's part beyond a plane (``half_volume``),
+the faces that join the pieces of neighbouring leaves (``faces_into``) and the connected
+parts of a graph of pieces (``components``).
 """
 
 import math
@@ -14,6 +16,7 @@ import numpy as np
 
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import kernel
+from wire_interference.geometry.tolerances import FACE_AREA_SHARE, RELATIVE_TOLERANCE
 
 #: The deepest subdivision (levels below the root box): 2^18 boxes along an axis.
 MAX_LEVEL = 18
@@ -159,3 +162,151 @@ def components(count, ends):
             root = parent[root]
         parent[node] = root
     return parent
+
+
+@kernel
+def half_volume(low, size, plane):
+    """Return the volume of {x in the box : plane[:3] . x + plane[3] > 0} (closed form)."""
+    weights = np.zeros(3)
+    threshold = -plane[3]
+    for axis in range(3):
+        threshold -= plane[axis] * low[axis]
+        weights[axis] = plane[axis] * size[axis]
+    # sum w_a u_a > threshold on the unit cube; flip the axes whose weight is negative.
+    for axis in range(3):
+        if weights[axis] < 0.0:
+            threshold -= weights[axis]
+            weights[axis] = -weights[axis]
+    largest = max(weights[0], max(weights[1], weights[2]))
+    kept = np.zeros(3)
+    dimension = 0
+    for axis in range(3):
+        if weights[axis] > RELATIVE_TOLERANCE * largest:
+            kept[dimension] = weights[axis]
+            dimension += 1
+    below = 0.0  # the fraction of the cube where the sum is at most the threshold
+    if dimension == 0:
+        below = 1.0 if threshold >= 0.0 else 0.0
+    else:
+        product = 1.0
+        for axis in range(dimension):
+            product *= kept[axis]
+        factorial = 1.0 if dimension == 1 else (2.0 if dimension == 2 else 6.0)
+        for subset in range(1 << dimension):
+            shift, parity = 0.0, 1.0
+            for axis in range(dimension):
+                if (subset >> axis) & 1:
+                    shift += kept[axis]
+                    parity = -parity
+            reach = threshold - shift
+            if reach > 0.0:
+                below += parity * reach ** dimension
+        below = min(1.0, max(0.0, below / (factorial * product)))
+    return (1.0 - below) * size[0] * size[1] * size[2]
+
+
+@kernel
+def faces_into(keys, packed, classes, lower, upper, first, counts, side, planes, ends, vias):
+    """
+    Write the (piece, piece) pairs joined across a face of positive area, and a point there.
+
+    Each leaf looks across its six faces for the leaf of the same size or larger beyond
+    (the smaller ones beyond a face look for it in turn); two pieces are joined when the
+    face holds a part of positive area on the side of each one's plane. Return the count,
+    or -1 when ``ends`` is too small.
+    """
+    count = 0
+    polygon = np.zeros((8, 3))
+    clipped = np.zeros((8, 3))
+    probe = np.zeros(4, dtype=np.int64)
+    for leaf in range(len(classes)):
+        if counts[leaf] == 0:
+            continue
+        level = keys[leaf, 0]
+        for face in range(6):
+            axis, step = face // 2, 1 if face % 2 else -1
+            other = -1
+            for up in range(level + 1):
+                probe[0] = level - up
+                for a in range(3):
+                    probe[1 + a] = keys[leaf, 1 + a] >> up
+                probe[1 + axis] = (keys[leaf, 1 + axis] + step) >> up
+                if probe[1 + axis] < 0 or probe[1 + axis] >= (1 << probe[0]):
+                    break
+                if up > 0 and ((keys[leaf, 1 + axis] >> up) == probe[1 + axis]):
+                    break  # the same ancestor: the face is inside a larger, subdivided box
+                key = ((probe[0] << (3 * MAX_LEVEL)) | (probe[1] << (2 * MAX_LEVEL))
+                       | (probe[2] << MAX_LEVEL) | probe[3])
+                at = np.searchsorted(packed, key)
+                if at < len(packed) and packed[at] == key:
+                    other = at
+                    break
+            if other < 0 or counts[other] == 0 or (keys[other, 0] == level and other < leaf):
+                continue  # none, or a pair of equal leaves seen from the other one
+            for x in range(first[leaf], first[leaf] + counts[leaf]):
+                for y in range(first[other], first[other] + counts[other]):
+                    corners = _face_polygon(lower[leaf], upper[leaf], axis, step, polygon)
+                    corners = _clip(polygon, corners, planes[x], side[x], clipped)
+                    corners = _clip(polygon, corners, planes[y], side[y], clipped)
+                    if corners < 3 or not _positive_area(polygon, corners, lower[leaf],
+                                                         upper[leaf], axis):
+                        continue
+                    if count == len(ends):
+                        return -1
+                    ends[count, 0], ends[count, 1] = x, y
+                    for a in range(3):
+                        total = 0.0
+                        for c in range(corners):
+                            total += polygon[c, a]
+                        vias[count, a] = total / corners
+                    count += 1
+    return count
+
+
+@kernel(inline=True)
+def _face_polygon(low, high, axis, step, polygon):
+    """Write the face of the box on side ``step`` of ``axis`` into ``polygon``; return 4."""
+    u, v = (axis + 1) % 3, (axis + 2) % 3
+    for c in range(4):
+        polygon[c, axis] = high[axis] if step > 0 else low[axis]
+        polygon[c, u] = high[u] if c == 1 or c == 2 else low[u]
+        polygon[c, v] = high[v] if c >= 2 else low[v]
+    return 4
+
+
+@kernel(inline=True)
+def _clip(polygon, corners, plane, side, scratch):
+    """Clip a convex polygon in place to ``plane . (x, 1) >= 0`` (side 0: not); return its size."""
+    if side == 0:
+        return corners
+    kept = 0
+    for c in range(corners):
+        previous = (c + corners - 1) % corners
+        a = (plane[0] * polygon[previous, 0] + plane[1] * polygon[previous, 1]
+             + plane[2] * polygon[previous, 2] + plane[3])
+        b = (plane[0] * polygon[c, 0] + plane[1] * polygon[c, 1] + plane[2] * polygon[c, 2]
+             + plane[3])
+        if (a >= 0.0) != (b >= 0.0) and kept < 8:
+            t = a / (a - b)
+            for axis in range(3):
+                scratch[kept, axis] = polygon[previous, axis] + t * (
+                    polygon[c, axis] - polygon[previous, axis])
+            kept += 1
+        if b >= 0.0 and kept < 8:
+            for axis in range(3):
+                scratch[kept, axis] = polygon[c, axis]
+            kept += 1
+    polygon[:kept] = scratch[:kept]
+    return kept
+
+
+@kernel(inline=True)
+def _positive_area(polygon, corners, low, high, axis):
+    """Return whether a polygon in a face of the box has FACE_AREA_SHARE of its area."""
+    u, v = (axis + 1) % 3, (axis + 2) % 3
+    area = 0.0
+    for c in range(corners):
+        following = (c + 1) % corners
+        area += polygon[c, u] * polygon[following, v] - polygon[following, u] * polygon[c, v]
+    face = (high[u] - low[u]) * (high[v] - low[v])
+    return abs(area) > 2.0 * FACE_AREA_SHARE * face

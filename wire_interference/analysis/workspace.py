@@ -55,15 +55,14 @@ from wire_interference.analysis.evaluation import (ALLOWANCE, BODY_MARGINS, CONS
                                                    ROTATION, SIZES)
 from wire_interference.analysis.margins import lengths_on_box, proved_clear
 from wire_interference.analysis.octree import (checked_box, checked_positive, components,
-                                               leaf_table, LeafTree, MAX_LEAVES, MAX_LEVEL,
-                                               push_children, subdivision_levels)
+                                               faces_into, half_volume, leaf_table, LeafTree,
+                                               MAX_LEAVES, push_children, subdivision_levels)
 from wire_interference.analysis.states import Labelled
 from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel
 from wire_interference.geometry.layout import field
-from wire_interference.geometry.tolerances import (FACE_AREA_SHARE, RELATIVE_TOLERANCE,
-                                                   SAME_PLANE, WEDGE_SLACK)
+from wire_interference.geometry.tolerances import SAME_PLANE, WEDGE_SLACK
 from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
 
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``): fine enough
@@ -523,10 +522,10 @@ def _cut_volumes(t, low, size):
     # The sides beyond the slack, where the regions are decided.
     plane = spaces[cut].copy()
     plane[3] -= slack
-    positive = _half_volume(low, size, plane)
+    positive = half_volume(low, size, plane)
     plane = -spaces[cut]
     plane[3] -= slack
-    negative = _half_volume(low, size, plane)
+    negative = half_volume(low, size, plane)
     inside = (negative if below else 0.0) + (positive if above else 0.0)
     free = (positive if not above else 0.0) + (negative if not below else 0.0)
     return (0.0 if below and above else free), inside
@@ -566,7 +565,7 @@ def _sphere_volumes(centre, shortest, longest, low, size, allowance):
     direction from c to m and s = n . (C - c), |C - c|^2 = s^2 + t^2 where t <= h is the part
     of C - m across n: s <= sqrt(r'^2 - h^2) proves |C - c| <= r' and s > r' proves it
     exceeds r'; both are half-spaces, whose parts of the box are closed forms
-    (``_half_volume``). A limit is decided beyond the proof allowance: r' = r - allowance
+    (``octree.half_volume``). A limit is decided beyond the proof allowance: r' = r - allowance
     for the part inside the sphere, r + allowance for the part outside it.
     """
     near, far, rho, half = 0.0, 0.0, 0.0, 0.0
@@ -596,7 +595,7 @@ def _sphere_volumes(centre, shortest, longest, low, size, allowance):
         below[axis], beyond[axis] = -direction, direction
     below[3] = offset + math.sqrt(inner_radius * inner_radius - half * half)
     beyond[3] = -offset - (radius + allowance)
-    inner, outer = _half_volume(low, size, below), _half_volume(low, size, beyond)
+    inner, outer = half_volume(low, size, below), half_volume(low, size, beyond)
     # Within a maximum length inside its sphere, within a minimum one outside it.
     return (inner, outer) if long else (outer, inner)
 
@@ -805,8 +804,8 @@ def _pieces(leaves, walls, thickness):
     while True:
         ends = np.zeros((capacity, 2), dtype=np.int64)
         vias = np.zeros((capacity, 3))
-        count = _faces_into(leaves['key'], leaves['packed'], classes, leaves['lower'],
-                            leaves['upper'], first, counts, side, planes, ends, vias)
+        count = faces_into(leaves['key'], leaves['packed'], classes, leaves['lower'],
+                           leaves['upper'], first, counts, side, planes, ends, vias)
         if count >= 0:
             break
         capacity *= 2
@@ -827,156 +826,8 @@ def _piece_volumes(lower, upper, side, planes):
     volume = np.prod(size, axis=1)
     halves = np.flatnonzero(side != 0)
     for row in halves:
-        volume[row] = _half_volume(lower[row], size[row], planes[row])
+        volume[row] = half_volume(lower[row], size[row], planes[row])
     return volume
-
-
-@kernel
-def _half_volume(low, size, plane):
-    """Return the volume of {x in the box : plane[:3] . x + plane[3] > 0} (closed form)."""
-    weights = np.zeros(3)
-    threshold = -plane[3]
-    for axis in range(3):
-        threshold -= plane[axis] * low[axis]
-        weights[axis] = plane[axis] * size[axis]
-    # sum w_a u_a > threshold on the unit cube; flip the axes whose weight is negative.
-    for axis in range(3):
-        if weights[axis] < 0.0:
-            threshold -= weights[axis]
-            weights[axis] = -weights[axis]
-    largest = max(weights[0], max(weights[1], weights[2]))
-    kept = np.zeros(3)
-    dimension = 0
-    for axis in range(3):
-        if weights[axis] > RELATIVE_TOLERANCE * largest:
-            kept[dimension] = weights[axis]
-            dimension += 1
-    below = 0.0  # the fraction of the cube where the sum is at most the threshold
-    if dimension == 0:
-        below = 1.0 if threshold >= 0.0 else 0.0
-    else:
-        product = 1.0
-        for axis in range(dimension):
-            product *= kept[axis]
-        factorial = 1.0 if dimension == 1 else (2.0 if dimension == 2 else 6.0)
-        for subset in range(1 << dimension):
-            shift, parity = 0.0, 1.0
-            for axis in range(dimension):
-                if (subset >> axis) & 1:
-                    shift += kept[axis]
-                    parity = -parity
-            reach = threshold - shift
-            if reach > 0.0:
-                below += parity * reach ** dimension
-        below = min(1.0, max(0.0, below / (factorial * product)))
-    return (1.0 - below) * size[0] * size[1] * size[2]
-
-
-@kernel
-def _faces_into(keys, packed, classes, lower, upper, first, counts, side, planes, ends, vias):
-    """
-    Write the (piece, piece) pairs joined across a face of positive area, and a point there.
-
-    Each leaf looks across its six faces for the leaf of the same size or larger beyond
-    (the smaller ones beyond a face look for it in turn); two pieces are joined when the
-    face holds a part of positive area on the side of each one's plane. Return the count,
-    or -1 when ``ends`` is too small.
-    """
-    count = 0
-    polygon = np.zeros((8, 3))
-    clipped = np.zeros((8, 3))
-    probe = np.zeros(4, dtype=np.int64)
-    for leaf in range(len(classes)):
-        if counts[leaf] == 0:
-            continue
-        level = keys[leaf, 0]
-        for face in range(6):
-            axis, step = face // 2, 1 if face % 2 else -1
-            other = -1
-            for up in range(level + 1):
-                probe[0] = level - up
-                for a in range(3):
-                    probe[1 + a] = keys[leaf, 1 + a] >> up
-                probe[1 + axis] = (keys[leaf, 1 + axis] + step) >> up
-                if probe[1 + axis] < 0 or probe[1 + axis] >= (1 << probe[0]):
-                    break
-                if up > 0 and ((keys[leaf, 1 + axis] >> up) == probe[1 + axis]):
-                    break  # the same ancestor: the face is inside a larger, subdivided box
-                key = ((probe[0] << (3 * MAX_LEVEL)) | (probe[1] << (2 * MAX_LEVEL))
-                       | (probe[2] << MAX_LEVEL) | probe[3])
-                at = np.searchsorted(packed, key)
-                if at < len(packed) and packed[at] == key:
-                    other = at
-                    break
-            if other < 0 or counts[other] == 0 or (keys[other, 0] == level and other < leaf):
-                continue  # none, or a pair of equal leaves seen from the other one
-            for x in range(first[leaf], first[leaf] + counts[leaf]):
-                for y in range(first[other], first[other] + counts[other]):
-                    corners = _face_polygon(lower[leaf], upper[leaf], axis, step, polygon)
-                    corners = _clip(polygon, corners, planes[x], side[x], clipped)
-                    corners = _clip(polygon, corners, planes[y], side[y], clipped)
-                    if corners < 3 or not _positive_area(polygon, corners, lower[leaf],
-                                                         upper[leaf], axis):
-                        continue
-                    if count == len(ends):
-                        return -1
-                    ends[count, 0], ends[count, 1] = x, y
-                    for a in range(3):
-                        total = 0.0
-                        for c in range(corners):
-                            total += polygon[c, a]
-                        vias[count, a] = total / corners
-                    count += 1
-    return count
-
-
-@kernel(inline=True)
-def _face_polygon(low, high, axis, step, polygon):
-    """Write the face of the box on side ``step`` of ``axis`` into ``polygon``; return 4."""
-    u, v = (axis + 1) % 3, (axis + 2) % 3
-    for c in range(4):
-        polygon[c, axis] = high[axis] if step > 0 else low[axis]
-        polygon[c, u] = high[u] if c == 1 or c == 2 else low[u]
-        polygon[c, v] = high[v] if c >= 2 else low[v]
-    return 4
-
-
-@kernel(inline=True)
-def _clip(polygon, corners, plane, side, scratch):
-    """Clip a convex polygon in place to ``plane . (x, 1) >= 0`` (side 0: not); return its size."""
-    if side == 0:
-        return corners
-    kept = 0
-    for c in range(corners):
-        previous = (c + corners - 1) % corners
-        a = (plane[0] * polygon[previous, 0] + plane[1] * polygon[previous, 1]
-             + plane[2] * polygon[previous, 2] + plane[3])
-        b = (plane[0] * polygon[c, 0] + plane[1] * polygon[c, 1] + plane[2] * polygon[c, 2]
-             + plane[3])
-        if (a >= 0.0) != (b >= 0.0) and kept < 8:
-            t = a / (a - b)
-            for axis in range(3):
-                scratch[kept, axis] = polygon[previous, axis] + t * (
-                    polygon[c, axis] - polygon[previous, axis])
-            kept += 1
-        if b >= 0.0 and kept < 8:
-            for axis in range(3):
-                scratch[kept, axis] = polygon[c, axis]
-            kept += 1
-    polygon[:kept] = scratch[:kept]
-    return kept
-
-
-@kernel(inline=True)
-def _positive_area(polygon, corners, low, high, axis):
-    """Return whether a polygon in a face of the box has FACE_AREA_SHARE of its area."""
-    u, v = (axis + 1) % 3, (axis + 2) % 3
-    area = 0.0
-    for c in range(corners):
-        following = (c + 1) % corners
-        area += polygon[c, u] * polygon[following, v] - polygon[following, u] * polygon[c, v]
-    face = (high[u] - low[u]) * (high[v] - low[v])
-    return abs(area) > 2.0 * FACE_AREA_SHARE * face
 
 
 def _cells(leaves, pieces):
