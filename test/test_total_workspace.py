@@ -166,15 +166,19 @@ def test_the_total_workspace_shrinks_as_the_spread_grows(robot):
         assert not np.any(classes == TotalLeaf.FREE)
 
 
-def test_pieces_partition_the_free_leaves(case):
+def test_cells_and_fragments_partition_the_free_leaves(case):
     orientations, analysis = case
     leaves = analysis.leaves
-    members = np.concatenate([piece.leaves for piece in analysis.pieces])
+    parts = analysis.cells + analysis.fragments
+    members = np.concatenate([part.pieces for part in parts])
     assert sorted(members) == sorted(np.flatnonzero(leaves['class'] == TotalLeaf.FREE))
-    assert math.isclose(sum(piece.volume for piece in analysis.pieces),
-                        analysis.volumes['free'])
-    assert [piece.volume for piece in analysis.pieces] == sorted(
-        (piece.volume for piece in analysis.pieces), reverse=True)
+    free = leaves['credit'][leaves['class'] == TotalLeaf.FREE].sum()
+    assert math.isclose(sum(part.volume for part in parts), free)
+    assert analysis.volumes['free'] >= free
+    for listed in (analysis.cells, analysis.fragments):
+        assert [part.volume for part in listed] == sorted((part.volume for part in listed),
+                                                          reverse=True)
+    assert all(part.volume <= part.volume_upper for part in parts)
 
 
 @settings(max_examples=200, deadline=None)

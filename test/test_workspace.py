@@ -139,7 +139,7 @@ def test_a_wall_across_a_small_box_makes_two_cells_no_straight_motion_joins():
     assert half > 0.02 * sizes.max()
     analysis = analyse_workspace(robot, rotation, (*(centre - half), *(centre + half)),
                                  resolution=half / 4)
-    assert len(analysis.cells) == 2 and analysis.connecting_volume == 0.0
+    assert len(analysis.cells) == 2 and not analysis.fragments
     assert all(cell.volume == cell.volume_upper for cell in analysis.cells)
     quaternion = matrix_to_quaternion(rotation)
     rng = np.random.default_rng(4)
@@ -157,6 +157,39 @@ def test_a_wall_across_a_small_box_makes_two_cells_no_straight_motion_joins():
     if analysis.locate(walk[-1]) == 1:
         report = check_path(robot, np.array(walk), np.tile(quaternion, (len(walk), 1)))
         assert not report.valid
+
+
+def test_points_of_two_cells_are_separated_and_no_random_path_between_them_is_valid():
+    """
+    With the plate at psi 300, theta 60: two cells. Paths through free points never pass.
+
+    The paths go from a point of one cell to a point of the other through up to four points
+    drawn in the pieces of either (their boxes' centres, moved to their sides), so that they
+    stay mostly where the platform is free; the certified path check must find each blocked.
+    In a box smaller than the default one the same two groups reach its border, where a
+    motion may leave it: not proved separate there.
+    """
+    from wire_interference.analysis.connection import connect, SEPARATED, UNDECIDED
+    robot = paper_robot(True)
+    rotation = euler_zxz_to_matrix(300.0, 60.0, 0.0)
+    analysis = analyse_workspace(robot, rotation, resolution=0.1)
+    assert len(analysis.cells) == 2
+    first, second = (np.asarray(cell.point) for cell in analysis.cells)
+    assert connect(robot, analysis, first, second).answer == SEPARATED
+    pieces, leaves = analysis.pieces, analysis.leaves
+    known = np.flatnonzero(pieces['known'])
+    centres = 0.5 * (leaves['lower'][pieces['leaf'][known]]
+                     + leaves['upper'][pieces['leaf'][known]])
+    quaternion = matrix_to_quaternion(rotation)
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        middle = centres[rng.choice(len(centres), size=rng.integers(0, 5))]
+        path = np.vstack([first, middle, second])
+        report = check_path(robot, path, np.tile(quaternion, (len(path), 1)))
+        assert not report.valid, path
+    box = (*np.minimum(first, second) - 0.2, *np.maximum(first, second) + 0.2)
+    part = analyse_workspace(robot, rotation, box, resolution=0.1)
+    assert connect(robot, part, first, second).answer == UNDECIDED
 
 
 @pytest.mark.parametrize('box, resolution, parameter', [

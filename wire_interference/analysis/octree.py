@@ -10,7 +10,9 @@ the faces that join the pieces of neighbouring leaves (``faces_into``) and the c
 parts of a graph of pieces (``components``).
 """
 
+from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -164,6 +166,17 @@ def components(count, ends):
     return parent
 
 
+@kernel(inline=True)
+def plane_range(low, size, plane):
+    """Return (least, most) of plane[:3] . x + plane[3] over the box ``low + [0, size]``."""
+    least, most = plane[3], plane[3]
+    for axis in range(3):
+        start, end = plane[axis] * low[axis], plane[axis] * (low[axis] + size[axis])
+        least += min(start, end)
+        most += max(start, end)
+    return least, most
+
+
 @kernel
 def half_volume(low, size, plane):
     """Return the volume of {x in the box : plane[:3] . x + plane[3] > 0} (closed form)."""
@@ -205,21 +218,48 @@ def half_volume(low, size, plane):
     return (1.0 - below) * size[0] * size[1] * size[2]
 
 
-@kernel
-def faces_into(keys, packed, classes, lower, upper, first, counts, side, planes, ends, vias):
+class FaceTables(NamedTuple):
     """
-    Write the (piece, piece) pairs joined across a face of positive area, and a point there.
+    The pieces of a leaf table (``faces_into``) and the faces it finds between them.
+
+    Leaf k (``keys``, ``packed``, ``lower``, ``upper`` of the leaf table) has ``counts[k]``
+    pieces from ``first[k]``; a piece with ``side`` 0 is its whole box, else the part where
+    ``planes[piece] . (C, 1) > 0``, the plane lying ``slack[piece]`` inside what may be free
+    on that side. Written: ``ends`` (e, 2), ``vias`` (e, 3) and ``sure`` (e,).
+    """
+
+    keys: np.ndarray
+    packed: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    first: np.ndarray
+    counts: np.ndarray
+    side: np.ndarray
+    planes: np.ndarray
+    slack: np.ndarray
+    ends: np.ndarray
+    vias: np.ndarray
+    sure: np.ndarray
+
+
+@kernel
+def faces_into(t):
+    """
+    Write the (piece, piece) pairs whose free points may meet across a face; return the count.
 
     Each leaf looks across its six faces for the leaf of the same size or larger beyond
-    (the smaller ones beyond a face look for it in turn); two pieces are joined when the
-    face holds a part of positive area on the side of each one's plane. Return the count,
-    or -1 when ``ends`` is too small.
+    (the smaller ones beyond a face look for it in turn). Two pieces may meet when the face
+    holds a part of positive area on the side of each one's plane moved out by its slack
+    (what may be free there); ``sure`` when it does with the planes as they are (the
+    pieces' own points: a motion between them is free), ``vias`` a point of that part.
+    Return -1 when ``ends`` is too small.
     """
     count = 0
-    polygon = np.zeros((8, 3))
-    clipped = np.zeros((8, 3))
-    probe = np.zeros(4, dtype=np.int64)
-    for leaf in range(len(classes)):
+    polygon, clipped = np.zeros((8, 3)), np.zeros((8, 3))
+    probe, wide = np.zeros(4, dtype=np.int64), np.zeros(4)
+    keys, packed, lower, upper = t.keys, t.packed, t.lower, t.upper
+    first, counts, side, planes = t.first, t.counts, t.side, t.planes
+    for leaf in range(len(keys)):
         if counts[leaf] == 0:
             continue
         level = keys[leaf, 0]
@@ -246,19 +286,28 @@ def faces_into(keys, packed, classes, lower, upper, first, counts, side, planes,
             for x in range(first[leaf], first[leaf] + counts[leaf]):
                 for y in range(first[other], first[other] + counts[other]):
                     corners = _face_polygon(lower[leaf], upper[leaf], axis, step, polygon)
-                    corners = _clip(polygon, corners, planes[x], side[x], clipped)
-                    corners = _clip(polygon, corners, planes[y], side[y], clipped)
+                    for piece in (x, y):
+                        wide[:] = planes[piece]
+                        wide[3] += t.slack[piece]
+                        corners = _clip(polygon, corners, wide, side[piece], clipped)
                     if corners < 3 or not _positive_area(polygon, corners, lower[leaf],
                                                          upper[leaf], axis):
                         continue
-                    if count == len(ends):
+                    if count == len(t.ends):
                         return -1
-                    ends[count, 0], ends[count, 1] = x, y
+                    t.ends[count, 0], t.ends[count, 1] = x, y
+                    corners = _face_polygon(lower[leaf], upper[leaf], axis, step, polygon)
+                    corners = _clip(polygon, corners, planes[x], side[x], clipped)
+                    corners = _clip(polygon, corners, planes[y], side[y], clipped)
+                    t.sure[count] = corners >= 3 and _positive_area(
+                        polygon, corners, lower[leaf], upper[leaf], axis)
+                    if not t.sure[count]:
+                        corners = 0
                     for a in range(3):
                         total = 0.0
                         for c in range(corners):
                             total += polygon[c, a]
-                        vias[count, a] = total / corners
+                        t.vias[count, a] = total / max(corners, 1)
                     count += 1
     return count
 
@@ -310,3 +359,51 @@ def _positive_area(polygon, corners, low, high, axis):
         area += polygon[c, u] * polygon[following, v] - polygon[following, u] * polygon[c, v]
     face = (high[u] - low[u]) * (high[v] - low[v])
     return abs(area) > 2.0 * FACE_AREA_SHARE * face
+
+
+@dataclass(frozen=True, eq=False)
+class Cell:
+    """
+    A connected part of what an analysis proved free: a cell, or a fragment of one.
+
+    ``volume`` is the proved volume of its ``pieces`` (indices into the analysis' pieces),
+    ``volume_upper`` adds everything its group holds besides (what may belong to it: the
+    group's unproved volume and its fragments); ``bounds`` (x0, y0, z0, x1, y1, z1) and
+    ``point``, a point inside it.
+    """
+
+    volume: float
+    volume_upper: float
+    bounds: tuple
+    point: tuple
+    pieces: np.ndarray
+
+
+def grouped_parts(known, volume, surely, possibly):
+    """
+    Return (part, group) per piece, and the parts sorted into cells and fragments.
+
+    The pieces of an analysis are nodes: ``known`` (k,) those proved free, ``volume`` (k,)
+    their proved volumes; ``surely`` (e, 2) joins two known pieces that share a face of
+    positive area within both (a motion between them is free), ``possibly`` (f, 2) any two
+    pieces (proved free or not) whose free points may meet across a face. The *parts* are
+    the connected known pieces by ``surely``; the *groups* the connected pieces by
+    ``possibly``: parts of different groups are proved separate. The largest part of a
+    group is its *cell*; its other parts are *fragments*, not proved separate from it.
+
+    Return (part (k,) int, -1 for an unknown piece; group (k,) int; cells; fragments), the
+    last two lists of (part index, group) largest first.
+    """
+    total = len(known)
+    part = np.where(known, components(total, surely), -1) if total else np.zeros(0, np.int64)
+    group = components(total, possibly) if total else np.zeros(0, dtype=np.int64)
+    roots = np.unique(part[known])
+    sizes = np.bincount(part[known], weights=volume[known], minlength=total)
+    largest = {}
+    for root in roots[np.argsort(-sizes[roots], kind='stable')]:
+        largest.setdefault(int(group[root]), int(root))
+    cells = [(root, g) for g, root in largest.items()]
+    fragments = [(int(root), int(group[root])) for root in roots
+                 if largest[int(group[root])] != root]
+    order = (lambda items: sorted(items, key=lambda item: -sizes[item[0]]))
+    return part, group, order(cells), order(fragments)

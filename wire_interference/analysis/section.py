@@ -14,6 +14,11 @@ The section Z = z of the workspace at a fixed orientation, as drawn in the paper
   other, nor a wire through the end-effector or an obstacle, at this orientation.
   Interference lines that end inside a cell do not split it; they are the cell's
   ``barriers``, which a path inside the cell must still go around.
+- Cells and fragments. The faces above are of the polygon inside the exact section; the
+  same faces of the polygon around it (outer circles circumscribed, inner ones inscribed)
+  are where they may meet, within ``arc_error`` of the border. Faces of one outer face are
+  not proved apart: the largest is a *cell*, the others its *fragments*; cells are proved
+  separate from each other, as the 3-D workspace's are.
 """
 
 from dataclasses import dataclass
@@ -54,6 +59,7 @@ class SectionAnalysis:
     arc_error: float
     pair_sections: tuple
     cells: tuple
+    fragments: tuple = ()
     platform_regions: tuple = ()
     obstacle_regions: tuple = ()
 
@@ -80,14 +86,18 @@ class SectionAnalysis:
         """
         Return where (x, y) lies, in words.
 
-        ``cell k``, ``outside`` the workspace section, ``in a body region`` (a wire meets the
-        end-effector or an obstacle there) or ``on a line`` (an interference line or a cell's
-        border, within ``locate``'s tolerance).
+        ``cell k``, ``fragment k`` (not proved separate from a cell), ``outside`` the
+        workspace section, ``in a body region`` (a wire meets the end-effector or an obstacle
+        there) or ``on a line`` (an interference line or a cell's border, within ``locate``'s
+        tolerance).
         """
         index = self.locate(point)
         if index is not None:
             return f'cell {index}'
         target = Point(float(point[0]), float(point[1]))
+        for number, fragment in enumerate(self.fragments):
+            if fragment.polygon.contains(target):
+                return f'fragment {number} (not proved separate)'
         xmin, xmax, ymin, ymax = self.extent
         tolerance = RELATIVE_TOLERANCE * math.hypot(xmax - xmin, ymax - ymin)
         if self.workspace.distance(target) > tolerance:
@@ -121,16 +131,25 @@ def analyse_section(robot: WireRobot, rotation, z: float, extent: tuple = None,
                        obstacle_section(robot, rotation, z, extent, wire, obstacle))
                       for obstacle in robot.obstacles for wire in range(robot.wire_count))
     excluded = unary_union([r for _, r in platform] + [r for _, _, r in obstacles])
-    cells = interference_free_cells(workspace, sections, extent, excluded)
+    outer, _ = workspace_section(robot, rotation, z, arc_segments, around=True)
+    cells, fragments = interference_free_cells(workspace, sections, extent, excluded, outer)
     return SectionAnalysis(z, rotation, tuple(extent), workspace, arc_error, sections, cells,
-                           platform, obstacles)
+                           fragments, platform, obstacles)
 
 
-def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS):
-    """Return (polygons, arc_error): the length-limit workspace section at height z."""
+def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS, around=False):
+    """
+    Return (polygons, arc_error): the length-limit workspace section at height z.
+
+    The polygons lie inside the exact section, within ``arc_error`` of it; with ``around``,
+    they hold it (the outer circles circumscribed, the inner ones inscribed).
+    """
     rotated = robot.attachments @ rotation.T
     centres = robot.anchors - rotated
     inner_factor = 1.0 / math.cos(math.pi / arc_segments)
+    outer_factor = inner_factor if around else 1.0
+    if around:
+        inner_factor = 1.0
     region = None
     arc_error = 0.0
     for k in range(robot.wire_count):
@@ -139,7 +158,7 @@ def workspace_section(robot, rotation, z, arc_segments=ARC_SEGMENTS):
         if outer_squared < 0.0:
             return MultiPolygon(), arc_error
         outer = math.sqrt(outer_squared)
-        annulus = _regular_polygon(centres[k, :2], outer, arc_segments)
+        annulus = _regular_polygon(centres[k, :2], outer * outer_factor, arc_segments)
         arc_error = max(arc_error, outer * (1.0 - math.cos(math.pi / arc_segments)))
         inner_squared = robot.min_lengths[k] ** 2 - height ** 2
         if inner_squared > 0.0:
@@ -229,34 +248,49 @@ def interference_geometry(sections, extent):
     return lines, points, regions
 
 
-def interference_free_cells(workspace, sections, extent, excluded=None):
+def interference_free_cells(workspace, sections, extent, excluded=None, outer=None):
     """
-    Split the workspace section by the interference lines into cells (see module doc).
+    Split the workspace section by the interference lines: (cells, fragments) (module doc).
 
     Two-dimensional interference regions lying in the section plane, and ``excluded`` (a
     shapely geometry, for example end-effector interference regions), are removed first.
-    With a pair whose wires cross everywhere there is no interference-free cell.
+    With a pair whose wires cross everywhere there is no interference-free cell. ``outer``
+    holds the exact section (``workspace_section``'s ``around``): faces of one face of it
+    are not proved apart; None: the workspace's own faces.
     """
     if workspace.is_empty or any(section.everywhere for section in sections):
-        return ()
+        return (), ()
     lines, points, regions = interference_geometry(sections, extent)
     free = workspace.intersection(box(extent[0], extent[2], extent[1], extent[3]))
     removed = unary_union(regions + ([excluded] if excluded is not None else []))
     if not removed.is_empty:
         free = free.difference(removed)
     if free.is_empty:
-        return ()
-    linework = unary_union([free.boundary] + lines)
-    cells = []
-    for face in polygonize(linework):
+        return (), ()
+    faces = []
+    for face in polygonize(unary_union([free.boundary] + lines)):
         if not free.contains(face.representative_point()):
             continue
         inside = [line.intersection(face).difference(face.boundary) for line in lines]
         barriers = [g for g in inside if not g.is_empty and g.length > 0.0]
         barriers += [p for p in points if face.contains(p)]
-        cells.append(Cell(face, tuple(barriers)))
-    cells.sort(key=lambda cell: -cell.polygon.area)
-    return tuple(cells)
+        faces.append(Cell(face, tuple(barriers)))
+    faces.sort(key=lambda cell: -cell.polygon.area)
+    around = workspace if outer is None else outer
+    if not removed.is_empty:
+        around = around.difference(removed)
+    groups = [g for g in polygonize(unary_union([around.boundary] + lines))
+              if around.contains(g.representative_point())]
+    cells, fragments, seen = [], [], set()
+    for face in faces:
+        point = face.polygon.representative_point()
+        group = next((k for k, g in enumerate(groups) if g.contains(point)), None)
+        if group is None or group not in seen:
+            cells.append(face)
+            seen.add(group)
+        else:
+            fragments.append(face)
+    return tuple(cells), tuple(fragments)
 
 
 def _regular_polygon(centre, radius, segments):

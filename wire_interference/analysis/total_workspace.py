@@ -1,56 +1,84 @@
 """
 The total orientation workspace, certified: positions of C free for every orientation of a set.
 
-Over a set of orientations (``orientation_sets``) the wire-wire contacts sweep volumes. A
-position C belongs to the set's workspace when every orientation of the set is free there:
-every length within its limits, no two wires touching, no wire in a body. A box of C is split
-in eight, and the set's box of parameters in two along its widest side, until each leaf of C
-is *proved* one of
+Over a set of orientations (``orientation_sets``) the lengths' limits, the wires' contacts
+and the bodies' regions sweep volumes. A position C belongs to the set's workspace when every
+orientation of the set is free there. A box B of C is split in eight, and the set's box of
+parameters in two along its widest side, and each margin item of ``analysis.margins`` is
+proved clear on B for a box Q of parameters, or bounded: at B's centre C0 and Q's
+representative R* (``orientation_sets.representative_into``, its angle bound's chord s) the
+pose is evaluated, and over B x Q
 
-- ``free``: for every C of the box and every R of the set. At the centre C0 and the
-  representative R* of a box of parameters the pose is evaluated (``evaluation``); every
-  point that a margin measures moves by at most ``h + s (lever + ...)`` over the boxes
-  (h the half diagonal of the box of C, s the chord of the angle bound,
-  ``orientation_sets.margin_levers_into``) and every margin is 1-Lipschitz in it, so a margin
-  beyond that bound proves its box of parameters; the leaf is free when all are proved;
+- every item moves by at most ``margins.displacement(h, s, lever, ...)`` (h the half diagonal
+  of B): an item whose margin exceeds it is proved clear on B x Q (``margins.proved_clear``);
+- otherwise the part of B where the item may fail is bounded by closed forms, the item's
+  *cut*, whose volume the leaf cannot count: for a length, the shell of its limit sphere
+  centred at ``A_i - R* b_i``, thickened by ``s |b_i|`` (the centre's motion); for a pair, its
+  contact slab (``workspace``: ``|n . (C - apex)|`` above ``(contact + allowance) l_i l_j``
+  proves it clear) about the plane P of R*, thickened by the mixed product's motion,
+  ``|d| |b_j - b_i| s (|C0 - apex| + h + |b_i| (1 + s))``, unless the box lies beside the
+  swept region, beyond one of its borders in P for every turn (``wires.pair.clear_of_region``:
+  then there is no cut); for a body whose region is a
+  tangent cone, the side of one of its facets' planes, thickened by the anchor's motion seen
+  from the platform, ``s (|A_i - C0| + h)`` (an obstacle's: ``s |b_i|``).
+
+A point of B outside every cut of every box of parameters is free for every orientation:
+the leaf is proved free on its volume less the cuts' (``credit``). A box stops splitting when
+its cuts take at most CUT_SHARE of it, or at the resolutions. Its classes:
+
+- ``free``: no cut; ``partly_free``: free but for the cuts' volume;
 - ``out``: for every C of the box one orientation of the set, R*, is not free: a length is
-  outside its limits on the whole box (the closed form of ``workspace.length_state``) or a
-  pair's wire distance at C0 is below contact by more than h (1-Lipschitz in C at fixed R);
+  outside its limits on the whole box (``margins.lengths_on_box``) or a pair's wire distance
+  at C0 is below contact by more than h (1-Lipschitz in C at fixed R);
 - ``witnessed``: partly out: its centre C0 is not free at R* (the pose is its witness);
+- ``undecided``: nothing proved at the resolutions.
 
-or it is ``undecided`` at the resolutions (the box of C's longest edge, the angle bound of
-the boxes of parameters). A box of parameters proved for a box of C holds for its parts: the
-children of a box check only those its own checks left. The free leaves joined across faces
-are the connected pieces of the certified inner part.
+A box of parameters proved for a box of C holds for its parts: the children of a box check
+only those its own checks left. The free leaves joined across faces are the parts of the
+certified set; every leaf but an out one may hold free points, and the groups they make are
+proved apart (``octree.grouped_parts``: cells and fragments).
 """
 
 from dataclasses import dataclass
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 
 from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENTS,
-                                                   CONSTANTS, evaluate_into, ITEM_ANCHORED,
-                                                   ITEM_LIMITS, PAIR_DISTANCES, POSE_FIELDS,
-                                                   PoseEvaluator, POSITION, ROTATION, SIZES)
+                                                   CONE_NORMALS, CONSTANTS, DIAMETER,
+                                                   evaluate_into, ITEM_ANCHORED, ITEM_LIMITS,
+                                                   MAX_LENGTHS, MIN_LENGTHS, PAIR_DISTANCES,
+                                                   PAIRS, PLATFORM_FRAME, POSE_FIELDS,
+                                                   PoseEvaluator, POSITION, RANGES, ROTATION,
+                                                   ROW_FRAMES, ROW_OFFSETS, ROW_WIDTH, SIZES)
 from wire_interference.analysis.margins import (chord, displacement, lengths_on_box,
                                                 proved_touching)
-from wire_interference.analysis.octree import (checked_box, checked_positive, components,
-                                               leaf_table, LeafTree, leaves_of, MAX_LEAVES,
-                                               push_children, subdivision_levels)
+from wire_interference.analysis.octree import (Cell, checked_box, checked_positive,
+                                               faces_into, FaceTables, grouped_parts,
+                                               half_volume, leaf_table, LeafTree, MAX_LEAVES,
+                                               plane_range, push_children,
+                                               subdivision_levels)
 from wire_interference.analysis.orientation_sets import (margin_levers_into,
                                                          representative_into,
                                                          set_rotation_into)
 from wire_interference.analysis.states import Labelled
+from wire_interference.bodies.interference import CONES
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
+from wire_interference.wires.pair import clear_of_region
 
 #: Default resolutions: of positions, as a fraction of the robot's scale, and of angles, as a
 #: fraction of the set's spread.
-POSITION_FRACTION = 1.0 / 32.0
+POSITION_FRACTION = 1.0 / 64.0
 ANGLE_FRACTION = 1.0 / 8.0
+#: A box whose cuts take at most this share of its volume is a leaf: what its children would
+#: prove more is at most that.
+CUT_SHARE = 1.0 / 128.0
+#: How many halvings of a box of parameters a pair's or a body's cut may take on its own.
+REGION_DEPTH = 9
 
 
 class TotalLeaf(Labelled):
@@ -60,22 +88,57 @@ class TotalLeaf(Labelled):
     OUT = 1
     WITNESSED = 2
     UNDECIDED = 3
+    PARTLY_FREE = 4
 
 
 #: The classes as the kernels' codes.
-_FREE, _OUT, _WITNESSED, _UNDECIDED = (int(leaf) for leaf in TotalLeaf)
+_FREE, _OUT, _WITNESSED, _UNDECIDED, _PARTLY_FREE = (int(leaf) for leaf in TotalLeaf)
 #: What the kernel returns when one of its arrays is too small, by array.
 FULL_LEAVES, FULL_POOL, FULL_WORK = -1, -2, -3
 
 
-@dataclass(frozen=True, eq=False)
-class Piece:
-    """One connected piece of the certified free leaves: volume, bounding box, a point in it."""
+class SetTables(NamedTuple):
+    """
+    What the subdivision kernel reads: the evaluator's pack, a scratch pose, the set, the box.
 
-    volume: float
-    bounds: tuple
-    point: tuple
-    leaves: np.ndarray
+    The set is of ``kind`` (``orientation_sets``), with R0 ``base`` (9,) and its ``tilt``;
+    the root box of C is ``lower + [0, span]``, split at most ``levels`` times, a box of
+    parameters at most to ``angle_resolution``.
+    """
+
+    floats: np.ndarray
+    ints: np.ndarray
+    values: np.ndarray
+    verdicts: np.ndarray
+    kind: int
+    base: np.ndarray
+    tilt: float
+    lower: np.ndarray
+    span: np.ndarray
+    levels: int
+    angle_resolution: float
+
+
+class SetColumns(NamedTuple):
+    """
+    What the subdivision kernel writes, a row per leaf, and its working arrays.
+
+    Per leaf: (level, i, j, k) ``keys`` (k, 4), its class code, the pose that proves an out
+    or witnessed leaf (``witnesses`` (k, 6): C, then the parameters of R) and its proved free
+    volume (``credit``). ``pool`` and ``work`` hold boxes of parameters (lower, upper (6,)):
+    those each box on ``stack`` left to its children, those of the box being classified;
+    ``state`` (3,) int64 is where the kernel stopped (stack top, leaves, evaluations), so
+    that a call that ran out of room resumes from there.
+    """
+
+    keys: np.ndarray
+    classes: np.ndarray
+    witnesses: np.ndarray
+    credit: np.ndarray
+    pool: np.ndarray
+    work: np.ndarray
+    stack: np.ndarray
+    state: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,11 +146,13 @@ class TotalWorkspace(LeafTree):
     """
     The certified total orientation workspace of a robot over ``orientations``.
 
-    ``leaves`` holds per leaf (k,) its box ``lower``, ``upper`` (k, 3), ``class`` and, for an
-    ``out`` or ``witnessed`` leaf, the pose that proves it (``witness`` (k, 6): C, then the
-    set's parameters q of R). ``volumes``: ``box``, one per leaf class, and ``free_upper``
-    (what is not proved out: free, witnessed and undecided). ``pieces`` are the connected
-    pieces of the free leaves, largest first.
+    ``leaves`` holds per leaf (k,) its box ``lower``, ``upper`` (k, 3), ``class``, its proved
+    free volume ``credit`` and, for an ``out`` or ``witnessed`` leaf, the pose that proves it
+    (``witness`` (k, 6): C, then the set's parameters q of R). ``volumes``: ``box``, one per
+    leaf class, ``free`` (what is proved free), ``free_upper`` (what is not proved out),
+    ``undecided`` and ``fragments``. ``cells`` and ``fragments`` (``octree.Cell``) are the
+    connected parts of the free leaves, largest first, a cell being the largest of its group
+    (module documentation); a part's pieces are leaves.
     """
 
     orientations: object
@@ -96,14 +161,81 @@ class TotalWorkspace(LeafTree):
     angle_resolution: float
     leaves: dict
     volumes: dict
-    pieces: tuple
+    cells: tuple
+    fragments: tuple
     evaluations: int
     seconds: float
+    pieces: dict
+    #: Whether the box holds every position within the lengths (the default box).
+    whole: bool = False
+
+    @property
+    def path_rotation(self):
+        """Return the orientation of a motion in the analysis: the set's centre's."""
+        return self.orientations.rotation(0.5 * (self.orientations.lower
+                                                 + self.orientations.upper))
+
+    def piece_at(self, point):
+        """Return the index of the piece (a leaf not out) that holds ``point``, or None."""
+        leaf = self.leaf_at(point)
+        if leaf is None or self.leaves['class'][leaf] == _OUT:
+            return None
+        return int(self.pieces['first'][leaf])
+
+    def proved_not_free(self, point):
+        """Return whether ``point`` lies in a leaf proved not free for an orientation."""
+        leaf = self.leaf_at(point)
+        if leaf is None:
+            return self.whole  # beyond the default box no length is within its limits
+        return self.leaves['class'][leaf] == _OUT
+
+    def witness_path(self, start, end):
+        """
+        Return positions (m, 3) from ``start`` to ``end`` through the leaves of one part.
+
+        Each step joins two points of one free leaf's closed box: its centre and a point of a
+        face it shares with the next. Raise ValueError when the two points are not in one
+        part.
+        """
+        first, last = self.piece_at(start), self.piece_at(end)
+        parts = self.pieces['part']
+        if first is None or last is None or parts[first] < 0 or parts[first] != parts[last]:
+            raise ValueError('the two points are not in one part')
+        ends, sure = self.pieces['ends'], self.pieces['sure']
+        links = {}
+        for row in np.flatnonzero(sure & (parts[ends[:, 0]] == parts[first])):
+            a, b = ends[row]
+            links.setdefault(a, []).append((b, row))
+            links.setdefault(b, []).append((a, row))
+        previous, frontier = {first: None}, [first]
+        while last not in previous:
+            reached = []
+            for piece in frontier:
+                for other, row in links.get(piece, ()):
+                    if other not in previous:
+                        previous[other] = (piece, row)
+                        reached.append(other)
+            frontier = reached
+        leaves = self.leaves
+        points, piece = [np.asarray(end, dtype=float)], last
+        while previous[piece] is not None:
+            leaf = self.pieces['leaf'][piece]
+            points.append(0.5 * (leaves['lower'][leaf] + leaves['upper'][leaf]))
+            piece, row = previous[piece]
+            points.append(self.pieces['vias'][row])
+        points.append(np.asarray(start, dtype=float))
+        return np.array(points[::-1])
 
     def place(self, point):
-        """Return what the leaf of ``point`` is (a leaf class or 'outside the box')."""
+        """Return what ``point`` is: ``cell k``, ``fragment k``, its leaf's class, or outside."""
         leaf = self.leaf_at(point)
-        return 'outside the box' if leaf is None else TotalLeaf(self.leaves['class'][leaf]).label
+        if leaf is None:
+            return 'outside the box'
+        if self.pieces['cell'][leaf] >= 0:
+            return f'cell {self.pieces["cell"][leaf]}'
+        if self.pieces['fragment'][leaf] >= 0:
+            return f'fragment {self.pieces["fragment"][leaf]} (not proved separate)'
+        return TotalLeaf(self.leaves['class'][leaf]).label
 
     def witness_pose(self, leaf):
         """Return (C (3,), R (3, 3)): the pose that proves an out or witnessed leaf."""
@@ -132,111 +264,158 @@ def analyse_total_workspace(robot, orientations, box=None, resolution=None,
     levels = subdivision_levels(lower, upper, resolution)
     evaluator = PoseEvaluator(robot)
     report = evaluator.evaluate(lower, centre)
-    root = np.concatenate([orientations.lower, orientations.upper])[None, :]
-    sizes = {'leaves': 1 << 16, 'pool': 1 << 14, 'work': 1 << 12}
-    while True:
-        keys = np.zeros((sizes['leaves'], 4), dtype=np.int64)
-        classes = np.zeros(sizes['leaves'], dtype=np.int8)
-        witnesses = np.zeros((sizes['leaves'], 6))
-        count, evaluations = _classify_into(
-            evaluator.floats, evaluator.ints, report.values, report.verdicts,
-            orientations.kind, orientations.base.ravel().copy(), orientations.tilt, root, lower,
-            upper - lower, levels, angle_resolution, robot.min_lengths, robot.max_lengths,
-            keys, classes, witnesses, np.zeros((sizes['pool'], 6)),
-            np.zeros((sizes['work'], 6)))
-        if count >= 0:
-            break
-        grown = {FULL_LEAVES: 'leaves', FULL_POOL: 'pool', FULL_WORK: 'work'}[count]
-        if grown == 'leaves' and sizes['leaves'] >= MAX_LEAVES:
-            raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
-        sizes[grown] *= 4
-    leaves = leaf_table(keys[:count], lower, upper, levels,
-                        {'class': classes[:count], 'witness': witnesses[:count]})
+    tables = SetTables(evaluator.floats, evaluator.ints, report.values, report.verdicts,
+                       orientations.kind, orientations.base.ravel().copy(), orientations.tilt,
+                       lower, upper - lower, levels, angle_resolution)
+    columns = _classified(tables, np.concatenate([orientations.lower, orientations.upper]))
+    count = int(columns.state[1])
+    leaves = leaf_table(columns.keys[:count], lower, upper, levels,
+                        {'class': columns.classes[:count], 'witness': columns.witnesses[:count],
+                         'credit': columns.credit[:count]})
     volume = np.prod(leaves['upper'] - leaves['lower'], axis=1)
     volumes = {'box': float(np.prod(upper - lower))}
     volumes.update({leaf.label: float(volume[leaves['class'] == leaf].sum())
                     for leaf in TotalLeaf})
-    volumes['free_upper'] = volumes['free'] + volumes['witnessed'] + volumes['undecided']
+    volumes['free'] = float(leaves['credit'].sum())
+    unproved = np.isin(leaves['class'], (_PARTLY_FREE, _UNDECIDED))
+    volumes['undecided'] = float((volume - leaves['credit'])[unproved].sum())
+    volumes['free_upper'] = volumes['free'] + volumes['undecided'] + volumes['witnessed']
+    pieces = _pieces(leaves, volume)
+    cells, fragments = _cells(leaves, pieces)
+    volumes['fragments'] = float(sum(fragment.volume for fragment in fragments))
     return TotalWorkspace(orientations, (*lower, *upper), resolution, angle_resolution, leaves,
-                          volumes, _pieces(leaves, volume), int(evaluations),
-                          time.perf_counter() - started)
+                          volumes, cells, fragments, int(columns.state[2]),
+                          time.perf_counter() - started, pieces, box is None)
+
+
+def _classified(tables, root):
+    """Run the subdivision kernel, growing its arrays and resuming until every leaf fits."""
+    sizes = {'leaves': 1 << 16, 'pool': 1 << 14, 'work': 1 << 12}
+    columns = SetColumns(np.zeros((sizes['leaves'], 4), dtype=np.int64),
+                         np.zeros(sizes['leaves'], dtype=np.int8),
+                         np.zeros((sizes['leaves'], 6)), np.zeros(sizes['leaves']),
+                         np.zeros((sizes['pool'], 6)), np.zeros((sizes['work'], 6)),
+                         np.zeros((7 * tables.levels + 8, 6), dtype=np.int64),
+                         np.zeros(3, dtype=np.int64))
+    columns.pool[0] = root
+    columns.stack[0, 5] = 1
+    columns.state[0] = 1
+    while True:
+        status = _classify_into(tables, columns)
+        if status >= 0:
+            return columns
+        grown = {FULL_LEAVES: ('keys', 'classes', 'witnesses', 'credit'), FULL_POOL: ('pool',),
+                 FULL_WORK: ('work',)}[status]
+        if grown[0] == 'keys' and len(columns.keys) >= MAX_LEAVES:
+            raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
+        columns = columns._replace(**{name: _grown(getattr(columns, name)) for name in grown})
+
+
+def _grown(array):
+    """Return ``array`` four times as long, its rows kept."""
+    bigger = np.zeros((4 * len(array),) + array.shape[1:], dtype=array.dtype)
+    bigger[:len(array)] = array
+    return bigger
 
 
 def _pieces(leaves, volume):
-    """Return the connected pieces of the free leaves: joined where they share a face."""
-    free = np.flatnonzero(leaves['class'] == _FREE)
-    if free.size == 0:
-        return ()
-    step = leaves['span'] / (1 << leaves['levels']) / 4.0
-    low, high = leaves['lower'][free], leaves['upper'][free]
-    middle = 0.5 * (low + high)
-    probes, owners = [], []
-    for axis in range(3):
-        for face, offset in ((low, -step[axis]), (high, step[axis])):
-            point = middle.copy()
-            point[:, axis] = face[:, axis] + offset
-            probes.append(point)
-            owners.append(free)
-    found = leaves_of(leaves, np.concatenate(probes))
-    owners = np.concatenate(owners)
-    joined = (found >= 0) & (leaves['class'][np.maximum(found, 0)] == _FREE)
-    label = components(len(leaves['class']), np.column_stack([owners, found])[joined])
-    roots, members = np.unique(label[free], return_inverse=True)
-    totals = np.bincount(members, weights=volume[free])
-    pieces = []
-    for index in np.argsort(-totals, kind='stable'):
-        rows = free[members == index]
-        largest = rows[np.argmax(volume[rows])]
-        pieces.append(Piece(float(totals[index]),
-                            (*leaves['lower'][rows].min(axis=0),
-                             *leaves['upper'][rows].max(axis=0)),
-                            tuple(0.5 * (leaves['lower'][largest] + leaves['upper'][largest])),
-                            rows))
-    return tuple(pieces)
+    """
+    Return the pieces of the leaves and the faces that join them: a piece per leaf not out.
+
+    A free leaf's piece is known (proved free); the others may hold free points: every two
+    pieces that share a face of positive area may meet (``octree.faces_into``).
+    """
+    classes = leaves['class']
+    counts = (classes != _OUT).astype(np.int64)
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    total = int(counts.sum())
+    leaf = np.flatnonzero(counts)
+    capacity = 8 * max(total, 1)
+    while True:
+        faces = FaceTables(leaves['key'], leaves['packed'], leaves['lower'], leaves['upper'],
+                           first, counts, np.zeros(total, dtype=np.int64), np.zeros((total, 4)),
+                           np.zeros(total), np.zeros((capacity, 2), dtype=np.int64),
+                           np.zeros((capacity, 3)), np.zeros(capacity, dtype=np.bool_))
+        count = faces_into(faces)
+        if count >= 0:
+            break
+        capacity *= 2
+    return {'leaf': leaf, 'known': classes[leaf] == _FREE, 'volume': leaves['credit'][leaf],
+            'upper': volume[leaf], 'ends': faces.ends[:count], 'vias': faces.vias[:count],
+            'sure': faces.sure[:count], 'first': first}
+
+
+def _cells(leaves, pieces):
+    """
+    Return (cells, fragments): the parts of the free leaves (``octree.grouped_parts``).
+
+    Writes each leaf's ``cell`` and ``fragment`` (their indices, -1 where none) into
+    ``pieces``, by leaf.
+    """
+    known, ends = pieces['known'], pieces['ends']
+    sure = known[ends[:, 0]] & known[ends[:, 1]] if len(ends) else np.zeros(0, dtype=bool)
+    part, group, cells, fragments = grouped_parts(known, pieces['volume'], ends[sure], ends)
+    pieces['part'], pieces['group'] = part, group
+    pieces['sure'] = sure
+    group_volume = np.bincount(group, weights=pieces['upper'], minlength=len(part))
+    results = []
+    for name, listed in (('cell', cells), ('fragment', fragments)):
+        index = np.full(len(leaves['class']), -1, dtype=np.int64)
+        found = []
+        for number, (root, g) in enumerate(listed):
+            members = np.flatnonzero(part == root)
+            boxes = pieces['leaf'][members]
+            index[boxes] = number
+            largest = boxes[np.argmax(pieces['volume'][members])]
+            found.append(Cell(float(pieces['volume'][members].sum()), float(group_volume[g]),
+                              (*leaves['lower'][boxes].min(axis=0),
+                               *leaves['upper'][boxes].max(axis=0)),
+                              tuple(0.5 * (leaves['lower'][largest] + leaves['upper'][largest])),
+                              boxes))
+        pieces[name] = index
+        results.append(tuple(found))
+    return tuple(results)
 
 
 @kernel
-def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lower, span, levels,
-                   angle_resolution, min_lengths, max_lengths, keys, classes, witnesses, pool,
-                   work):
+def _classify_into(t, c):
     """
-    Subdivide the box ``lower + [0, span]`` of C depth first; return (leaves, evaluations).
+    Subdivide the root box of C depth first, from where ``c.state`` says; return 0, or FULL_*.
 
-    Writes each leaf's (level, i, j, k) into ``keys``, its class code, and for an out or
-    witnessed leaf its proving pose into ``witnesses``. ``pool`` holds, for each box on the
-    stack, the boxes of parameters (lower, upper (6,)) that its parent left unproved;
-    ``work`` those of the box being classified. A negative count names the array that is
-    too small (FULL_LEAVES, FULL_POOL, FULL_WORK).
+    Writes each leaf's row of ``c`` (SetColumns). ``pool`` holds, for each box on the stack,
+    the boxes of parameters that its parent left to it; ``work`` those of the box being
+    classified. When an array is too small the box being classified goes back on the stack
+    and the kernel returns which array (FULL_LEAVES, FULL_POOL, FULL_WORK): the caller grows
+    it and calls again.
     """
-    n, p, b = ints_table(ints, SIZES)
-    anchors = floats_table(floats, ints, ANCHORS).reshape((n, 3))
-    attachments = floats_table(floats, ints, ATTACHMENTS).reshape((n, 3))
-    limits = floats_table(floats, ints, ITEM_LIMITS)
-    anchored = ints_table(ints, ITEM_ANCHORED)
-    allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
-    fields = ints_table(ints, POSE_FIELDS)
+    n, p, b = ints_table(t.ints, SIZES)
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    min_lengths = floats_table(t.floats, t.ints, MIN_LENGTHS)
+    max_lengths = floats_table(t.floats, t.ints, MAX_LENGTHS)
+    limits = floats_table(t.floats, t.ints, ITEM_LIMITS)
+    anchored = ints_table(t.ints, ITEM_ANCHORED)
+    allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
+    fields = ints_table(t.ints, POSE_FIELDS)
+    values = t.values
     position, rotation = field(values, fields, POSITION), field(values, fields, ROTATION)
     distances = field(values, fields, PAIR_DISTANCES)
     entries = n + p + b * n
     room, levers = np.empty(entries), np.empty(entries)
     violated = np.empty(entries, dtype=np.bool_)
     q, box, proof, centres = np.empty(3), np.empty(6), np.empty(6), np.empty((n, 3))
-    if len(roots) > len(pool):
-        return FULL_POOL, 0
-    pool[:len(roots)] = roots
-    # Rows: level, i, j, k of a box of C, and the range of ``pool`` its parent left to it.
-    stack = np.zeros((7 * levels + 8, 6), dtype=np.int64)
-    stack[0, 5] = len(roots)
-    top, count, evaluations = 1, 0, 0
+    stack, pool, work = c.stack, c.pool, c.work
+    top, count, evaluations = c.state[0], c.state[1], c.state[2]
     low, size, middle = np.zeros(3), np.zeros(3), np.zeros(3)
     while top > 0:
         top -= 1
         level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
         start, end = stack[top, 4], stack[top, 5]
         for axis in range(3):
-            size[axis] = span[axis] / (1 << level)
-            low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
+            size[axis] = t.span[axis] / (1 << level)
+            low[axis] = t.lower[axis] + stack[top, 1 + axis] * size[axis]
             middle[axis] = low[axis] + 0.5 * size[axis]
+        volume = size[0] * size[1] * size[2]
         h = 0.5 * math.sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2])
         reach = 0.0
         for w in range(n):
@@ -247,25 +426,27 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                                   + (anchors[w, 2] - middle[2]) ** 2))
         # What this box leaves to its children goes after its own range: every box deeper on
         # the stack is done with what lay there.
-        kept = end
+        kept, needed = end, 0
         left = end - start
         if left > len(work):
-            return FULL_WORK, evaluations
+            c.state[0], c.state[1], c.state[2] = top + 1, count, evaluations
+            return FULL_WORK
         work[:left] = pool[start:end]
-        code = _FREE
+        code, cut, cut_found = _FREE, 0.0, False
+        full = False
         while left > 0:
             left -= 1
             box[:] = work[left]
-            angle = representative_into(kind, tilt, box[:3], box[3:], q)
+            angle = representative_into(t.kind, t.tilt, box[:3], box[3:], q)
             if angle < 0.0:
                 continue
-            set_rotation_into(kind, base, q, rotation)
+            set_rotation_into(t.kind, t.base, q, rotation)
             position[:] = middle
             s = chord(angle)
             # A body margin beyond any wire's bound is left as that bound (``evaluate_into``).
-            evaluate_into(floats, ints, values, verdicts, h + s * (reach + h))
+            evaluate_into(t.floats, t.ints, values, t.verdicts, h + s * (reach + h))
             evaluations += 1
-            if margin_levers_into(floats, ints, values, room, levers, violated):
+            if margin_levers_into(t.floats, t.ints, values, room, levers, violated):
                 code = _WITNESSED
                 for w in range(n):
                     for axis in range(3):
@@ -281,23 +462,44 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                 proof[:3], proof[3:] = middle, q
                 # The box of parameters and those not yet looked at go to the children.
                 if kept + left + 1 > len(pool):
-                    return FULL_POOL, evaluations
+                    full = True
+                    break
                 pool[kept:kept + left + 1] = work[:left + 1]
                 kept += left + 1
+                needed += 1
                 break
-            failing = -1
+            loss, turning, found = 0.0, -1.0, False
             for m in range(entries):
-                if room[m] <= displacement(h, s, levers[m], anchored[m]):
-                    failing = m
+                if room[m] > displacement(h, s, levers[m], anchored[m]):
+                    continue
+                lost = _cut_volume(t, m, low, size, middle, h, s, rotation, volume, box)
+                if lost >= 0.0:  # a cut, of a volume that may round to 0
+                    loss += lost
+                    found = True
+                    if not _has_cut(t, m):
+                        turning = max(turning, levers[m])
+            if not found:
+                continue
+            # The cuts are what remains: few enough, or nothing finer to try, they are kept.
+            # A cut is swept over the whole box of parameters, as the truth's boundaries are;
+            # the turns are halved only for an item that has no cut, where they tell more.
+            if loss <= CUT_SHARE * volume or (level == t.levels and (
+                    angle <= t.angle_resolution or s * turning < h)):
+                cut += loss
+                cut_found = True
+                if kept + 1 > len(pool):
+                    full = True
                     break
-            if failing < 0:
+                pool[kept] = box  # the children look at it again, if there are children
+                kept += 1
                 continue
             # Turning less helps where the turn's part of the bound is the larger, or where
-            # the box of C is at its resolution and its own part alone leaves room.
-            if angle > angle_resolution and (s * levers[failing] >= h or (
-                    level == levels and room[failing] > h)):
+            # the box of C is at its resolution.
+            if angle > t.angle_resolution and turning >= 0.0 and (
+                    s * turning >= h or level == t.levels):
                 if left + 2 > len(work):
-                    return FULL_WORK, evaluations
+                    c.state[0], c.state[1], c.state[2] = top + 1, count, evaluations
+                    return FULL_WORK
                 widest = np.argmax(box[3:] - box[:3])
                 half = 0.5 * (box[widest] + box[3 + widest])
                 work[left] = box
@@ -307,21 +509,309 @@ def _classify_into(floats, ints, values, verdicts, kind, base, tilt, roots, lowe
                 left += 2
                 continue
             if kept + 1 > len(pool):
-                return FULL_POOL, evaluations
+                full = True
+                break
             pool[kept] = box
             kept += 1
-        if code == _FREE and kept > end:
-            code = _UNDECIDED
-        if code != _OUT and code != _FREE and level < levels:
+            needed += 1
+        if full:
+            c.state[0], c.state[1], c.state[2] = top + 1, count, evaluations
+            return FULL_POOL
+        if code != _OUT and needed > 0 and level < t.levels:
             first = top
             top = push_children(stack, top, level, i, j, k, end)
             stack[first:top, 5] = kept
             continue
-        if count == len(classes):
-            return FULL_LEAVES, evaluations
-        keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
-        classes[count] = code
-        if code != _FREE and code != _UNDECIDED:
-            witnesses[count] = proof
+        if count == len(c.classes):
+            c.state[0], c.state[1], c.state[2] = top + 1, count, evaluations
+            return FULL_LEAVES
+        c.keys[count, 0], c.keys[count, 1], c.keys[count, 2], c.keys[count, 3] = level, i, j, k
+        credit = 0.0
+        if code == _FREE:
+            credit = max(0.0, volume - cut) if needed == 0 else 0.0
+            code = _FREE if not cut_found and needed == 0 else (
+                _PARTLY_FREE if credit > 0.0 else _UNDECIDED)
+        else:
+            c.witnesses[count] = proof
+        c.classes[count] = code
+        c.credit[count] = credit
         count += 1
-    return count, evaluations
+    c.state[0], c.state[1], c.state[2] = 0, count, evaluations
+    return 0
+
+
+@kernel(inline=True)
+def _has_cut(t, m):
+    """Return whether item m's unproved part is bounded by a cut: all but bodies without cones."""
+    n, p, b = ints_table(t.ints, SIZES)
+    if m < n + p:
+        return True
+    row, w = (m - n - p) // n, (m - n - p) % n
+    ranges = rows(ints_table(t.ints, RANGES), 8)
+    return ranges[row * n + w, CONES + 1] > ranges[row * n + w, CONES]
+
+
+@kernel
+def _cut_volume(t, m, low, size, middle, h, s, rotation, volume, parameters):
+    """
+    Return the volume of the box ``low + [0, size]`` that item m may not be proved clear on.
+
+    Over the box of ``parameters`` (6,), whose representative is ``rotation`` (R*, row-major)
+    and chord ``s``: the item's cut (module documentation), the whole box when it has none. A
+    pair's and a body's cuts are looked at on the halves of the box of parameters too
+    (``_swept_cut``). Return -1 where the box lies wholly on the proved side of the cut's
+    planes: whether there is a cut is decided by the planes (``octree.plane_range``), not by
+    its volume, which may round to 0 where a plane just grazes a corner.
+    """
+    n, p, b = ints_table(t.ints, SIZES)
+    if m < n:
+        return _length_cut(t, m, low, size, middle, h, s, rotation, volume)
+    return _swept_cut(t, m, low, size, middle, h, volume, parameters)
+
+
+@kernel
+def _swept_cut(t, m, low, size, middle, h, volume, parameters):
+    """
+    Return the cut of pair or body item m on the box of C, over a box of parameters.
+
+    Where the item's cut over the whole box of parameters is not empty, it is looked at on
+    their halves along their widest side, and so on down to ``angle_resolution`` or
+    REGION_DEPTH halvings: each half's cut is thinner (its turns are smaller), and for a
+    body a different facet may clear each. No pose is evaluated for them. The sum of the
+    cuts of the halves where one is left, at most the cut of the whole box of parameters;
+    -1 where none is.
+    """
+    n, p, b = ints_table(t.ints, SIZES)
+    q, turned = np.empty(3), np.empty(9)
+    stack = np.empty((REGION_DEPTH + 2, 7))
+    stack[0, :6] = parameters
+    stack[0, 6] = 0
+    top, lost, whole, found = 1, 0.0, volume, False
+    while top > 0:
+        top -= 1
+        box = stack[top, :6].copy()
+        depth = int(stack[top, 6])
+        angle = representative_into(t.kind, t.tilt, box[:3], box[3:], q)
+        if angle < 0.0:
+            continue
+        set_rotation_into(t.kind, t.base, q, turned)
+        s = chord(angle)
+        if m < n + p:
+            cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, volume)
+        else:
+            cut = _body_cut(t, m - n - p, low, size, middle, h, s, turned, volume)
+        if cut < 0.0:
+            continue
+        if depth == 0:
+            whole = cut
+        if depth == REGION_DEPTH or angle <= t.angle_resolution:
+            lost += cut
+            found = True
+            if lost >= whole:
+                return whole
+            continue
+        widest = np.argmax(box[3:] - box[:3])
+        middle_q = 0.5 * (box[widest] + box[3 + widest])
+        stack[top, :6] = box
+        stack[top, 3 + widest] = middle_q
+        stack[top, 6] = depth + 1
+        stack[top + 1, :6] = box
+        stack[top + 1, widest] = middle_q
+        stack[top + 1, 6] = depth + 1
+        top += 2
+    return lost if found else -1.0
+
+
+@kernel
+def _length_cut(t, w, low, size, middle, h, s, rotation, volume):
+    """
+    Return the part of the box a length may leave its limits on: its sphere shells' volume.
+
+    The sphere's centre is c = A_w - R b_w, within ``s |b_w|`` of c* = A_w - R* b_w; with n
+    the direction from c* to the box's centre and t the part of C - C0 across n (at most h),
+    ``n . (C - c*) <= sqrt(r^2 - h^2)`` proves ``|C - c*| <= r`` and ``n . (C - c*) >= r``
+    proves ``|C - c*| >= r``, each with r moved by the centre's motion and the allowance; -1
+    where the whole box is proved so.
+    """
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    shortest = floats_table(t.floats, t.ints, MIN_LENGTHS)[w]
+    longest = floats_table(t.floats, t.ints, MAX_LENGTHS)[w]
+    allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
+    motion = s * math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
+                           + attachments[w, 2] ** 2) + allowance
+    centre, toward = np.empty(3), np.empty(3)
+    near, far, rho = 0.0, 0.0, 0.0
+    for axis in range(3):
+        centre[axis] = anchors[w, axis] - (rotation[3 * axis] * attachments[w, 0]
+                                           + rotation[3 * axis + 1] * attachments[w, 1]
+                                           + rotation[3 * axis + 2] * attachments[w, 2])
+        start, end = low[axis], low[axis] + size[axis]
+        gap = start - centre[axis] if centre[axis] < start else (
+            centre[axis] - end if centre[axis] > end else 0.0)
+        reach = max(abs(centre[axis] - start), abs(centre[axis] - end))
+        near += gap * gap
+        far += reach * reach
+        toward[axis] = middle[axis] - centre[axis]
+        rho += toward[axis] ** 2
+    near, far, rho = math.sqrt(near), math.sqrt(far), math.sqrt(rho)
+    lost, found = 0.0, False
+    if far + motion > longest:  # the maximum is not proved
+        radius = longest - motion
+        if near - motion > longest or rho <= h or radius <= h:
+            return volume
+        # Beyond s = sqrt(r^2 - h^2) along n: not proved within.
+        beyond = _offset_plane(toward, rho, centre, math.sqrt(radius * radius - h * h))
+        if plane_range(low, size, beyond)[1] > 0.0:
+            lost += half_volume(low, size, beyond)
+            found = True
+    if near - motion < shortest:  # the minimum is not proved
+        if far + motion < shortest or rho <= h:
+            return volume
+        # Below s = r along n: not proved outside the minimum's sphere.
+        below = _offset_plane(toward, rho, centre, shortest + motion)
+        for axis in range(4):
+            below[axis] = -below[axis]
+        if plane_range(low, size, below)[1] > 0.0:
+            lost += half_volume(low, size, below)
+            found = True
+    return min(lost, volume) if found else -1.0
+
+
+@kernel(inline=True)
+def _offset_plane(toward, rho, centre, offset):
+    """Return the plane ``n . (C - centre) - offset`` (> 0 beyond), n = toward / rho."""
+    plane = np.empty(4)
+    plane[3] = -offset
+    for axis in range(3):
+        plane[axis] = toward[axis] / rho
+        plane[3] -= plane[axis] * centre[axis]
+    return plane
+
+
+@kernel
+def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
+    """
+    Return the part of the box a pair may touch on: its contact slab, swept over the turns.
+
+    The slab is ``|f| <= thickness + sweep`` with f(C) = n* . (C - apex*) of R*, n* = d x R*
+    (b_j - b_i) and apex* = A_j - R* b_i (``workspace._wall_table``): over the turns f moves
+    by at most the sweep (module documentation); the parts beyond are closed forms. -1 where
+    the box lies beyond the slab or beside the swept region.
+    """
+    n = ints_table(t.ints, SIZES)[0]
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    max_lengths = floats_table(t.floats, t.ints, MAX_LENGTHS)
+    constants = floats_table(t.floats, t.ints, CONSTANTS)
+    limit = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + k]
+    pairs = rows(ints_table(t.ints, PAIRS), 2)
+    i, j = pairs[k, 0], pairs[k, 1]
+    d, e, apex, normal = np.empty(3), np.empty(3), np.empty(3), np.empty(4)
+    along, gap, offset = 0.0, 0.0, 0.0
+    for axis in range(3):
+        d[axis] = anchors[j, axis] - anchors[i, axis]
+        e[axis] = 0.0
+        apex[axis] = anchors[j, axis]
+        for other in range(3):
+            e[axis] += rotation[3 * axis + other] * (attachments[j, other]
+                                                     - attachments[i, other])
+            apex[axis] -= rotation[3 * axis + other] * attachments[i, other]
+    normal[0] = d[1] * e[2] - d[2] * e[1]
+    normal[1] = d[2] * e[0] - d[0] * e[2]
+    normal[2] = d[0] * e[1] - d[1] * e[0]
+    centre, reach = 0.0, 0.0
+    for axis in range(3):
+        centre += normal[axis] * (middle[axis] - apex[axis])
+        reach += abs(normal[axis]) * 0.5 * size[axis]
+        along += d[axis] * d[axis]
+        gap += e[axis] * e[axis]
+        offset += (middle[axis] - apex[axis]) ** 2
+    reach_i = math.sqrt(attachments[i, 0] ** 2 + attachments[i, 1] ** 2
+                        + attachments[i, 2] ** 2)
+    sweep = math.sqrt(along) * math.sqrt(gap) * s * (math.sqrt(offset) + h
+                                                     + reach_i * (1.0 + s))
+    thickness = ((limit + constants[DIAMETER] + constants[ALLOWANCE]) * max_lengths[i]
+                 * max_lengths[j] + sweep)
+    if centre - reach > thickness or centre + reach < -thickness:
+        return -1.0
+    half = np.empty(3)
+    for axis in range(3):
+        half[axis] = 0.5 * size[axis]
+    if clear_of_region(anchors[i], anchors[j], attachments[i], attachments[j], rotation, s,
+                       middle, half, h, limit + constants[DIAMETER] + constants[ALLOWANCE],
+                       max_lengths[i], max_lengths[j]):
+        return -1.0
+    # f(C) = normal . C - normal . apex: the box's parts beyond +thickness and -thickness.
+    level = 0.0
+    for axis in range(3):
+        level += normal[axis] * apex[axis]
+    normal[3] = -level - thickness
+    above = half_volume(low, size, normal)
+    for axis in range(3):
+        normal[axis] = -normal[axis]
+    normal[3] = level - thickness
+    below = half_volume(low, size, normal)
+    return max(0.0, volume - above - below)
+
+
+@kernel
+def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
+    """
+    Return the part of the box a wire may meet a body on: inside a swept facet of its cone.
+
+    Body row m // n, wire m % n. Where the region is a tangent cone (its normals n_f at the
+    apex: ``bodies.interference``), the wire's free end q is clear beyond any facet's plane,
+    ``n_f . (q - apex) > contact + allowance``; over the turns that height moves by at most
+    the free end's motion. The smallest part of the box not beyond one plane is the cut (-1
+    where the whole box is beyond one); without a cone, the whole box.
+    """
+    n = ints_table(t.ints, SIZES)[0]
+    p = ints_table(t.ints, SIZES)[1]
+    row, w = m // n, m % n
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    cone_normals = rows(floats_table(t.floats, t.ints, CONE_NORMALS), 3)
+    limit = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + p + m]
+    allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
+    frames = ints_table(t.ints, ROW_FRAMES)
+    offsets = rows(ints_table(t.ints, ROW_OFFSETS), ROW_WIDTH)
+    ranges = rows(ints_table(t.ints, RANGES), 8)
+    first = offsets[row, 4] + ranges[row * n + w, CONES]
+    last = offsets[row, 4] + ranges[row * n + w, CONES + 1]
+    if last <= first:
+        return volume
+    platform = frames[row] == PLATFORM_FRAME
+    if platform:
+        distance = math.sqrt((anchors[w, 0] - middle[0]) ** 2 + (anchors[w, 1] - middle[1]) ** 2
+                             + (anchors[w, 2] - middle[2]) ** 2)
+        motion = s * (distance + h)
+    else:
+        motion = s * math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
+                               + attachments[w, 2] ** 2)
+    plane, turned, carried = np.empty(4), np.empty(3), np.empty(3)
+    for axis in range(3):  # R* b: the attachment, turned
+        carried[axis] = (rotation[3 * axis] * attachments[w, 0]
+                         + rotation[3 * axis + 1] * attachments[w, 1]
+                         + rotation[3 * axis + 2] * attachments[w, 2])
+    smallest = volume
+    for f in range(first, last):
+        for axis in range(3):
+            turned[axis] = (rotation[3 * axis] * cone_normals[f, 0]
+                            + rotation[3 * axis + 1] * cone_normals[f, 1]
+                            + rotation[3 * axis + 2] * cone_normals[f, 2])
+        # The height of q above the facet's plane, as a linear function of C at R*.
+        constant = -(limit + allowance + motion)
+        for axis in range(3):
+            if platform:  # q = R^T (A - C), apex b: (R* n) . (A - C) - n . b
+                plane[axis] = -turned[axis]
+                constant += turned[axis] * anchors[w, axis] - cone_normals[f, axis] * (
+                    attachments[w, axis])
+            else:  # q = C + R b, apex A: n . (C + R* b - A)
+                plane[axis] = cone_normals[f, axis]
+                constant += cone_normals[f, axis] * (carried[axis] - anchors[w, axis])
+        plane[3] = constant
+        if plane_range(low, size, plane)[0] > 0.0:
+            return -1.0
+        smallest = min(smallest, volume - half_volume(low, size, plane))
+    return max(0.0, smallest)

@@ -19,27 +19,31 @@ At a fixed orientation R, a box of positions of C is split in eight until each l
 
 or it is ``undecided`` once its longest edge is at most ``resolution``. The volumes of such
 a leaf are still bounded in closed form where one surface alone cuts it: a *length-border*
-leaf (no wire in a body on the whole box, a length limit crossing it) or a leaf wholly in a
-body region that a length limit crosses, by the limit's sphere held between two planes
-(``_sphere_volumes``; several limits: BORDER_LEVELS more splits by the length tests alone);
-a leaf within the limits that one plane of the body regions cuts, by its two sides. What
-is proved on a box holds on its parts: the children of a length-border box, or of a box
-wholly in a body region, are decided by their lengths alone where that is enough.
+leaf (no wire in a body on the whole box, a length limit crossing it) or a *body-border*
+leaf (wholly in a body region, a length limit crossing it: not free anywhere), by the
+limit's sphere held between two planes (``_sphere_volumes``; several limits: BORDER_LEVELS
+more splits by the length tests alone); a leaf within the limits that one plane of the
+body regions cuts, by its two sides. What is proved on a box holds on its parts: the
+children of a length-border box, or of a box wholly in a body region, are decided by their
+lengths alone where that is enough.
 
 Free leaves are then cut by the wire–wire walls: the interference regions of §3, two wedges
-in the plane P of each pair, which have no volume but cannot be crossed at this orientation
-without two wires meeting. For each pair the leaf is *clear* (the box lies strictly on one
-side of P, outside both wedges within P, or farther than h from them by the exact distance
-of ``evaluation.pair_margins_into``) or *crossed* (the box's section by P lies inside one
-wedge, by its vertices: the wall cuts the box in two convex halves). A free leaf is
-``clear`` of every pair, ``split`` by exactly one wall crossing it, or ``walls`` (not
-resolved at ``resolution``: a wall's edge, two walls, or a parallel pair's rays).
+in the plane P of each pair, which the monitor widens into a contact slab (two wires within
+contact touch: ``margins.PAIR_CONTACT``) and which cannot be crossed at this orientation
+without two wires touching. For each pair the leaf is *clear* (its distance at the centre
+proves it, the box lies beyond the slab, or it lies beside the region, beyond one of its
+border lines by more than the contact needs: ``wires.pair.clear_of_region``) or *crossed*
+(the box's section by P lies inside one wedge, by its vertices: the slab cuts the box into
+two convex pieces). A free leaf is ``clear`` of every pair, ``split`` by exactly one wall
+crossing it, or ``walls`` (not resolved at ``resolution``: a wall's edge, two walls, or a
+parallel pair's rays).
 
-Cells are the connected pieces of the clear leaves and of the halves of the split ones,
-joined across shared faces where both pieces hold a part of positive area. Everything is a
-proof on closed boxes, so a path through the pieces of one cell never meets a wall, a body
-or a length limit (``Cell``'s witness path). What is not proved (``undecided``, ``walls`` and
-``length_border`` leaves) is reported with its volume: through it two cells might still connect.
+The pieces of the clear leaves and of the halves of the split ones are proved free; those
+that share a face of positive area within both are joined into *parts* (a motion across
+stays free: ``witness_path``). Every leaf that may hold a free point (``walls``,
+``undecided``, ``length_border`` too) is joined to those it may meet across a face into
+*groups*: parts of different groups are proved separate. The largest part of a group is its
+*cell*, the others are its *fragments* (``octree.grouped_parts``).
 """
 
 from dataclasses import dataclass
@@ -49,21 +53,23 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wire_interference.analysis.evaluation import (ALLOWANCE, BODY_MARGINS, CONSTANTS,
+from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENTS,
+                                                   BODY_MARGINS, CONSTANTS, DIAMETER,
                                                    evaluate_into, ITEM_LIMITS, PAIR_DISTANCES,
-                                                   POSE_FIELDS, PoseEvaluator, POSITION,
+                                                   PAIRS, POSE_FIELDS, PoseEvaluator, POSITION,
                                                    ROTATION, SIZES)
 from wire_interference.analysis.margins import lengths_on_box, proved_clear
-from wire_interference.analysis.octree import (checked_box, checked_positive, components,
-                                               faces_into, half_volume, leaf_table, LeafTree,
-                                               MAX_LEAVES, push_children, subdivision_levels)
+from wire_interference.analysis.octree import (Cell, checked_box, checked_positive,
+                                               faces_into, FaceTables, grouped_parts,
+                                               half_volume, leaf_table, LeafTree, MAX_LEAVES,
+                                               push_children, subdivision_levels)
 from wire_interference.analysis.states import Labelled
 from wire_interference.bodies.sections import region_halfspaces
 from wire_interference.errors import InputError
-from wire_interference.geometry.jit import floats_table, ints_table, kernel
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
 from wire_interference.geometry.tolerances import SAME_PLANE, WEDGE_SLACK
-from wire_interference.wires.pair import GENERAL_CODE, pair_kind, PARALLEL_CODE
+from wire_interference.wires.pair import clear_of_region, GENERAL_CODE, pair_kind, PARALLEL_CODE
 
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``): fine enough
 #: that under 1 % of the paper's robot's length workspace stays undecided, and that the
@@ -81,25 +87,25 @@ class WorkspaceLeaf(Labelled):
     WALLS = 4
     UNDECIDED = 5
     LENGTH_BORDER = 6
+    BODY_BORDER = 7
 
 
 #: The classes as the kernels' codes.
-(_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER) = (int(leaf)
-                                                                    for leaf in WorkspaceLeaf)
+(_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER, BODY_BORDER) = (
+    int(leaf) for leaf in WorkspaceLeaf)
 #: Levels by which a length-border leaf is split further, for its volumes only.
 BORDER_LEVELS = 4
-#: A box wholly in a body region that a length limit crosses (no free part: it is reported
-#: as undecided with its volumes) is split until at most this share of it is undecided.
+#: A box wholly in a body region that a length limit crosses (no free part: a ``body_border``
+#: leaf, with its volumes) is split until at most this share of it is undecided.
 BODY_BORDER_SHARE = 1.0 / 128.0
-#: The kernel's code for such a box.
-BODY_BORDER = len(WorkspaceLeaf)
 #: What a box's children inherit from it: nothing, that no wire is in a body on it, that it
 #: lies wholly in a body region; and the code of a box that must still be classified.
 NOTHING, BODIES_FREE, IN_BODY = range(3)
 UNKNOWN = -1
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
-          'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)')
+          'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)',
+          'in a body region, near a length limit')
 #: The corner offsets of a box, by bit (x: 1, y: 2, z: 4).
 _CORNERS = np.array([[(c >> axis) & 1 for axis in range(3)] for c in range(8)],
                     dtype=np.float64)
@@ -157,24 +163,14 @@ class LeafColumns(NamedTuple):
 
 
 @dataclass(frozen=True, eq=False)
-class Cell:
-    """
-    One interference-free cell: volume bounds, bounding box, a point inside.
-
-    ``volume`` is the proved volume of its pieces; ``volume_upper`` adds the unproved
-    leaves that touch it. ``pieces`` are indices into the analysis' pieces.
-    """
-
-    volume: float
-    volume_upper: float
-    bounds: tuple
-    point: tuple
-    pieces: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
 class WorkspaceAnalysis(LeafTree):
-    """The certified constant-orientation workspace of a robot (see the module doc)."""
+    """
+    The certified constant-orientation workspace of a robot (see the module doc).
+
+    ``cells`` and ``fragments`` (``octree.Cell``, largest first): the connected parts of the
+    proved free pieces, a cell being the largest part of its group, proved separate from
+    every other cell; a fragment is not proved separate from its group's cell (module doc).
+    """
 
     rotation: np.ndarray
     box: tuple
@@ -182,10 +178,12 @@ class WorkspaceAnalysis(LeafTree):
     leaves: dict
     volumes: dict
     cells: tuple
-    connecting_volume: float
+    fragments: tuple
     crossing_everywhere: tuple
     seconds: float
     pieces: dict
+    #: Whether the box holds every position within the lengths (the default box).
+    whole: bool = False
 
     def piece_at(self, point):
         """Return the index of the piece that holds ``point`` strictly, or None."""
@@ -207,30 +205,46 @@ class WorkspaceAnalysis(LeafTree):
         return int(self.pieces['cell'][piece])
 
     def place(self, point):
-        """Return where ``point`` lies, in words: ``cell k`` or what its leaf is."""
-        cell = self.locate(point)
-        if cell is not None:
-            return f'cell {cell}'
+        """Return where ``point`` lies, in words: ``cell k``, ``fragment k`` or its leaf's."""
+        piece = self.piece_at(point)
+        if piece is not None and self.pieces['cell'][piece] >= 0:
+            return f'cell {self.pieces["cell"][piece]}'
+        if piece is not None and self.pieces['fragment'][piece] >= 0:
+            return f'fragment {self.pieces["fragment"][piece]} (not proved separate)'
         leaf = self.leaf_at(point)
         if leaf is None:
             return 'outside the box'
         return PLACES[self.leaves['class'][leaf]]
 
+    @property
+    def path_rotation(self):
+        """Return the orientation of a motion in the analysis (``connection.connect``)."""
+        return self.rotation
+
+    def proved_not_free(self, point):
+        """Return whether ``point`` lies in a leaf proved outside the limits or in a body."""
+        leaf = self.leaf_at(point)
+        if leaf is None:
+            return self.whole  # beyond the default box no length is within its limits
+        return self.leaves['class'][leaf] in (_OUT, _BODY, BODY_BORDER)
+
     def witness_path(self, start, end):
         """
-        Return positions (m, 3) from ``start`` to ``end`` through the pieces of one cell.
+        Return positions (m, 3) from ``start`` to ``end`` through the pieces of one part.
 
-        Each segment joins two points of one piece's closed box, strictly on its side of
-        its wall, so the straight motion between them is free (the module documentation).
-        Raise ValueError when the two points are not in one cell.
+        The part is a cell or a fragment: its pieces are joined across faces they share
+        (``octree.faces_into``, ``sure``). Each segment joins two points of one piece's
+        closed box, strictly on its side of its wall, so the straight motion between them is
+        free (the module documentation). Raise ValueError when the two points are not in
+        one part.
         """
         first, last = self.piece_at(start), self.piece_at(end)
-        cells = self.pieces['cell']
-        if first is None or last is None or cells[first] < 0 or cells[first] != cells[last]:
-            raise ValueError('the two points are not in one cell')
+        parts = self.pieces['part']
+        if first is None or last is None or parts[first] < 0 or parts[first] != parts[last]:
+            raise ValueError('the two points are not in one part')
         ends = self.pieces['ends']
-        joined = self.pieces['known'][ends[:, 0]] & self.pieces['known'][ends[:, 1]]
-        rows = np.flatnonzero(joined & (cells[ends[:, 0]] == cells[first]))
+        rows = np.flatnonzero(self.pieces['sure'] & (parts[ends[:, 0]] == parts[first])
+                              & (parts[ends[:, 1]] == parts[first]))
         links = {}
         for row in rows:
             a, b = ends[row]
@@ -249,6 +263,8 @@ class WorkspaceAnalysis(LeafTree):
         points = [np.asarray(end, dtype=float)]
         piece = last
         while previous[piece] is not None:
+            # Through the piece's inner point: away from its wall, for the path check.
+            points.append(_inner_point(self.leaves, self.pieces, piece))
             piece, row = previous[piece]
             points.append(self.pieces['vias'][row])
         points.append(np.asarray(start, dtype=float))
@@ -281,13 +297,14 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
         *_region_table(evaluator, rotation), robot.wire_diameter > 0.0 or bool(everywhere))
     leaves = _classified_leaves(tables, lower, upper, levels)
     pieces = _pieces(leaves, walls, thickness)
-    cells, connecting = _cells(leaves, pieces)
+    cells, fragments = _cells(leaves, pieces)
     sizes = leaves['upper'] - leaves['lower']
     volume = np.prod(sizes, axis=1)
     by_class = {leaf.label: float(volume[leaves['class'] == leaf].sum())
                 for leaf in WorkspaceLeaf}
     within, outside, inside = leaves['border'].sum(axis=0)
-    undecided = by_class['undecided'] + by_class['length_border'] - within - outside - inside
+    undecided = (by_class['undecided'] + by_class['length_border'] + by_class['body_border']
+                 - within - outside - inside)
     free = by_class['free'] + by_class['split'] + by_class['walls'] + within
     body = by_class['body'] + inside
     volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside,
@@ -295,8 +312,10 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
                'length_feasible_upper': body + free + undecided,
                'body': body, 'free': free, 'free_upper': free + undecided,
                'undecided': undecided, 'walls_unresolved': by_class['walls']}
+    volumes['fragments'] = float(sum(fragment.volume for fragment in fragments))
     return WorkspaceAnalysis(rotation, (*lower, *upper), resolution, leaves, volumes, cells,
-                             connecting, everywhere, time.perf_counter() - started, pieces)
+                             fragments, everywhere, time.perf_counter() - started, pieces,
+                             box is None)
 
 
 def _wall_table(evaluator, rotation):
@@ -413,8 +432,7 @@ def _classify_into(t, columns):
         keys = columns.keys
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
-        columns.classes[count] = _SPLIT if code < 0 else (
-            _UNDECIDED if code == BODY_BORDER else code)
+        columns.classes[count] = _SPLIT if code < 0 else code
         columns.wall[count] = -2 - code if code < 0 else -1
         border = columns.border
         if code == _LENGTH_BORDER:
@@ -663,12 +681,32 @@ def _classify_box(t, low, size):
         if t.distances_only or t.kinds[k] != GENERAL_CODE:
             return _WALLS
         state = _wall_state(t.walls[k], low, size, t.thickness[k])
-        if state == 0:
+        if state == 0 or (state == 2 and _beside_region(t, k, low, size, half_diagonal)):
             continue
         if state == 2 or crossing >= 0:
             return _WALLS
         crossing = k
     return _FREE if crossing < 0 else -2 - crossing
+
+
+@kernel
+def _beside_region(t, k, low, size, half_diagonal):
+    """Return whether pair k is clear on the box beside its region (``clear_of_region``)."""
+    n = ints_table(t.ints, SIZES)[0]
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    pairs = rows(ints_table(t.ints, PAIRS), 2)
+    constants = floats_table(t.floats, t.ints, CONSTANTS)
+    contact = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + k] + constants[DIAMETER] + (
+        constants[ALLOWANCE])
+    i, j = pairs[k, 0], pairs[k, 1]
+    middle, half = np.empty(3), np.empty(3)
+    for axis in range(3):
+        half[axis] = 0.5 * size[axis]
+        middle[axis] = low[axis] + half[axis]
+    return clear_of_region(anchors[i], anchors[j], attachments[i], attachments[j], t.rotation,
+                           0.0, middle, half, half_diagonal, contact, t.max_lengths[i],
+                           t.max_lengths[j])
 
 
 @kernel(inline=True)
@@ -779,19 +817,30 @@ def _pieces(leaves, walls, thickness):
 
     A free leaf is one piece, a split one two: the parts of its box beyond its wall's
     contact slab, ``plane . (C, 1) > 0`` for each piece's oriented ``plane`` (side +1 and
-    -1 of P); an undecided, walls or length-border leaf one *unknown* piece (its volume:
-    less what is proved outside the limits); out and body leaves have none.
+    -1 of P), but for a side the slab covers (none; both: one unknown piece); an undecided,
+    walls or length-border leaf one *unknown* piece (its volume: less what is proved outside
+    the limits); out and body leaves have none.
     """
     classes = leaves['class']
-    counts = np.where(classes == _SPLIT, 2, np.where(
-        np.isin(classes, (_FREE, _WALLS, _UNDECIDED, _LENGTH_BORDER)), 1, 0))
+    split = np.flatnonzero(classes == _SPLIT)
+    # A side of a split leaf that its wall's slab covers whole holds no point: no piece. The
+    # most of n . (C - apex) over the box is the centre's value plus the half widths'.
+    rows = walls[leaves['wall'][split]]
+    half = 0.5 * (leaves['upper'][split] - leaves['lower'][split])
+    centre = np.einsum('ij,ij->i', rows[:, :3], leaves['lower'][split] + half - rows[:, 3:6])
+    reach = np.einsum('ij,ij->i', np.abs(rows[:, :3]), half)
+    slab = thickness[leaves['wall'][split]]
+    sides = np.stack([centre + reach > slab, centre - reach < -slab], axis=1)  # +1, -1
+    counts = np.isin(classes, (_FREE, _WALLS, _UNDECIDED, _LENGTH_BORDER)).astype(np.int64)
+    counts[split] = np.maximum(sides.sum(axis=1), 1)
     first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     total = int(counts.sum())
     leaf = np.repeat(np.arange(len(classes)), counts)
     side = np.zeros(total, dtype=np.int64)
-    split_first = first[classes == _SPLIT]
-    side[split_first], side[split_first + 1] = 1, -1
-    known = np.isin(classes[leaf], (_FREE, _SPLIT)) if total else np.zeros(0, dtype=bool)
+    side[first[split]] = np.where(sides[:, 0], 1, np.where(sides[:, 1], -1, 0))
+    both = split[sides.all(axis=1)]
+    side[first[both] + 1] = -1
+    known = np.isin(classes[leaf], (_FREE, _SPLIT)) & ((classes[leaf] != _SPLIT) | (side != 0))
     planes = np.zeros((total, 4))
     wall = leaves['wall'][leaf]
     has_wall = wall >= 0
@@ -800,20 +849,22 @@ def _pieces(leaves, walls, thickness):
     planes[has_wall, :3] = oriented * rows[:, :3]
     planes[has_wall, 3] = (-oriented[:, 0] * np.einsum('ij,ij->i', rows[:, :3], rows[:, 3:6])
                            - thickness[wall[has_wall]])
+    slack = np.where(has_wall, thickness[np.maximum(wall, 0)], 0.0)
     capacity = 8 * max(total, 1)
     while True:
-        ends = np.zeros((capacity, 2), dtype=np.int64)
-        vias = np.zeros((capacity, 3))
-        count = faces_into(leaves['key'], leaves['packed'], classes, leaves['lower'],
-                           leaves['upper'], first, counts, side, planes, ends, vias)
+        faces = FaceTables(leaves['key'], leaves['packed'], leaves['lower'], leaves['upper'],
+                           first, counts, side, planes, slack,
+                           np.zeros((capacity, 2), dtype=np.int64), np.zeros((capacity, 3)),
+                           np.zeros(capacity, dtype=np.bool_))
+        count = faces_into(faces)
         if count >= 0:
             break
         capacity *= 2
-    ends, vias = ends[:count], vias[:count]
+    ends, vias, sure = faces.ends[:count], faces.vias[:count], faces.sure[:count]
     volumes = _piece_volumes(leaves['lower'][leaf], leaves['upper'][leaf], side, planes)
     volumes -= leaves['border'][leaf, 1] + leaves['border'][leaf, 2]
     return {'leaf': leaf, 'side': side, 'plane': planes, 'known': known, 'first': first,
-            'count': counts, 'ends': ends, 'vias': vias, 'volume': volumes}
+            'count': counts, 'ends': ends, 'vias': vias, 'sure': sure, 'volume': volumes}
 
 
 def _plane_value(plane, point):
@@ -831,44 +882,36 @@ def _piece_volumes(lower, upper, side, planes):
 
 
 def _cells(leaves, pieces):
-    """Return (cells, connecting volume): the connected known pieces (see the module doc)."""
-    total = len(pieces['side'])
-    ends, known = pieces['ends'], pieces['known']
-    both = known[ends[:, 0]] & known[ends[:, 1]] if len(ends) else np.zeros(0, dtype=bool)
-    label = components(total, ends[both])
-    unknown_edges = ~known[ends[:, 0]] & ~known[ends[:, 1]] if len(ends) else both
-    unknown_label = components(total, ends[unknown_edges])
-    roots = np.unique(label[known])
-    cell_of_root = np.full(total, -1, dtype=np.int64)
-    volumes = np.bincount(label[known], weights=pieces['volume'][known], minlength=total)
-    order = roots[np.argsort(-volumes[roots], kind='stable')]
-    cell_of_root[order] = np.arange(len(order))
-    cell = np.where(known, cell_of_root[label], -1)
-    pieces['cell'] = cell
-    # Unknown components, and the cells each one touches.
-    mixed = known[ends[:, 0]] != known[ends[:, 1]] if len(ends) else both
-    pairs = ends[mixed]
-    touching = np.where(known[pairs[:, 0]][:, None], pairs[:, ::-1], pairs)
-    links = np.unique(np.column_stack([unknown_label[touching[:, 0]],
-                                       cell[touching[:, 1]]]), axis=0)
-    unknown_volume = np.bincount(unknown_label[~known], weights=pieces['volume'][~known],
-                                 minlength=total)
-    touched = np.bincount(links[:, 0], minlength=total) if len(links) else np.zeros(total)
-    connecting = float(unknown_volume[touched >= 2].sum())
-    upper_extra = np.bincount(links[:, 1], weights=unknown_volume[links[:, 0]],
-                              minlength=len(order)) if len(links) else np.zeros(len(order))
-    cells = []
-    by_cell = np.argsort(cell, kind='stable')
-    bounds = np.searchsorted(cell[by_cell], np.arange(len(order) + 1))
-    for index, root in enumerate(order):
-        members = by_cell[bounds[index]:bounds[index + 1]]
-        boxes = pieces['leaf'][members]
-        largest = members[np.argmax(pieces['volume'][members])]
-        cells.append(Cell(float(volumes[root]), float(volumes[root] + upper_extra[index]),
-                          (*leaves['lower'][boxes].min(axis=0),
-                           *leaves['upper'][boxes].max(axis=0)),
-                          tuple(_inner_point(leaves, pieces, largest)), members))
-    return tuple(cells), connecting
+    """
+    Return (cells, fragments): the parts of the known pieces, sorted (``octree.grouped_parts``).
+
+    Known pieces are joined across a face where a motion between them is free (``sure``);
+    every piece (known, or unknown: undecided, walls, length border) may meet another across
+    any face they share. Writes each piece's ``part``, ``group``, ``cell`` and ``fragment``
+    (their indices, -1 where none) into ``pieces``.
+    """
+    known, volume, ends = pieces['known'], pieces['volume'], pieces['ends']
+    sure = pieces['sure'] & known[ends[:, 0]] & known[ends[:, 1]] if len(ends) else \
+        np.zeros(0, dtype=bool)
+    part, group, cells, fragments = grouped_parts(known, volume, ends[sure], ends)
+    pieces['part'], pieces['group'] = part, group
+    group_volume = np.bincount(group, weights=volume, minlength=len(part))
+    results = []
+    for name, listed in (('cell', cells), ('fragment', fragments)):
+        index = np.full(len(part), -1, dtype=np.int64)
+        found = []
+        for number, (root, g) in enumerate(listed):
+            members = np.flatnonzero(part == root)
+            index[members] = number
+            boxes = pieces['leaf'][members]
+            largest = members[np.argmax(volume[members])]
+            found.append(Cell(float(volume[members].sum()), float(group_volume[g]),
+                              (*leaves['lower'][boxes].min(axis=0),
+                               *leaves['upper'][boxes].max(axis=0)),
+                              tuple(_inner_point(leaves, pieces, largest)), members))
+        pieces[name] = index
+        results.append(tuple(found))
+    return tuple(results)
 
 
 def _inner_point(leaves, pieces, piece):

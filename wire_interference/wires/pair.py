@@ -27,7 +27,8 @@ import numpy as np
 from wire_interference.geometry.arrangement import line_from_coefficients, region_border
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
-from wire_interference.geometry.vectors import cross, difference, dot, scaled, sum_of, vector
+from wire_interference.geometry.vectors import (cross, difference, dot, rotated, scaled, sum_of,
+                                                vector)
 
 
 class PairKind(enum.Enum):
@@ -434,3 +435,111 @@ def _point_on(function):
 
 #: ``affine_region()``: (apex, first, second) in (a, b) of the two wedges, as numbers.
 AFFINE_WEDGES = tuple(tuple(float(c) for v in wedge for c in v) for wedge in affine_region())
+
+
+@kernel
+def clear_of_region(a_i, a_j, b_i, b_j, rotation, turn, middle, half, reach, contact,
+                    longest_i, longest_j):
+    """
+    Return whether wires i and j are more than ``contact`` apart for every C of a box and turn.
+
+    The box is ``middle +- half`` (3,) of half diagonal ``reach``; the turns R are those
+    within a chord ``turn`` of ``rotation`` (R*, row-major (9,)); ``a_*`` are the anchors,
+    ``b_*`` the attachments in the platform frame; the lengths are at most ``longest_*``.
+
+    With d = A_j - A_i, e = R (b_j - b_i), apex = A_j - R b_i, n = d x e and f = n . (C -
+    apex), the wires' lines are ``|f| / |U x V|`` apart (U, V the wires, ``|U x V| <= l_i
+    l_j``): clear where ``|f| > contact l_i l_j``, the contact slab of ``workspace``.
+
+    Beside the slab's region: C - apex = alpha d + beta e + gamma n, alpha and beta those of
+    C's projection C_P on P (least squares). At C_P the wires' lines meet, at the parameters
+    (1 + beta) / g along wire i and beta / g along wire j, g = 1 + alpha + beta, and they
+    cross (the region of §3) when alpha, beta >= 0 (g > 0) or alpha, beta <= -1 (g < 0).
+    Beyond a border by sigma the meeting point lies off one wire by sigma / |g| of its length,
+    so the wires are at least ``|n| sigma / L`` apart (their cross product is g n, L their
+    longest length at C_P); at C at least that less |C - C_P| = |f| / |n|, and at least
+    ``|f| / (l_i l_j)``: for every f one of the two exceeds the contact when
+    ``sigma > contact L (1 + l_i l_j / |n|) / |n|``.
+
+    The ranges of f, alpha and beta over the box and the turns are bounded by interval
+    arithmetic on the dot products they are made of. A turn R = T R* by an angle a, of chord
+    s >= sin a, moves a vector v to T v with ``|x . (T v - v)| <= s |v x x| + s^2 |v| |x| / 2``.
+    """
+    d = (a_j[0] - a_i[0], a_j[1] - a_i[1], a_j[2] - a_i[2])
+    delta = (b_j[0] - b_i[0], b_j[1] - b_i[1], b_j[2] - b_i[2])
+    e = rotated(rotation, delta)
+    p = rotated(rotation, b_i)
+    w = (middle[0] - a_j[0] + p[0], middle[1] - a_j[1] + p[1], middle[2] - a_j[2] + p[2])
+    dd, ee = dot(d, d), dot(e, e)
+    d_norm, e_norm, p_norm = math.sqrt(dd), math.sqrt(ee), math.sqrt(dot(p, p))
+    w_norm = math.sqrt(dot(w, w))
+    second = 0.5 * turn * turn
+    n = cross(d, e)
+    n_norm = math.sqrt(dot(n, n))
+    normal = n_norm - turn * e_norm * d_norm  # |n| at least: |d x (T e - e)| <= s |d| |e|
+    if normal <= 0.0:
+        return False
+    # The box's own reach along a vector x: sum |x_a| half_a.
+    f = dot(n, w)
+    f_width = (_spread(n, half) + turn * (_norm(cross(e, cross(w, d))) + _norm(cross(p, n)))
+               + second * (e_norm * _norm(cross(w, d)) + p_norm * n_norm)
+               + (turn + second) * e_norm * (reach * d_norm + p_norm * (turn + second) * d_norm))
+    lengths = longest_i * longest_j
+    if abs(f) - f_width > contact * lengths:
+        return True
+    x = dot(w, d)
+    x_width = (_spread(d, half) + turn * _norm(cross(p, d)) + second * p_norm * d_norm)
+    y = dot(w, e)
+    y_width = (_spread(e, half) + reach * (turn + second) * e_norm
+               + turn * (_norm(cross(e, w)) + _norm(cross(p, e)))
+               + second * (e_norm * w_norm + p_norm * e_norm)
+               + (turn + second) ** 2 * p_norm * e_norm)
+    z = dot(e, d)
+    z_width = turn * _norm(cross(e, d)) + second * e_norm * d_norm
+    z_square = max(abs(z - z_width), abs(z + z_width)) ** 2
+    denominator = dd * ee - z_square
+    if denominator <= 0.0:
+        return False
+    # alpha = (x |e|^2 - y z) / den, beta = (y |d|^2 - x z) / den, den in [den, dd ee].
+    yz_low, yz_high = _product(y, y_width, z, z_width)
+    xz_low, xz_high = _product(x, x_width, z, z_width)
+    alpha_low, alpha_high = _quotient((x - x_width) * ee - yz_high, (x + x_width) * ee - yz_low,
+                                      denominator, dd * ee)
+    beta_low, beta_high = _quotient((y - y_width) * dd - xz_high, (y + y_width) * dd - xz_low,
+                                    denominator, dd * ee)
+    slab = contact * lengths / normal
+    longest = max(longest_i, longest_j) + slab
+    sigma = contact * longest * (1.0 + lengths / normal) / normal
+    meeting_low, meeting_high = 1.0 + alpha_low + beta_low, 1.0 + alpha_high + beta_high
+    if meeting_low > 0.0:
+        return alpha_high < -sigma or beta_high < -sigma
+    if meeting_high < 0.0:
+        return alpha_low > -1.0 + sigma or beta_low > -1.0 + sigma
+    return False
+
+
+@kernel(inline=True)
+def _norm(v):
+    """Return |v|."""
+    return math.sqrt(dot(v, v))
+
+
+@kernel(inline=True)
+def _spread(v, half):
+    """Return the half range of v . C over the box of half widths ``half``."""
+    return abs(v[0]) * half[0] + abs(v[1]) * half[1] + abs(v[2]) * half[2]
+
+
+@kernel(inline=True)
+def _product(a, a_width, b, b_width):
+    """Return the range of (a +- a_width) (b +- b_width)."""
+    first, second = (a - a_width) * (b - b_width), (a - a_width) * (b + b_width)
+    third, fourth = (a + a_width) * (b - b_width), (a + a_width) * (b + b_width)
+    return (min(min(first, second), min(third, fourth)),
+            max(max(first, second), max(third, fourth)))
+
+
+@kernel(inline=True)
+def _quotient(low, high, smallest, largest):
+    """Return the range of [low, high] / [smallest, largest], the divisor positive."""
+    return (min(low / smallest, low / largest), max(high / smallest, high / largest))
