@@ -6,7 +6,7 @@ package was split into rooms (issue 11), with the commands of ``DOCUMENTS``. The
 rooms changed no byte of them (checked then). The compiled kernels (issue 12) evaluate in
 another order of floating-point operations, so since then the documents must have the same
 keys, texts and flags, and numbers equal to within 1e-12 (relative and absolute), except for
-what ``CHANGED`` lists and its test explains, and the keys ``ADDED`` lists.
+what ``CHANGED`` lists and its test explains, and the keys ``ADDED`` and ``NEW_KEYS`` list.
 """
 
 import json
@@ -36,9 +36,11 @@ DOCUMENTS = {
 
 
 #: Parts of documents that the exact regions of issue 12 changed on purpose.
-CHANGED = {'section_eq2.json': 'cells'}
+CHANGED = {'section_eq2.json': ('cells', 'fragments')}
 #: Keys added since, per entry of a list: (list, key). Issue 14 says where each point lies.
 ADDED = {'section_fig1_wires.json': ('located', 'where')}
+#: Keys added since to every section: issue 36 lists the fragments apart from the cells.
+NEW_KEYS = ('fragments',)
 
 
 def document(capsys, argv):
@@ -71,8 +73,10 @@ def test_documents_are_those_before_the_move(capsys, name):
     expected = json.loads((FIXTURES / name).read_text())
     actual = json.loads(document(capsys, DOCUMENTS[name]))
     assert expected, 'a real document'
-    if name in CHANGED:
-        actual.pop(CHANGED[name]), expected.pop(CHANGED[name])
+    for key in CHANGED.get(name, ()):
+        actual.pop(key), expected.pop(key, None)
+    for key in NEW_KEYS if name.startswith('section') and name not in CHANGED else ():
+        assert actual.pop(key) == [], "the paper's sections have no fragment"
     if name in ADDED:
         entries, key = ADDED[name]
         for entry in actual[entries]:
@@ -93,7 +97,8 @@ def test_an_exact_region_apex_splits_the_cell_that_rounding_joined(capsys):
     """
     from shapely.geometry import Polygon
     expected = json.loads((FIXTURES / 'section_eq2.json').read_text())['cells']
-    actual = json.loads(document(capsys, DOCUMENTS['section_eq2.json']))['cells']
+    written = json.loads(document(capsys, DOCUMENTS['section_eq2.json']))
+    actual = written['cells'] + written['fragments']
     assert len(actual) == len(expected) + 1
     assert sum(c['area'] for c in actual) == pytest.approx(sum(c['area'] for c in expected),
                                                            rel=1e-9)

@@ -29,8 +29,12 @@ def test_the_json_document_and_the_summary_agree(tmp_path, capsys):
     located = document['located']
     assert located[0]['cell'] == 0 and located[0]['where'] == 'cell 0'
     assert located[1]['cell'] is None and located[1]['where'] == 'outside the box'
-    assert f'{len(cells)} interference-free cell(s)' in text
-    assert 'the largest cell holds ' in text
+    assert f'{len(cells)} interference-free cell(s), proved separate' in text
+    assert 'the largest holds ' in text
+    fragments = document['fragments']
+    assert volumes['fragments'] == pytest.approx(sum(f['volume'] for f in fragments))
+    if fragments:
+        assert f'{len(fragments)} fragment(s), not proved separate from a cell' in text
     assert 'point (0, 0, 0): cell 0' in text and 'point (0, 0, 9): outside the box' in text
 
 
@@ -73,11 +77,12 @@ def test_the_total_workspace_document_and_summary_agree(tmp_path, capsys):
     assert volumes['free'] + volumes['out'] + volumes['witnessed'] + volumes[
         'undecided'] == pytest.approx(volumes['box'])
     assert sum(document['leaf_counts'].values()) == document['leaf_count']
-    assert sum(p['volume'] for p in document['pieces']) == pytest.approx(volumes['free'])
-    assert document['located'][0]['where'] == 'free'
+    parts = document['cells'] + document['fragments']
+    assert sum(p['volume'] for p in parts) <= volumes['free'] + 1e-9
+    assert document['located'][0]['where'].startswith(('cell', 'fragment'))
     assert document['located'][1]['where'] == 'outside the box'
-    assert f'{len(document["pieces"])} connected piece(s)' in text
-    assert 'point (0, 0, 0): free' in text
+    assert f'{len(document["cells"])} interference-free cell(s)' in text
+    assert f'point (0, 0, 0): {document["located"][0]["where"]}' in text
 
 
 def test_a_tilt_cone_is_centred_on_the_orientation_given(capsys):
@@ -105,3 +110,29 @@ def test_bad_total_workspace_arguments_exit_2_with_the_reason(capsys, extra, mes
     assert stop.value.code == 2
     error = capsys.readouterr().err
     assert error.startswith('wire-interference: error: ') and message in error, error
+
+
+@pytest.mark.parametrize('command', [WORKSPACE, TOTAL], ids=['workspace', 'total-workspace'])
+def test_two_points_of_a_cell_are_connected_by_a_certified_witness(tmp_path, capsys, command):
+    """Exit code 0, the witness in the JSON and in a path file that ``path`` certifies."""
+    witness = tmp_path / 'witness.csv'
+    code = main(command + ['--connect', '-1', '0.5', '0', '1', '-0.5', '0.5', '--witness',
+                           str(witness), '--json', str(tmp_path / 'c.json')])
+    text = capsys.readouterr().out
+    entry = json.loads((tmp_path / 'c.json').read_text())['connection']
+    assert code == 0 and entry['answer'] == 'connected', entry['reason']
+    assert 'CONNECTED' in text and entry['witness'][0][:3] == [-1.0, 0.5, 0.0]
+    path = ['path', '--params-file', str(PAPER_FILE), '--path', str(witness), '--no-bodies']
+    assert main(path) == 0, 'the path check certifies the witness'
+
+
+def test_a_point_outside_the_limits_is_separated_from_any_other(capsys):
+    assert main(WORKSPACE + ['--connect', '0', '0', '0', '0', '0', '9']) == 1
+    assert 'SEPARATED' in capsys.readouterr().out
+
+
+def test_witness_goes_with_connect(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(WORKSPACE + ['--witness', 'w.csv'])
+    assert stop.value.code == 2
+    assert '--witness: goes with --connect' in capsys.readouterr().err

@@ -94,7 +94,8 @@ def test_a_grid_of_orientations_and_the_sets_of_a_total_workspace_sweep():
     ({'designs': {'anchor_move': {'wire': '9', 'direction': [1, 0, 0], 'offsets': [0]}}},
      'sweep.designs.anchor_move.wire'),
     ({'resolution': -1}, 'sweep.resolution'),
-    ({'sets': {'tilt': [1]}}, 'sweep.sets'),
+    ({'sets': 'wide'}, 'sweep.sets'),
+    ({'analysis': 'section', 'sets': {'tilt': [1]}}, 'sweep.sets'),
     ({'z': [0.0]}, 'sweep.z'),
     ({'measure': 'area'}, 'sweep.measure'),
     ({'axis': 'z'}, 'sweep.axis'),
@@ -153,7 +154,8 @@ def test_a_section_case_and_a_total_workspace_case_are_their_analyses():
     analysis = analyse_total_workspace(robot, euler_box((70, 30, 0), (1, 1, 1)), None, 0.5,
                                        math.radians(1.0))
     assert record['error'] == '' and record['free'] == analysis.volumes['free']
-    assert record['pieces'] == len(analysis.pieces)
+    assert record['cells'] == len(analysis.cells)
+    assert record['fragments'] == analysis.volumes['fragments']
 
 
 def test_a_local_sweep_writes_its_table_resumes_and_records_the_failed_cases(

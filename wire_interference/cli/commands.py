@@ -13,6 +13,7 @@ import math
 import pathlib
 import sys
 
+from wire_interference.analysis.connection import connect, CONNECTED, EXIT_CODES
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.orientation_sets import euler_box, tilt_cone
 from wire_interference.analysis.parameter_file import load_parameter_file, load_robot
@@ -23,7 +24,7 @@ from wire_interference.analysis.total_workspace import analyse_total_workspace
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.cli.documents import (check_document, path_document, section_document,
                                              total_workspace_document, workspace_document)
-from wire_interference.cli.path_file import read_path
+from wire_interference.cli.path_file import read_path, write_path
 from wire_interference.cli.summaries import (check_table, path_summary, section_summary,
                                              total_workspace_summary, workspace_summary)
 from wire_interference.errors import InputError
@@ -112,13 +113,14 @@ def run_workspace(arguments):
     if points:
         document['located'] = [{'point': point, 'cell': analysis.locate(point),
                                 'where': analysis.place(point)} for point in points]
+    connection = _connection(robot, analysis, arguments, document)
     _write_json(document, arguments.json)
     if figure is not None:
         from wire_interference.cli.figure import draw_workspace
         draw_workspace(analysis, figure, _orientation_text(euler, document['quaternion']))
     if arguments.json != '-':
         print(workspace_summary(robot, document, figure))
-    return 0
+    return 0 if connection is None else EXIT_CODES[connection.answer]
 
 
 def run_total_workspace(arguments):
@@ -142,10 +144,31 @@ def run_total_workspace(arguments):
     if points:
         document['located'] = [{'point': point, 'where': analysis.place(point)}
                                for point in points]
+    connection = _connection(robot, analysis, arguments, document)
     _write_json(document, arguments.json)
     if arguments.json != '-':
         print(total_workspace_summary(robot, document))
-    return 0
+    return 0 if connection is None else EXIT_CODES[connection.answer]
+
+
+def _connection(robot, analysis, arguments, document):
+    """Answer ``--connect`` into the document, write ``--witness``; return the Connection."""
+    if arguments.connect is None:
+        if arguments.witness is not None:
+            raise InputError('--witness', 'goes with --connect')
+        return None
+    values = [_finite(v, '--connect') for v in arguments.connect]
+    connection = connect(robot, analysis, values[:3], values[3:])
+    entry = {'start': values[:3], 'end': values[3:], 'answer': connection.answer,
+             'reason': connection.reason, 'witness': None}
+    if connection.answer == CONNECTED:
+        entry['witness'] = [[*map(float, p), *map(float, q)] for p, q in
+                            zip(connection.positions, connection.quaternions)]
+        if arguments.witness is not None:
+            write_path(arguments.witness, connection.positions, connection.quaternions)
+            entry['witness_file'] = arguments.witness
+    document['connection'] = entry
+    return connection
 
 
 def run_sweep_command(arguments):

@@ -109,6 +109,7 @@ def section_document(robot, analysis, euler=None):
         'obstacle_regions': [dict(_region_entry(robot, wire, polygons), obstacle=name)
                              for wire, name, polygons in analysis.obstacle_regions],
         'cells': [_cell_entry(cell) for cell in analysis.cells],
+        'fragments': [_cell_entry(fragment) for fragment in analysis.fragments],
     }
     if euler is not None:
         document['euler_zxz_degrees'] = _floats(euler)
@@ -128,11 +129,9 @@ def workspace_document(robot, analysis, euler=None):
         'leaf_counts': {leaf.label: int(np.count_nonzero(leaves['class'] == leaf))
                         for leaf in WorkspaceLeaf},
         'volumes': dict(analysis.volumes),
-        'connecting_volume': analysis.connecting_volume,
         'crossing_everywhere': list(analysis.crossing_everywhere),
-        'cells': [{'volume': cell.volume, 'volume_upper': cell.volume_upper,
-                   'bounds': _floats(cell.bounds), 'point': _floats(cell.point),
-                   'pieces': int(len(cell.pieces))} for cell in analysis.cells],
+        'cells': [_part_entry(cell) for cell in analysis.cells],
+        'fragments': [_part_entry(fragment) for fragment in analysis.fragments],
     }
     if euler is not None:
         document['euler_zxz_degrees'] = _floats(euler)
@@ -160,10 +159,16 @@ def total_workspace_document(robot, analysis):
         'leaf_counts': {leaf.label: int(np.count_nonzero(leaves['class'] == leaf))
                         for leaf in TotalLeaf},
         'volumes': dict(analysis.volumes),
-        'pieces': [{'volume': piece.volume, 'bounds': _floats(piece.bounds),
-                    'point': _floats(piece.point), 'leaves': int(len(piece.leaves))}
-                   for piece in analysis.pieces],
+        'cells': [_part_entry(cell) for cell in analysis.cells],
+        'fragments': [_part_entry(fragment) for fragment in analysis.fragments],
     }
+
+
+def _part_entry(part):
+    """Return the JSON-ready dict of a workspace's cell or fragment (``octree.Cell``)."""
+    return {'volume': part.volume, 'volume_upper': part.volume_upper,
+            'bounds': _floats(part.bounds), 'point': _floats(part.point),
+            'pieces': int(len(part.pieces))}
 
 
 def _pair_entry(robot, section, extent):

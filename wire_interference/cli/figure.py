@@ -35,7 +35,7 @@ def draw_section(robot, analysis, path, orientation='', points=()):
 
 
 def _draw_cells(axes, analysis):
-    """Shade each cell in a light colour of its own and write its number in it."""
+    """Shade each cell in a light colour of its own, with its number; hatch the fragments."""
     colours = colormaps['Pastel1']
     for index, cell in enumerate(analysis.cells):
         colour = colours(index % colours.N)
@@ -44,6 +44,10 @@ def _draw_cells(axes, analysis):
         centre = cell.polygon.representative_point()
         axes.text(centre.x, centre.y, str(index), ha='center', va='center', fontsize=12,
                   fontweight='bold', color='dimgrey')
+    for index, fragment in enumerate(analysis.fragments):
+        axes.add_patch(_patch(fragment.polygon, facecolor='none', edgecolor='dimgrey',
+                              hatch='//', linewidth=0.0,
+                              label='fragments, not proved separate' if index == 0 else None))
 
 
 def _draw_barriers(axes, analysis):
@@ -151,8 +155,9 @@ def _decorate(axes, robot, analysis, orientation):
 
 
 def _cell_count(analysis):
-    count = len(analysis.cells)
-    return f'{count} interference-free cell{"s" if count != 1 else ""}'
+    count, fragments = len(analysis.cells), len(analysis.fragments)
+    return (f'{count} interference-free cell{"s" if count != 1 else ""}'
+            + (f', {fragments} fragment{"s" if fragments != 1 else ""}' if fragments else ''))
 
 
 #: Samples per segment of the path figure (a picture: the check itself never samples).
@@ -222,7 +227,8 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     Each section shows the boxes of the analysis that it cuts: every interference-free cell
     in a colour of its own, the same in every section (cell k as in the JSON's ``cells``),
     the walls (the pair interference regions) as dark lines, the boxes near a wall that are
-    not resolved dark, the body regions orange and the undecided boxes grey.
+    not resolved dark, the body regions orange and the undecided boxes grey; fragments (parts
+    not proved separate from a cell) in black.
     """
     from matplotlib.collections import LineCollection, PolyCollection
     from wire_interference.analysis.workspace import WorkspaceLeaf as Leaf
@@ -235,15 +241,18 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     grid = figure.subplots(rows, columns, squeeze=False)
     cell_of_leaf = np.full(len(low), -1)
     cell_of_leaf[pieces['leaf']] = pieces['cell']  # a split leaf: its second half's cell
+    fragment = np.zeros(len(low), dtype=bool)
+    fragment[pieces['leaf'][pieces['fragment'] >= 0]] = True
     colours = colormaps['tab20']
-    fixed = {Leaf.BODY: 'orange', Leaf.WALLS: 'dimgrey', Leaf.UNDECIDED: 'lightgrey',
-             Leaf.LENGTH_BORDER: 'lightgrey'}
+    fixed = {Leaf.BODY: 'orange', Leaf.BODY_BORDER: 'orange', Leaf.WALLS: 'dimgrey',
+             Leaf.UNDECIDED: 'lightgrey', Leaf.LENGTH_BORDER: 'lightgrey'}
     for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
         shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != Leaf.OUT))
         rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
                        (high[k, 0], high[k, 1]), (low[k, 0], high[k, 1])] for k in shown]
         faces = [colours(cell_of_leaf[k] % colours.N) if cell_of_leaf[k] >= 0
-                 else fixed[int(leaves['class'][k])] for k in shown]
+                 else 'black' if fragment[k] else fixed[int(leaves['class'][k])]
+                 for k in shown]
         axes.add_collection(PolyCollection(rectangles, facecolors=faces, edgecolors='none'))
         walls = [_wall_trace(low[k], high[k], pieces['plane'][pieces['first'][k]], z)
                  for k in shown if leaves['class'][k] == Leaf.SPLIT]
@@ -255,8 +264,9 @@ def draw_workspace(analysis, path, orientation='', heights=6):
         axes.set_title(f'Z = {z:.3g}', fontsize=10)
     for axes in grid.ravel()[heights:]:
         axes.set_axis_off()
-    figure.suptitle(f'{len(analysis.cells)} interference-free cell(s) in colours, walls black, '
-                    f'body regions orange, undecided grey. {orientation}', fontsize=11)
+    figure.suptitle(f'{len(analysis.cells)} interference-free cell(s) in colours, '
+                    f'{len(analysis.fragments)} fragment(s) black, walls black, body regions '
+                    f'orange, undecided grey. {orientation}', fontsize=11)
     figure.savefig(path, dpi=110, bbox_inches='tight')
 
 

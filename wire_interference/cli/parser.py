@@ -85,6 +85,7 @@ def parser():
     workspace.add_argument('--point', type=float, nargs=3, action='append',
                            metavar=('X', 'Y', 'Z'),
                            help='report the cell containing this point (repeatable)')
+    _connect_arguments(workspace)
     _no_bodies_argument(workspace)
     workspace.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
     workspace.add_argument('--figure', metavar='OUT.png|OUT.svg',
@@ -120,6 +121,7 @@ def parser():
                             f"(default: 1/{round(1 / ANGLE_FRACTION)} of the set's spread)")
     total.add_argument('--point', type=float, nargs=3, action='append',
                        metavar=('X', 'Y', 'Z'), help='report what this point is (repeatable)')
+    _connect_arguments(total)
     _no_bodies_argument(total)
     total.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
     total.set_defaults(command=run_total_workspace)
@@ -152,6 +154,16 @@ def _robot_arguments(parser):
                         help='ROS 2 parameter YAML file describing the robot')
     parser.add_argument('--node-name', default=DEFAULT_NODE_NAME, metavar='NAME',
                         help=f'node whose parameters to read (default {DEFAULT_NODE_NAME})')
+
+
+def _connect_arguments(parser):
+    parser.add_argument('--connect', type=float, nargs=6,
+                        metavar=('X0', 'Y0', 'Z0', 'X1', 'Y1', 'Z1'),
+                        help='can C get from the first point to the second? connected (a '
+                             'certified witness path; exit code 0), separated (1) or '
+                             'undecided (3)')
+    parser.add_argument('--witness', metavar='PATH.csv',
+                        help='with --connect: write the witness path here, as a path file')
 
 
 def _no_bodies_argument(parser):

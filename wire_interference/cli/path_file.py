@@ -113,3 +113,13 @@ def _number(value, key, label):
     if not math.isfinite(number):
         raise InputError('--path', f'{label}: {key} = {value!r} is not finite')
     return number
+
+
+def write_path(path, positions, quaternions):
+    """Write poses (positions (m, 3), unit quaternions (m, 4)) as a CSV path file."""
+    lines = [','.join(POSITION + QUATERNION)]
+    lines += [','.join(repr(float(v)) for v in (*p, *q)) for p, q in zip(positions, quaternions)]
+    try:
+        pathlib.Path(path).write_text('\n'.join(lines) + '\n', encoding='utf-8')
+    except OSError as error:
+        raise InputError('--witness', f'cannot write {path}: {error.strerror}') from None

@@ -10,7 +10,10 @@ def section_summary(robot, analysis, document, figure):
                   if entry['everywhere']]
     lines = [f'section Z = {analysis.z:g} of {robot.wire_count} wires in {robot.frame_id!r}: '
              f'workspace area {analysis.workspace.area:.6g}, '
-             f'{len(analysis.cells)} interference-free cell(s)',
+             f'{len(analysis.cells)} interference-free cell(s)'
+             + (f' and {len(analysis.fragments)} fragment(s) not proved separate from one, '
+                f'area {sum(f.polygon.area for f in analysis.fragments):.4g} in all'
+                if analysis.fragments else ''),
              f'pairs with interference lines in the extent: {", ".join(crossing) or "none"}']
     if everywhere:
         lines.append(f'pairs crossing at every position: {", ".join(everywhere)}')
@@ -29,30 +32,27 @@ def section_summary(robot, analysis, document, figure):
 
 
 def total_workspace_summary(robot, document):
-    volumes, pieces = document['volumes'], document['pieces']
+    """Return what ``total-workspace`` prints: the run, the volumes, the cells."""
+    volumes = document['volumes']
     lines = [f'total orientation workspace of {robot.wire_count} wires in {robot.frame_id!r}'
              f' over the {document["orientations"]["description"]} at resolutions '
              f'{document["resolution"]:g} and {document["angle_resolution_degrees"]:g} deg: '
              f'{document["seconds"]:.3g} s, {document["leaf_count"]} boxes, '
              f'{document["evaluations"]} poses evaluated',
-             f'volumes: box {volumes["box"]:.6g}; free for every orientation '
-             f'{volumes["free"]:.6g} to {volumes["free_upper"]:.6g}; proved out '
+             f'volumes: box {volumes["box"]:.6g}; free for every orientation, proved '
+             f'{volumes["free"]:.6g}, at most {volumes["free_upper"]:.6g}; proved out '
              f'{volumes["out"]:.6g}; witnessed not free (partly) {volumes["witnessed"]:.6g}; '
-             f'undecided {volumes["undecided"]:.6g}',
-             f'{len(pieces)} connected piece(s) of the free part']
-    for index, piece in enumerate(pieces[:10]):
-        lines.append(f'  piece {index}: volume {piece["volume"]:.6g}, point '
-                     f'{point_text(piece["point"])}')
-    if len(pieces) > 10:
-        lines.append(f'  ... and {len(pieces) - 10} more (all in the JSON)')
+             f'undecided {volumes["undecided"]:.6g}']
+    lines += cell_lines(document)
     for entry in document.get('located', []):
         lines.append(f'point {point_text(entry["point"])}: {entry["where"]}')
+    lines += connection_lines(document)
     return '\n'.join(lines)
 
 
 def workspace_summary(robot, document, figure):
+    """Return what ``workspace`` prints: the run, the volumes, the cells."""
     volumes = document['volumes']
-    cells = document['cells']
     feasible = volumes['length_feasible']
     lines = [f'workspace of {robot.wire_count} wires in {robot.frame_id!r} at resolution '
              f'{document["resolution"]:g}: {document["seconds"]:.3g} s, '
@@ -61,36 +61,55 @@ def workspace_summary(robot, document, figure):
              f'{volumes["length_feasible_upper"]:.6g}; in a body region {volumes["body"]:.6g}'
              f'; free {volumes["free"]:.6g} to {volumes["free_upper"]:.6g}; undecided '
              f'{volumes["undecided"]:.6g}, and {volumes["walls_unresolved"]:.6g} free but '
-             'near a wall not resolved',
-             f'{len(cells)} interference-free cell(s), of which '
-             f'{sum(c["volume_upper"] > c["volume"] for c in cells)} touch unproved boxes; '
-             'cells might still connect through '
-             f'{document["connecting_volume"]:.6g} of unproved volume']
-    if cells and volumes['free'] > 0.0:
-        small = sum(c['volume'] < 1e-3 * cells[0]['volume'] for c in cells)
-        lines.append(f'the largest cell holds {cells[0]["volume"] / volumes["free"]:.1%} of the '
-                     f'free volume; {small} hold less than a thousandth of it each')
+             'near a wall not resolved']
     undecided, upper = volumes['undecided'], volumes['length_feasible_upper']
     if volumes['body'] > 0.0:
         lines.append(f'the body regions take {volumes["body"] / upper:.1%} to '
                      f'{(volumes["body"] + undecided) / upper:.1%} of the length-feasible '
                      'volume')
-    for index, cell in enumerate(cells[:10]):
-        lines.append(f'  cell {index}: volume {cell["volume"]:.6g} to '
-                     f'{cell["volume_upper"]:.6g}, point {point_text(cell["point"])}')
-    if len(cells) > 10:
-        lines.append(f'  ... and {len(cells) - 10} more (all in the JSON)')
+    lines += cell_lines(document)
     if document['crossing_everywhere']:
         lines.append('pairs crossing at every position: '
                      + ', '.join(document['crossing_everywhere']))
     for entry in document.get('located', []):
         lines.append(f'point {point_text(entry["point"])}: {entry["where"]}')
+    lines += connection_lines(document)
     if figure is not None:
         lines.append(f'figure written to {figure}')
     return '\n'.join(lines)
 
 
+def connection_lines(document):
+    """Return the lines of a workspace's answer to ``--connect`` (none without it)."""
+    entry = document.get('connection')
+    if entry is None:
+        return []
+    lines = [f'from {point_text(entry["start"])} to {point_text(entry["end"])}: '
+             f'{entry["answer"].upper()}, {entry["reason"]}']
+    if 'witness_file' in entry:
+        lines.append(f'witness path written to {entry["witness_file"]}')
+    return lines
+
+
+def cell_lines(document):
+    """Return the lines of a workspace's cells and fragments (its document's)."""
+    cells, fragments, free = document['cells'], document['fragments'], document['volumes']['free']
+    lines = [f'{len(cells)} interference-free cell(s), proved separate from each other'
+             + (f'; the largest holds {cells[0]["volume"] / free:.1%} of the free volume'
+                if cells and free > 0.0 else '')]
+    if fragments:
+        lines.append(f'{len(fragments)} fragment(s), not proved separate from a cell, '
+                     f'{sum(f["volume"] for f in fragments):.6g} in all')
+    for index, cell in enumerate(cells[:10]):
+        lines.append(f'  cell {index}: volume {cell["volume"]:.6g} to '
+                     f'{cell["volume_upper"]:.6g}, point {point_text(cell["point"])}')
+    if len(cells) > 10:
+        lines.append(f'  ... and {len(cells) - 10} more (all in the JSON)')
+    return lines
+
+
 def point_text(point):
+    """Return a point as the summaries write it."""
     return '(' + ', '.join(f'{v:.4g}' for v in point) + ')'
 
 

@@ -99,20 +99,22 @@ def _measures(job):
     if job.analysis == 'section':
         section = analyse_section(robot, rotation, values['z'])
         areas = [cell.polygon.area for cell in section.cells]
-        return {'area': section.workspace.area, 'free_area': math.fsum(areas),
-                'cells': len(areas), 'largest_cell': max(areas, default=0.0)}
-    if job.analysis == 'workspace':
+        return {'area': section.workspace.area,
+                'free_area': math.fsum(areas + [f.polygon.area for f in section.fragments]),
+                'cells': len(areas), 'largest_cell': max(areas, default=0.0),
+                'fragments': math.fsum(f.polygon.area for f in section.fragments)}
+    spreads = [values.get(name, 0.0) for name in ('spread_psi', 'spread_theta', 'spread_phi',
+                                                  'tilt', 'yaw_spread')]
+    if job.analysis == 'workspace' and not any(spreads):
         analysis = analyse_workspace(robot, rotation, None, resolution)
-        volumes = [cell.volume for cell in analysis.cells]
-        return {**{name: analysis.volumes[name] for name in MEASURES['workspace'][:-2]},
-                'cells': len(volumes), 'largest_cell': max(volumes, default=0.0)}
-    if 'tilt' in values:
-        orientations = tilt_cone(rotation, values['tilt'], values['yaw_spread'])
+    elif 'tilt' in values:
+        analysis = analyse_total_workspace(robot, tilt_cone(rotation, values['tilt'],
+                                                            values['yaw_spread']),
+                                           None, resolution, job.settings['angle_resolution'])
     else:
-        orientations = euler_box(euler, (values['spread_psi'], values['spread_theta'],
-                                         values['spread_phi']))
-    analysis = analyse_total_workspace(robot, orientations, None, resolution,
-                                       job.settings['angle_resolution'])
-    volumes = [piece.volume for piece in analysis.pieces]
-    return {**{name: analysis.volumes[name] for name in MEASURES['total-workspace'][:-2]},
-            'pieces': len(volumes), 'largest_piece': max(volumes, default=0.0)}
+        analysis = analyse_total_workspace(robot, euler_box(euler, spreads[:3]), None,
+                                           resolution, job.settings['angle_resolution'])
+    volumes = [cell.volume for cell in analysis.cells]
+    return {**{name: analysis.volumes.get(name) for name in MEASURES[job.analysis][:-3]},
+            'cells': len(volumes), 'largest_cell': max(volumes, default=0.0),
+            'fragments': analysis.volumes['fragments']}

@@ -33,12 +33,16 @@ from wire_interference.analysis.parameter_file import read_yaml
 from wire_interference.errors import InputError
 
 #: What each analysis reports per case, in the table's order (``sweeps.cases``): for the
-#: workspaces, their volumes, then the count of cells or pieces and the largest's volume.
+#: workspaces, their volumes (``free``: proved), then the count of cells (proved separate),
+#: the largest's volume and the fragments' (not proved separate from a cell); a section's
+#: areas alike. A workspace sweep's case of an orientation set (``sets``, a spread or tilt
+#: not 0) is its total workspace's, without ``body``.
 MEASURES = {
-    'workspace': ('free', 'free_upper', 'out', 'body', 'undecided', 'cells', 'largest_cell'),
-    'total-workspace': ('free', 'free_upper', 'witnessed', 'out', 'undecided', 'pieces',
-                        'largest_piece'),
-    'section': ('area', 'free_area', 'cells', 'largest_cell'),
+    'workspace': ('free', 'free_upper', 'out', 'body', 'undecided', 'cells', 'largest_cell',
+                  'fragments'),
+    'total-workspace': ('free', 'free_upper', 'witnessed', 'out', 'undecided', 'cells',
+                        'largest_cell', 'fragments'),
+    'section': ('area', 'free_area', 'cells', 'largest_cell', 'fragments'),
 }
 #: The changes of the robot a sweep may vary (``designs``), in the table's order.
 DESIGNS = ('anchor_scale', 'anchor_offset', 'min_wire_length', 'max_wire_length',
@@ -46,7 +50,7 @@ DESIGNS = ('anchor_scale', 'anchor_offset', 'min_wire_length', 'max_wire_length'
 #: Most cases a sweep may have.
 MAX_CASES = 100_000
 #: Changes when what a key covers changes, so that no older result is taken for a new one.
-KEY_VERSION = 1
+KEY_VERSION = 2
 _KEYS = {'analysis', 'orientations', 'sets', 'designs', 'z', 'resolution', 'angle_resolution',
          'bodies', 'measure', 'axis'}
 
@@ -106,13 +110,15 @@ def sweep_from_mapping(spec, base):
     analysis = spec.get('analysis')
     if analysis not in MEASURES:
         raise InputError('sweep.analysis', f'{analysis!r} is not one of {", ".join(MEASURES)}')
-    for entry, owner in (('sets', 'total-workspace'), ('angle_resolution', 'total-workspace'),
-                         ('z', 'section')):
-        if entry in spec and analysis != owner:
-            raise InputError(f'sweep.{entry}', f'only a {owner} sweep has it, not {analysis}')
+    for entry, owners in (('sets', ('total-workspace', 'workspace')),
+                          ('angle_resolution', ('total-workspace', 'workspace')),
+                          ('z', ('section',))):
+        if entry in spec and analysis not in owners:
+            raise InputError(f'sweep.{entry}', f'only a {" or ".join(owners)} sweep has it, '
+                                               f'not {analysis}')
     # Each factor is a list of assignments of some columns; the cases are every combination.
     factors = [_orientations(spec.get('orientations'))]
-    if analysis == 'total-workspace':
+    if analysis == 'total-workspace' or 'sets' in spec:
         factors += _sets(spec.get('sets'))
     if analysis == 'section':
         factors.append(_factor('z', _numbers(spec.get('z'), 'sweep.z')))
@@ -187,7 +193,7 @@ def _orientations(entry):
 def _sets(entry):
     """Return the orientation sets' factors: Euler boxes' spreads, or cones' tilt and yaw."""
     if not isinstance(entry, dict) or not entry:
-        raise InputError('sweep.sets', 'a total-workspace sweep needs {spread: [...]} or '
+        raise InputError('sweep.sets', 'sets are {spread: [...]} or '
                          '{tilt: [...], yaw_spread: [...]}')
     if 'spread' in entry:
         if set(entry) != {'spread'}:
