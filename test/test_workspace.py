@@ -36,15 +36,21 @@ def test_every_proved_class_holds_at_random_points(case):
     """
     Points in free, out and body boxes are so under the per-pose evaluation (10^5).
 
-    A length border is proved free of every body region (its lengths are left open).
+    A length border, and a limit-split leaf, is proved free of every body region (its
+    lengths are left open); a limit- or region-split leaf is free on its plane's known side.
     """
     robot, rotation, analysis = case
     points = random_points(analysis, 100_000, 1)
-    classes = analysis.leaves['class'][leaves_of(analysis.leaves, points)]
+    leaves = leaves_of(analysis.leaves, points)
+    classes = analysis.leaves['class'][leaves]
+    planes = analysis.leaves['plane'][leaves]
+    known_side = np.einsum('ij,ij->i', planes[:, :3], points) + planes[:, 3] > 0.0
+    free_where_known = (Leaf.LIMIT_SPLIT, Leaf.REGION_SPLIT)
     evaluator = PoseEvaluator(robot)
     wrong = []
-    for point, code in zip(points, classes):
-        if code not in (Leaf.FREE, Leaf.SPLIT, Leaf.OUT, Leaf.BODY, Leaf.LENGTH_BORDER):
+    for point, code, known in zip(points, classes, known_side):
+        if code not in (Leaf.FREE, Leaf.SPLIT, Leaf.OUT, Leaf.BODY, Leaf.LENGTH_BORDER,
+                        *free_where_known):
             continue
         report = evaluator.evaluate(point, rotation)
         within = bool(np.all(report.length_margins >= 0.0))
@@ -52,10 +58,13 @@ def test_every_proved_class_holds_at_random_points(case):
         if (code in (Leaf.FREE, Leaf.SPLIT) and not (within and not in_body)) or (
                 code == Leaf.OUT and within) or (
                 code == Leaf.BODY and not (within and in_body)) or (
-                code == Leaf.LENGTH_BORDER and in_body):
+                code in (Leaf.LENGTH_BORDER, Leaf.LIMIT_SPLIT) and in_body) or (
+                code in free_where_known and known and not (within and not in_body)):
             wrong.append((point, code))
     assert not wrong, wrong[:5]
-    assert np.count_nonzero(np.isin(classes, (Leaf.FREE, Leaf.SPLIT))) > 1000
+    on_known_side = np.isin(classes, free_where_known) & known_side
+    assert np.count_nonzero(np.isin(classes, (Leaf.FREE, Leaf.SPLIT)) | on_known_side) > 1000
+    assert np.count_nonzero(on_known_side) > 10, 'no point on the known side of a plane'
 
 
 def test_the_volume_bounds_bracket_a_monte_carlo_estimate(case):

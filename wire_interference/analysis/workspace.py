@@ -21,11 +21,19 @@ or it is ``undecided`` once its longest edge is at most ``resolution``. The volu
 a leaf are still bounded in closed form where one surface alone cuts it: a *length-border*
 leaf (no wire in a body on the whole box, a length limit crossing it) or a *body-border*
 leaf (wholly in a body region, a length limit crossing it: not free anywhere), by the
-limit's sphere held between two planes (``_sphere_volumes``; several limits: BORDER_LEVELS
+limit's sphere held between two planes (``_sphere_planes``; several limits: BORDER_LEVELS
 more splits by the length tests alone); a leaf within the limits that one plane of the
 body regions cuts, by its two sides. What is proved on a box holds on its parts: the
 children of a length-border box, or of a box wholly in a body region, are decided by their
 lengths alone where that is enough.
+
+A leaf that one surface alone cuts need not be split down to ``resolution``: as a wall
+splits a leaf, a *limit-split* leaf (a length-border box up to SPHERE_LEVELS above the
+finest, one limit sphere crossing it, every pair clear) is cut by the sphere's inner plane
+into a side proved within every limit and a rest whose volumes are bounded as its finest
+parts' would be; a *region-split* leaf (within the limits, every pair clear, one plane of
+one body region cutting it) into the side proved clear of the region and the side in it.
+The proved side is a free piece like a split leaf's half.
 
 Free leaves are then cut by the wire–wire walls: the interference regions of §3, two wedges
 in the plane P of each pair, which the monitor widens into a contact slab (two wires within
@@ -88,13 +96,20 @@ class WorkspaceLeaf(Labelled):
     UNDECIDED = 5
     LENGTH_BORDER = 6
     BODY_BORDER = 7
+    LIMIT_SPLIT = 8
+    REGION_SPLIT = 9
 
 
 #: The classes as the kernels' codes.
-(_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER, BODY_BORDER) = (
-    int(leaf) for leaf in WorkspaceLeaf)
-#: Levels by which a length-border leaf is split further, for its volumes only.
+(_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER, BODY_BORDER, _LIMIT_SPLIT,
+ _REGION_SPLIT) = (int(leaf) for leaf in WorkspaceLeaf)
+#: Levels by which a length-border leaf that several limits cross is split further, for its
+#: volumes only.
 BORDER_LEVELS = 4
+#: A length-border box at most this many levels above the finest, that one limit sphere
+#: alone crosses and every pair is clear on, is not split: a ``limit_split`` leaf, cut by the
+#: sphere as a split leaf is by its wall, its volumes bounded as its finest parts' would be.
+SPHERE_LEVELS = 3
 #: A box wholly in a body region that a length limit crosses (no free part: a ``body_border``
 #: leaf, with its volumes) is split until at most this share of it is undecided.
 BODY_BORDER_SHARE = 1.0 / 128.0
@@ -105,7 +120,8 @@ UNKNOWN = -1
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
           'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)',
-          'in a body region, near a length limit')
+          'in a body region, near a length limit', 'near a length limit (not resolved)',
+          'near a body region (not resolved)')
 #: The corner offsets of a box, by bit (x: 1, y: 2, z: 4).
 _CORNERS = np.array([[(c >> axis) & 1 for axis in range(3)] for c in range(8)],
                     dtype=np.float64)
@@ -152,14 +168,16 @@ class LeafColumns(NamedTuple):
     What the subdivision kernel writes, a row per leaf.
 
     Its (level, i, j, k) ``keys`` (k, 4), its class code, for a split leaf its wall's pair
-    (``wall``, else -1), and the volumes of a border or undecided leaf proved free, outside
-    the limits and in a body (``border`` (k, 3)).
+    (``wall``, else -1), the volumes of a border or undecided leaf proved free, outside
+    the limits and in a body (``border`` (k, 3)), and for a limit-split leaf the half-space
+    ``plane . (C, 1) > 0`` of its box proved within the limits (``plane`` (k, 4)).
     """
 
     keys: np.ndarray
     classes: np.ndarray
     wall: np.ndarray
     border: np.ndarray
+    plane: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -304,7 +322,8 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
                 for leaf in WorkspaceLeaf}
     within, outside, inside = leaves['border'].sum(axis=0)
     undecided = (by_class['undecided'] + by_class['length_border'] + by_class['body_border']
-                 - within - outside - inside)
+                 + by_class['limit_split'] + by_class['region_split'] - within - outside
+                 - inside)
     free = by_class['free'] + by_class['split'] + by_class['walls'] + within
     body = by_class['body'] + inside
     volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside,
@@ -378,35 +397,46 @@ def _region_table(evaluator, rotation):
 
 
 def _classified_leaves(tables, lower, upper, levels):
-    """Run the subdivision kernel, growing its output until every leaf fits."""
-    capacity = 1 << 20
-    while True:
-        columns = LeafColumns(np.zeros((capacity, 4), dtype=np.int64),
-                              np.zeros(capacity, dtype=np.int8),
-                              np.full(capacity, -1, dtype=np.int64), np.zeros((capacity, 3)))
-        count = _classify_into(tables, columns)
-        if count >= 0:
-            break
+    """Run the subdivision kernel, growing its output and resuming until every leaf fits."""
+    columns = _new_columns(1 << 18)
+    stack = np.zeros((8 * (levels + 1), 5), dtype=np.int64)
+    state = np.array([1, 0], dtype=np.int64)  # the stack's top, the leaves written
+    while _classify_into(tables, columns, stack, state) < 0:
+        capacity = len(columns.classes)
         if capacity >= MAX_LEAVES:
             raise InputError('resolution', f'more than {MAX_LEAVES} leaves: use a coarser one')
-        capacity = min(4 * capacity, MAX_LEAVES)
+        grown = _new_columns(min(4 * capacity, MAX_LEAVES))
+        for old, new in zip(columns, grown):
+            new[:capacity] = old
+        columns = grown
+    count = int(state[1])
     return leaf_table(columns.keys[:count], lower, upper, levels, {
         'class': columns.classes[:count], 'wall': columns.wall[:count],
-        'border': columns.border[:count]})
+        'border': columns.border[:count], 'plane': columns.plane[:count]})
+
+
+def _new_columns(capacity):
+    """Return LeafColumns of ``capacity`` rows, none written."""
+    return LeafColumns(np.zeros((capacity, 4), dtype=np.int64),
+                       np.zeros(capacity, dtype=np.int8),
+                       np.full(capacity, -1, dtype=np.int64), np.zeros((capacity, 3)),
+                       np.zeros((capacity, 4)))
 
 
 @kernel
-def _classify_into(t, columns):
+def _classify_into(t, columns, stack, state):
     """
-    Subdivide the box ``t.lower + [0, t.span]`` depth first; return the leaf count, or -1.
+    Subdivide the box ``t.lower + [0, t.span]`` depth first from ``state``; return 0 or -1.
 
     Writes each leaf's row of ``columns`` (LeafColumns): its box is ``lower + (i, j, k) s``
-    to ``+ s``, s = span / 2^level. -1: the columns are too short.
+    to ``+ s``, s = span / 2^level. ``stack`` holds the boxes still to look at, ``state``
+    (the stack's top, the leaves written) where to go on from. -1: the columns are too
+    short; the box being looked at is back on the stack, and a call with longer columns
+    goes on from it.
     """
     field(t.values, ints_table(t.ints, POSE_FIELDS), ROTATION)[:] = t.rotation
-    stack = np.zeros((8 * (t.levels + 1), 5), dtype=np.int64)
-    top, count = 1, 0
-    low, size = np.zeros(3), np.zeros(3)
+    top, count = state[0], state[1]
+    low, size, plane, beyond = np.zeros(3), np.zeros(3), np.zeros(4), np.zeros(4)
     while top > 0:
         top -= 1
         level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
@@ -416,9 +446,17 @@ def _classify_into(t, columns):
         code = _inherited_code(t, low, size, stack[top, 4])
         if code == UNKNOWN:
             code = _classify_box(t, low, size)
+        if (code == _LENGTH_BORDER and t.levels - SPHERE_LEVELS <= level < t.levels
+                and _limit_plane(t, low, size, plane)
+                and _walls_code(t, low, size, _evaluate_centre(t, low, size)) == _FREE):
+            code = _LIMIT_SPLIT
+        elif code == _UNDECIDED and _region_cut(t, low, size, plane, beyond) == 1 and (
+                _walls_code(t, low, size, 0.5 * math.sqrt(
+                    size[0] ** 2 + size[1] ** 2 + size[2] ** 2)) == _FREE):
+            code = _REGION_SPLIT  # the pose at its centre: evaluated by _region_cut
         within, outside, settled = 0.0, 0.0, code != BODY_BORDER
         if code == BODY_BORDER:
-            within, outside = _length_volumes(t, low, size)
+            within, outside = _length_volumes(t, low, size, 0)
             volume = size[0] * size[1] * size[2]
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
         if (code == _WALLS or code == _UNDECIDED or code == _LENGTH_BORDER or not settled) and (
@@ -428,6 +466,7 @@ def _classify_into(t, columns):
             top = push_children(stack, top, level, i, j, k, inherited)
             continue
         if count == len(columns.classes):
+            state[0], state[1] = top + 1, count
             return -1
         keys = columns.keys
         keys[count, 0], keys[count, 1], keys[count, 2], keys[count, 3] = level, i, j, k
@@ -436,13 +475,21 @@ def _classify_into(t, columns):
         columns.wall[count] = -2 - code if code < 0 else -1
         border = columns.border
         if code == _LENGTH_BORDER:
-            border[count, 0], border[count, 1] = _length_volumes(t, low, size)
+            border[count, 0], border[count, 1] = _length_volumes(t, low, size, 0)
+        elif code == _LIMIT_SPLIT:
+            border[count, 0], border[count, 1] = _length_volumes(t, low, size, t.levels - level)
+            columns.plane[count] = plane
+        elif code == _REGION_SPLIT:
+            border[count, 0] = half_volume(low, size, plane)
+            border[count, 2] = half_volume(low, size, beyond)
+            columns.plane[count] = plane
         elif code == BODY_BORDER:
             border[count, 1], border[count, 2] = outside, within
         elif code == _UNDECIDED:
             border[count, 0], border[count, 2] = _cut_volumes(t, low, size)
         count += 1
-    return count
+    state[0], state[1] = 0, count
+    return 0
 
 
 @kernel(inline=True)
@@ -452,29 +499,70 @@ def _allowance(t):
 
 
 @kernel
-def _length_volumes(t, low, size):
+def _length_volumes(t, low, size, depth):
     """
     Return the volumes of a box proved within every length limit, and proved outside one.
 
-    One limit crossing the box: its sphere between two planes (``_sphere_volumes``).
-    Otherwise the box is split BORDER_LEVELS times more, by the exact length test alone
-    (``margins.lengths_on_box``) of the wires whose limits cross the box (the others are
-    within on all of it); what neither proves stays undecided.
+    The box is split ``depth`` levels by the exact length test (``margins.lengths_on_box``)
+    where a limit crosses it; each part left at the last level has its volumes bounded
+    (``_finest_volumes``), as a leaf of that size would.
+    """
+    allowance = _allowance(t)
+    stack = np.zeros((8 * depth + 1, 5), dtype=np.int64)
+    top = 1
+    inside, outside = 0.0, 0.0
+    start, step = np.zeros(3), np.zeros(3)
+    while top > 0:
+        top -= 1
+        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
+        for axis in range(3):
+            step[axis] = size[axis] / (1 << level)
+            start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
+        state = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, start, step, allowance)
+        if state == 1:
+            inside += step[0] * step[1] * step[2]
+        elif state == -1:
+            outside += step[0] * step[1] * step[2]
+        elif level < depth:
+            top = push_children(stack, top, level, i, j, k, NOTHING)
+        else:
+            within, beyond = _finest_volumes(t, start, step)
+            inside += within
+            outside += beyond
+    return inside, outside
+
+
+@kernel
+def _crossing_wires(t, low, size):
+    """Return a mask (n,) of the wires a length limit crosses the box for (neither state)."""
+    allowance = _allowance(t)
+    crossing = np.zeros(len(t.centres), dtype=np.bool_)
+    one = np.zeros((1, 3))
+    for w in range(len(t.centres)):
+        one[0] = t.centres[w]
+        crossing[w] = lengths_on_box(one, t.min_lengths[w:w + 1], t.max_lengths[w:w + 1], low,
+                                     size, allowance) == 0
+    return crossing
+
+
+@kernel
+def _finest_volumes(t, low, size):
+    """
+    Return the volumes of a box a limit crosses proved within every limit, and outside one.
+
+    One limit crossing the box: its sphere between two planes (``_sphere_planes``).
+    Otherwise the box is split BORDER_LEVELS times more, by the exact length test alone of
+    the wires whose limits cross the box (the others are within on all of it); what neither
+    proves stays undecided.
     """
     centres, min_lengths, max_lengths = t.centres, t.min_lengths, t.max_lengths
     allowance = _allowance(t)
-    crossing = np.zeros(len(centres), dtype=np.bool_)
-    one = np.zeros((1, 3))
-    for w in range(len(centres)):
-        one[0] = centres[w]
-        crossing[w] = lengths_on_box(one, min_lengths[w:w + 1], max_lengths[w:w + 1], low,
-                                     size, allowance) == 0
-    wires = np.flatnonzero(crossing)
+    wires = np.flatnonzero(_crossing_wires(t, low, size))
     if len(wires) == 1:
-        inside, outside = _sphere_volumes(centres[wires[0]], min_lengths[wires[0]],
-                                          max_lengths[wires[0]], low, size, allowance)
-        if inside >= 0.0:
-            return inside, outside
+        within, beyond = np.zeros(4), np.zeros(4)
+        if _sphere_planes(centres[wires[0]], min_lengths[wires[0]], max_lengths[wires[0]], low,
+                          size, allowance, within, beyond):
+            return half_volume(low, size, within), half_volume(low, size, beyond)
     near, lower, upper = centres[wires], min_lengths[wires], max_lengths[wires]
     stack = np.zeros((8 * BORDER_LEVELS + 1, 5), dtype=np.int64)
     top = 1
@@ -498,18 +586,52 @@ def _length_volumes(t, low, size):
 
 
 @kernel
+def _limit_plane(t, low, size, plane):
+    """
+    Write into ``plane`` (4,) the half-space of the box proved within the limits; or False.
+
+    Only where one limit sphere alone crosses the box (``_sphere_planes``).
+    """
+    wires = np.flatnonzero(_crossing_wires(t, low, size))
+    if len(wires) != 1:
+        return False
+    beyond = np.zeros(4)
+    return _sphere_planes(t.centres[wires[0]], t.min_lengths[wires[0]], t.max_lengths[wires[0]],
+                          low, size, _allowance(t), plane, beyond)
+
+
+@kernel
 def _cut_volumes(t, low, size):
     """
     Return the volumes of an undecided box proved free and proved in a body region.
 
-    (0, 0) unless every length is within its limits on the box and every region its centre
+    Where one plane alone cuts the regions open on the box (``_region_cut``), the parts of
+    the box on its two sides beyond the slack (closed forms); else (0, 0).
+    """
+    free, inside = np.zeros(4), np.zeros(4)
+    state = _region_cut(t, low, size, free, inside)
+    if state == 0:
+        return 0.0, 0.0
+    if state == 2:  # both sides in regions
+        return 0.0, half_volume(low, size, free) + half_volume(low, size, inside)
+    return half_volume(low, size, free), half_volume(low, size, inside)
+
+
+@kernel
+def _region_cut(t, low, size, free, inside):
+    """
+    Return how one plane cuts the body regions on a box: 0 not so, 1 or 2; write its sides.
+
+    Not 0 when every length is within its limits on the box and every region its centre
     leaves open (``_open``, as in ``_classify_box``) is a known convex one that misses the
     box or that one plane alone cuts, the same plane for all: each side of that plane then
-    lies wholly in or out of every region (closed forms).
+    lies wholly in or out of every region. Writes the half-spaces ``p . C + p[3] > 0`` of
+    the box beyond the slack: ``free`` the side in no region and ``inside`` the other (1),
+    or both sides, each in a region (2).
     """
     n, p, b = ints_table(t.ints, SIZES)
     if lengths_on_box(t.centres, t.min_lengths, t.max_lengths, low, size, _allowance(t)) != 1:
-        return 0.0, 0.0
+        return 0
     spaces, ranges, slacks = t.spaces, t.ranges, t.slacks
     half_diagonal = _evaluate_centre(t, low, size)
     body_margins = field(t.values, ints_table(t.ints, POSE_FIELDS), BODY_MARGINS)
@@ -520,33 +642,30 @@ def _cut_volumes(t, low, size):
                 spaces, ranges[m, 0], ranges[m, 1], slacks[m], low, size) == -1:
             continue
         if ranges[m, 0] < 0:
-            return 0.0, 0.0
+            return 0
         own = -1
         for row in range(ranges[m, 0], ranges[m, 1]):
             value, reach = _row_range(spaces[row], low, size)
             if value + reach > -slacks[m]:  # not holding on the whole box: it cuts it
                 if own >= 0:
-                    return 0.0, 0.0
+                    return 0
                 own = row
         if cut < 0:
             cut = own
         sign = _same_plane(spaces[own], spaces[cut])
         if sign == 0:
-            return 0.0, 0.0
+            return 0
         below, above = below or sign > 0, above or sign < 0
         slack = max(slack, slacks[m])
     if cut < 0:
-        return 0.0, 0.0
-    # The sides beyond the slack, where the regions are decided.
-    plane = spaces[cut].copy()
-    plane[3] -= slack
-    positive = half_volume(low, size, plane)
-    plane = -spaces[cut]
-    plane[3] -= slack
-    negative = half_volume(low, size, plane)
-    inside = (negative if below else 0.0) + (positive if above else 0.0)
-    free = (positive if not above else 0.0) + (negative if not below else 0.0)
-    return (0.0 if below and above else free), inside
+        return 0
+    # The region rows are g . C + g[3] <= 0 inside: their positive side is outside.
+    positive, negative = (inside, free) if above else (free, inside)
+    for axis in range(4):
+        positive[axis], negative[axis] = spaces[cut, axis], -spaces[cut, axis]
+    positive[3] -= slack
+    negative[3] -= slack
+    return 2 if below and above else 1
 
 
 @kernel
@@ -574,17 +693,18 @@ def _same_plane(first, second):
 
 
 @kernel
-def _sphere_volumes(centre, shortest, longest, low, size, allowance):
+def _sphere_planes(centre, shortest, longest, low, size, allowance, within, beyond):
     """
-    Return the volumes of a box proved within one wire's limits and proved outside them.
+    Write the half-spaces of a box proved within one wire's limits and proved beyond them.
 
-    (-1, -1) unless exactly one limit sphere |C - c| = r crosses the box and r and the
-    distance rho from c to the box's centre m both exceed its half diagonal h. With n the
-    direction from c to m and s = n . (C - c), |C - c|^2 = s^2 + t^2 where t <= h is the part
-    of C - m across n: s <= sqrt(r'^2 - h^2) proves |C - c| <= r' and s > r' proves it
-    exceeds r'; both are half-spaces, whose parts of the box are closed forms
-    (``octree.half_volume``). A limit is decided beyond the proof allowance: r' = r - allowance
-    for the part inside the sphere, r + allowance for the part outside it.
+    Planes ``p . C + p[3] > 0`` (4,) each; return False (nothing written) unless exactly one
+    limit sphere |C - c| = r crosses the box and r and the distance rho from c to the box's
+    centre m both exceed its half diagonal h. With n the direction from c to m and
+    s = n . (C - c), |C - c|^2 = s^2 + t^2 where t <= h is the part of C - m across n:
+    s <= sqrt(r'^2 - h^2) proves |C - c| <= r' and s > r' proves it exceeds r'; the parts of
+    the box on their sides are closed forms (``octree.half_volume``). A limit is decided
+    beyond the proof allowance: r' = r - allowance for the part inside the sphere,
+    r + allowance for the part outside it.
     """
     near, far, rho, half = 0.0, 0.0, 0.0, 0.0
     middle = np.zeros(3)
@@ -603,19 +723,18 @@ def _sphere_volumes(centre, shortest, longest, low, size, allowance):
     radius = longest if long else shortest
     inner_radius = radius - allowance
     if short == long or rho <= half or inner_radius <= half:
-        return -1.0, -1.0
-    # Planes p . C + p[3] > 0: below = {s < sqrt(r'^2 - h^2)}, beyond = {s > r'}.
-    below, beyond = np.zeros(4), np.zeros(4)
+        return False
+    # Inside: s < sqrt(r'^2 - h^2); outside: s > r'. Within a maximum length inside its
+    # sphere, within a minimum one outside it.
+    inside, outside = (within, beyond) if long else (beyond, within)
     offset = 0.0
     for axis in range(3):
         direction = middle[axis] / rho
         offset += direction * centre[axis]
-        below[axis], beyond[axis] = -direction, direction
-    below[3] = offset + math.sqrt(inner_radius * inner_radius - half * half)
-    beyond[3] = -offset - (radius + allowance)
-    inner, outer = half_volume(low, size, below), half_volume(low, size, beyond)
-    # Within a maximum length inside its sphere, within a minimum one outside it.
-    return (inner, outer) if long else (outer, inner)
+        inside[axis], outside[axis] = -direction, direction
+    inside[3] = offset + math.sqrt(inner_radius * inner_radius - half * half)
+    outside[3] = -offset - (radius + allowance)
+    return True
 
 
 @kernel(inline=True)
@@ -671,7 +790,19 @@ def _classify_box(t, low, size):
         return _UNDECIDED
     if not lengths_free:
         return _LENGTH_BORDER
-    distances = field(t.values, fields, PAIR_DISTANCES)
+    return _walls_code(t, low, size, half_diagonal)
+
+
+@kernel
+def _walls_code(t, low, size, half_diagonal):
+    """
+    Return _FREE when every pair is clear on the box, -2 - k when one wall alone crosses it.
+
+    Pair k's wall must cross the box whole; anything else is _WALLS (``_classify_box``; the
+    pose at the box's centre is in ``t.values``).
+    """
+    n, p, b = ints_table(t.ints, SIZES)
+    distances = field(t.values, ints_table(t.ints, POSE_FIELDS), PAIR_DISTANCES)
     limits = floats_table(t.floats, t.ints, ITEM_LIMITS)
     allowance = _allowance(t)
     crossing = -1
@@ -817,9 +948,12 @@ def _pieces(leaves, walls, thickness):
 
     A free leaf is one piece, a split one two: the parts of its box beyond its wall's
     contact slab, ``plane . (C, 1) > 0`` for each piece's oriented ``plane`` (side +1 and
-    -1 of P), but for a side the slab covers (none; both: one unknown piece); an undecided,
-    walls or length-border leaf one *unknown* piece (its volume: less what is proved outside
-    the limits); out and body leaves have none.
+    -1 of P), but for a side the slab covers (none; both: one unknown piece); a limit- or
+    region-split leaf two: the side of its plane proved free (known) and its whole box
+    (unknown: the rest may hold free points), which may meet; an undecided, walls or
+    length-border leaf one *unknown* piece (its volume: less what is proved outside the
+    limits or in a body and, in a limit- or region-split leaf, less the known piece); out
+    and body leaves have none.
     """
     classes = leaves['class']
     split = np.flatnonzero(classes == _SPLIT)
@@ -833,6 +967,15 @@ def _pieces(leaves, walls, thickness):
     sides = np.stack([centre + reach > slab, centre - reach < -slab], axis=1)  # +1, -1
     counts = np.isin(classes, (_FREE, _WALLS, _UNDECIDED, _LENGTH_BORDER)).astype(np.int64)
     counts[split] = np.maximum(sides.sum(axis=1), 1)
+    # A limit- or region-split leaf whose box lies beyond its plane has no known piece.
+    limited = np.flatnonzero(np.isin(classes, (_LIMIT_SPLIT, _REGION_SPLIT)))
+    plane = leaves['plane'][limited]
+    half = 0.5 * (leaves['upper'][limited] - leaves['lower'][limited])
+    most = (np.einsum('ij,ij->i', plane[:, :3], leaves['lower'][limited] + half) + plane[:, 3]
+            + np.einsum('ij,ij->i', np.abs(plane[:, :3]), half))
+    counts[limited[most <= 0.0]] = 1
+    limited = limited[most > 0.0]
+    counts[limited] = 2
     first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     total = int(counts.sum())
     leaf = np.repeat(np.arange(len(classes)), counts)
@@ -840,8 +983,11 @@ def _pieces(leaves, walls, thickness):
     side[first[split]] = np.where(sides[:, 0], 1, np.where(sides[:, 1], -1, 0))
     both = split[sides.all(axis=1)]
     side[first[both] + 1] = -1
-    known = np.isin(classes[leaf], (_FREE, _SPLIT)) & ((classes[leaf] != _SPLIT) | (side != 0))
+    side[first[limited]] = 1
+    known = np.isin(classes[leaf], (_FREE, _SPLIT, _LIMIT_SPLIT, _REGION_SPLIT)) & (
+        (classes[leaf] == _FREE) | (side != 0))
     planes = np.zeros((total, 4))
+    planes[first[limited]] = leaves['plane'][limited]
     wall = leaves['wall'][leaf]
     has_wall = wall >= 0
     rows = walls[wall[has_wall]]
@@ -860,9 +1006,15 @@ def _pieces(leaves, walls, thickness):
         if count >= 0:
             break
         capacity *= 2
-    ends, vias, sure = faces.ends[:count], faces.vias[:count], faces.sure[:count]
+    # A limit-split leaf's two pieces may meet: the known one lies in the other.
+    inner = np.stack([first[limited], first[limited] + 1], axis=1)
+    ends = np.concatenate([faces.ends[:count], inner])
+    vias = np.concatenate([faces.vias[:count], np.zeros((len(limited), 3))])
+    sure = np.concatenate([faces.sure[:count], np.zeros(len(limited), dtype=bool)])
     volumes = _piece_volumes(leaves['lower'][leaf], leaves['upper'][leaf], side, planes)
-    volumes -= leaves['border'][leaf, 1] + leaves['border'][leaf, 2]
+    volumes -= np.where(side == 0, leaves['border'][leaf, 1] + leaves['border'][leaf, 2], 0.0)
+    volumes[first[limited] + 1] = np.maximum(volumes[first[limited] + 1]
+                                             - volumes[first[limited]], 0.0)
     return {'leaf': leaf, 'side': side, 'plane': planes, 'known': known, 'first': first,
             'count': counts, 'ends': ends, 'vias': vias, 'sure': sure, 'volume': volumes}
 

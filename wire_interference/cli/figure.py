@@ -240,12 +240,14 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     figure = Figure(figsize=(4.0 * columns, 4.0 * rows))
     grid = figure.subplots(rows, columns, squeeze=False)
     cell_of_leaf = np.full(len(low), -1)
-    cell_of_leaf[pieces['leaf']] = pieces['cell']  # a split leaf: its second half's cell
+    in_cell = pieces['cell'] >= 0  # a leaf split in two cells: its second half's cell
+    cell_of_leaf[pieces['leaf'][in_cell]] = pieces['cell'][in_cell]
     fragment = np.zeros(len(low), dtype=bool)
     fragment[pieces['leaf'][pieces['fragment'] >= 0]] = True
     colours = colormaps['tab20']
     fixed = {Leaf.BODY: 'orange', Leaf.BODY_BORDER: 'orange', Leaf.WALLS: 'dimgrey',
-             Leaf.UNDECIDED: 'lightgrey', Leaf.LENGTH_BORDER: 'lightgrey'}
+             Leaf.UNDECIDED: 'lightgrey', Leaf.LENGTH_BORDER: 'lightgrey',
+             Leaf.LIMIT_SPLIT: 'lightgrey', Leaf.REGION_SPLIT: 'orange'}
     for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
         shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != Leaf.OUT))
         rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
