@@ -2,13 +2,15 @@
 ``make bench``, the analyses: sections beside sampling, path checks, workspaces, sweeps.
 
 Sections beside a sampling baseline on a grid, in the same run; the path check of a
-planned path; the certified 3-D workspace of the paper's robot; the example design sweep
+planned path; the certified 3-D workspace of the paper's robot; its total workspace over
+orientation sets beside the tests' sampled estimate of the truth; the example design sweep
 on a local Dask cluster.
 """
 
 import dataclasses
 import math
 import pathlib
+import sys
 import tempfile
 import time
 
@@ -18,10 +20,13 @@ from sampling import sampled_crossings
 from timing import HERE, median_and_p99, timed
 
 from wire_interference.analysis.evaluation import evaluate_into, PoseEvaluator
+from wire_interference.analysis.octree import default_box
+from wire_interference.analysis.orientation_sets import euler_box, tilt_cone
 from wire_interference.analysis.parameter_file import (DEFAULT_NODE_NAME, load_parameter_file,
                                                        load_robot)
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section, clip_piece
+from wire_interference.analysis.total_workspace import analyse_total_workspace
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.sweeps.engine import run_sweep
@@ -154,7 +159,54 @@ def bench_workspace(smoke):
                      'grid_poses': grid, 'grid_per_pose_us': 1e6 * per_pose,
                      'grid_seconds': grid * per_pose, 'ratio': grid * per_pose / seconds,
                      'undecided_share': volumes['undecided'] / volumes['length_feasible_upper'],
-                     'cells': len(analysis.cells)})
+                     'cells': len(analysis.cells), 'fragments': len(analysis.fragments)})
+    return rows
+
+
+#: The orientation sets of issue 36 about each WORKSPACE_CASES orientation: (kind, spread
+#: or tilt, yaw spread), degrees; and the oracle's grid steps per parameter for each.
+SET_CASES = {'+-1 deg': ('euler', 1.0, 0.0, 5), '+-5 deg': ('euler', 5.0, 0.0, 7),
+             'tilt 10, yaw +-5 deg': ('cone', 10.0, 5.0, 7)}
+
+
+def bench_orientation_sets(smoke):
+    """
+    Time the total workspace of each set and put its bounds beside a sampled estimate.
+
+    The estimate is the tests' oracle (``test/workspace_oracle.py``, no code shared with the
+    analysis): the share of 20 000 draws of the default box free on a grid of the set, with
+    its 99 % interval. ``ratio`` is the certified volume over the estimate.
+    """
+    sys.path.insert(0, str(HERE.parent / 'test'))
+    import workspace_oracle
+    rows = []
+    for name, (bodies, angles) in WORKSPACE_CASES.items():
+        robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
+        if not bodies:
+            robot = dataclasses.replace(robot, platform=None, obstacles=())
+        centre = euler_zxz_to_matrix(*angles)
+        for label, (kind, spread, yaw, steps) in SET_CASES.items():
+            if kind == 'euler':
+                orientations = euler_box(angles, (spread,) * 3)
+                grid = workspace_oracle.euler_grid(angles, (spread,) * 3, 3 if smoke else steps)
+            else:
+                orientations = tilt_cone(centre, spread, yaw)
+                grid = workspace_oracle.cone_grid(centre, spread, yaw, 3 if smoke else steps)
+            started = time.perf_counter()
+            analysis = analyse_total_workspace(robot, orientations,
+                                               resolution=0.5 if smoke else None)
+            seconds = time.perf_counter() - started
+            lower, upper = default_box(robot, centre)
+            started = time.perf_counter()
+            estimate, low, high = workspace_oracle.estimate(
+                robot, *grid, (*lower, *upper), 1000 if smoke else 20_000, bodies=bodies)
+            volumes = analysis.volumes
+            rows.append({'case': f'{name}, {label}', 'seconds': seconds,
+                         'free': volumes['free'], 'free_upper': volumes['free_upper'],
+                         'undecided': volumes['undecided'], 'estimate': estimate,
+                         'estimate_low': low, 'estimate_high': high,
+                         'estimate_seconds': time.perf_counter() - started,
+                         'ratio': volumes['free'] / estimate if estimate > 0.0 else math.nan})
     return rows
 
 

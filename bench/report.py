@@ -124,14 +124,23 @@ def table(results):
                      f'{row["answered_ratio"]:.3f} | | | |')
     lines += ['', "| 3-D workspace, paper's robot | resolution | boxes | certified (s) "
               '| grid poses | grid per pose (us) | grid (s, scaled) | ratio | undecided share '
-              '| cells |',
+              '| cells / fragments |',
               '|' + ' --- |' * 10]
     for row in results['workspace']:
         lines.append(f'| {row["case"]} | {row["resolution"]:.3g} | {row["boxes"]} | '
                      f'{row["seconds"]:.2f} | {row["grid_poses"]} | '
                      f'{row["grid_per_pose_us"]:.2f} | {row["grid_seconds"]:.1f} | '
                      f'{row["ratio"]:.0f}x | {100 * row["undecided_share"]:.2f}% | '
-                     f'{row["cells"]} |')
+                     f'{row["cells"]} / {row["fragments"]} |')
+    lines += ['', '| total workspace of a set | certified (s) | proved free | upper bound '
+              '| undecided | sampled estimate (99 % interval) | sampling (s) '
+              '| proved / estimate |', '|' + ' --- |' * 8]
+    for row in results['orientation_sets']:
+        lines.append(f'| {row["case"]} | {row["seconds"]:.1f} | {row["free"]:.2f} | '
+                     f'{row["free_upper"]:.2f} | {row["undecided"]:.2f} | '
+                     f'{row["estimate"]:.2f} ({row["estimate_low"]:.2f} to '
+                     f'{row["estimate_high"]:.2f}) | {row["estimate_seconds"]:.1f} | '
+                     f'{100 * row["ratio"]:.0f}% |')
     sweep = results['sweep']
     lines += ['', f'| sweep ({sweep["cases"]} cases of {sweep["analysis"]}) | workers | wall (s) '
               '| cases per minute | case median (s) |', '|' + ' --- |' * 5]

@@ -20,7 +20,10 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
    highest rate without a drop; the latency while the section markers are redrawn, while
    paths are checked, and beside a process spinning at the path process's priority; and a
    stream flipping at the warning distance beside a steady one.
-5. The example design sweep on a local Dask cluster of 1 and of 2 workers, the scheduler's
+5. The certified 3-D workspace of the paper's robot beside a grid of the per-pose kernel; its
+   total workspace over three orientation sets beside a sampled estimate of the truth (the
+   tests' oracle), in the same run.
+6. The example design sweep on a local Dask cluster of 1 and of 2 workers, the scheduler's
    cost per task, and what a 10 000-case study would take on more workers (projected).
 
 ``--smoke`` runs a few seconds of each, for CI.
@@ -30,7 +33,8 @@ import argparse
 import json
 import pathlib
 
-from analyses import bench_path_check, bench_sections, bench_sweep, bench_workspace
+from analyses import (bench_orientation_sets, bench_path_check, bench_sections, bench_sweep,
+                      bench_workspace)
 from node_runs import bench_node
 from per_pose import (bench_core_sharing, bench_lookahead, bench_per_pose, bench_startup,
                       bench_statuses)
@@ -52,6 +56,7 @@ def main():
                'core_sharing': bench_core_sharing(arguments.smoke),
                'path_check': bench_path_check(arguments.smoke),
                'workspace': bench_workspace(arguments.smoke),
+               'orientation_sets': bench_orientation_sets(arguments.smoke),
                'sweep': bench_sweep(arguments.smoke),
                'statuses': bench_statuses(arguments.smoke),
                'node': bench_node(arguments.smoke)}

@@ -6,8 +6,10 @@ one process per copy, in turn, so that both meet the same state of a noisy machi
 builds the per-pose benchmark's robots (``bench_robots``, built by its copy's package), warms
 its monitors up, and times each of 10 000 poses of ``bench_robots.pose_path``; its figure
 for a robot is the smallest median of a block of 1000 poses, the rest being the machine's
-interruptions. Then the analyses on the paper's robot, each once to compile its kernels and
-then timed, the best of three: a path check, the fixed and the total workspace.
+interruptions. Then the analyses on the paper's robot, each once to compile its kernels (that
+first run's time is given apart for the workspaces) and then timed, the best of three: a path
+check, the two workspace runs of ``make demo`` (their undecided share of the length-feasible
+volume beside them) and the total workspace.
 The table gives the median over the rounds of each copy's figures and their ratio.
 """
 
@@ -73,22 +75,26 @@ def analyses():
     quaternions = np.tile(matrix_to_quaternion(rotation), (3, 1))
     runs = {
         'path check, 2 segments, wires (ms)': lambda: check_path(wires, path, quaternions),
-        'workspace, wires, Fig. 1, scale / 64 (ms)': lambda: analyse_workspace(
-            wires, rotation, resolution=robot.scale / 64),
-        'workspace, plate, psi 20, scale / 64 (ms)': lambda: analyse_workspace(
-            robot, euler_zxz_to_matrix(20.0, 30.0, 0.0), resolution=robot.scale / 64),
+        'workspace, wires, Fig. 1 (ms)': lambda: analyse_workspace(wires, rotation),
+        'workspace, plate, psi 20 (ms)': lambda: analyse_workspace(
+            robot, euler_zxz_to_matrix(20.0, 30.0, 0.0)),
         'total workspace, wires, +-1 deg (ms)': lambda: analyse_total_workspace(
             wires, euler_box((70.0, 30.0, 0.0), (1.0, 1.0, 1.0))),
     }
     figures = {}
     for label, run in runs.items():
-        run()
         times = []
-        for _ in range(3):
+        for _ in range(4):
             start = time.perf_counter()
-            run()
+            result = run()
             times.append(time.perf_counter() - start)
-        figures[label] = 1e3 * min(times)
+        figures[label] = 1e3 * min(times[1:])
+        if label.startswith('workspace'):
+            name = label.removesuffix(' (ms)')
+            figures[f'{name}, first run (ms)'] = 1e3 * times[0]
+            volumes = result.volumes
+            figures[f'{name}, undecided (% of length-feasible)'] = (
+                100.0 * volumes['undecided'] / volumes['length_feasible_upper'])
     return figures
 
 
@@ -125,7 +131,7 @@ def main():
     for label in figures['this copy'][0]:
         before, now = (float(np.median([run[label] for run in figures[name]]))
                        for name in (options.revision, 'this copy'))
-        print(f'| {label} | {before:.2f} | {now:.2f} | {now / before:.2f} |')
+        print(f'| {label} | {before:.4g} | {now:.4g} | {now / before:.2f} |')
 
 
 if __name__ == '__main__':
