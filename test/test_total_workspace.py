@@ -146,7 +146,13 @@ def test_a_set_of_spread_zero_agrees_with_the_fixed_orientation_analysis(robot):
     out_points = draws_in(total, TotalLeaf.OUT, 20_000, 6)
     fixed_classes = fixed.leaves['class'][leaves_of(fixed.leaves, out_points)]
     assert not np.isin(fixed_classes, (WorkspaceLeaf.FREE, WorkspaceLeaf.SPLIT)).any()
-    assert np.mean(fixed_classes == WorkspaceLeaf.OUT) > 0.5
+    not_free = (WorkspaceLeaf.OUT, WorkspaceLeaf.BODY, WorkspaceLeaf.BODY_BORDER)
+    assert np.mean(np.isin(fixed_classes, not_free)) > 0.95
+    assert np.mean(fixed_classes == WorkspaceLeaf.BODY) > 0.1
+    # Useful, not only sound: the plate's regions are proved out as the fixed analysis proves
+    # them in a body, so the upper bound is near the fixed one, not the length workspace.
+    assert total.volumes['out'] >= 0.98 * (fixed.volumes['out'] + fixed.volumes['body'])
+    assert total.volumes['free_upper'] <= 1.5 * fixed.volumes['free_upper']
 
 
 @pytest.mark.slow

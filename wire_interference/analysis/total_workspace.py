@@ -28,8 +28,10 @@ its cuts take at most CUT_SHARE of it, or at the resolutions. Its classes:
 
 - ``free``: no cut; ``partly_free``: free but for the cuts' volume;
 - ``out``: for every C of the box one orientation of the set, R*, is not free: a length is
-  outside its limits on the whole box (``margins.lengths_on_box``) or a pair's wire distance
-  at C0 is below contact by more than h (1-Lipschitz in C at fixed R);
+  outside its limits on the whole box (``margins.lengths_on_box``), a pair's wire distance
+  at C0 is below contact by more than h (1-Lipschitz in C at fixed R), or a wire's free end
+  is inside a body's region on the whole box, where that region is a tangent cone (below
+  each of its facets' planes at the box's corners: ``_in_body_region``);
 - ``witnessed``: partly out: its centre C0 is not free at R* (the pose is its witness);
 - ``undecided``: nothing proved at the resolutions.
 
@@ -459,6 +461,9 @@ def _classify_into(t, c):
                 for pair in range(p):
                     if proved_touching(distances[pair] + h, limits[n + pair], allowance):
                         code = _OUT
+                for m in range(b * n):
+                    if _in_body_region(t, m, low, size, rotation):
+                        code = _OUT
                 proof[:3], proof[3:] = middle, q
                 # The box of parameters and those not yet looked at go to the children.
                 if kept + left + 1 > len(pool):
@@ -766,22 +771,15 @@ def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
     the free end's motion. The smallest part of the box not beyond one plane is the cut (-1
     where the whole box is beyond one); without a cone, the whole box.
     """
-    n = ints_table(t.ints, SIZES)[0]
-    p = ints_table(t.ints, SIZES)[1]
-    row, w = m // n, m % n
+    n, p = ints_table(t.ints, SIZES)[0], ints_table(t.ints, SIZES)[1]
+    w = m % n
     anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
     attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
-    cone_normals = rows(floats_table(t.floats, t.ints, CONE_NORMALS), 3)
     limit = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + p + m]
     allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
-    frames = ints_table(t.ints, ROW_FRAMES)
-    offsets = rows(ints_table(t.ints, ROW_OFFSETS), ROW_WIDTH)
-    ranges = rows(ints_table(t.ints, RANGES), 8)
-    first = offsets[row, 4] + ranges[row * n + w, CONES]
-    last = offsets[row, 4] + ranges[row * n + w, CONES + 1]
+    first, last, platform = _cone_rows(t, m)
     if last <= first:
         return volume
-    platform = frames[row] == PLATFORM_FRAME
     if platform:
         distance = math.sqrt((anchors[w, 0] - middle[0]) ** 2 + (anchors[w, 1] - middle[1]) ** 2
                              + (anchors[w, 2] - middle[2]) ** 2)
@@ -789,29 +787,73 @@ def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
     else:
         motion = s * math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
                                + attachments[w, 2] ** 2)
-    plane, turned, carried = np.empty(4), np.empty(3), np.empty(3)
-    for axis in range(3):  # R* b: the attachment, turned
-        carried[axis] = (rotation[3 * axis] * attachments[w, 0]
-                         + rotation[3 * axis + 1] * attachments[w, 1]
-                         + rotation[3 * axis + 2] * attachments[w, 2])
+    plane = np.empty(4)
     smallest = volume
     for f in range(first, last):
-        for axis in range(3):
-            turned[axis] = (rotation[3 * axis] * cone_normals[f, 0]
-                            + rotation[3 * axis + 1] * cone_normals[f, 1]
-                            + rotation[3 * axis + 2] * cone_normals[f, 2])
-        # The height of q above the facet's plane, as a linear function of C at R*.
-        constant = -(limit + allowance + motion)
-        for axis in range(3):
-            if platform:  # q = R^T (A - C), apex b: (R* n) . (A - C) - n . b
-                plane[axis] = -turned[axis]
-                constant += turned[axis] * anchors[w, axis] - cone_normals[f, axis] * (
-                    attachments[w, axis])
-            else:  # q = C + R b, apex A: n . (C + R* b - A)
-                plane[axis] = cone_normals[f, axis]
-                constant += cone_normals[f, axis] * (carried[axis] - anchors[w, axis])
-        plane[3] = constant
+        _height_plane(t, w, f, platform, rotation, plane)
+        plane[3] -= limit + allowance + motion
         if plane_range(low, size, plane)[0] > 0.0:
             return -1.0
         smallest = min(smallest, volume - half_volume(low, size, plane))
     return max(0.0, smallest)
+
+
+@kernel
+def _in_body_region(t, m, low, size, rotation):
+    """
+    Return whether body item m (row m // n, wire m % n) meets its body on the whole box at R.
+
+    Where its region T is a tangent cone (``_body_cut``), T is exactly the intersection of
+    its facets' half-spaces: the wire's free end below every facet's plane by more than the
+    proof allowance at every corner of the box is inside T, judged interfering by the
+    per-pose evaluation at every C of the box. Without a cone nothing is proved (False).
+    """
+    allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
+    first, last, platform = _cone_rows(t, m)
+    if last <= first:
+        return False
+    plane = np.empty(4)
+    for f in range(first, last):
+        _height_plane(t, m % ints_table(t.ints, SIZES)[0], f, platform, rotation, plane)
+        if not plane_range(low, size, plane)[1] < -allowance:
+            return False
+    return True
+
+
+@kernel(inline=True)
+def _cone_rows(t, m):
+    """Return (first, last, platform): body item m's rows of the cone normals, its frame."""
+    n = ints_table(t.ints, SIZES)[0]
+    row, w = m // n, m % n
+    offsets = rows(ints_table(t.ints, ROW_OFFSETS), ROW_WIDTH)
+    ranges = rows(ints_table(t.ints, RANGES), 8)
+    return (offsets[row, 4] + ranges[row * n + w, CONES],
+            offsets[row, 4] + ranges[row * n + w, CONES + 1],
+            ints_table(t.ints, ROW_FRAMES)[row] == PLATFORM_FRAME)
+
+
+@kernel
+def _height_plane(t, w, f, platform, rotation, plane):
+    """
+    Write into ``plane`` (4,) the height of wire w's free end q above cone facet f at R.
+
+    A linear function of C at R (row-major (9,)): for the end-effector q = R^T (A - C) with
+    the apex b, (R n) . (A - C) - n . b; for an obstacle q = C + R b with the apex A,
+    n . (C + R b - A).
+    """
+    anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
+    attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
+    normal = rows(floats_table(t.floats, t.ints, CONE_NORMALS), 3)[f]
+    plane[3] = 0.0
+    for axis in range(3):
+        turned = (rotation[3 * axis] * normal[0] + rotation[3 * axis + 1] * normal[1]
+                  + rotation[3 * axis + 2] * normal[2])
+        carried = (rotation[3 * axis] * attachments[w, 0]
+                   + rotation[3 * axis + 1] * attachments[w, 1]
+                   + rotation[3 * axis + 2] * attachments[w, 2])
+        if platform:
+            plane[axis] = -turned
+            plane[3] += turned * anchors[w, axis] - normal[axis] * attachments[w, axis]
+        else:
+            plane[axis] = normal[axis]
+            plane[3] += normal[axis] * (carried - anchors[w, axis])
