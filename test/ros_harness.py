@@ -69,11 +69,12 @@ class Harness:
     def close(self):
         """Destroy the nodes and shut the context down; no callback may have failed."""
         errors = self.monitor.monitor.counters
-        assert errors.errors == self.expected_errors, f'a callback failed: {errors.last_error}'
+        # Torn down first: a failed test must not leave its node to answer the next test's.
         self.executor.shutdown()
         self.monitor.destroy_node()
         self.probe.destroy_node()
         rclpy.try_shutdown(context=self.context)
+        assert errors.errors == self.expected_errors, f'a callback failed: {errors.last_error}'
 
     def spin_until(self, condition, timeout=10.0):
         """Spin both nodes until ``condition()`` or the timeout; return whether it held."""

@@ -43,7 +43,7 @@ class Recorder:
     def __init__(self):
         self.publications, self.away = [], []
         self.pose = None
-        self._evaluator = PoseEvaluator(ROBOT)
+        self.evaluator = PoseEvaluator(ROBOT)
 
     def __call__(self, statuses):
         self._record(statuses, True)
@@ -55,7 +55,7 @@ class Recorder:
         """Build what is away, as the status process does; publish what ``arrived`` says."""
         away, self.away = self.away, []
         for snapshot in away:
-            statuses = monitor_statuses(snapshot, self._evaluator)
+            statuses = monitor_statuses(snapshot, self.evaluator)
             if publication.arrived(snapshot):
                 self._record(statuses, False)
 
@@ -291,3 +291,20 @@ def test_a_snapshot_lost_or_of_a_replaced_monitor_frees_its_place():
     assert not publication.arrived(full), 'of the monitor replaced'
     publication.every(10.001 + 3 * INTERVAL)
     assert recorder.away[-1].only is None, 'its place is free'
+
+
+def test_what_is_owed_across_an_update_to_other_statuses_is_every_new_status():
+    """Changes away when an update changes the statuses (the node's 6 to 7 wires, say)."""
+    monitor, recorder, publication = started(AT_WARNING - 1e-3)
+    at(monitor, publication, 10.001, AT_WARNING + 0.01)
+    watch(publication, recorder, 10.001 + 1.5 * INTERVAL)
+    assert [s.only is not None for s in recorder.away] == [True], 'the changes, handed off'
+    recorder.away = []  # still being built when the update lands
+    successor = monitor.replace(paper_robot(bodies=False), monitor.settings)
+    assert not successor.same_statuses(monitor)
+    publication.replace(successor, INTERVAL)
+    recorder.evaluator = PoseEvaluator(successor.robot)  # as the status process is told
+    now = 10.001 + 3 * INTERVAL
+    publication.end_window(now)
+    recorder.deliver(publication)
+    assert set(recorder.publications[-1][1]) == {s.name for s in successor.statuses(now)}

@@ -125,8 +125,7 @@ class Monitor:
         successor._lookahead.counters = self.counters
         if robot.pairs == self.robot.pairs:
             successor.crossed[:] = self.crossed
-        if (robot.wire_names, len(successor.body_rows)) == (self.robot.wire_names,
-                                                            len(self.body_rows)):
+        if successor.same_statuses(self):
             successor._published.carry(self._published)
         same = robot is self.robot and all(
             getattr(settings, name) == getattr(self.settings, name)
@@ -310,6 +309,11 @@ class Monitor:
         code, ESCALATION).
         """
         return self._published.escalated(self._levels_now(now))
+
+    def same_statuses(self, other):
+        """Return whether another monitor publishes the same statuses, in the same order."""
+        return (self.robot.wire_names, len(self.body_rows)) == (other.robot.wire_names,
+                                                                len(other.body_rows))
 
     def changes(self, now, falls=SETTLED):
         """Return which statuses to publish at ``now`` for a change (``live.published``)."""

@@ -61,12 +61,16 @@ class StatusPublication:
         Follow a new monitor (new parameters): what is away for the old one is dropped.
 
         The statuses of what was dropped are owed: the new monitor may remember them as
-        published (``Monitor.replace``), and the next publication (``now``) sends them.
+        published (``Monitor.replace``), and the next publication (``now``) sends them. Owed
+        statuses of other statuses than the new monitor's (another geometry) are all of its.
         """
+        same = monitor.same_statuses(self.monitor)
         self.monitor, self.min_interval = monitor, min_interval
         for snapshot, _ in self._away.values():
             self._owe(snapshot)
         self._away.clear()
+        if not same and self._owed is not None:
+            self._owed = True
 
     def after_pose(self, update, now):
         """Publish what the pose's update calls for: an escalation now, a change at its slot."""
