@@ -1023,13 +1023,16 @@ def _plane_value(plane, point):
     return float(plane[:3] @ np.asarray(point, dtype=float) + plane[3])
 
 
+@kernel
 def _piece_volumes(lower, upper, side, planes):
-    """Return each piece's volume: its box's, or the part of it on its side of its plane."""
-    size = upper - lower
-    volume = np.prod(size, axis=1)
-    halves = np.flatnonzero(side != 0)
-    for row in halves:
-        volume[row] = half_volume(lower[row], size[row], planes[row])
+    """Return each piece's volume (k,): its box's, or the part of it on its side of its plane."""
+    volume = np.empty(len(side))
+    size = np.empty(3)
+    for row in range(len(side)):
+        for axis in range(3):
+            size[axis] = upper[row, axis] - lower[row, axis]
+        volume[row] = (size[0] * size[1] * size[2] if side[row] == 0
+                       else half_volume(lower[row], size, planes[row]))
     return volume
 
 
