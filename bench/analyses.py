@@ -121,6 +121,14 @@ WORKSPACE_CASES = {'wires, Fig. 1': (False, (70.0, 30.0, 0.0)),
                    'plate, psi 20, theta 30': (True, (20.0, 30.0, 0.0))}
 
 
+def workspace_cases():
+    """Yield (name, bodies, angles, robot) of each WORKSPACE_CASES case, its robot loaded."""
+    for name, (bodies, angles) in WORKSPACE_CASES.items():
+        robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
+        yield name, bodies, angles, (robot if bodies else dataclasses.replace(
+            robot, platform=None, obstacles=()))
+
+
 def bench_workspace(smoke):
     """
     Time the certified 3-D workspace against a grid of the per-pose kernel at its resolution.
@@ -129,10 +137,7 @@ def bench_workspace(smoke):
     size over the same box. It is timed on GRID_SAMPLE poses of it and scaled.
     """
     rows = []
-    for name, (bodies, angles) in WORKSPACE_CASES.items():
-        robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
-        if not bodies:
-            robot = dataclasses.replace(robot, platform=None, obstacles=())
+    for name, bodies, angles, robot in workspace_cases():
         rotation = euler_zxz_to_matrix(*angles)
         resolution = 0.3 if smoke else None
         analysis = analyse_workspace(robot, rotation, resolution=resolution)
@@ -180,10 +185,7 @@ def bench_orientation_sets(smoke):
     sys.path.insert(0, str(HERE.parent / 'test'))
     import workspace_oracle
     rows = []
-    for name, (bodies, angles) in WORKSPACE_CASES.items():
-        robot = load_robot(HERE.parent / 'config' / 'merlet2004_6wire.yaml')
-        if not bodies:
-            robot = dataclasses.replace(robot, platform=None, obstacles=())
+    for name, bodies, angles, robot in workspace_cases():
         centre = euler_zxz_to_matrix(*angles)
         for label, (kind, spread, yaw, steps) in SET_CASES.items():
             if kind == 'euler':

@@ -3,7 +3,8 @@ The octree of boxes of C that both certified workspaces subdivide, and what they
 
 A root box ``lower`` to ``upper`` is halved along every axis; the box of key (level, i, j,
 k) is ``lower + (i, j, k) s`` to ``+ s``, ``s = (upper - lower) / 2^level``. The analyses
-(``workspace``, ``total_workspace``) push children with ``push_children``, keep their leaves
+(``workspace``, ``total_workspace``) push children with ``push_children`` and take them
+back with ``box_of``, keep their leaves
 by key (``leaf_table``, ordered by ``packed_keys``), find the leaf of a point
 (``leaves_of``, ``LeafTree``), the volume of a box's part beyond a plane (``half_volume``),
 the faces that join the pieces of neighbouring leaves (``faces_into``) and the connected
@@ -33,6 +34,43 @@ class LeafTree:
         """Return the index of a leaf whose closed box holds ``point`` (3,), or None."""
         leaf = int(leaves_of(self.leaves, point)[0])
         return None if leaf < 0 else leaf
+
+    def witness_path(self, start, end):
+        """
+        Return positions (m, 3) from ``start`` to ``end`` through the pieces of one part.
+
+        The part's pieces are joined across the faces they surely share (``faces_into``,
+        ``pieces['sure']``), breadth first from the piece of ``start`` (``piece_at``); the
+        path goes through each piece's ``piece_point`` and each face's ``via``, so that
+        each segment joins two points of one piece's closed box. Raise ValueError when the
+        two points are not in one part.
+        """
+        first, last = self.piece_at(start), self.piece_at(end)
+        parts, ends = self.pieces['part'], self.pieces['ends']
+        if first is None or last is None or parts[first] < 0 or parts[first] != parts[last]:
+            raise ValueError('the two points are not in one part')
+        links = {}  # a face may join a piece of the part to a piece of none: left out
+        for row in np.flatnonzero(self.pieces['sure'] & (parts[ends[:, 0]] == parts[first])
+                                  & (parts[ends[:, 1]] == parts[first])):
+            a, b = ends[row]
+            links.setdefault(a, []).append((b, row))
+            links.setdefault(b, []).append((a, row))
+        previous, frontier = {first: None}, [first]
+        while last not in previous:
+            reached = []
+            for piece in frontier:
+                for other, row in links.get(piece, ()):
+                    if other not in previous:
+                        previous[other] = (piece, row)
+                        reached.append(other)
+            frontier = reached
+        points, piece = [np.asarray(end, dtype=float)], last
+        while previous[piece] is not None:
+            points.append(self.piece_point(piece))
+            piece, row = previous[piece]
+            points.append(self.pieces['vias'][row])
+        points.append(np.asarray(start, dtype=float))
+        return np.array(points[::-1])
 
 
 def default_box(robot, rotation):
@@ -125,6 +163,20 @@ def leaves_of(leaves, points):
         hit = inside & (found < 0) & (leaves['packed'][at] == keys)
         found[hit] = at[hit]
     return found
+
+
+@kernel(inline=True)
+def box_of(stack, top, lower, span, low, size):
+    """
+    Write the corner ``low`` and the ``size`` (3,) of the box in row ``top`` of ``stack``.
+
+    Its key (level, i, j, k), returned, is in the tree whose root is ``lower + [0, span]``.
+    """
+    level = stack[top, 0]
+    for axis in range(3):
+        size[axis] = span[axis] / (1 << level)
+        low[axis] = lower[axis] + stack[top, 1 + axis] * size[axis]
+    return level, stack[top, 1], stack[top, 2], stack[top, 3]
 
 
 @kernel(inline=True)

@@ -57,7 +57,7 @@ from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMEN
                                                    ROW_FRAMES, ROW_OFFSETS, ROW_WIDTH, SIZES)
 from wire_interference.analysis.margins import (chord, displacement, lengths_on_box,
                                                 proved_touching)
-from wire_interference.analysis.octree import (Cell, checked_box, checked_positive,
+from wire_interference.analysis.octree import (box_of, Cell, checked_box, checked_positive,
                                                faces_into, FaceTables, grouped_parts,
                                                half_volume, leaf_table, LeafTree, MAX_LEAVES,
                                                plane_range, push_children,
@@ -191,42 +191,10 @@ class TotalWorkspace(LeafTree):
             return self.whole  # beyond the default box no length is within its limits
         return self.leaves['class'][leaf] == _OUT
 
-    def witness_path(self, start, end):
-        """
-        Return positions (m, 3) from ``start`` to ``end`` through the leaves of one part.
-
-        Each step joins two points of one free leaf's closed box: its centre and a point of a
-        face it shares with the next. Raise ValueError when the two points are not in one
-        part.
-        """
-        first, last = self.piece_at(start), self.piece_at(end)
-        parts = self.pieces['part']
-        if first is None or last is None or parts[first] < 0 or parts[first] != parts[last]:
-            raise ValueError('the two points are not in one part')
-        ends, sure = self.pieces['ends'], self.pieces['sure']
-        links = {}
-        for row in np.flatnonzero(sure & (parts[ends[:, 0]] == parts[first])):
-            a, b = ends[row]
-            links.setdefault(a, []).append((b, row))
-            links.setdefault(b, []).append((a, row))
-        previous, frontier = {first: None}, [first]
-        while last not in previous:
-            reached = []
-            for piece in frontier:
-                for other, row in links.get(piece, ()):
-                    if other not in previous:
-                        previous[other] = (piece, row)
-                        reached.append(other)
-            frontier = reached
-        leaves = self.leaves
-        points, piece = [np.asarray(end, dtype=float)], last
-        while previous[piece] is not None:
-            leaf = self.pieces['leaf'][piece]
-            points.append(0.5 * (leaves['lower'][leaf] + leaves['upper'][leaf]))
-            piece, row = previous[piece]
-            points.append(self.pieces['vias'][row])
-        points.append(np.asarray(start, dtype=float))
-        return np.array(points[::-1])
+    def piece_point(self, piece):
+        """Return the point a witness path crosses a piece by (``witness_path``): its centre."""
+        leaf = self.pieces['leaf'][piece]
+        return 0.5 * (self.leaves['lower'][leaf] + self.leaves['upper'][leaf])
 
     def place(self, point):
         """Return what ``point`` is: ``cell k``, ``fragment k``, its leaf's class, or outside."""
@@ -411,11 +379,9 @@ def _classify_into(t, c):
     low, size, middle = np.zeros(3), np.zeros(3), np.zeros(3)
     while top > 0:
         top -= 1
-        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
+        level, i, j, k = box_of(stack, top, t.lower, t.span, low, size)
         start, end = stack[top, 4], stack[top, 5]
         for axis in range(3):
-            size[axis] = t.span[axis] / (1 << level)
-            low[axis] = t.lower[axis] + stack[top, 1 + axis] * size[axis]
             middle[axis] = low[axis] + 0.5 * size[axis]
         volume = size[0] * size[1] * size[2]
         h = 0.5 * math.sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2])

@@ -67,7 +67,7 @@ from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMEN
                                                    PAIRS, POSE_FIELDS, PoseEvaluator, POSITION,
                                                    ROTATION, SIZES)
 from wire_interference.analysis.margins import lengths_on_box, proved_clear
-from wire_interference.analysis.octree import (Cell, checked_box, checked_positive,
+from wire_interference.analysis.octree import (box_of, Cell, checked_box, checked_positive,
                                                faces_into, FaceTables, grouped_parts,
                                                half_volume, leaf_table, LeafTree, MAX_LEAVES,
                                                push_children, subdivision_levels)
@@ -246,47 +246,14 @@ class WorkspaceAnalysis(LeafTree):
             return self.whole  # beyond the default box no length is within its limits
         return self.leaves['class'][leaf] in (_OUT, _BODY, BODY_BORDER)
 
-    def witness_path(self, start, end):
+    def piece_point(self, piece):
         """
-        Return positions (m, 3) from ``start`` to ``end`` through the pieces of one part.
+        Return the point a witness path crosses a piece by (``witness_path``).
 
-        The part is a cell or a fragment: its pieces are joined across faces they share
-        (``octree.faces_into``, ``sure``). Each segment joins two points of one piece's
-        closed box, strictly on its side of its wall, so the straight motion between them is
-        free (the module documentation). Raise ValueError when the two points are not in
-        one part.
+        Strictly on its side of its wall, so that the straight motions to the faces it
+        shares are free (the module documentation).
         """
-        first, last = self.piece_at(start), self.piece_at(end)
-        parts = self.pieces['part']
-        if first is None or last is None or parts[first] < 0 or parts[first] != parts[last]:
-            raise ValueError('the two points are not in one part')
-        ends = self.pieces['ends']
-        rows = np.flatnonzero(self.pieces['sure'] & (parts[ends[:, 0]] == parts[first])
-                              & (parts[ends[:, 1]] == parts[first]))
-        links = {}
-        for row in rows:
-            a, b = ends[row]
-            links.setdefault(a, []).append((b, row))
-            links.setdefault(b, []).append((a, row))
-        previous = {first: None}  # breadth first from the first piece
-        frontier = [first]
-        while last not in previous:
-            reached = []
-            for piece in frontier:
-                for other, row in links.get(piece, ()):
-                    if other not in previous:
-                        previous[other] = (piece, row)
-                        reached.append(other)
-            frontier = reached
-        points = [np.asarray(end, dtype=float)]
-        piece = last
-        while previous[piece] is not None:
-            # Through the piece's inner point: away from its wall, for the path check.
-            points.append(_inner_point(self.leaves, self.pieces, piece))
-            piece, row = previous[piece]
-            points.append(self.pieces['vias'][row])
-        points.append(np.asarray(start, dtype=float))
-        return np.array(points[::-1])
+        return _inner_point(self.leaves, self.pieces, piece)
 
 
 def analyse_workspace(robot, rotation, box=None, resolution=None):
@@ -439,10 +406,7 @@ def _classify_into(t, columns, stack, state):
     low, size, plane, beyond = np.zeros(3), np.zeros(3), np.zeros(4), np.zeros(4)
     while top > 0:
         top -= 1
-        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
-        for axis in range(3):
-            size[axis] = t.span[axis] / (1 << level)
-            low[axis] = t.lower[axis] + stack[top, 1 + axis] * size[axis]
+        level, i, j, k = box_of(stack, top, t.lower, t.span, low, size)
         code = _inherited_code(t, low, size, stack[top, 4])
         if code == UNKNOWN:
             code = _classify_box(t, low, size)
@@ -514,10 +478,7 @@ def _length_volumes(t, low, size, depth):
     start, step = np.zeros(3), np.zeros(3)
     while top > 0:
         top -= 1
-        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
-        for axis in range(3):
-            step[axis] = size[axis] / (1 << level)
-            start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
+        level, i, j, k = box_of(stack, top, low, size, start, step)
         state = lengths_on_box(t.centres, t.min_lengths, t.max_lengths, start, step, allowance)
         if state == 1:
             inside += step[0] * step[1] * step[2]
@@ -570,10 +531,7 @@ def _finest_volumes(t, low, size):
     start, step = np.zeros(3), np.zeros(3)
     while top > 0:
         top -= 1
-        level, i, j, k = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
-        for axis in range(3):
-            step[axis] = size[axis] / (1 << level)
-            start[axis] = low[axis] + stack[top, 1 + axis] * step[axis]
+        level, i, j, k = box_of(stack, top, low, size, start, step)
         state = lengths_on_box(near, lower, upper, start, step, allowance)
         volume = step[0] * step[1] * step[2]
         if state == 1:
