@@ -10,7 +10,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 PYTHON_KEYS = {'numpy': 'python3-numpy', 'numba': 'python3-numba',
                'shapely': 'python3-shapely', 'matplotlib': 'python3-matplotlib',
                'yaml': 'python3-yaml', 'pytest': 'python3-pytest',
-               'hypothesis': 'python3-hypothesis'}
+               'hypothesis': 'python3-hypothesis', 'scipy': 'python3-scipy'}
 #: Python modules that rosdistro's python.yaml has no key for (checked 2026-12: no
 #: python3-distributed, python3-dask nor a -pip key): pinned in requirements/venv.txt (with
 #: dask, which distributed needs at its own version), declared nowhere in package.xml (rosdep

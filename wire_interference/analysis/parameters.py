@@ -17,6 +17,7 @@ from wire_interference.analysis.robot import MAX_WIRES, Obstacle, WireRobot
 from wire_interference.bodies.polyhedron import (box_polyhedron, make_polyhedron,
                                                  MAX_FACET_INDICES, MAX_VERTICES)
 from wire_interference.errors import InputError
+from wire_interference.tensions.statics import make_statics
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,29 @@ GEOMETRY_PARAMETERS = (
                   'Names of fixed obstacles; each is described by obstacles.<name>.box or by '
                   'obstacles.<name>.vertices and obstacles.<name>.facets.',
                   max_items=MAX_OBSTACLES),
+    # The tension analysis (tensions.statics): on when platform_mass and max_tension are set.
+    ParameterSpec('platform_mass', 'double',
+                  'Mass of the platform and its load (kg); with max_tension, turns the '
+                  'tension analysis on.', minimum=0.0),
+    ParameterSpec('centre_of_mass', 'double_array',
+                  'Centre of mass in the platform frame relative to C (m), 3 values; '
+                  'default C.', max_items=3),
+    ParameterSpec('gravity', 'double_array',
+                  'Gravity in frame_id (m/s^2), 3 values; default 0, 0, -9.80665.',
+                  max_items=3),
+    ParameterSpec('min_tension', 'double_or_double_array',
+                  'Smallest tension of a wire (N, >= 0): one value, or one per wire; '
+                  'default 0.', max_items=MAX_WIRES),
+    ParameterSpec('max_tension', 'double_or_double_array',
+                  'Largest tension of a wire (N, > min_tension): one value, or one per wire.',
+                  max_items=MAX_WIRES),
+    ParameterSpec('external_wrench_box', 'double_array',
+                  'Half-widths of a box of external wrenches the platform must also resist, '
+                  'in frame_id: fx, fy, fz (N), mx, my, mz (N m about C).', max_items=6),
+    ParameterSpec('external_wrench_vertices', 'double_array',
+                  'Or the vertices of that set, 6 values each (fx .. mz).', max_items=6 * 256),
+    ParameterSpec('moment_length', 'double',
+                  'Moments are divided by it (m) so that margins are in N.', 1.0),
 )
 
 GEOMETRY_PARAMETER_NAMES = frozenset(spec.name for spec in GEOMETRY_PARAMETERS)
@@ -158,6 +182,11 @@ def robot_from_parameters(values):
         frame_id=checked['frame_id'],
         platform=_platform(checked['platform_vertices'], checked['platform_facets']),
         obstacles=_obstacles(checked['obstacle_names'] or [], values),
+        statics=make_statics(
+            len(checked['anchors']) // 3, checked['platform_mass'],
+            (checked['min_tension'], checked['max_tension']), checked['centre_of_mass'],
+            checked['gravity'], checked['external_wrench_box'],
+            checked['external_wrench_vertices'], checked['moment_length']),
     )
 
 

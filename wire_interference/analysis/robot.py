@@ -47,6 +47,8 @@ class WireRobot:
     frame_id: str = 'world'
     platform: object = None
     obstacles: tuple = ()
+    #: The tension analysis' Statics (``tensions.statics``); None: off.
+    statics: object = None
     pairs: tuple = field(init=False)
 
     def __post_init__(self):
@@ -85,6 +87,9 @@ class WireRobot:
         for obstacle in self.obstacles:
             _reject_inside(obstacle.body, anchors, 'anchors', 'A', f'obstacle {obstacle.name!r}',
                            'an anchor may lie on an obstacle, not in it')
+        if self.statics is not None and len(self.statics.max_tensions) != n:
+            raise InputError('max_tension', f'{len(self.statics.max_tensions)} values for {n} '
+                                            'wires')
         object.__setattr__(self, 'obstacles', tuple(self.obstacles))
         for name, value in (('anchors', anchors), ('attachments', attachments),
                             ('min_lengths', min_lengths), ('max_lengths', max_lengths)):

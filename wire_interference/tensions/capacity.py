@@ -1,0 +1,499 @@
+"""
+Per pose: the structure matrix, the capacity margin and a tension distribution.
+
+Wire k pulls the platform from ``B_k = C + R b_k`` towards its anchor along the unit vector
+``u_k = (A_k - B_k) / |A_k - B_k|``: per newton of tension it applies the wrench
+``w_k = [u_k; (R b_k) x u_k / L]`` about C, its moment divided by the moment length L
+(``Statics.moment_length``) so that every row is in newtons. ``W = [w_1 .. w_m]`` is the
+structure matrix, (d, m): d = 6, or d = 3 for a point mass (every b_k = 0: no moments).
+
+**The required wrenches.** The platform is held when ``W t = r`` for some t within the
+limits, ``t_min <= t <= t_max``, for every required wrench ``r = -(g + e)``: g is gravity's
+wrench ``[m g; (R c) x m g / L]`` and e any external wrench: a point of the box
+``Statics.external_box`` plus one of the hull of ``Statics.external`` (moments divided by
+L). The *nominal* wrench is ``r_0 = -g``.
+
+**The capacity margin** (hyperplane shifting: Bouchard, Gosselin and Moore; Gouttefarde and
+Krut). The available set ``Z = {W t : t_min <= t <= t_max}`` is a zonotope. Each set of
+d - 1 wires whose wrenches are independent gives the unit normal nu of the hyperplane they
+span, their generalised cross product (``nu_i = (-1)^i`` times the minor of
+``[w_k1 .. w_k(d-1)]`` without row i, normalised). Z lies below ``nu . x = h(nu)``, its
+support ``h(nu) = sum_k max(t_min,k nu.w_k, t_max,k nu.w_k)``, and every facet of Z lies on
+one of these planes, at nu or -nu: Z is the intersection of those half-spaces. The margin is
+the least of ``h(s nu) - max_r s nu . r`` over the normals, both signs s and the required
+set. It is >= 0 exactly when every required wrench is available; for a required set inside
+Z it is its distance from Z's boundary, and outside it is minus the largest violation of a
+facet's plane (at most the distance to Z). The *limiting facet* is the one of the least: the
+wires of its set are free along it, each other wire is at its limit, t_max where
+``s nu . w_k > 0`` and t_min where it is below. The *static margin* is the same for ``r_0``.
+
+**Singular.** A wire of no length (B_k at A_k) has no direction; when no d - 1 wires are
+independent, or every w_k lies on one facet's plane (``RANK_TOLERANCE``), W is rank
+deficient: Z is flat, no margin is a number, and the state says so.
+
+**The tension distribution** for a controller: the t nearest the middle of the limits,
+``t_c = (t_min + t_max) / 2``, in the Euclidean norm, with ``W t = r_0`` and t within the
+limits: the strictly convex problem of which Pott's closed form ``t_c + W^+ (r_0 - W t_c)``
+is the first step. Its dual is concave and smooth by pieces: ``t(lambda) = clip(t_c +
+W^T lambda, t_min, t_max)`` and the dual's gradient ``r_0 - W t(lambda)``; a Newton step on
+the unclipped wires with a backtracking line search reaches ``W t = r_0`` within
+``BALANCE_TOLERANCE``. It runs when the static margin is >= 0 (a tension vector exists); it
+is "none" otherwise, or when DISTRIBUTION_STEPS steps do not reach it (a static margin of
+about 0).
+"""
+
+from dataclasses import dataclass
+import itertools
+import math
+
+import numpy as np
+
+from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack, rows
+from wire_interference.geometry.tolerances import (BALANCE_TOLERANCE, RANK_TOLERANCE,
+                                                   RELATIVE_TOLERANCE)
+
+#: The kernel's states of a pose's tensions: every required wrench is available (held), one
+#: is not (not held), or W is rank deficient (singular: no margin is a number).
+HELD, NOT_HELD, SINGULAR = range(3)
+#: A result's numbers (float64): the state, the capacity and static margins (N; -inf when
+#: singular), the limiting facet (its index in the facet sets, -1: none) and side (+1, -1),
+#: whether a tension distribution was found (1.0) and the Newton steps it took.
+STATE, MARGIN, STATIC_MARGIN, FACET, SIDE, DISTRIBUTED, STEPS = range(7)
+RESULT_SIZE = 7
+#: The packed tables: anchors (m, 3), attachments (m, 3), the limits (m,) each, gravity's
+#: force m g (3,), the centre of mass (3,), the external box's half-widths (d,) and vertices
+#: (v, d; moments / L) and the constants; ints: the sizes (m, d, facet sets, v) and the facet
+#: sets (sets, d - 1).
+(ANCHORS, ATTACHMENTS, MIN_TENSIONS, MAX_TENSIONS, WEIGHT, MASS_CENTRE, EXTERNAL_BOX, EXTERNAL,
+ CONSTANTS) = range(9)
+SIZES, FACET_SETS = range(9, 11)
+#: CONSTANTS: the moment length L, the robot's scale (a length: a wire shorter than
+#: RELATIVE_TOLERANCE of it has no direction).
+MOMENT_LENGTH, SCALE = range(2)
+#: The most Newton steps of the distribution, and of halvings in one line search.
+DISTRIBUTION_STEPS = 100
+HALVINGS = 60
+#: The rounding of a sum of squares of tensions, as a fraction of it: a few units in the
+#: last place.
+ROUNDING = 8.0 * np.finfo(np.float64).eps
+
+
+@dataclass(frozen=True)
+class Capacity:
+    """
+    The tensions of one pose: ``state`` (HELD, NOT_HELD, SINGULAR), the margins in N.
+
+    ``margin`` and ``static_margin`` (-inf when singular); ``at_max`` and ``at_min``, the
+    indices of the wires at their limits on the limiting facet (empty: none); ``tensions``
+    (m,) in N, or None when no distribution was found.
+    """
+
+    state: int
+    margin: float
+    static_margin: float
+    at_max: tuple
+    at_min: tuple
+    tensions: np.ndarray
+
+
+class CapacityEvaluator:
+    """
+    The tension analysis of one robot's wires and Statics: tables packed once.
+
+    ``anchors`` and ``attachments`` (m, 3) as in WireRobot; ``scale`` a length of the robot.
+    ``evaluate_into`` writes a pose's result and tensions into arrays its caller owns (the
+    monitor's, per pose: nothing is allocated); ``evaluate`` returns a Capacity.
+    """
+
+    def __init__(self, anchors, attachments, statics, scale):
+        """Pack the tables of m wires (``anchors``, ``attachments`` (m, 3)) and Statics."""
+        anchors = np.asarray(anchors, dtype=float)
+        attachments = np.asarray(attachments, dtype=float)
+        m = len(anchors)
+        point_mass = bool((np.abs(attachments) <= RELATIVE_TOLERANCE * scale).all())
+        self.dof = d = 3 if point_mass else 6
+        self.wire_count = m
+        self.statics = statics
+        if m < d:
+            sets = np.zeros((0, d - 1), dtype=np.int64)
+        else:
+            sets = np.array(list(itertools.combinations(range(m), d - 1)), dtype=np.int64)
+        self.facet_sets = sets
+        box = np.array(statics.external_box, dtype=float)
+        box[3:] /= statics.moment_length
+        external = np.array(statics.external, dtype=float)
+        external[:, 3:] /= statics.moment_length
+        self.floats, self.ints = pack([
+            anchors, attachments, statics.min_tensions, statics.max_tensions,
+            statics.gravity_force, statics.centre_of_mass, box[:d], external[:, :d],
+            np.array([statics.moment_length, scale]),
+            np.array([m, d, len(sets), len(external)], dtype=np.int64), sets])
+        self.work = np.zeros(work_size(m, d))
+        self.columns = np.zeros(d, dtype=np.int64)
+
+    def result_arrays(self):
+        """Return new (result, tensions) arrays for ``evaluate_into``."""
+        return np.zeros(RESULT_SIZE), np.zeros(self.wire_count)
+
+    def evaluate_into(self, position, rotation, result, tensions):
+        """Write the tensions of pose (C (3,), R (3, 3)) into ``result`` and ``tensions``."""
+        capacity_into(self.floats, self.ints, np.asarray(position, dtype=float),
+                      np.asarray(rotation, dtype=float), self.work, self.columns, result,
+                      tensions)
+
+    def evaluate(self, position, rotation):
+        """Return the Capacity of a pose."""
+        result, tensions = self.result_arrays()
+        self.evaluate_into(position, rotation, result, tensions)
+        return self.capacity(result, tensions)
+
+    def capacity(self, result, tensions):
+        """Return the Capacity that ``result`` and ``tensions`` hold."""
+        at_max, at_min = limiting_wires(self, result)
+        return Capacity(int(result[STATE]), float(result[MARGIN]),
+                        float(result[STATIC_MARGIN]), at_max, at_min,
+                        tensions.copy() if result[DISTRIBUTED] else None)
+
+    def structure_matrix(self, position, rotation):
+        """Return W (d, m) at a pose (None when a wire has no direction)."""
+        matrix = np.zeros((self.dof, self.wire_count))
+        found = structure_matrix_into(self.floats, self.ints, np.asarray(position, float),
+                                      np.asarray(rotation, float), matrix)
+        return matrix if found else None
+
+
+def limiting_wires(evaluator, result):
+    """
+    Return (at_max, at_min): the wires at their limits on a result's limiting facet.
+
+    Read from the evaluator's work array, which holds the newest pose's W and the facet's
+    normal: call it before the next pose.
+    """
+    facet = int(result[FACET])
+    if facet < 0:
+        return (), ()
+    m, d = evaluator.wire_count, evaluator.dof
+    work = evaluator.work
+    matrix = work[:d * m].reshape(d, m)
+    normal = work[d * m + d:d * m + 2 * d] * result[SIDE]
+    members = set(evaluator.facet_sets[facet].tolist())
+    reach = normal @ matrix
+    limit = RANK_TOLERANCE * np.linalg.norm(matrix, axis=0)
+    others = [k for k in range(m) if k not in members]
+    return (tuple(k for k in others if reach[k] > limit[k]),
+            tuple(k for k in others if reach[k] < -limit[k]))
+
+
+def work_size(m, d):
+    """
+    Return the size of a kernel's work array for m wires and d rows.
+
+    W (d m), the normal at hand and the limiting one (d each), the nominal wrench (d), the
+    rows reduced for a normal ((d - 1) d), the Hessian of the distribution (d^2), its multipliers,
+    trial multipliers, step, residual and trial residual (d each), and the trial tensions,
+    the columns' norms and the target tensions (m each).
+    """
+    return d * m + 3 * d + (d - 1) * d + d * d + 5 * d + 3 * m
+
+
+@kernel(inline=True)
+def _normal_into(matrix, wires, reduced, columns, normal):
+    """
+    Write the unit normal of the hyperplane that the wrenches of ``wires`` (d - 1,) span.
+
+    Return the size of their generalised cross product (0 when they are dependent). The rows
+    w_k^T, (d - 1, d), are reduced with full pivoting to ``[U_1 | u]``, U_1 upper triangular:
+    the row operations keep the rows' span and volume, the column swaps are a permutation.
+    The null vector ``(y, 1)`` of ``[U_1 | u]``, permuted back, is the normal; the cross
+    product is ``det(U_1) (y, 1)``, of size ``|prod pivots| |(y, 1)|``.
+    """
+    d = matrix.shape[0]
+    for r in range(d - 1):
+        for j in range(d):
+            reduced[r, j] = matrix[j, wires[r]]
+    for j in range(d):
+        columns[j] = j
+    volume = 1.0
+    for r in range(d - 1):
+        row, column, largest = r, r, 0.0
+        for i in range(r, d - 1):
+            for j in range(r, d):
+                if abs(reduced[i, j]) > largest:
+                    row, column, largest = i, j, abs(reduced[i, j])
+        if largest == 0.0:
+            return 0.0
+        for j in range(d):
+            reduced[r, j], reduced[row, j] = reduced[row, j], reduced[r, j]
+        for i in range(d - 1):
+            reduced[i, r], reduced[i, column] = reduced[i, column], reduced[i, r]
+        columns[r], columns[column] = columns[column], columns[r]
+        volume *= largest
+        for i in range(r + 1, d - 1):
+            factor = reduced[i, r] / reduced[r, r]
+            for j in range(r, d):
+                reduced[i, j] -= factor * reduced[r, j]
+    size = 1.0
+    normal[columns[d - 1]] = 1.0
+    for r in range(d - 2, -1, -1):
+        total = reduced[r, d - 1]
+        for j in range(r + 1, d - 1):
+            total += reduced[r, j] * normal[columns[j]]
+        value = -total / reduced[r, r]
+        normal[columns[r]] = value
+        size += value * value
+    size = math.sqrt(size)
+    for j in range(d):
+        normal[j] /= size
+    return volume * size
+
+
+@kernel
+def structure_matrix_into(floats, ints, position, rotation, matrix):
+    """
+    Write W (d, m) of pose (C (3,), R (3, 3)) into ``matrix`` (module documentation).
+
+    Return False when a wire has no direction (its attachment at its anchor).
+    """
+    sizes = ints_table(ints, SIZES)
+    m, d = sizes[0], sizes[1]
+    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
+    constants = floats_table(floats, ints, CONSTANTS)
+    length, shortest = constants[MOMENT_LENGTH], RELATIVE_TOLERANCE * constants[SCALE]
+    for k in range(m):
+        bx, by, bz = attachments[k, 0], attachments[k, 1], attachments[k, 2]
+        ax = rotation[0, 0] * bx + rotation[0, 1] * by + rotation[0, 2] * bz
+        ay = rotation[1, 0] * bx + rotation[1, 1] * by + rotation[1, 2] * bz
+        az = rotation[2, 0] * bx + rotation[2, 1] * by + rotation[2, 2] * bz
+        ux = anchors[k, 0] - position[0] - ax
+        uy = anchors[k, 1] - position[1] - ay
+        uz = anchors[k, 2] - position[2] - az
+        norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+        if norm <= shortest:
+            return False
+        ux, uy, uz = ux / norm, uy / norm, uz / norm
+        matrix[0, k], matrix[1, k], matrix[2, k] = ux, uy, uz
+        if d == 6:
+            matrix[3, k] = (ay * uz - az * uy) / length
+            matrix[4, k] = (az * ux - ax * uz) / length
+            matrix[5, k] = (ax * uy - ay * ux) / length
+    return True
+
+
+@kernel(inline=True)
+def _nominal_into(floats, ints, rotation, d, nominal):
+    """Write r_0 = -g (d,): minus gravity's wrench about C, its moment / L."""
+    weight = floats_table(floats, ints, WEIGHT)
+    centre = floats_table(floats, ints, MASS_CENTRE)
+    length = floats_table(floats, ints, CONSTANTS)[MOMENT_LENGTH]
+    cx = rotation[0, 0] * centre[0] + rotation[0, 1] * centre[1] + rotation[0, 2] * centre[2]
+    cy = rotation[1, 0] * centre[0] + rotation[1, 1] * centre[1] + rotation[1, 2] * centre[2]
+    cz = rotation[2, 0] * centre[0] + rotation[2, 1] * centre[1] + rotation[2, 2] * centre[2]
+    nominal[0], nominal[1], nominal[2] = -weight[0], -weight[1], -weight[2]
+    if d == 6:
+        nominal[3] = -(cy * weight[2] - cz * weight[1]) / length
+        nominal[4] = -(cz * weight[0] - cx * weight[2]) / length
+        nominal[5] = -(cx * weight[1] - cy * weight[0]) / length
+
+
+@kernel
+def capacity_into(floats, ints, position, rotation, work, columns, result, tensions):
+    """
+    Write the tensions of pose (C (3,), R (3, 3)) into ``result`` and ``tensions`` (m,).
+
+    ``result`` (RESULT_SIZE,) as laid out by STATE .. STEPS; ``work`` (``work_size``) holds
+    W and the limiting facet's normal afterwards; ``columns`` (d,) int64 holds a
+    permutation meanwhile. Module documentation: the margins, the limiting facet, SINGULAR
+    and the distribution.
+    """
+    sizes = ints_table(ints, SIZES)
+    m, d, count, v = sizes[0], sizes[1], sizes[2], sizes[3]
+    sets = rows(ints_table(ints, FACET_SETS), d - 1)
+    low = floats_table(floats, ints, MIN_TENSIONS)
+    high = floats_table(floats, ints, MAX_TENSIONS)
+    box = floats_table(floats, ints, EXTERNAL_BOX)
+    external = rows(floats_table(floats, ints, EXTERNAL), d)
+    matrix = rows(work[:d * m], m)
+    start = d * m
+    normal, best, nominal = (work[start:start + d], work[start + d:start + 2 * d],
+                             work[start + 2 * d:start + 3 * d])
+    start += 3 * d
+    reduced = rows(work[start:start + (d - 1) * d], d)
+    start += (d - 1) * d
+    norms = work[len(work) - 2 * m:len(work) - m]
+    result[STATE], result[FACET], result[SIDE] = SINGULAR, -1.0, 0.0
+    result[MARGIN] = result[STATIC_MARGIN] = -math.inf
+    result[DISTRIBUTED], result[STEPS] = 0.0, 0.0
+    if not structure_matrix_into(floats, ints, position, rotation, matrix):
+        return
+    _nominal_into(floats, ints, rotation, d, nominal)
+    for k in range(m):
+        total = 0.0
+        for i in range(d):
+            total += matrix[i, k] * matrix[i, k]
+        norms[k] = math.sqrt(total)
+    margin = static = math.inf
+    for f in range(count):
+        bound = 1.0
+        for j in range(d - 1):
+            bound *= norms[sets[f, j]]
+        if _normal_into(matrix, sets[f], reduced, columns, normal) <= RANK_TOLERANCE * bound:
+            continue
+        up = down = 0.0
+        flat = True
+        for k in range(m):
+            reach = 0.0
+            for i in range(d):
+                reach += normal[i] * matrix[i, k]
+            if abs(reach) > RANK_TOLERANCE * norms[k]:
+                flat = False
+            up += max(low[k] * reach, high[k] * reach)
+            down += max(-low[k] * reach, -high[k] * reach)
+        if flat:
+            return
+        toward = 0.0
+        for i in range(d):
+            toward += normal[i] * nominal[i]
+        spread = 0.0
+        for i in range(d):
+            spread += abs(normal[i]) * box[i]
+        least, most = math.inf, -math.inf
+        for e in range(v):
+            along = 0.0
+            for i in range(d):
+                along += normal[i] * external[e, i]
+            least, most = min(least, along), max(most, along)
+        static = min(static, up - toward, down + toward)
+        # The required set is r_0 - box - hull(external): along nu its farthest is
+        # nu.r_0 + spread - least, along -nu it is -nu.r_0 + spread + most.
+        for side, value in ((1.0, up - toward + least - spread),
+                            (-1.0, down + toward - most - spread)):
+            if value < margin:
+                margin = value
+                result[FACET], result[SIDE] = f, side
+                for i in range(d):
+                    best[i] = normal[i]
+    if margin == math.inf:
+        return
+    result[STATE] = HELD if margin >= 0.0 else NOT_HELD
+    result[MARGIN], result[STATIC_MARGIN] = margin, static
+    if static >= 0.0:
+        steps = _distribute_into(matrix, low, high, nominal, norms, work[start:], tensions)
+        result[DISTRIBUTED], result[STEPS] = (1.0 if steps >= 0 else 0.0), abs(steps)
+
+
+@kernel(inline=True)
+def _dual_into(matrix, low, high, target, nominal, multipliers, tensions, residual):
+    """
+    Write t(lambda) and r_0 - W t(lambda); return the dual's value at lambda.
+
+    ``t = clip(t_c + W^T lambda)``; the dual ``|t - t_c|^2 / 2 + lambda . (r_0 - W t)``.
+    """
+    d, m = matrix.shape
+    value = 0.0
+    for i in range(d):
+        residual[i] = nominal[i]
+    for k in range(m):
+        t = target[k]
+        for i in range(d):
+            t += matrix[i, k] * multipliers[i]
+        t = min(max(t, low[k]), high[k])
+        tensions[k] = t
+        value += 0.5 * (t - target[k]) ** 2
+        for i in range(d):
+            residual[i] -= matrix[i, k] * t
+    for i in range(d):
+        value += multipliers[i] * residual[i]
+    return value
+
+
+@kernel
+def _distribute_into(matrix, low, high, nominal, norms, work, tensions):
+    """
+    Write the tensions nearest the middle of the limits with W t = r_0 (module doc).
+
+    Return the Newton steps taken, or minus them when the balance was not reached.
+    """
+    d, m = matrix.shape
+    hessian = rows(work[:d * d], d)
+    start = d * d
+    multipliers, trial = work[start:start + d], work[start + d:start + 2 * d]
+    step, residual = work[start + 2 * d:start + 3 * d], work[start + 3 * d:start + 4 * d]
+    trial_residual = work[start + 4 * d:start + 5 * d]
+    start += 5 * d
+    trial_tensions = work[start:start + m]
+    target = work[start + 2 * m:start + 3 * m]
+    tolerance = 0.0
+    for i in range(d):
+        tolerance += nominal[i] * nominal[i]
+    tolerance = math.sqrt(tolerance)
+    for k in range(m):
+        target[k] = 0.5 * (low[k] + high[k])
+        tolerance += high[k] * norms[k]
+    tolerance *= BALANCE_TOLERANCE
+    multipliers[:] = 0.0
+    value = _dual_into(matrix, low, high, target, nominal, multipliers, tensions, residual)
+    for count in range(DISTRIBUTION_STEPS):
+        gap = 0.0
+        for i in range(d):
+            gap += residual[i] * residual[i]
+        if math.sqrt(gap) <= tolerance:
+            return count
+        # The Hessian of the wires within their limits, kept definite by a trace's share.
+        hessian[:, :] = 0.0
+        trace = 0.0
+        for k in range(m):
+            if low[k] < tensions[k] < high[k]:
+                for i in range(d):
+                    for j in range(d):
+                        hessian[i, j] += matrix[i, k] * matrix[j, k]
+            trace += norms[k] * norms[k]
+        for i in range(d):
+            hessian[i, i] += RELATIVE_TOLERANCE * trace / m
+            step[i] = residual[i]
+        _solve(hessian, step, d)
+        slope = 0.0
+        for i in range(d):
+            slope += residual[i] * step[i]
+        fraction = 1.0
+        for _ in range(HALVINGS):
+            for i in range(d):
+                trial[i] = multipliers[i] + fraction * step[i]
+            tried = _dual_into(matrix, low, high, target, nominal, trial, trial_tensions,
+                               trial_residual)
+            # Armijo's rule; a rise within the rounding of the dual's value is no fall.
+            if tried - value >= 1e-4 * fraction * slope - ROUNDING * abs(value):
+                break
+            fraction *= 0.5
+        else:
+            return -count
+        value = tried
+        for i in range(d):
+            multipliers[i], residual[i] = trial[i], trial_residual[i]
+        for k in range(m):
+            tensions[k] = trial_tensions[k]
+    return -DISTRIBUTION_STEPS
+
+
+@kernel(inline=True)
+def _solve(matrix, vector, size):
+    """Solve matrix x = vector in place (Gaussian elimination, partial pivoting)."""
+    for column in range(size):
+        pivot, largest = column, abs(matrix[column, column])
+        for row in range(column + 1, size):
+            if abs(matrix[row, column]) > largest:
+                pivot, largest = row, abs(matrix[row, column])
+        if pivot != column:
+            for k in range(size):
+                matrix[column, k], matrix[pivot, k] = matrix[pivot, k], matrix[column, k]
+            vector[column], vector[pivot] = vector[pivot], vector[column]
+        for row in range(column + 1, size):
+            factor = matrix[row, column] / matrix[column, column]
+            for k in range(column, size):
+                matrix[row, k] -= factor * matrix[column, k]
+            vector[row] -= factor * vector[column]
+    for row in range(size - 1, -1, -1):
+        total = vector[row]
+        for k in range(row + 1, size):
+            total -= matrix[row, k] * vector[k]
+        vector[row] = total / matrix[row, row]
