@@ -18,9 +18,10 @@ PYTHON_KEYS = {'numpy': 'python3-numpy', 'numba': 'python3-numba',
 #: sweeps' engine imports distributed.
 WITHOUT_ROSDEP_KEY = {'distributed'}
 #: ROS packages are imported under their own name, which is their rosdep key.
-ROS_PACKAGES = {'rclpy', 'std_msgs', 'std_srvs', 'geometry_msgs', 'visualization_msgs',
-                'nav_msgs', 'diagnostic_msgs', 'rcl_interfaces', 'builtin_interfaces',
-                'launch', 'launch_ros', 'ament_index_python', 'ament_flake8', 'ament_pep257'}
+ROS_PACKAGES = {'rclpy', 'std_msgs', 'std_srvs', 'geometry_msgs', 'sensor_msgs',
+                'visualization_msgs', 'nav_msgs', 'diagnostic_msgs', 'rcl_interfaces',
+                'builtin_interfaces', 'launch', 'launch_ros', 'ament_index_python',
+                'ament_flake8', 'ament_pep257'}
 INSTALLED = sorted((ROOT / 'wire_interference').rglob('*.py')) + sorted(
     (ROOT / 'launch').glob('*.py'))
 TESTS = sorted((ROOT / 'test').glob('*.py'))

@@ -34,6 +34,8 @@ from wire_interference.geometry.layout import field, FieldViews, Layout, places
 from wire_interference.geometry.segments import offset_segment_distance
 from wire_interference.geometry.vectors import (cross, difference, dot, rotated, scaled, sum_of,
                                                 vector)
+from wire_interference.tensions.capacity import (CapacityEvaluator, TABLE_COUNT as CAPACITY_TABLES,
+                                                 tables_off)
 from wire_interference.wires.pair import ANTIPARALLEL_CODE, GENERAL_CODE, pair_kind
 
 #: A pose's figures (float64): C and R (row-major) as given, then what ``evaluate_into``
@@ -55,8 +57,11 @@ PAIR_INTERFERING, BODY_INTERFERING = range(len(VERDICTS.names))
 #: per-pose layouts for this robot.
 (SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED, ITEM_ANCHORED,
  POSE_FIELDS, VERDICT_FIELDS) = range(12, 22)
-#: How many tables the evaluator packs: a kernel that needs more packs them after these.
-TABLE_COUNT = 22
+#: Then the tension analysis' tables (``tensions.capacity``, empty when it is off), from
+#: CAPACITY_BASE on. How many tables the evaluator packs: a kernel that needs more packs them
+#: after these.
+CAPACITY_BASE = 22
+TABLE_COUNT = CAPACITY_BASE + CAPACITY_TABLES
 #: CONSTANTS: the proof allowance (``margins``), the wire diameter, the robot's scale.
 ALLOWANCE, DIAMETER, SCALE = range(3)
 #: A body row's frame: the end-effector's (free end ``R^T (A_j - C)``), or the base frame.
@@ -234,6 +239,9 @@ class PoseEvaluator:
                     _stacked([r.triangle_list for r in regions], (0,)),
                     _stacked([r.excluded for r in regions], (0,)), self.items.anchored,
                     POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
+        #: The robot's tension analysis (None: off); its tables follow, from CAPACITY_BASE.
+        self.tensions = CapacityEvaluator.of_robot(robot)
+        self.tables += tables_off() if self.tensions is None else self.tensions.tables
         self.floats, self.ints = pack(self.tables)
 
     def evaluate(self, position, rotation):

@@ -11,6 +11,7 @@ import enum
 import numpy as np
 
 from wire_interference.geometry.jit import kernel
+from wire_interference.tensions import capacity
 
 
 class Labelled(enum.IntEnum):
@@ -45,6 +46,17 @@ class LengthState(enum.IntEnum):
         return ('ok', 'near_limit', 'outside_limits')[self]
 
 
+class TensionState(Labelled):
+    """Whether the wires can hold the platform at a pose (``tensions.capacity``)."""
+
+    #: Every required wrench is available: a capacity margin >= 0.
+    HELD = capacity.HELD
+    #: A required wrench is not: a margin below 0 (a wire would push, or pull too hard).
+    NOT_HELD = capacity.NOT_HELD
+    #: The structure matrix is rank deficient: no margin is a number.
+    SINGULAR = capacity.SINGULAR
+
+
 class Level(enum.IntEnum):
     """Level of a diagnostic status, as diagnostic_msgs/DiagnosticStatus orders them."""
 
@@ -58,6 +70,7 @@ class Level(enum.IntEnum):
 CLEAR_CODE, WARNING_CODE, INTERFERING_CODE, CROSSED_CODE = (int(state) for state in State)
 WITHIN_CODE, NEAR_LIMIT_CODE, OUTSIDE_CODE = (int(state) for state in LengthState)
 OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = (int(level) for level in (Level.OK, Level.WARN, Level.ERROR))
+HELD_CODE = int(TensionState.HELD)
 
 
 # The rules, once: compiled for the per-pose kernels; the numpy functions below them apply
@@ -94,6 +107,14 @@ def state_level(state):
 def length_level(state):
     """Return the Level of a status of a LengthState code: WARN near a limit, ERROR outside."""
     return state
+
+
+@kernel(inline=True)
+def capacity_level(state, margin, warning_capacity):
+    """Return the Level of the tensions: ERROR when not held or singular, WARN below warning."""
+    if state != HELD_CODE:
+        return ERROR_LEVEL
+    return WARN_LEVEL if margin < warning_capacity else OK_LEVEL
 
 
 @kernel(inline=True)

@@ -312,8 +312,8 @@ class Monitor:
 
     def same_statuses(self, other):
         """Return whether another monitor publishes the same statuses, in the same order."""
-        return (self.robot.wire_names, len(self.body_rows)) == (other.robot.wire_names,
-                                                                len(other.body_rows))
+        return ((self.robot.wire_names, len(self.body_rows), self.robot.statics is None)
+                == (other.robot.wire_names, len(other.body_rows), other.robot.statics is None))
 
     def changes(self, now, falls=SETTLED):
         """Return which statuses to publish at ``now`` for a change (``live.published``)."""
@@ -349,7 +349,7 @@ class Monitor:
         last = self.last
         pose = None if last is None else (last.report.values.copy(),
                                           last.report.verdicts.copy(), last.judgement.copy(),
-                                          last.code)
+                                          last.code, last.capacity.copy())
         return snapshots.StatusSnapshot(now, self.prefix, self.settings, self.last_time,
                                         self.last_stamp, pose, self.crossed.copy(),
                                         dataclasses.replace(self.counters), self.approach,

@@ -31,6 +31,8 @@ class PoseScene:
 
     ``lookahead`` (k, 3): C's path over the look-ahead's horizon, a State per point
     (``lookahead_states``): CLEAR up to the time to interference, INTERFERING after it.
+    ``labels``, with the tension analysis on: each wire's tension at its middle, (point (3,),
+    text) pairs.
     """
 
     wires: np.ndarray
@@ -40,6 +42,7 @@ class PoseScene:
     platform_state: State = State.CLEAR
     lookahead: np.ndarray = None
     lookahead_states: np.ndarray = None
+    labels: tuple = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,12 +114,24 @@ def _pose_scene(robot, update, warning_distance):
     outside = report.length_margins < 0.0
     states = np.where(outside & (states < State.INTERFERING), State.INTERFERING, states)
     wires = np.stack([robot.anchors, report.attachment_points], axis=1)
+    labels = _tension_labels(robot, update, wires)
     if robot.platform is None:
-        return PoseScene(wires, states)
+        return PoseScene(wires, states, labels=labels)
     move = update.rotation, update.position
     edges = robot.platform.edges @ move[0].T + move[1]
     triangles = robot.platform.triangles @ move[0].T + move[1]
-    return PoseScene(wires, states, edges, triangles, State(bodies[0].max()))
+    return PoseScene(wires, states, edges, triangles, State(bodies[0].max()), labels=labels)
+
+
+def _tension_labels(robot, update, wires):
+    """Return each wire's tension label at its middle ('-': no distribution), or ()."""
+    if update.tension_state is None:
+        return ()
+    tensions = update.tensions
+    middles = wires.mean(axis=1)
+    return tuple((middles[k], f'{name}: ' + ('-' if tensions is None
+                                             else f'{tensions[k]:.0f} N'))
+                 for k, name in enumerate(robot.wire_names))
 
 
 def section_scene(robot, rotation, heights):

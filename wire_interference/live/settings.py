@@ -24,6 +24,9 @@ MONITOR_PARAMETERS = (
     ParameterSpec('warning_distance', 'double',
                   'A pair or wire with a margin below this is in warning (WARN).', 0.05,
                   minimum=0.0),
+    ParameterSpec('warning_capacity', 'double',
+                  'With the tension analysis on, a capacity margin below this (N) is in '
+                  'warning (WARN).', 0.0, minimum=0.0),
     ParameterSpec('pose_timeout', 'double',
                   'Without an accepted pose for this long (s) every status is STALE.', 0.5,
                   minimum=1e-3),
@@ -86,6 +89,7 @@ class MonitorSettings:
     """The value of every monitor parameter, by the same names (defaults: the specs')."""
 
     warning_distance: float = _default('warning_distance')
+    warning_capacity: float = _default('warning_capacity')
     pose_timeout: float = _default('pose_timeout')
     max_stamp_skew: float = _default('max_stamp_skew')
     diagnostic_period: float = _default('diagnostic_period')

@@ -37,10 +37,11 @@ class StatusSnapshot:
     """
     What the statuses of a moment ``now`` are built from, in arrays of its own.
 
-    ``pose`` is the newest accepted pose's values, verdicts, judgement and code (None before
-    one), accepted at ``last_time`` and stamped ``last_stamp``; ``crossed`` the latched
-    crossings, ``counters`` the monitor's ``live.counters.Counters``, ``approach`` the newest
-    look-ahead; ``only`` the mask of the statuses it names (None: all of them).
+    ``pose`` is the newest accepted pose's values, verdicts, judgement, code and capacity
+    (``live.step.PoseUpdate``; None before one), accepted at ``last_time`` and stamped
+    ``last_stamp``; ``crossed`` the latched crossings, ``counters`` the monitor's
+    ``live.counters.Counters``, ``approach`` the newest look-ahead; ``only`` the mask of the
+    statuses it names (None: all of them).
     """
 
     now: float

@@ -17,8 +17,9 @@ import numpy as np
 from wire_interference.analysis.evaluation import PoseReport
 from wire_interference.analysis.orientation_sets import orientation_margin
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
-                                               Level, State)
+                                               Level, State, TensionState)
 from wire_interference.live.step import PoseUpdate, step_sizes
+from wire_interference.tensions.capacity import capacity_of
 from wire_interference.wires.pair import PAIR_KINDS
 
 
@@ -52,15 +53,15 @@ class _Moment:
         self.crossed, self.counters = snapshot.crossed, snapshot.counters
         self.last = None
         if snapshot.pose is not None:
-            values, verdicts, judgement, code = snapshot.pose
+            values, verdicts, judgement, code, capacity = snapshot.pose
             self.last = PoseUpdate(PoseReport(evaluator, values, verdicts), judgement,
-                                   step_sizes(evaluator))
+                                   step_sizes(evaluator), capacity)
             self.last.code = code
 
 
 def monitor_statuses(snapshot, evaluator):
     """
-    Return the statuses of a snapshot: pairs, wires against bodies, lengths, summary.
+    Return the statuses of a snapshot: pairs, wires against bodies, lengths, tensions, summary.
 
     Without an accepted pose within ``pose_timeout`` every status is STALE. The snapshot's
     ``only``, a mask over the statuses, keeps those it marks (the summary always, last), and
@@ -70,13 +71,15 @@ def monitor_statuses(snapshot, evaluator):
     last, robot, now = moment.last, moment.robot, snapshot.now
     n, p = robot.wire_count, len(robot.pairs)
     w = n if moment.body_rows else 0
+    t = 0 if robot.statics is None else 1
     # Indices as Python ints: a change renders a few statuses, and numpy calls on the whole
     # mask would cost more than they do.
     only = snapshot.only
-    keep = range(p + w + 2) if only is None else np.flatnonzero(only).tolist()
+    keep = range(p + w + t + 2) if only is None else np.flatnonzero(only).tolist()
     statuses = (_pair_statuses(moment, last, [k for k in keep if k < p])
                 + _body_statuses(moment, last, [k - p for k in keep if p <= k < p + w])
-                + ([_length_status(moment, last)] if p + w in keep else []))
+                + ([_length_status(moment, last)] if p + w in keep else [])
+                + ([_tension_status(moment, last)] if t and p + w + 1 in keep else []))
     if snapshot.stale():
         age = ('no pose accepted yet' if snapshot.last_time is None
                else f'no pose accepted for {now - snapshot.last_time:.3g} s')
@@ -156,6 +159,34 @@ def _length_status(moment, last):
     return Status(level, name, message, tuple(values))
 
 
+def _tension_status(moment, last):
+    """Return the status of the tensions: whether the wires can hold the platform (node.md)."""
+    robot = moment.robot
+    name = f'{moment.prefix}tensions'
+    if last is None:
+        return Status(Level.OK, name, 'no pose yet')
+    capacity = capacity_of(last.capacity)
+    state, level = TensionState(capacity.state), Level(last.tension_level)
+    at_max = [robot.wire_names[k] for k in capacity.at_max]
+    at_min = [robot.wire_names[k] for k in capacity.at_min]
+    limiting = ', '.join([f'{wire} at max' for wire in at_max]
+                         + [f'{wire} at min' for wire in at_min])
+    values = [('state', state.label), ('capacity_margin', status_number(capacity.margin)),
+              ('static_margin', status_number(capacity.static_margin)),
+              ('at_max_tension', ', '.join(at_max)), ('at_min_tension', ', '.join(at_min))]
+    for k, wire in enumerate(robot.wire_names):
+        values.append((f'{wire}.tension', 'none' if capacity.tensions is None
+                       else status_number(capacity.tensions[k])))
+    if state == TensionState.SINGULAR:
+        message = 'singular: the wires cannot balance every wrench'
+    elif state == TensionState.NOT_HELD:
+        message = f'cannot be held: capacity margin {capacity.margin:.4g} N ({limiting})'
+    else:
+        message = (f'{"warning: " if level == Level.WARN else ""}held, capacity margin '
+                   f'{capacity.margin:.4g} N')
+    return Status(level, name, message, tuple(values))
+
+
 def _summary_status(moment, statuses):
     robot, counters, last = moment.robot, moment.counters, moment.last
     if moment.snapshot.stale():
@@ -188,6 +219,8 @@ def _summary_status(moment, statuses):
         message = 'stale: no valid pose'
     elif last.interference:
         message = 'INTERFERENCE'
+    elif last.tension_level == Level.ERROR:
+        message = 'TENSIONS: the platform cannot be held'
     elif counters.errors_since_reset:
         message = f'internal error: {counters.last_error}'
     else:

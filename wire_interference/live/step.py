@@ -24,53 +24,62 @@ import math
 import numpy as np
 
 from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, BODY_INTERFERING,
-                                                   BODY_MARGINS, CONSTANTS, DIAMETER,
+                                                   BODY_MARGINS, CAPACITY_BASE, CONSTANTS,
+                                                   DIAMETER,
                                                    evaluate_into, ITEM_LIMITS, LENGTH_MARGINS,
                                                    PAIR_DISTANCES, PAIR_INTERFERING, PAIRS,
                                                    POSE, POSE_FIELDS, PoseReport, POSITION,
                                                    ROTATION, SCALE, SIZES, TABLE_COUNT,
                                                    VERDICT_FIELDS, VERDICTS)
-from wire_interference.analysis.states import (contact_state, CROSSED_CODE, ERROR_LEVEL,
-                                               length_level, length_state, OK_LEVEL,
-                                               state_level, summary_level)
+from wire_interference.analysis.states import (capacity_level, contact_state, CROSSED_CODE,
+                                               ERROR_LEVEL, length_level, length_state,
+                                               OK_LEVEL, state_level, summary_level)
 from wire_interference.geometry.jit import entry, floats_table, ints_table, kernel, pack, rows
 from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, QUATERNION_OK
 from wire_interference.geometry.rotation import quaternion_problem
 from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
+from wire_interference.tensions.capacity import (capacity_into, COLUMNS, DISTRIBUTED, MARGIN,
+                                                 output_size, RESULT_SIZE,
+                                                 STATE as CAPACITY_STATE, WORK)
 from wire_interference.wires.crossing import pair_crossed
 
 #: The monitor's limits (float64): the anchors' centre, the reach, the quaternion tolerance,
-#: the stamp skew, the warning distance.
-LIMITS = Layout(centre=3, reach=1, norm_tolerance=1, skew=1, warning_distance=1)
-CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE = range(len(LIMITS.names))
+#: the stamp skew, the warning distance and capacity.
+LIMITS = Layout(centre=3, reach=1, norm_tolerance=1, skew=1, warning_distance=1,
+                warning_capacity=1)
+CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE, WARNING_CAPACITY = range(
+    len(LIMITS.names))
 #: What a pose came with, besides C (in POSE): its quaternion (x, y, z, w), its stamp and
 #: the monitor's clock when it came (float64), so that it can be judged again.
 INPUTS = Layout(quaternion=4, stamp=1, arrival=1)
 QUATERNION, STAMP, ARRIVAL = range(len(INPUTS.names))
 #: A pose's judgement (int8): the pairs' States (latched crossings included), then the
 #: Levels of the statuses: each pair's, each wire's bodies' (``w`` = n when the robot has
-#: bodies, else none), the lengths' and the summary's, in the statuses' order.
+#: bodies, else none), the lengths', the tensions' (``t`` = 1 with the tension analysis on,
+#: else none) and the summary's, in the statuses' order.
 JUDGEMENT = Layout(pair_states='p', pair_levels='p', body_levels='w', length_level=1,
-                   summary_level=1)
-PAIR_STATES, PAIR_LEVELS, BODY_LEVELS, LENGTH_LEVEL, SUMMARY_LEVEL = range(len(JUDGEMENT.names))
+                   tension_level='t', summary_level=1)
+PAIR_STATES, PAIR_LEVELS, BODY_LEVELS, LENGTH_LEVEL, TENSION_LEVEL, SUMMARY_LEVEL = range(
+    len(JUDGEMENT.names))
 #: What the monitor keeps from pose to pose (int8): the latched crossings, the Levels of the
 #: statuses as last published (``live.published``), and the worst Level of each status since
 #: the window of the status publication began (``live.publication``).
 MEMORY = Layout(latched='p', published='levels', worst='levels')
 LATCHED, PUBLISHED, WORST = range(len(MEMORY.names))
 #: The monitor's two arrays, as the kernel takes them: the floats (its limits, each wire's
-#: move since the pose before, two pose buffers and their inputs) and the bytes (its memory,
-#: then two buffers of verdicts and of judgements); buffer k is the newest pose or the one
-#: before it, in turn.
+#: move since the pose before, two pose buffers, their inputs and their capacities: the
+#: output of ``tensions.capacity.capacity_into`` with the tension analysis on, else none)
+#: and the bytes (its memory, then two buffers of verdicts and of
+#: judgements); buffer k is the newest pose or the one before it, in turn.
 FLOATS = Layout(limit_values=LIMITS.size({}), moves='n', poses=(2, 'pose'),
-                input_buffers=(2, INPUTS.size({})))
+                input_buffers=(2, INPUTS.size({})), capacities=(2, 'capacity'))
 BYTES = Layout(memory_bytes='memory', verdict_buffers=(2, 'verdicts'),
                judgement_buffers=(2, 'judgement'))
-LIMIT_VALUES, MOVES, POSES, INPUT_BUFFERS = range(len(FLOATS.names))
+LIMIT_VALUES, MOVES, POSES, INPUT_BUFFERS, CAPACITIES = range(len(FLOATS.names))
 MEMORY_BYTES, VERDICT_BUFFERS, JUDGEMENT_BUFFERS = range(len(BYTES.names))
-#: The monitor's own tables, after the evaluator's in its pack: its floats (FLOATS), and the
-#: field offsets of its layouts.
+#: The monitor's own tables, after the evaluator's in its pack (the tension analysis' among
+#: those, from CAPACITY_BASE): its floats (FLOATS), and the field offsets of its layouts.
 STATE, FLOAT_FIELDS, BYTE_FIELDS, JUDGEMENT_FIELDS, MEMORY_FIELDS = range(TABLE_COUNT,
                                                                           TABLE_COUNT + 5)
 _LIMIT_OFFSETS = LIMITS.offsets({})
@@ -99,18 +108,22 @@ class PoseUpdate:
     ``pair_states`` (p,) the States with latched crossings; ``pair_levels``, ``body_levels``,
     ``length_level`` and ``summary_level`` the Levels of the statuses; ``newly_crossed`` the
     pairs whose wires passed through each other since the previous pose; ``levels_changed``
-    that the levels differ from the statuses last published.
+    that the levels differ from the statuses last published. With the tension analysis on,
+    ``capacity`` holds the pose's output of ``tensions.capacity.capacity_into``
+    (``tension_state``, ``capacity_margin``, ``tensions``; empty when it is off) and
+    ``tension_level`` its Level.
 
     An update of a monitor is a view of one of its two buffers: it holds until the monitor's
     next pose, which may reuse its buffer; ``copy()`` keeps one for longer.
     """
 
-    __slots__ = ('report', 'judgement', 'fields', 'sizes', 'code', 'newly_crossed')
+    __slots__ = ('report', 'judgement', 'fields', 'sizes', 'code', 'newly_crossed', 'capacity')
 
-    def __init__(self, report, judgement, sizes):
+    def __init__(self, report, judgement, sizes, capacity):
         self.report, self.judgement, self.sizes = report, judgement, sizes
         self.fields = JUDGEMENT.views(judgement, sizes)
         self.code, self.newly_crossed = 0, ()
+        self.capacity = capacity
 
     interference = property(lambda self: bool(self.code & INTERFERENCE),
                             doc='Any pair or wire interfering, or a crossing latched.')
@@ -128,6 +141,29 @@ class PoseUpdate:
                              doc='The level of the summary.')
 
     @property
+    def tension_level(self):
+        """Return the level of the tensions (None: the analysis is off)."""
+        level = self.fields['tension_level']
+        return int(level[0]) if len(level) else None
+
+    @property
+    def tension_state(self):
+        """Return the tensions' state code (``tensions.capacity``; None: off)."""
+        return int(self.capacity[CAPACITY_STATE]) if len(self.capacity) else None
+
+    @property
+    def capacity_margin(self):
+        """Return the capacity margin in N (-inf when singular; None: off)."""
+        return float(self.capacity[MARGIN]) if len(self.capacity) else None
+
+    @property
+    def tensions(self):
+        """Return the tension distribution (n,) in N, a view; None: none, or off."""
+        if not len(self.capacity) or not self.capacity[DISTRIBUTED]:
+            return None
+        return self.capacity[RESULT_SIZE:RESULT_SIZE + len(self.report.lengths)]
+
+    @property
     def levels(self):
         """Return the Levels of the statuses, in their order (a view)."""
         return self.judgement[len(self.pair_states):]
@@ -137,7 +173,7 @@ class PoseUpdate:
         report = self.report
         update = PoseUpdate(PoseReport(report.evaluator, report.values.copy(),
                                        report.verdicts.copy()),
-                            self.judgement.copy(), self.sizes)
+                            self.judgement.copy(), self.sizes, self.capacity.copy())
         update.code, update.newly_crossed = self.code, self.newly_crossed
         return update
 
@@ -145,7 +181,8 @@ class PoseUpdate:
 def step_sizes(evaluator):
     """Return the sizes of the monitor's layouts for an evaluator's robot."""
     n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
-    sizes = dict(evaluator.sizes, w=n if b else 0)
+    t = 0 if evaluator.robot.statics is None else 1
+    sizes = dict(evaluator.sizes, w=n if b else 0, t=t, capacity=t * output_size(n))
     sizes.update(levels=JUDGEMENT.size(sizes) - p, pose=POSE.size(sizes),
                  verdicts=VERDICTS.size(sizes), judgement=JUDGEMENT.size(sizes))
     sizes['memory'] = MEMORY.size(sizes)
@@ -163,6 +200,7 @@ class StepArrays:
     def __init__(self, evaluator, settings):
         robot = evaluator.robot
         self.sizes = sizes = step_sizes(evaluator)
+        # The pack is the monitor's own copy: the capacity's work arrays among its tables too.
         self._floats, self._ints = pack(evaluator.tables + [
             np.zeros(FLOATS.size(sizes))] + [offsets.astype(np.int64) for offsets in (
                 FLOATS.offsets(sizes), BYTES.offsets(sizes), JUDGEMENT.offsets(sizes),
@@ -178,12 +216,14 @@ class StepArrays:
         limits['norm_tolerance'][0] = QUATERNION_NORM_TOLERANCE
         limits['skew'][0] = settings.max_stamp_skew
         limits['warning_distance'][0] = settings.warning_distance
+        limits['warning_capacity'][0] = settings.warning_capacity
         self.memory = MEMORY.views(marks['memory_bytes'], sizes)
         self.memory['latched'] = self.memory['latched'].view(np.bool_)
         self._inputs = [INPUTS.views(floats['input_buffers'][k], {}) for k in range(2)]
         self.updates = tuple(
             PoseUpdate(PoseReport(evaluator, floats['poses'][k], marks['verdict_buffers'][k]),
-                       marks['judgement_buffers'][k], sizes) for k in range(2))
+                       marks['judgement_buffers'][k], sizes, floats['capacities'][k])
+            for k in range(2))
 
     def step(self, flags, x, y, z, qx, qy, qz, qw, stamp, now):
         """Check, evaluate and judge one pose into buffer ``flags & SPARE``; return its code."""
@@ -312,6 +352,12 @@ def states_into(floats, ints, marks, k, errors):
     for w in range(n):
         level = max(level, length_level(length_state(margins[w], warning)))
     field(judgement, judged, LENGTH_LEVEL)[0] = level
+    tension_level = field(judgement, judged, TENSION_LEVEL)
+    if len(tension_level):
+        capacity = _float_buffer(floats, ints, CAPACITIES, k)
+        tension_level[0] = capacity_level(capacity[CAPACITY_STATE], capacity[MARGIN],
+                                          limits[_LIMIT_OFFSETS[WARNING_CAPACITY]])
+        level = max(level, tension_level[0])
     field(judgement, judged, SUMMARY_LEVEL)[0] = summary_level(max(worst, level), errors)
     return any_latched
 
@@ -385,6 +431,12 @@ def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now
     verdicts = _buffer(marks, ints, VERDICT_BUFFERS, spare)
     interfering = evaluate_into(floats, ints, values, verdicts,
                                 limits[limit_fields[WARNING_DISTANCE]])
+    capacity = _float_buffer(floats, ints, CAPACITIES, spare)
+    if len(capacity):
+        rotation = rows(field(values, fields, ROTATION), 3)
+        capacity_into(floats, ints, CAPACITY_BASE, position, rotation,
+                      floats_table(floats, ints, CAPACITY_BASE + WORK),
+                      ints_table(ints, CAPACITY_BASE + COLUMNS), capacity)
     code = ACCEPTED
     if flags & BRIDGED and _crossings_into(floats, ints,
                                            _float_buffer(floats, ints, POSES, 1 - spare),

@@ -1,5 +1,5 @@
 """
-Results of the core as ROS messages: diagnostics (as their CDR bytes) and RViz markers.
+Results of the core as ROS messages: diagnostics (as their CDR bytes), tensions, markers.
 
 ``diagnostic_bytes`` writes a DiagnosticArray straight to the bytes rclpy would serialise
 it to, which the node publishes as they are: building tens of KeyValue messages and
@@ -13,7 +13,8 @@ bytes and the NUL; every uint32 is aligned to 4.
 Markers (namespaces and ids are stable, documented in the README):
 
 - ``~/markers``, per pose: ``wires`` 0 (LINE_LIST, coloured by state), ``end_effector`` 0
-  (edges) and 1 (faces) when the robot has an end-effector model;
+  (edges) and 1 (faces) when the robot has an end-effector model, ``tensions`` k (TEXT,
+  wire k's tension at its middle) with the tension analysis on;
 - ``~/section_markers`` (TRANSIENT_LOCAL), per orientation and height: ``workspace`` k,
   ``interference_lines`` k and ``interference_points`` k for height k (0 is the current Z,
   then ``section_heights`` in order), ``anchors`` 0, ``obstacles`` m;
@@ -29,6 +30,7 @@ import struct
 from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point
+from sensor_msgs.msg import JointState
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -44,9 +46,9 @@ COLOURS = {'end_effector_faces': (0.6, 0.6, 0.65, 0.35), 'workspace': (0.2, 0.2,
            'interference_lines': (0.85, 0.1, 0.6, 0.9), 'anchors': (0.1, 0.3, 0.9, 1.0),
            'obstacles': (0.55, 0.35, 0.2, 0.5), 'unresolved': (0.5, 0.5, 0.5, 1.0)}
 #: Line width of the markers as a fraction of the robot's scale; points and anchors are
-#: drawn as spheres of these many line widths.
+#: drawn as spheres of these many line widths, and labels this many high.
 LINE_WIDTH = 0.004
-POINT_SIZE, ANCHOR_SIZE = 3.0, 5.0
+POINT_SIZE, ANCHOR_SIZE, LABEL_SIZE = 3.0, 5.0, 6.0
 
 
 def line_width(robot):
@@ -97,6 +99,23 @@ def _strings(out, strings):
         out += _UINT32(len(data) + 1)
         out += data
         out.append(0)
+
+
+def tension_message(robot, update, stamp):
+    """
+    Return the sensor_msgs/JointState of a pose's wires: names, lengths (m), tensions (N).
+
+    Each wire is the joint of its winch: ``position`` its length, ``effort`` its tension
+    from the distribution, empty when no tension vector holds the platform; ``velocity``
+    empty. ``stamp`` is the pose's (builtin_interfaces/Time).
+    """
+    message = JointState(name=list(robot.wire_names), position=update.report.lengths.tolist())
+    message.header.stamp = stamp
+    message.header.frame_id = robot.frame_id
+    tensions = update.tensions
+    if tensions is not None:
+        message.effort = tensions.tolist()
+    return message
 
 
 class MarkerBuilder:
@@ -159,6 +178,14 @@ class MarkerBuilder:
         marker.points = [_point(p) for p in points]
         return marker
 
+    def text(self, ns, marker_id, point, text):
+        """Return a TEXT_VIEW_FACING marker at a point (3,), LABEL_SIZE line widths high."""
+        marker = self._marker(ns, marker_id, Marker.TEXT_VIEW_FACING, 1.0)
+        marker.scale.z = LABEL_SIZE * self.width
+        marker.pose.position = _point(point)
+        marker.text = text
+        return marker
+
     def _marker(self, ns, marker_id, kind, width):
         marker = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD,
                         lifetime=Duration(sec=0, nanosec=0), frame_locked=False)
@@ -181,6 +208,8 @@ def pose_markers(builder, scene):
     if scene.lookahead is not None:
         markers.append(builder.strip('lookahead', 0, scene.lookahead,
                                      [STATE_COLOURS[s] for s in scene.lookahead_states]))
+    for k, (point, text) in enumerate(scene.labels):
+        markers.append(builder.text('tensions', k, point, text))
     return markers
 
 

@@ -5,7 +5,8 @@ Thin by design: it turns ROS parameters into a ``WireRobot`` and ``MonitorSettin
 messages into ``Monitor.pose`` calls, and the results into messages. Interface (README):
 subscribes ``pose``, ``twist`` and ``~/check_path``; publishes ``/diagnostics``,
 ``~/interference``, ``~/min_margin``, ``~/time_to_interference``, ``~/safe``, ``~/markers``,
-``~/section_markers``, ``~/path_report`` and ``~/path_markers``; serves ``~/reset``.
+``~/section_markers``, ``~/path_report`` and ``~/path_markers``, and with the tension
+analysis on ``~/capacity_margin`` and ``~/tensions``; serves ``~/reset``.
 Its process (start-up, signals): ``ros.process``.
 """
 
@@ -21,6 +22,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
@@ -124,6 +126,8 @@ class InterferenceMonitor(Node):
         self._min_margin = self.create_publisher(Float64, '~/min_margin', 10)
         self._time_to_interference = self.create_publisher(Float64, '~/time_to_interference',
                                                            10)
+        self._capacity_margin = self.create_publisher(Float64, '~/capacity_margin', 10)
+        self._tensions = self.create_publisher(JointState, '~/tensions', 10)
         self.create_subscription(
             TwistStamped, 'twist', self._guarded('twist', self._on_twist),
             QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
@@ -227,6 +231,10 @@ class InterferenceMonitor(Node):
             return
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
+        if update.capacity_margin is not None:
+            self._capacity_margin.publish(Float64(data=update.capacity_margin))
+            self._tensions.publish(ros_messages.tension_message(self.monitor.robot, update,
+                                                                header.stamp))
         time_left = self.monitor.time_left()
         if time_left is not None:
             self._time_to_interference.publish(Float64(data=time_left))
@@ -425,6 +433,8 @@ class InterferenceMonitor(Node):
         if last is not None:
             self._interference.publish(Bool(data=last.interference))
             self._min_margin.publish(Float64(data=last.min_margin))
+            if last.capacity_margin is not None:
+                self._capacity_margin.publish(Float64(data=last.capacity_margin))
         self._publish_markers()
         self._publication.now(self._now())
         self._publish_safe()

@@ -40,6 +40,22 @@ the unclipped wires with a backtracking line search reaches ``W t = r_0`` within
 ``BALANCE_TOLERANCE``. It runs when the static margin is >= 0 (a tension vector exists); it
 is "none" otherwise, or when DISTRIBUTION_STEPS steps do not reach it (a static margin of
 about 0).
+
+**How fast the margin changes** (``margin_rate``, for proofs over a motion). Let M be the
+least of ``h_Z(nu) - h_R(nu)`` over *every* unit nu (Z the available set, R the required
+one): where M >= 0 it is the capacity margin (the facets' normals attain it), and where the
+margin is below 0 so is M. Along a motion with parameter s, each point W t of Z moves by
+``sum_k t_k |dw_k|`` <= ``sum_k t_max,k |dw_k|`` (t >= 0), so Z moves in Hausdorff distance,
+and every support h_Z(nu) with it, by at most that; R moves with r_0 only (the external
+wrenches are fixed in the base frame), by ``|d(R c) x m g| / L <= theta |c| m |g| / L``.
+Hence M is Lipschitz in s with the sum of the two rates. Per wire, with B_k moving at most
+``rho_k = |dC| + theta |b_k|`` per unit s (the length item's rate) and the wire at least
+``l_k`` long: the unit vector turns at ``|du_k| <= rho_k / l_k`` (the derivative of v/|v| is
+its normal part over |v|), and the moment ``(R b_k) x u_k / L`` changes at most by
+``(theta |b_k| + |b_k| |du_k|) / L``, so ``|dw_k| <= |du_k| (1 + |b_k| / L) + theta |b_k| / L``
+(``|du_k|`` alone for a point mass). A bound L_M of the margin's rate on a piece of a path
+then proves it held on the whole piece as the geometric items are proved clear: M >= 0 at
+both ends and ``min(m_0, m_1, (m_0 + m_1 - L_M h) / 2)`` beyond ``CAPACITY_ALLOWANCE``.
 """
 
 from dataclasses import dataclass
@@ -49,8 +65,8 @@ import math
 import numpy as np
 
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, pack, rows
-from wire_interference.geometry.tolerances import (BALANCE_TOLERANCE, RANK_TOLERANCE,
-                                                   RELATIVE_TOLERANCE)
+from wire_interference.geometry.tolerances import (BALANCE_TOLERANCE, PROOF_ALLOWANCE,
+                                                   RANK_TOLERANCE, RELATIVE_TOLERANCE)
 
 #: The kernel's states of a pose's tensions: every required wrench is available (held), one
 #: is not (not held), or W is rank deficient (singular: no margin is a number).
@@ -63,19 +79,29 @@ RESULT_SIZE = 7
 #: The packed tables: anchors (m, 3), attachments (m, 3), the limits (m,) each, gravity's
 #: force m g (3,), the centre of mass (3,), the external box's half-widths (d,) and vertices
 #: (v, d; moments / L) and the constants; ints: the sizes (m, d, facet sets, v) and the facet
-#: sets (sets, d - 1).
+#: sets (sets, d - 1); then the kernel's work arrays (``work_size`` floats, d ints). Another
+#: user of the tables packs them after its own, from its table ``base`` on.
 (ANCHORS, ATTACHMENTS, MIN_TENSIONS, MAX_TENSIONS, WEIGHT, MASS_CENTRE, EXTERNAL_BOX, EXTERNAL,
  CONSTANTS) = range(9)
-SIZES, FACET_SETS = range(9, 11)
+SIZES, FACET_SETS, WORK, COLUMNS = range(9, 13)
+TABLE_COUNT = 13
 #: CONSTANTS: the moment length L, the robot's scale (a length: a wire shorter than
-#: RELATIVE_TOLERANCE of it has no direction).
-MOMENT_LENGTH, SCALE = range(2)
+#: RELATIVE_TOLERANCE of it has no direction), and the proof allowance of a margin in N:
+#: PROOF_ALLOWANCE (``analysis.margins``) of the largest forces, |m g| + sum t_max.
+MOMENT_LENGTH, SCALE, CAPACITY_ALLOWANCE = range(3)
 #: The most Newton steps of the distribution, and of halvings in one line search.
 DISTRIBUTION_STEPS = 100
 HALVINGS = 60
 #: The rounding of a sum of squares of tensions, as a fraction of it: a few units in the
 #: last place.
 ROUNDING = 8.0 * np.finfo(np.float64).eps
+
+
+def tables_off():
+    """Return empty tables in the places of an evaluator's, for a pack without tensions."""
+    ints = (SIZES, FACET_SETS, COLUMNS)
+    return [np.zeros(0, dtype=np.int64 if k in ints else np.float64)
+            for k in range(TABLE_COUNT)]
 
 
 @dataclass(frozen=True)
@@ -123,67 +149,61 @@ class CapacityEvaluator:
         box[3:] /= statics.moment_length
         external = np.array(statics.external, dtype=float)
         external[:, 3:] /= statics.moment_length
-        self.floats, self.ints = pack([
+        #: The tables in their order (ANCHORS .. COLUMNS): the work arrays last.
+        self.tables = [
             anchors, attachments, statics.min_tensions, statics.max_tensions,
             statics.gravity_force, statics.centre_of_mass, box[:d], external[:, :d],
-            np.array([statics.moment_length, scale]),
-            np.array([m, d, len(sets), len(external)], dtype=np.int64), sets])
-        self.work = np.zeros(work_size(m, d))
-        self.columns = np.zeros(d, dtype=np.int64)
+            np.array([statics.moment_length, scale, PROOF_ALLOWANCE * (
+                np.linalg.norm(statics.gravity_force) + statics.max_tensions.sum())]),
+            np.array([m, d, len(sets), len(external)], dtype=np.int64), sets,
+            np.zeros(work_size(m, d)), np.zeros(d, dtype=np.int64)]
+        self.floats, self.ints = pack(self.tables)
+        self.work = self.floats[self.ints[2 * WORK]:self.ints[2 * WORK + 1]]
+        self.columns = self.ints[self.ints[2 * COLUMNS]:self.ints[2 * COLUMNS + 1]]
 
-    def result_arrays(self):
-        """Return new (result, tensions) arrays for ``evaluate_into``."""
-        return np.zeros(RESULT_SIZE), np.zeros(self.wire_count)
+    @classmethod
+    def of_robot(cls, robot):
+        """Return the evaluator of a WireRobot's tensions, None when its analysis is off."""
+        if robot.statics is None:
+            return None
+        return cls(robot.anchors, robot.attachments, robot.statics, robot.scale)
 
-    def evaluate_into(self, position, rotation, result, tensions):
-        """Write the tensions of pose (C (3,), R (3, 3)) into ``result`` and ``tensions``."""
-        capacity_into(self.floats, self.ints, np.asarray(position, dtype=float),
-                      np.asarray(rotation, dtype=float), self.work, self.columns, result,
-                      tensions)
+    def evaluate_into(self, position, rotation, out):
+        """Write the tensions of pose (C (3,), R (3, 3)) into ``out`` (``output_size``)."""
+        capacity_into(self.floats, self.ints, 0, np.asarray(position, dtype=float),
+                      np.asarray(rotation, dtype=float), self.work, self.columns, out)
 
     def evaluate(self, position, rotation):
         """Return the Capacity of a pose."""
-        result, tensions = self.result_arrays()
-        self.evaluate_into(position, rotation, result, tensions)
-        return self.capacity(result, tensions)
-
-    def capacity(self, result, tensions):
-        """Return the Capacity that ``result`` and ``tensions`` hold."""
-        at_max, at_min = limiting_wires(self, result)
-        return Capacity(int(result[STATE]), float(result[MARGIN]),
-                        float(result[STATIC_MARGIN]), at_max, at_min,
-                        tensions.copy() if result[DISTRIBUTED] else None)
+        out = np.zeros(output_size(self.wire_count))
+        self.evaluate_into(position, rotation, out)
+        return capacity_of(out)
 
     def structure_matrix(self, position, rotation):
         """Return W (d, m) at a pose (None when a wire has no direction)."""
         matrix = np.zeros((self.dof, self.wire_count))
-        found = structure_matrix_into(self.floats, self.ints, np.asarray(position, float),
+        found = structure_matrix_into(self.floats, self.ints, 0, np.asarray(position, float),
                                       np.asarray(rotation, float), matrix)
         return matrix if found else None
 
 
-def limiting_wires(evaluator, result):
-    """
-    Return (at_max, at_min): the wires at their limits on a result's limiting facet.
-
-    Read from the evaluator's work array, which holds the newest pose's W and the facet's
-    normal: call it before the next pose.
-    """
-    facet = int(result[FACET])
-    if facet < 0:
-        return (), ()
-    m, d = evaluator.wire_count, evaluator.dof
-    work = evaluator.work
-    matrix = work[:d * m].reshape(d, m)
-    normal = work[d * m + d:d * m + 2 * d] * result[SIDE]
-    members = set(evaluator.facet_sets[facet].tolist())
-    reach = normal @ matrix
-    limit = RANK_TOLERANCE * np.linalg.norm(matrix, axis=0)
-    others = [k for k in range(m) if k not in members]
-    return (tuple(k for k in others if reach[k] > limit[k]),
-            tuple(k for k in others if reach[k] < -limit[k]))
+@kernel(inline=True)
+def output_size(m):
+    """Return the size of a pose's output for m wires: the result, tensions, limits."""
+    return RESULT_SIZE + 2 * m
 
 
+def capacity_of(out):
+    """Return the Capacity that a pose's output (``capacity_into``) holds."""
+    m = (len(out) - RESULT_SIZE) // 2
+    tensions, limits = out[RESULT_SIZE:RESULT_SIZE + m], out[RESULT_SIZE + m:]
+    return Capacity(int(out[STATE]), float(out[MARGIN]), float(out[STATIC_MARGIN]),
+                    tuple(np.flatnonzero(limits > 0.0).tolist()),
+                    tuple(np.flatnonzero(limits < 0.0).tolist()),
+                    tensions.copy() if out[DISTRIBUTED] else None)
+
+
+@kernel(inline=True)
 def work_size(m, d):
     """
     Return the size of a kernel's work array for m wires and d rows.
@@ -248,17 +268,17 @@ def _normal_into(matrix, wires, reduced, columns, normal):
 
 
 @kernel
-def structure_matrix_into(floats, ints, position, rotation, matrix):
+def structure_matrix_into(floats, ints, base, position, rotation, matrix):
     """
     Write W (d, m) of pose (C (3,), R (3, 3)) into ``matrix`` (module documentation).
 
     Return False when a wire has no direction (its attachment at its anchor).
     """
-    sizes = ints_table(ints, SIZES)
+    sizes = ints_table(ints, base + SIZES)
     m, d = sizes[0], sizes[1]
-    anchors = rows(floats_table(floats, ints, ANCHORS), 3)
-    attachments = rows(floats_table(floats, ints, ATTACHMENTS), 3)
-    constants = floats_table(floats, ints, CONSTANTS)
+    anchors = rows(floats_table(floats, ints, base + ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
+    constants = floats_table(floats, ints, base + CONSTANTS)
     length, shortest = constants[MOMENT_LENGTH], RELATIVE_TOLERANCE * constants[SCALE]
     for k in range(m):
         bx, by, bz = attachments[k, 0], attachments[k, 1], attachments[k, 2]
@@ -281,11 +301,11 @@ def structure_matrix_into(floats, ints, position, rotation, matrix):
 
 
 @kernel(inline=True)
-def _nominal_into(floats, ints, rotation, d, nominal):
+def _nominal_into(floats, ints, base, rotation, d, nominal):
     """Write r_0 = -g (d,): minus gravity's wrench about C, its moment / L."""
-    weight = floats_table(floats, ints, WEIGHT)
-    centre = floats_table(floats, ints, MASS_CENTRE)
-    length = floats_table(floats, ints, CONSTANTS)[MOMENT_LENGTH]
+    weight = floats_table(floats, ints, base + WEIGHT)
+    centre = floats_table(floats, ints, base + MASS_CENTRE)
+    length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
     cx = rotation[0, 0] * centre[0] + rotation[0, 1] * centre[1] + rotation[0, 2] * centre[2]
     cy = rotation[1, 0] * centre[0] + rotation[1, 1] * centre[1] + rotation[1, 2] * centre[2]
     cz = rotation[2, 0] * centre[0] + rotation[2, 1] * centre[1] + rotation[2, 2] * centre[2]
@@ -297,22 +317,25 @@ def _nominal_into(floats, ints, rotation, d, nominal):
 
 
 @kernel
-def capacity_into(floats, ints, position, rotation, work, columns, result, tensions):
+def capacity_into(floats, ints, base, position, rotation, work, columns, out):
     """
-    Write the tensions of pose (C (3,), R (3, 3)) into ``result`` and ``tensions`` (m,).
+    Write the tensions of pose (C (3,), R (3, 3)) into ``out`` (``output_size``).
 
-    ``result`` (RESULT_SIZE,) as laid out by STATE .. STEPS; ``work`` (``work_size``) holds
+    ``out`` holds the result (RESULT_SIZE,) as laid out by STATE .. STEPS, the tension
+    distribution (m,) and each wire's limit on the limiting facet (m,: 1.0 at t_max, -1.0
+    at t_min, 0.0 free, or no facet); the tables are the pack's from table ``base`` on
+    (CapacityEvaluator.tables); ``work`` (``work_size``) holds
     W and the limiting facet's normal afterwards; ``columns`` (d,) int64 holds a
     permutation meanwhile. Module documentation: the margins, the limiting facet, SINGULAR
     and the distribution.
     """
-    sizes = ints_table(ints, SIZES)
+    sizes = ints_table(ints, base + SIZES)
     m, d, count, v = sizes[0], sizes[1], sizes[2], sizes[3]
-    sets = rows(ints_table(ints, FACET_SETS), d - 1)
-    low = floats_table(floats, ints, MIN_TENSIONS)
-    high = floats_table(floats, ints, MAX_TENSIONS)
-    box = floats_table(floats, ints, EXTERNAL_BOX)
-    external = rows(floats_table(floats, ints, EXTERNAL), d)
+    sets = rows(ints_table(ints, base + FACET_SETS), d - 1)
+    low = floats_table(floats, ints, base + MIN_TENSIONS)
+    high = floats_table(floats, ints, base + MAX_TENSIONS)
+    box = floats_table(floats, ints, base + EXTERNAL_BOX)
+    external = rows(floats_table(floats, ints, base + EXTERNAL), d)
     matrix = rows(work[:d * m], m)
     start = d * m
     normal, best, nominal = (work[start:start + d], work[start + d:start + 2 * d],
@@ -321,12 +344,15 @@ def capacity_into(floats, ints, position, rotation, work, columns, result, tensi
     reduced = rows(work[start:start + (d - 1) * d], d)
     start += (d - 1) * d
     norms = work[len(work) - 2 * m:len(work) - m]
+    result, tensions = out[:RESULT_SIZE], out[RESULT_SIZE:RESULT_SIZE + m]
+    limits = out[RESULT_SIZE + m:]
+    limits[:] = 0.0
     result[STATE], result[FACET], result[SIDE] = SINGULAR, -1.0, 0.0
     result[MARGIN] = result[STATIC_MARGIN] = -math.inf
     result[DISTRIBUTED], result[STEPS] = 0.0, 0.0
-    if not structure_matrix_into(floats, ints, position, rotation, matrix):
+    if not structure_matrix_into(floats, ints, base, position, rotation, matrix):
         return
-    _nominal_into(floats, ints, rotation, d, nominal)
+    _nominal_into(floats, ints, base, rotation, d, nominal)
     for k in range(m):
         total = 0.0
         for i in range(d):
@@ -377,9 +403,54 @@ def capacity_into(floats, ints, position, rotation, work, columns, result, tensi
         return
     result[STATE] = HELD if margin >= 0.0 else NOT_HELD
     result[MARGIN], result[STATIC_MARGIN] = margin, static
+    facet, side = int(result[FACET]), result[SIDE]
+    for k in range(m):
+        reach = 0.0
+        for i in range(d):
+            reach += best[i] * matrix[i, k]
+        reach *= side
+        if reach > RANK_TOLERANCE * norms[k]:
+            limits[k] = 1.0
+        elif reach < -RANK_TOLERANCE * norms[k]:
+            limits[k] = -1.0
+    for j in range(d - 1):
+        limits[sets[facet, j]] = 0.0
     if static >= 0.0:
         steps = _distribute_into(matrix, low, high, nominal, norms, work[start:], tensions)
         result[DISTRIBUTED], result[STEPS] = (1.0 if steps >= 0 else 0.0), abs(steps)
+
+
+@kernel
+def margin_rate(floats, ints, base, step, turn, lengths):
+    """
+    Return a bound of the capacity margin's rate (N per unit s) along a motion (module doc).
+
+    ``step`` bounds |dC/ds|, ``turn`` the turn's rate (rad per unit s), ``lengths`` (m,) each
+    wire's length from below over the motion: one of at most 0 gives no bound (inf).
+    """
+    sizes = ints_table(ints, base + SIZES)
+    m, d = sizes[0], sizes[1]
+    attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
+    high = floats_table(floats, ints, base + MAX_TENSIONS)
+    weight = floats_table(floats, ints, base + WEIGHT)
+    centre = floats_table(floats, ints, base + MASS_CENTRE)
+    length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
+    rate = 0.0
+    for k in range(m):
+        if lengths[k] <= 0.0:
+            return math.inf
+        arm = math.sqrt(attachments[k, 0] ** 2 + attachments[k, 1] ** 2
+                        + attachments[k, 2] ** 2)
+        turning = (step + turn * arm) / lengths[k]
+        if d == 6:
+            rate += high[k] * (turning * (1.0 + arm / length) + turn * arm / length)
+        else:
+            rate += high[k] * turning
+    if d == 6:
+        lever = math.sqrt(centre[0] ** 2 + centre[1] ** 2 + centre[2] ** 2)
+        rate += turn * lever * math.sqrt(weight[0] ** 2 + weight[1] ** 2
+                                         + weight[2] ** 2) / length
+    return rate
 
 
 @kernel(inline=True)
