@@ -1,9 +1,9 @@
 """
 The margin model: every margin of a pose, declared once, and what "proved clear" means.
 
-A pose has three kinds of margin *item*, always in this order; an item's index is its place.
-Each measures a length in the frame's units, is *touching* (in violation) by its contact rule,
-and has a lever of a turn:
+A pose has three kinds of geometric margin *item*, always in this order; an item's index is
+its place. Each measures a length in the frame's units, is *touching* (in violation) by its
+contact rule, and has a lever of a turn:
 
 - ``LENGTH`` of wire i, index i: ``min(l_i - l_min,i, l_max,i - l_i)``; touching below 0;
   lever ``|b_i|``;
@@ -15,15 +15,23 @@ and has a lever of a turn:
   ``BODY_CONTACT`` x the body's bounding diagonal; lever ``|A_i - C|`` for the end-effector,
   ``|b_i|`` for an obstacle.
 
-Each margin is 1-Lipschitz in the points it measures: the attachment point B_i = C + R b_i
-(a length, an obstacle), every point of the two wires (a pair: the point at t of wire i is
-``A_i + t (B_i - A_i)``), or the anchor seen from the platform ``R^T (A_i - C)`` (the
-end-effector). A move of C by at most h with a turn of R by an angle a moves those points by
-at most ``h + chord(a) lever`` (``chord(a) = 2 sin(a/2) <= a``): the lever of a pair is the
-largest ``|t b_i - u b_j|`` over t, u in [0, 1], reached at a corner, and the gap between its
-closest points moves by ``(t - u)`` times C's move, at most C's move. An end-effector item's
-lever is ``|A_i - C|`` at the C it is taken at: over a box of C it grows by the box's own
-half diagonal (``ANCHORED``).
+With the tension analysis on, one more item comes last, index n + p + b n:
+
+- ``TENSION``, the capacity margin in N (``tensions.capacity``); in violation below 0 (not
+  held) or when W is singular; its rate over a motion is ``tensions.capacity.margin_rate``
+  (from the levers |b_k|, the wires' lengths and the tension limits), and it is proved held
+  beyond its own allowance in N, ``CAPACITY_ALLOWANCE``. The path check proves it with the
+  others; the workspaces do not take it yet.
+
+Each geometric margin is 1-Lipschitz in the points it measures: the attachment point
+B_i = C + R b_i (a length, an obstacle), every point of the two wires (a pair: the point at
+t of wire i is ``A_i + t (B_i - A_i)``), or the anchor seen from the platform
+``R^T (A_i - C)`` (the end-effector). A move of C by at most h with a turn of R by an angle
+a moves those points by at most ``h + chord(a) lever`` (``chord(a) = 2 sin(a/2) <= a``): the
+lever of a pair is the largest ``|t b_i - u b_j|`` over t, u in [0, 1], reached at a corner,
+and the gap between its closest points moves by ``(t - u)`` times C's move, at most C's
+move. An end-effector item's lever is ``|A_i - C|`` at the C it is taken at: over a box of C
+it grows by the box's own half diagonal (``ANCHORED``).
 
 **Proved clear.** A proof bounds an item's margin from below over a set of poses (a piece of
 path, a box of C, a box of orientations) by L, computed in floating point. The item is
@@ -53,6 +61,7 @@ class Item(Labelled):
     LENGTH = 0
     PAIR = 1
     BODY = 2
+    TENSION = 3
 
 
 #: The contact rules: two wires touch when their distance is at most PAIR_CONTACT x the
@@ -68,7 +77,8 @@ class ItemTable:
 
     ``limits`` (items,) the contact limit of each item, ``levers`` (items,) its lever of a
     turn (0 for an ANCHORED one, whose lever is ``|A_i - C|``), ``anchored`` (items,) int64,
-    1 for the end-effector's items; ``allowance`` the proof allowance; ``n``, ``p``, ``b``.
+    1 for the end-effector's items; ``allowance`` the proof allowance; ``n``, ``p``, ``b``;
+    ``count`` the geometric items, ``tension`` whether the TENSION item follows them.
     """
 
     def __init__(self, robot, body_diagonals, platform_rows):
@@ -88,20 +98,25 @@ class ItemTable:
         self.anchored = np.concatenate([np.zeros(n + p), np.repeat(1.0 - rows, n)]).astype(
             np.int64)
         self.allowance = PROOF_ALLOWANCE * robot.scale
+        self.tension = robot.statics is not None
 
     def kind(self, item):
         """Return the Item of an index."""
         if item < self.n:
             return Item.LENGTH
+        if item >= self.count:
+            return Item.TENSION
         return Item.PAIR if item < self.n + self.p else Item.BODY
 
     def subject(self, item):
-        """Return (Item, index): the wire of a length, the pair, or (body row, wire)."""
+        """Return (Item, index): the wire of a length, the pair, (body row, wire), or None."""
         kind = self.kind(item)
         if kind == Item.LENGTH:
             return kind, item
         if kind == Item.PAIR:
             return kind, item - self.n
+        if kind == Item.TENSION:
+            return kind, None
         return kind, divmod(item - self.n - self.p, self.n)
 
 

@@ -9,7 +9,9 @@ exact slerp at every angle, and theta_k is bounded above, its rounding included,
 ``turn_bound`` (a well-conditioned arc, grown by ANGLE_ROUNDING).
 
 **Guarantee.** ``valid`` means that along the whole motion no two wires touch or cross, no
-wire touches the end-effector or an obstacle, and every wire length stays within its limits.
+wire touches the end-effector or an obstacle, every wire length stays within its limits and,
+with the tension analysis on, the wires hold the platform (a capacity margin >= 0, proved
+by its own rate bound, ``tensions.capacity.margin_rate``, as the others are by theirs).
 It rests on a bound, not on samples: every margin item of ``analysis.margins`` is
 1-Lipschitz in the displacement of the points it measures, and on a piece of length h
 those move by at most ``(|dC| + lever theta) h`` (a chord is never longer than its arc), with
@@ -30,7 +32,8 @@ a proof for every piece.
 
 **Violations** are reported where they start, in path order: a pair touching (at a pose)
 or crossing (within a piece of at most ``resolution``), a wire touching the end-effector or
-an obstacle, a length below or above its limits, and unresolved intervals. A violation
+an obstacle, a length below or above its limits, a pose the wires cannot hold
+(``not_held``), and unresolved intervals. A violation
 that lasts is reported once, when it begins: a piece whose end is in violation and whose
 start is not is halved too, until it is within ``resolution``, so that the violation's
 ``fraction`` (the first point found in it) and ``clear_until`` (the last point before,
@@ -44,7 +47,8 @@ from typing import NamedTuple
 import numpy as np
 
 from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENT_POINTS,
-                                                   CONSTANTS, DIAMETER, evaluate_into,
+                                                   CAPACITY_BASE, CONSTANTS, DIAMETER,
+                                                   evaluate_into,
                                                    ITEM_ANCHORED, ITEM_LEVERS, ITEM_LIMITS,
                                                    item_values_into, LENGTHS, MIN_LENGTHS, PAIRS,
                                                    PLATFORM_FRAME, POSE_FIELDS, PoseEvaluator,
@@ -58,6 +62,11 @@ from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, quaternion_to_matrix
 from wire_interference.geometry.tolerances import (ANGLE_ROUNDING, QUATERNION_NORM_TOLERANCE,
                                                    TINY)
+from wire_interference.tensions.capacity import (CAPACITY_ALLOWANCE, capacity_into, HELD,
+                                                 MARGIN as CAPACITY_MARGIN, margin_rate,
+                                                 output_size, SIZES as CAPACITY_SIZES,
+                                                 STATE as CAPACITY_STATE, work_size)
+from wire_interference.tensions.capacity import CONSTANTS as CAPACITY_CONSTANTS
 from wire_interference.wires.crossing import pair_crossed
 
 #: Default resolution: the largest motion (frame units, metres for the example robot) of a
@@ -116,11 +125,12 @@ class ViolationKind(Labelled):
     LENGTH_BELOW = 4
     LENGTH_ABOVE = 5
     UNRESOLVED = 6
+    NOT_HELD = 7
 
 
 #: The kinds as the kernels' integer codes.
 (PAIR_TOUCHING, PAIR_CROSSING, END_EFFECTOR, OBSTACLE, LENGTH_BELOW, LENGTH_ABOVE,
- UNRESOLVED) = (int(kind) for kind in ViolationKind)
+ UNRESOLVED, NOT_HELD) = (int(kind) for kind in ViolationKind)
 
 
 @dataclass(frozen=True)
@@ -133,10 +143,10 @@ class PathViolation:
     before it found clear of the same item (None before the path's first pose): the
     violation begins between the two, at most ``resolution`` of motion apart.
     ``subject`` is what it concerns, for every kind including ``unresolved``: ``pair``
-    (``wires`` (i, j)), ``end_effector`` or ``obstacle`` (``wire``; ``obstacle`` names it) or
-    ``length`` (``wire``); ``value`` is the distance or margin at ``fraction`` (for
-    ``unresolved``, the bound that was not clear). ``position`` (3,) and ``quaternion``
-    (x, y, z, w) are the pose at ``fraction``.
+    (``wires`` (i, j)), ``end_effector`` or ``obstacle`` (``wire``; ``obstacle`` names it),
+    ``length`` (``wire``) or ``tensions``; ``value`` is the distance or margin at
+    ``fraction`` (N for the tensions; for ``unresolved``, the bound that was not clear).
+    ``position`` (3,) and ``quaternion`` (x, y, z, w) are the pose at ``fraction``.
     """
 
     segment: int
@@ -160,8 +170,9 @@ class PathReport:
 
     ``certified``: every piece was proved clear or a violation was found on it (no
     ``unresolved`` interval); ``valid``: certified and no violation. ``min_margin`` is the
-    smallest margin at the evaluated poses (pairs, bodies and lengths alike; 0 on a piece
-    where two wires cross) and ``min_margin_at`` its (segment, fraction); ``pieces`` is
+    smallest geometric margin at the evaluated poses (pairs, bodies and lengths alike; 0 on
+    a piece where two wires cross; not the tensions', in N) and ``min_margin_at`` its
+    (segment, fraction); ``pieces`` is
     how many pieces were checked, ``waypoint_margins`` (m) the smallest margin at each pose
     of the path and ``waypoint_violated`` (m) whether one is violated there, and
     ``violations_left_out`` how many violations beyond MAX_VIOLATIONS were not listed.
@@ -278,6 +289,8 @@ def subject_words(robot, violation):
     """Return what a violation is and what it concerns, naming wires as the robot does."""
     if violation.wires is not None:
         what = f'wires {robot.pair_name(*violation.wires)}'
+    elif violation.subject == 'tensions':
+        what = 'the tensions'
     else:
         what = f'wire {robot.wire_names[violation.wire]}'
         what += {'end_effector': ' against the end-effector', 'length': ' length',
@@ -338,6 +351,8 @@ def _violation(robot, evaluator, positions, quaternions, row):
     if subject == Item.PAIR:
         details['subject'] = 'pair'
         details['wires'] = tuple(int(w) for w in robot.pairs[index])
+    elif subject == Item.TENSION:
+        details['subject'] = 'tensions'
     elif subject == Item.BODY:
         body, wire = index
         obstacle = evaluator.body_rows[body].obstacle
@@ -421,17 +436,27 @@ def _evaluate_at(floats, ints, positions, quaternions, segment, s, values, verdi
 
 
 @kernel
-def _margins_into(floats, ints, values, min_lengths, margins, bad, below):
+def _margins_into(floats, ints, values, min_lengths, margins, bad, below, capacity):
     """
     Copy a pose's margins in the model's order (``item_values_into``) and their verdicts.
 
     ``bad`` marks an item in violation at this pose, ``below`` a wire shorter than its
-    minimum.
+    minimum. With the TENSION item (``margins`` one longer than the geometric items), the
+    capacity margin is computed (``capacity``: a work array, an int array and an output of
+    ``tensions.capacity``, the check's own) and is in violation when not held.
     """
-    item_values_into(floats, ints, values, margins, bad)
-    lengths = field(values, ints_table(ints, POSE_FIELDS), LENGTHS)
+    geometric = len(margins) - 1 if len(capacity[2]) else len(margins)
+    item_values_into(floats, ints, values, margins[:geometric], bad[:geometric])
+    fields = ints_table(ints, POSE_FIELDS)
+    lengths = field(values, fields, LENGTHS)
     for k in range(len(below)):
         below[k] = lengths[k] < min_lengths[k]
+    if geometric < len(margins):
+        work, columns, out = capacity
+        capacity_into(floats, ints, CAPACITY_BASE, field(values, fields, POSITION),
+                      rows(field(values, fields, ROTATION), 3), work, columns, out)
+        margins[geometric] = out[CAPACITY_MARGIN]
+        bad[geometric] = out[CAPACITY_STATE] != HELD
 
 
 @kernel
@@ -456,7 +481,23 @@ def check_path_into(floats, ints, path):
     allowance = floats_table(floats, ints, CONSTANTS)[ALLOWANCE]
     frames = ints_table(ints, ROW_FRAMES)
     size, verdict_size = ints_table(ints, POSE_FIELDS)[-1], ints_table(ints, VERDICT_FIELDS)[-1]
-    items = n + p + b * n
+    geometric = n + p + b * n
+    tension_sizes = ints_table(ints, CAPACITY_BASE + CAPACITY_SIZES)
+    # The TENSION item, last, with the tension analysis on: its own work arrays, its limit
+    # 0 and its allowance in N (``margins``).
+    if len(tension_sizes):
+        m, d = tension_sizes[0], tension_sizes[1]
+        capacity = (np.empty(work_size(m, d)), np.empty(d, dtype=np.int64),
+                    np.empty(output_size(m)))
+        items = geometric + 1
+    else:
+        capacity = (np.empty(0), np.empty(0, dtype=np.int64), np.empty(0))
+        items = geometric
+    item_limits, allowances = np.zeros(items), np.full(items, allowance)
+    item_limits[:geometric] = limits
+    if items > geometric:
+        allowances[geometric] = floats_table(floats, ints, CAPACITY_BASE + CAPACITY_CONSTANTS)[
+            CAPACITY_ALLOWANCE]
     # Each item's kind when a pose violates it (a length's: below or above, at the pose).
     kinds = np.empty(items, dtype=np.int64)
     kinds[:n] = LENGTH_ABOVE
@@ -464,6 +505,7 @@ def check_path_into(floats, ints, path):
     for row in range(b):
         kinds[n + p + row * n:n + p + (row + 1) * n] = (
             END_EFFECTOR if frames[row] == PLATFORM_FRAME else OBSTACLE)
+    kinds[geometric:] = NOT_HELD
     left_values, left_flags = np.empty(size), np.zeros(verdict_size, dtype=np.int8)
     stack_s = np.empty(_DEPTH + 1)
     stack_values = np.empty((_DEPTH + 1, size))
@@ -471,7 +513,8 @@ def check_path_into(floats, ints, path):
     left_margins, right_margins = np.empty(items), np.empty(items)
     left_bad, right_bad = np.zeros(items, dtype=np.bool_), np.zeros(items, dtype=np.bool_)
     below = np.zeros(n, dtype=np.bool_)
-    rates, quaternion = np.empty(items), np.empty(4)
+    rates, quaternion, motion = np.empty(items), np.empty(4), np.empty(2)
+    shortest, pose_fields = np.empty(n), ints_table(ints, POSE_FIELDS)
     active = np.zeros(items, dtype=np.bool_)
     # The record of an item's unresolved interval that ends where the next piece starts
     # (-1: none), so that adjacent unresolved pieces make one interval.
@@ -481,12 +524,13 @@ def check_path_into(floats, ints, path):
     summary[MIN_MARGIN_FRACTION], summary[UNRESOLVED_COUNT] = 0.0, 0.0
     _evaluate_at(floats, ints, positions, quaternions, 0, 0.0, left_values, left_flags,
                  quaternion)
-    _margins_into(floats, ints, left_values, min_lengths, left_margins, left_bad, below)
+    _margins_into(floats, ints, left_values, min_lengths, left_margins, left_bad, below,
+                  capacity)
     listed, total = _sample_into(records, listed, total, active, left_bad, left_margins,
-                                 below, kinds, 0, 0.0, -1.0, summary, n)
-    waypoints[0], violated[0] = _waypoint(left_margins, left_bad)
+                                 below, kinds, 0, 0.0, -1.0, summary, n, geometric)
+    waypoints[0], violated[0] = _waypoint(left_margins, left_bad, geometric)
     for segment in range(len(positions) - 1):
-        fastest = _rates_into(floats, ints, positions, quaternions, segment, rates)
+        fastest = _rates_into(floats, ints, positions, quaternions, segment, rates, motion)
         speeds[segment] = fastest
         left_s = 0.0
         depth = 0
@@ -497,9 +541,16 @@ def check_path_into(floats, ints, path):
             right_s = stack_s[depth]
             right_values, right_flags = stack_values[depth], stack_flags[depth]
             _margins_into(floats, ints, right_values, min_lengths, right_margins, right_bad,
-                          below)
+                          below, capacity)
             h = right_s - left_s
             pieces += 1
+            if items > geometric:  # the tensions' rate: from the wires' lengths on the piece
+                before = field(left_values, pose_fields, LENGTHS)
+                after = field(right_values, pose_fields, LENGTHS)
+                for k in range(n):
+                    shortest[k] = _bound(before[k], after[k], rates[k], h)
+                rates[geometric] = margin_rate(floats, ints, CAPACITY_BASE, motion[0],
+                                               motion[1], shortest)
             fine = fastest * h <= resolution or depth == _DEPTH or pieces >= max_pieces
             halve = False
             for k in range(items):
@@ -509,7 +560,8 @@ def check_path_into(floats, ints, path):
                 # the resolution.
                 halve = (right_bad[k] and not left_bad[k]) or (
                     not (left_bad[k] or right_bad[k]) and not proved_clear(_bound(
-                        left_margins[k], right_margins[k], rates[k], h), limits[k], allowance))
+                        left_margins[k], right_margins[k], rates[k], h), item_limits[k],
+                        allowances[k]))
             if halve:
                 # Not proved yet: halve the piece; the left half is checked first.
                 depth += 1
@@ -523,7 +575,7 @@ def check_path_into(floats, ints, path):
                     open_interval[k] = -1  # reported at its pose
                     continue
                 bound = _bound(left_margins[k], right_margins[k], rates[k], h)
-                if proved_clear(bound, limits[k], allowance):
+                if proved_clear(bound, item_limits[k], allowances[k]):
                     active[k] = False
                     open_interval[k] = -1
                 elif n <= k < n + p and _crossed_on_chord(floats, ints, left_values,
@@ -547,10 +599,10 @@ def check_path_into(floats, ints, path):
                                             UNRESOLVED, k, bound, left_s)
             listed, total = _sample_into(records, listed, total, active, right_bad,
                                          right_margins, below, kinds, segment, right_s,
-                                         left_s, summary, n)
+                                         left_s, summary, n, geometric)
             if depth == 0:
-                waypoints[segment + 1], violated[segment + 1] = _waypoint(right_margins,
-                                                                          right_bad)
+                waypoints[segment + 1], violated[segment + 1] = _waypoint(
+                    right_margins, right_bad, geometric)
             left_s = right_s
             left_values[:] = right_values
             left_flags[:] = right_flags
@@ -563,11 +615,12 @@ def check_path_into(floats, ints, path):
 
 
 @kernel(inline=True)
-def _waypoint(margins, bad):
-    """Return the smallest margin at a pose and whether one of its margins is violated."""
+def _waypoint(margins, bad, geometric):
+    """Return the smallest geometric margin at a pose and whether an item is violated."""
     smallest, violated = math.inf, False
     for k in range(len(margins)):
-        smallest = min(smallest, margins[k])
+        if k < geometric:
+            smallest = min(smallest, margins[k])
         violated = violated or bad[k]
     return smallest, violated
 
@@ -579,12 +632,12 @@ def _bound(left, right, rate, h):
 
 
 @kernel
-def _rates_into(floats, ints, positions, quaternions, segment, rates):
+def _rates_into(floats, ints, positions, quaternions, segment, rates, motion):
     """
-    Fill each item's rate per unit s on a segment (module documentation).
+    Fill each geometric item's rate per unit s on a segment (module documentation).
 
     Return the largest displacement rate, which decides when a piece is within the
-    resolution.
+    resolution; ``motion`` gets C's rate and the turn's (rad) per unit s.
     """
     n, p, b = ints_table(ints, SIZES)
     anchors = rows(floats_table(floats, ints, ANCHORS), 3)
@@ -596,6 +649,7 @@ def _rates_into(floats, ints, positions, quaternions, segment, rates):
     step = math.sqrt(dx * dx + dy * dy + dz * dz)
     a, c = quaternions[segment], quaternions[segment + 1]
     theta = turn_bound(a[0], a[1], a[2], a[3], c[0], c[1], c[2], c[3])
+    motion[0], motion[1] = step, theta
     fastest = 0.0
     for k in range(n + p + b * n):
         far = 0.0
@@ -640,14 +694,15 @@ def _record(records, listed, total, segment, start, end, kind, item, value, clea
 
 @kernel
 def _sample_into(records, listed, total, active, bad, margins, below, kinds, segment, s,
-                 before, summary, n):
+                 before, summary, n, geometric):
     """
     Record the violations that start at an evaluated pose; track the smallest margin.
 
-    ``before`` is the fraction of the pose evaluated before it on the segment (-1: none).
+    ``before`` is the fraction of the pose evaluated before it on the segment (-1: none);
+    the smallest margin is of the ``geometric`` items (the tensions' is in N).
     """
     for k in range(len(margins)):
-        if margins[k] < summary[MIN_MARGIN_FOUND]:
+        if k < geometric and margins[k] < summary[MIN_MARGIN_FOUND]:
             summary[MIN_MARGIN_FOUND], summary[MIN_MARGIN_SEGMENT] = margins[k], segment
             summary[MIN_MARGIN_FRACTION] = s
         if bad[k] and not active[k]:

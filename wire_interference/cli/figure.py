@@ -202,7 +202,7 @@ def draw_path(robot, positions, quaternions, report, path):
         if k >= PATH_LABELS:
             continue
         what = (robot.pair_name(*violation.wires) if violation.wires is not None
-                else robot.wire_names[violation.wire])
+                else 'tensions' if violation.wire is None else robot.wire_names[violation.wire])
         axes.annotate(f'{violation.kind.label} {what}', (start, 0.0),
                       xytext=(3, 12 + 12 * (k % 4)), textcoords='offset points',
                       color=colour, fontsize=8, rotation=0)

@@ -47,7 +47,7 @@ def path_statuses(robot, report, prefix):
             values.append(('clear_until', status_number(violation.clear_until)))
         if violation.wires is not None:
             values.append(('wires', robot.pair_name(*violation.wires)))
-        else:
+        elif violation.wire is not None:
             values.append(('wire', robot.wire_names[violation.wire]))
         if violation.obstacle is not None:
             values.append(('obstacle', violation.obstacle))
