@@ -40,6 +40,11 @@ demo: venv
 	    --z 0 --euler 20 30 0 --figure docs/section_psi20_plate.png
 	$(BIN)/wire-interference check --params-file config/merlet2004_6wire.yaml \
 	    --pose 0 0 0 --euler 20 30 0 --warning-distance 0.05
+	@echo '--- the second limit, wire tensions: CoGiRo (8 wires, 91 kg) at the centre and in a corner'
+	$(BIN)/wire-interference check --params-file config/cogiro.yaml --pose 0 0 2 --euler 0 0 0 \
+	    > out/cogiro_centre.txt; tail -n 2 out/cogiro_centre.txt
+	$(BIN)/wire-interference check --params-file config/cogiro.yaml --pose 6 4 0.5 \
+	    --euler 0 0 0 > out/cogiro_corner.txt; test $$? = 1 && tail -n 2 out/cogiro_corner.txt
 	@echo "--- the paper's question in 3-D: the cells at Fig. 1's orientation, wires only"
 	$(BIN)/wire-interference workspace --params-file config/merlet2004_6wire.yaml --no-bodies \
 	    --euler 70 30 0 --figure docs/workspace_merlet2004.png --json out/workspace_fig1.json

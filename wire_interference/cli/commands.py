@@ -20,6 +20,7 @@ from wire_interference.analysis.parameter_file import load_parameter_file, load_
 from wire_interference.analysis.parameters import robot_from_parameters
 from wire_interference.analysis.path_check import check_path
 from wire_interference.analysis.section import analyse_section
+from wire_interference.analysis.states import TensionState
 from wire_interference.analysis.total_workspace import analyse_total_workspace
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.cli.documents import (check_document, path_document, section_document,
@@ -31,6 +32,7 @@ from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, quaternion_to_matrix
 from wire_interference.sweeps.engine import run_sweep
 from wire_interference.sweeps.spec import load_sweep
+from wire_interference.tensions.capacity import CapacityEvaluator
 
 
 def run_section(arguments):
@@ -67,12 +69,15 @@ def run_check(arguments):
     if warning < 0.0:
         raise InputError('--warning-distance', f'{warning:g} is negative')
     report = PoseEvaluator(robot).evaluate(position, rotation)
-    document = check_document(robot, report, position, rotation, warning)
+    tensions = CapacityEvaluator.of_robot(robot)
+    capacity = None if tensions is None else tensions.evaluate(position, rotation)
+    document = check_document(robot, report, position, rotation, warning, capacity)
     if arguments.json:
         _write_json(document, '-')
     else:
         print(check_table(document))
-    return 1 if document['interference'] or not document['within_limits'] else 0
+    held = capacity is None or capacity.state == TensionState.HELD
+    return 1 if document['interference'] or not document['within_limits'] or not held else 0
 
 
 def run_path(arguments):

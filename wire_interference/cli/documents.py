@@ -6,15 +6,20 @@ import numpy as np
 
 from wire_interference.analysis.section import clip_piece, wedge_polygon
 from wire_interference.analysis.states import (interference_states, length_states, LengthState,
-                                               State)
+                                               State, TensionState)
 from wire_interference.analysis.total_workspace import TotalLeaf
 from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.geometry.rotation import matrix_to_quaternion
 from wire_interference.wires.pair import PAIR_KINDS
 
 
-def check_document(robot, report, position, rotation, warning_distance):
-    """Return the JSON-ready dict of one pose (``wire-interference check``)."""
+def check_document(robot, report, position, rotation, warning_distance, capacity=None):
+    """
+    Return the JSON-ready dict of one pose (``wire-interference check``).
+
+    ``capacity``: the pose's ``tensions.capacity.Capacity``, None when the analysis is off
+    (then the document has no ``tensions``: nothing changes without it).
+    """
     # The translational margin is never below the distance: the distance decides warnings.
     pair_states = interference_states(report.pair_interfering, report.pair_distances,
                                       warning_distance)
@@ -41,7 +46,7 @@ def check_document(robot, report, position, rotation, warning_distance):
               'distance': float(report.pair_distances[p]),
               'margin': float(report.pair_margins[p]), 'state': State(pair_states[p]).label}
              for p, (i, j) in enumerate(robot.pairs)]
-    return {
+    document = {
         'frame_id': robot.frame_id,
         'position': _floats(position),
         'quaternion': _floats(matrix_to_quaternion(rotation)),
@@ -51,6 +56,23 @@ def check_document(robot, report, position, rotation, warning_distance):
         'min_margin': report.min_margin,
         'wires': wires,
         'pairs': pairs,
+    }
+    if capacity is not None:
+        document['tensions'] = tension_entry(robot, capacity)
+    return document
+
+
+def tension_entry(robot, capacity):
+    """Return the JSON-ready dict of a pose's Capacity: state, margins (N), wires, tensions."""
+    state = TensionState(capacity.state)
+    names = robot.wire_names
+    return {
+        'state': state.label,
+        'capacity_margin': _finite_or_none(capacity.margin),
+        'static_margin': _finite_or_none(capacity.static_margin),
+        'at_max_tension': [names[k] for k in capacity.at_max],
+        'at_min_tension': [names[k] for k in capacity.at_min],
+        'tensions': None if capacity.tensions is None else _floats(capacity.tensions),
     }
 
 
@@ -63,7 +85,7 @@ def path_document(robot, report, resolution):
                  'kind': v.kind.label, 'subject': v.subject, 'value': _finite_or_none(v.value)}
         if v.wires is not None:
             entry['wires'] = list(v.wires)
-        else:
+        elif v.wire is not None:
             entry['wire'] = v.wire
         if v.obstacle is not None:
             entry['obstacle'] = v.obstacle

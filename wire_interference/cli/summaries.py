@@ -146,4 +146,24 @@ def check_table(document):
     for pair in document['pairs']:
         lines.append(f'{pair["name"]:<5} {pair["kind"]:<13} {pair["distance"]:<11.4g} '
                      f'{pair["margin"]:<11.4g} {pair["state"]}')
+    if 'tensions' in document:
+        lines.extend(tension_lines(document['tensions']))
     return '\n'.join(lines)
+
+
+def tension_lines(entry):
+    """Return the lines of a pose's tensions (``documents.tension_entry``)."""
+    if entry['state'] == 'singular':
+        return ['tensions: SINGULAR: the wires cannot balance every wrench (W is rank '
+                'deficient)']
+    held = 'held' if entry['state'] == 'held' else 'NOT HELD'
+    limits = ', '.join([f'{name} at max' for name in entry['at_max_tension']]
+                       + [f'{name} at min' for name in entry['at_min_tension']]) or 'none'
+    lines = [f'tensions: {held}, capacity margin {entry["capacity_margin"]:.6g} N (static '
+             f'{entry["static_margin"]:.6g} N); limiting facet: {limits}']
+    if entry['tensions'] is None:
+        lines.append('tension distribution: none (gravity alone cannot be held)')
+    else:
+        lines.append('tension distribution (N, nearest the middle of the limits): ' + ', '.join(
+            f'{tension:.1f}' for tension in entry['tensions']))
+    return lines
