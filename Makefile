@@ -101,16 +101,21 @@ SOAK_SEEDS ?= 3
 soak: venv
 	cd test && ../$(BIN)/python soak.py --minutes $(SOAK_MINUTES) --seeds $(SOAK_SEEDS)
 
-bench: venv
+# The benchmark's own peer (pycapacity), beside the venv's pins: requirements/bench.txt.
+$(VENV)/.bench: $(VENV)/.requirements requirements/bench.txt
+	$(BIN)/pip install --quiet --disable-pip-version-check -r requirements/bench.txt
+	touch $@
+
+bench: venv $(VENV)/.bench
 	cd bench && ../$(BIN)/python run.py
 
-bench-smoke: venv
+bench-smoke: venv $(VENV)/.bench
 	mkdir -p out
 	cd bench && ../$(BIN)/python run.py --smoke --output ../out/bench-smoke.json
 
 # Monitor.pose beside the package of another revision (git history needed), alternating.
 REV ?= 71bb45f
-bench-against: venv
+bench-against: venv $(VENV)/.bench
 	cd bench && ../$(BIN)/python side_by_side.py $(REV)
 
 clean:

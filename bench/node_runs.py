@@ -26,6 +26,7 @@ from per_pose import FLIPPING, flipping_poses
 from timing import HERE
 
 from visualization_msgs.msg import MarkerArray
+from wire_interference.analysis.parameter_file import load_robot
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
@@ -48,6 +49,15 @@ def node_robot(robot):
                              axis=1)
     return dataclasses.replace(robot, min_lengths=np.full(robot.wire_count, 0.1),
                                max_lengths=np.full(robot.wire_count, lengths.max() + 0.05))
+
+
+def tension_parameters(robot):
+    """Return the parameters of a robot's tension analysis (its Statics), for its file."""
+    statics = robot.statics
+    return {'platform_mass': float(statics.mass),
+            'centre_of_mass': statics.centre_of_mass.tolist(),
+            'min_tension': statics.min_tensions.tolist(),
+            'max_tension': statics.max_tensions.tolist()}
 
 
 def run_path(count):
@@ -143,13 +153,19 @@ def bench_node(smoke):
     rates = (100.0,) if smoke else (100.0, 1000.0)
     ladder = () if smoke else (200.0, 500.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0)
     robot = node_robot(box_frame_robot(twelve_facet_box()))
+    # CoGiRo (8 wires, no end-effector model) with its tension analysis on, and off.
+    cogiro = node_robot(load_robot(HERE.parent / 'config' / 'cogiro.yaml'))
+    bare = dataclasses.replace(cogiro, statics=None)
+    cases = (('floor', 'floor', robot, {}), ('box_frame_8_wires_12_facets', 'monitor', robot, {}),
+             ('cogiro_8_wires_tensions_on', 'monitor', bare, tension_parameters(cogiro)),
+             ('cogiro_8_wires_tensions_off', 'monitor', bare, {}))
     results = {}
     with tempfile.TemporaryDirectory() as folder:
         nodes = {}
         try:
-            for offset, (key, kind) in enumerate((('floor', 'floor'),
-                                                  ('box_frame_8_wires_12_facets', 'monitor'))):
-                nodes[key] = NodeUnderTest(kind, robot, folder, _domain_id(offset))
+            for offset, (key, kind, under_test, parameters) in enumerate(cases):
+                nodes[key] = NodeUnderTest(kind, under_test, pathlib.Path(folder) / key,
+                                           _domain_id(offset), **parameters)
             runs = {key: [] for key in nodes}
             for rate in rates:
                 turns = {key: [] for key in nodes}
@@ -166,9 +182,10 @@ def bench_node(smoke):
                     else:
                         sustained[key] = rate
             for key, node in nodes.items():
-                results[key] = {'kind': node.kind, 'wires': robot.wire_count,
-                                'facets': len(robot.platform.facets), 'rounds': rounds,
-                                'runs': runs[key]}
+                platform = node.robot.platform
+                results[key] = {'kind': node.kind, 'wires': node.robot.wire_count,
+                                'facets': 0 if platform is None else len(platform.facets),
+                                'rounds': rounds, 'runs': runs[key]}
                 if ladder:
                     results[key]['highest_rate_without_drops_hz'] = sustained[key]
         except BaseException:

@@ -46,6 +46,14 @@ def table(results):
               f'{ahead["lookaheads"]} ({ahead["lookaheads_finding_interference"]} finite) | '
               f'{ahead["lookahead_median_us"]:.0f} | {ahead["lookahead_p99_us"]:.0f} | '
               f'{100 * ahead["lookahead_core_share"]:.1f}% |']
+    lines += ['', '| tensions: wires | facet sets | capacity margin (us) | pycapacity (us) | '
+              'ratio | largest difference (N) | Monitor.pose, tensions on (us) | off (us) |',
+              '|' + ' --- |' * 8]
+    for row in results['tensions']:
+        lines.append(f'| {row["wires"]} | {row["facet_sets"]} | {row["margin_us"]:.1f} | '
+                     f'{row["pycapacity_us"]:.0f} | {row["speed_up"]:.0f}x | '
+                     f'{row["largest_difference_n"]:.1e} | {row["monitor_on_us"]:.1f} | '
+                     f'{row["monitor_off_us"]:.1f} |')
     lines += ['', '| start-up (16 wires, 200 facets) | process (s) | imports (s) '
               '| Monitor (s) | kernels (s) |', '|' + ' --- |' * 5]
     for name, row in results['startup'].items():
@@ -69,7 +77,7 @@ def table(results):
     lines += ['', '| node | rate (Hz) | sent | dropped by the node | latency p50 (ms) '
               '| p99 (ms) | max (ms) | node CPU |', '|' + ' --- |' * 8]
     sections = results['node'].get('section_markers')
-    runs = [(_node_name(node), run) for key, node in results['node'].items()
+    runs = [(_node_name(key, node), run) for key, node in results['node'].items()
             if 'runs' in node for run in node['runs']]
     if sections is not None:
         runs += [(f'monitor, {sections["wires"]} wires, section markers {name}'
@@ -158,13 +166,16 @@ def table(results):
     lines.append('')
     for key, node in results['node'].items():
         if 'highest_rate_without_drops_hz' in node:
-            lines.append(f'highest rate without drops, {_node_name(node)}: '
+            lines.append(f'highest rate without drops, {_node_name(key, node)}: '
                          f'{node["highest_rate_without_drops_hz"]} Hz')
     return '\n'.join(lines)
 
 
-def _node_name(node):
+def _node_name(key, node):
     """Return how the tables name a node run: the floor, or the monitor on its robot."""
     if node['kind'] == 'floor':
         return 'floor (no work)'
+    if key.startswith('cogiro'):
+        return (f'monitor, CoGiRo, {node["wires"]} wires, tensions '
+                f'{key.rsplit("_", 1)[1]}')
     return f'monitor, {node["wires"]} wires, {node["facets"]} facets'

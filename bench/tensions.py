@@ -1,0 +1,97 @@
+"""
+``make bench``, the tension analysis: the capacity margin beside pycapacity, and per pose.
+
+For 6, 8 and 12 wires (the paper's robot, CoGiRo, a 12-wire ring) on the same poses: the
+capacity margin alone (``tensions.capacity``, one compiled call, a distribution included)
+beside pycapacity's ``hyper_plane_shift_method`` (the H-representation of the available
+wrench set, from which the margin is one product) on the same structure matrices, with the
+largest difference of the two margins; and ``Monitor.pose`` with the tension analysis on and
+off.
+"""
+
+import time
+
+from bench_robots import paper_robot, pose_path, ring_robot
+import numpy as np
+from pycapacity.algorithms import hyper_plane_shift_method
+from timing import HERE, median_and_p99
+
+from wire_interference.analysis.parameter_file import load_robot
+from wire_interference.analysis.robot import WireRobot
+from wire_interference.geometry.rotation import quaternion_to_matrix
+from wire_interference.live.monitor import Monitor
+from wire_interference.live.settings import MonitorSettings
+from wire_interference.tensions.capacity import capacity_of, CapacityEvaluator, output_size
+from wire_interference.tensions.statics import make_statics
+
+#: The load of the paper's and the ring robots (CoGiRo has its own): kg, N.
+MASS, LIMITS = 10.0, (10.0, 1000.0)
+
+
+def tension_robots():
+    """Return the robots of the tension benchmark, by wire count, with a load and limits."""
+    robots = {}
+    for n, robot in ((6, paper_robot()), (12, ring_robot(12))):
+        robots[n] = WireRobot(robot.anchors, robot.attachments, robot.min_lengths,
+                              robot.max_lengths, statics=make_statics(n, MASS, LIMITS))
+    robots[8] = load_robot(HERE.parent / 'config' / 'cogiro.yaml')
+    return dict(sorted(robots.items()))
+
+
+def bench_tensions(smoke):
+    """Median per pose of the margin, pycapacity's, and Monitor.pose with tensions on, off."""
+    count = 50 if smoke else 400
+    rows = []
+    for n, robot in tension_robots().items():
+        positions, quaternions = pose_path(count)
+        if n == 8:  # CoGiRo's box: positions up to 7 m across, C from 0 to 5 m high
+            positions = positions * np.array([4.0, 3.0, 1.0]) + np.array([0.0, 0.0, 2.0])
+        rotations = [quaternion_to_matrix(q) for q in quaternions]
+        evaluator = CapacityEvaluator.of_robot(robot)
+        statics = robot.statics
+        ours, theirs, differences = [], [], []
+        out = np.zeros(output_size(n))
+        for position, rotation in zip(positions, rotations):
+            start = time.perf_counter()
+            evaluator.evaluate_into(position, rotation, out)
+            ours.append(time.perf_counter() - start)
+            capacity = capacity_of(out)
+            matrix = evaluator.structure_matrix(position, rotation)
+            if matrix is None:
+                continue
+            weight = statics.mass * statics.gravity
+            required = -np.concatenate([weight, np.cross(rotation @ statics.centre_of_mass,
+                                                         weight)])
+            start = time.perf_counter()
+            h, d = hyper_plane_shift_method(matrix, statics.min_tensions, statics.max_tensions)
+            margin = float(np.min(np.asarray(d).ravel() - np.asarray(h) @ required))
+            theirs.append(time.perf_counter() - start)
+            if np.isfinite(capacity.margin):
+                differences.append(abs(margin - capacity.margin))
+        row = {'wires': n, 'facet_sets': len(evaluator.facet_sets),
+               'margin_us': 1e6 * median_and_p99(ours[count // 10:])[0],
+               'pycapacity_us': 1e6 * median_and_p99(theirs)[0],
+               'largest_difference_n': max(differences, default=0.0)}
+        row['speed_up'] = row['pycapacity_us'] / row['margin_us']
+        row.update(_monitor_us(robot, positions, quaternions, 10 * count))
+        rows.append(row)
+    return rows
+
+
+def _monitor_us(robot, positions, quaternions, count):
+    """Return the median of Monitor.pose with the tension analysis on and off (us)."""
+    off = WireRobot(robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
+                    robot.wire_names, platform=robot.platform)
+    figures = {}
+    for name, monitored in (('monitor_on_us', robot), ('monitor_off_us', off)):
+        monitor = Monitor(monitored, MonitorSettings(max_stamp_skew=0.0))
+        monitor.warm_up()
+        times = []
+        for k in range(count):
+            now = 1.0 + 1e-3 * k
+            at = k % len(positions)
+            start = time.perf_counter()
+            monitor.pose('world', now, now, positions[at], quaternions[at])
+            times.append(time.perf_counter() - start)
+        figures[name] = 1e6 * median_and_p99(times[count // 10:])[0]
+    return figures
