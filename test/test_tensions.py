@@ -286,6 +286,7 @@ BASE = {'anchors': [0.0, 2.0, 1.5, 1.7, -1.0, 1.5, -1.7, -1.0, 1.5, -1.7, 1.0, -
     ({'platform_mass': 2.0}, 'max_tension', 'needs max_tension'),
     ({'max_tension': 100.0}, 'platform_mass', 'needs the platform mass'),
     ({'centre_of_mass': [0.0, 0.0, 0.1]}, 'centre_of_mass', 'set platform_mass'),
+    ({'min_tension': 10.0}, 'min_tension', 'set platform_mass'),
     ({'platform_mass': 2.0, 'max_tension': 100.0, 'min_tension': 100.0}, 'max_tension',
      'not above'),
     ({'platform_mass': 2.0, 'max_tension': 100.0, 'min_tension': -1.0}, 'min_tension',
@@ -315,3 +316,7 @@ def test_without_mass_and_limits_the_analysis_is_off():
     robot = robot_from_parameters({**BASE, 'platform_mass': 2.0, 'max_tension': 100.0})
     assert robot.statics.min_tensions.tolist() == [0.0] * 6
     assert robot.statics.gravity.tolist() == [0.0, 0.0, -9.80665]
+    # An empty list is a parameter not set, as elsewhere in a description.
+    empty = robot_from_parameters({**BASE, 'platform_mass': 2.0, 'max_tension': 100.0,
+                                   'external_wrench_box': [], 'external_wrench_vertices': []})
+    assert empty.statics.external.tolist() == [[0.0] * 6]

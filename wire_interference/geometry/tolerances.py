@@ -53,9 +53,9 @@ SAME_PLANE = 1e-12
 #: joins nothing.
 FACE_AREA_SHARE = 1e-9
 
-#: Tensions (``tensions.capacity``): wires whose wrenches' generalised cross product is below
-#: this fraction of the product of their norms span no facet of the available wrench set, and
-#: a structure matrix whose every column lies that close to one facet's plane is singular.
+#: Tensions (``tensions.capacity``): a structure matrix whose every column lies within this
+#: fraction of its norm of one normal's plane is singular (rank deficient), and a wire that
+#: close to the limiting facet's plane is free on it, at neither of its limits.
 RANK_TOLERANCE = 1e-9
 #: A tension distribution holds the platform when W t misses the wrench by at most this
 #: fraction of the wrenches involved, |r| + sum_k t_max,k |w_k|: some hundred roundings.

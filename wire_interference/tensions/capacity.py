@@ -21,15 +21,18 @@ span, their generalised cross product (``nu_i = (-1)^i`` times the minor of
 support ``h(nu) = sum_k max(t_min,k nu.w_k, t_max,k nu.w_k)``, and every facet of Z lies on
 one of these planes, at nu or -nu: Z is the intersection of those half-spaces. The margin is
 the least of ``h(s nu) - max_r s nu . r`` over the normals, both signs s and the required
-set. It is >= 0 exactly when every required wrench is available; for a required set inside
-Z it is its distance from Z's boundary, and outside it is minus the largest violation of a
-facet's plane (at most the distance to Z). The *limiting facet* is the one of the least: the
+set. Only a set whose elimination meets an exact zero is left out: Z lies below the plane of
+*any* unit nu at h(nu), so a normal computed from nearly dependent wires can never raise the
+margin above its true value, while leaving out a thin facet would. The margin is >= 0
+exactly when every required wrench is available; for a required set inside Z it is its
+distance from Z's boundary, and outside it is minus the largest violation of a facet's plane
+(at most the distance to Z). The *limiting facet* is the one of the least: the
 wires of its set are free along it, each other wire is at its limit, t_max where
 ``s nu . w_k > 0`` and t_min where it is below. The *static margin* is the same for ``r_0``.
 
 **Singular.** A wire of no length (B_k at A_k) has no direction; when no d - 1 wires are
-independent, or every w_k lies on one facet's plane (``RANK_TOLERANCE``), W is rank
-deficient: Z is flat, no margin is a number, and the state says so.
+independent, or every w_k lies within ``RANK_TOLERANCE`` of its norm of one normal's plane,
+W is rank deficient: Z is flat, no margin is a number, and the state says so.
 
 **The tension distribution** for a controller: the t nearest the middle of the limits,
 ``t_c = (t_min + t_max) / 2``, in the Euclidean norm, with ``W t = r_0`` and t within the
@@ -127,8 +130,10 @@ class CapacityEvaluator:
     The tension analysis of one robot's wires and Statics: tables packed once.
 
     ``anchors`` and ``attachments`` (m, 3) as in WireRobot; ``scale`` a length of the robot.
-    ``evaluate_into`` writes a pose's result and tensions into arrays its caller owns (the
-    monitor's, per pose: nothing is allocated); ``evaluate`` returns a Capacity.
+    ``evaluate_into`` writes a pose's output (result, tensions, limits: ``output_size``) into
+    an array its caller owns; ``evaluate`` returns a Capacity. Both use the evaluator's own
+    work arrays: one thread at a time. ``tables`` are for a kernel's own pack: the monitor's
+    per-pose kernel and the path check use copies, and work arrays, of their own.
     """
 
     def __init__(self, anchors, attachments, statics, scale):
@@ -360,11 +365,8 @@ def capacity_into(floats, ints, base, position, rotation, work, columns, out):
         norms[k] = math.sqrt(total)
     margin = static = math.inf
     for f in range(count):
-        bound = 1.0
-        for j in range(d - 1):
-            bound *= norms[sets[f, j]]
-        if _normal_into(matrix, sets[f], reduced, columns, normal) <= RANK_TOLERANCE * bound:
-            continue
+        if not _normal_into(matrix, sets[f], reduced, columns, normal) > 0.0:
+            continue  # an exact zero in the elimination (or not a number): no normal
         up = down = 0.0
         flat = True
         for k in range(m):

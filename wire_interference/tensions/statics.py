@@ -83,12 +83,16 @@ def make_statics(n, mass, limits, centre_of_mass=None, gravity=None, box=None,
     analysis is on when ``mass`` and max_tension are given; any other of its parameters
     without them is an error. ``box`` holds the six half-widths of a box of external
     wrenches (fx, fy, fz, mx, my, mz), ``vertices`` 6v values, one wrench per six; with both,
-    the external wrenches are their sums.
+    the external wrenches are their sums. An empty list is a parameter not set, as for the
+    other lists of a description.
     """
     low, high = limits
+    centre_of_mass, gravity, box, vertices = (value or None for value in (
+        centre_of_mass, gravity, box, vertices))
     if mass is None and high is None:
-        given = [name for name, value in (('centre_of_mass', centre_of_mass),
-                                          ('external_wrench_box', box),
+        given = [name for name, value in (('min_tension', low),
+                                          ('centre_of_mass', centre_of_mass),
+                                          ('gravity', gravity), ('external_wrench_box', box),
                                           ('external_wrench_vertices', vertices))
                  if value is not None]
         if given:
@@ -111,9 +115,9 @@ def make_statics(n, mass, limits, centre_of_mass=None, gravity=None, box=None,
                                                 '>= 0')
     if vertices is None:
         external = np.zeros((1, 6))
-    elif not vertices or len(vertices) % 6:
+    elif len(vertices) % 6:
         raise InputError('external_wrench_vertices', f'{len(vertices)} values is not a '
-                                                     'positive multiple of 6 (fx .. mz)')
+                                                     'multiple of 6 (fx .. mz)')
     else:
         external = np.asarray(vertices, dtype=float).reshape(-1, 6)
     return Statics(mass, centre, gravity, low, high, box, external, moment_length)
