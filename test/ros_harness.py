@@ -140,6 +140,19 @@ class Harness:
         """Spin until the latest diagnostics satisfy ``predicate(levels)``."""
         return self.spin_until(lambda: predicate(self.latest_levels()), timeout)
 
+    def stream_until(self, position, quaternion, condition, timeout=10.0):
+        """
+        Keep publishing a pose while spinning, until ``condition()`` or the timeout.
+
+        A stream that stops goes STALE after ``pose_timeout`` (0.5 s): a test that waits for
+        what a pose's statuses publish, on a machine that may be slow to publish them, keeps
+        the stream alive meanwhile, as a controller does.
+        """
+        def sent_and_held():
+            self.send(position, quaternion)
+            return condition()
+        return self.spin_until(sent_and_held, timeout)
+
     def call(self, future, timeout=10.0):
         """Spin until a future completes and return its result."""
         assert self.spin_until(future.done, timeout), 'no answer'

@@ -363,9 +363,14 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
     assert ros.send_until_accepted(settled, CLEAR[1])
     ros.spin_for(3 * interval)
     assert ros.send_until_accepted(settled, CLEAR[1])
-    expected = {s.name: LEVEL_NAMES[s.level] for s in node.monitor.statuses(node._now())}
-    assert ros.spin_until(lambda: ros.latest_levels() == expected), (ros.latest_levels(),
-                                                                     expected)
+
+    def published_as_judged():
+        expected = {s.name: LEVEL_NAMES[s.level] for s in node.monitor.statuses(node._now())}
+        return ros.latest_levels() == expected
+
+    # The stream goes on (settled): on a slow machine its statuses may take longer to go out
+    # than the pose_timeout after which a stopped stream is STALE.
+    assert ros.stream_until(settled, CLEAR[1], published_as_judged), ros.latest_levels()
 
 
 def test_a_pose_that_escalates_beats_the_heartbeat_at_once(ros, monkeypatch):

@@ -57,7 +57,7 @@ def test_a_held_pose_publishes_its_margin_and_tensions(cogiro):
     assert np.allclose(state.effort, capacity.tensions, rtol=1e-12)
     assert np.allclose(state.position, np.linalg.norm(
         ROBOT.anchors - (np.array(CENTRE) + ROBOT.attachments), axis=1), rtol=1e-12)
-    assert cogiro.wait_levels(lambda levels: levels.get(TENSIONS) == 'OK')
+    assert cogiro.stream_until(CENTRE, IDENTITY, lambda: level(cogiro) == 'OK')
     values = cogiro.values('tensions')
     assert values['state'] == 'held'
     assert float(values['capacity_margin']) == pytest.approx(capacity.margin, rel=1e-8)
@@ -67,6 +67,11 @@ def test_a_held_pose_publishes_its_margin_and_tensions(cogiro):
     texts = [marker.text for marker in labels(cogiro)]
     assert texts == [f'{name}: {tension:.0f} N'
                      for name, tension in zip(ROBOT.wire_names, capacity.tensions)]
+
+
+def level(harness):
+    """Return the level of the tensions status as last received (None: not yet)."""
+    return harness.latest_levels().get(TENSIONS)
 
 
 def labels(harness):
@@ -82,7 +87,7 @@ def test_a_pose_that_cannot_be_held_is_an_error_and_not_safe(cogiro):
     assert cogiro.send_until_accepted(CORNER, IDENTITY)
     assert cogiro.spin_until(lambda: cogiro.margins_n and cogiro.margins_n[-1].data < 0.0)
     assert cogiro.spin_until(lambda: cogiro.tensions and not cogiro.tensions[-1].effort)
-    assert cogiro.wait_levels(lambda levels: levels.get(TENSIONS) == 'ERROR')
+    assert cogiro.stream_until(CORNER, IDENTITY, lambda: level(cogiro) == 'ERROR')
     assert cogiro.status('tensions').message.startswith('cannot be held')
     assert cogiro.status('summary').message == 'TENSIONS: the platform cannot be held'
     assert cogiro.monitor.monitor.last.length_level == 0  # the lengths are within limits
@@ -91,7 +96,7 @@ def test_a_pose_that_cannot_be_held_is_an_error_and_not_safe(cogiro):
 
 def test_limits_update_at_run_time_and_a_bad_one_is_refused(cogiro):
     assert cogiro.send_until_accepted(CORNER, IDENTITY)
-    assert cogiro.wait_levels(lambda levels: levels.get(TENSIONS) == 'ERROR')
+    assert cogiro.stream_until(CORNER, IDENTITY, lambda: level(cogiro) == 'ERROR')
     parameters = cogiro.parameters
     assert parameters.wait_for_services(timeout_sec=10.0)
     [refused] = cogiro.call(parameters.set_parameters(
@@ -103,5 +108,5 @@ def test_limits_update_at_run_time_and_a_bad_one_is_refused(cogiro):
     assert warned.successful
     # The corner's limiting facet has three wires at 100 N: without that floor it is held,
     # and the newest pose is judged again under the new limits at once, below the warning.
-    assert cogiro.wait_levels(lambda levels: levels.get(TENSIONS) == 'WARN')
+    assert cogiro.stream_until(CORNER, IDENTITY, lambda: level(cogiro) == 'WARN')
     assert cogiro.spin_until(lambda: cogiro.margins_n and cogiro.margins_n[-1].data > 0.0)
