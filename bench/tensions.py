@@ -9,6 +9,7 @@ largest difference of the two margins; and ``Monitor.pose`` with the tension ana
 off.
 """
 
+import dataclasses
 import time
 
 from bench_robots import paper_robot, pose_path, ring_robot
@@ -17,7 +18,6 @@ from pycapacity.algorithms import hyper_plane_shift_method
 from timing import HERE, median_and_p99
 
 from wire_interference.analysis.parameter_file import load_robot
-from wire_interference.analysis.robot import WireRobot
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
@@ -32,8 +32,7 @@ def tension_robots():
     """Return the robots of the tension benchmark, by wire count, with a load and limits."""
     robots = {}
     for n, robot in ((6, paper_robot()), (12, ring_robot(12))):
-        robots[n] = WireRobot(robot.anchors, robot.attachments, robot.min_lengths,
-                              robot.max_lengths, statics=make_statics(n, MASS, LIMITS))
+        robots[n] = dataclasses.replace(robot, statics=make_statics(n, MASS, LIMITS))
     robots[8] = load_robot(HERE.parent / 'config' / 'cogiro.yaml')
     return dict(sorted(robots.items()))
 
@@ -80,8 +79,7 @@ def bench_tensions(smoke):
 
 def _monitor_us(robot, positions, quaternions, count):
     """Return the median of Monitor.pose with the tension analysis on and off (us)."""
-    off = WireRobot(robot.anchors, robot.attachments, robot.min_lengths, robot.max_lengths,
-                    robot.wire_names, platform=robot.platform)
+    off = dataclasses.replace(robot, statics=None)
     figures = {}
     for name, monitored in (('monitor_on_us', robot), ('monitor_off_us', off)):
         monitor = Monitor(monitored, MonitorSettings(max_stamp_skew=0.0))

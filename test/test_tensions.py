@@ -133,12 +133,17 @@ def rotation_of(angles):
     return np.eye(3) + math.sin(angle) * cross + (1.0 - math.cos(angle)) * cross @ cross
 
 
+def evaluated(case):
+    """Return the Capacity of a drawn case and its W, built here from the definitions."""
+    anchors, attachments, position, rotation, statics = case
+    capacity = CapacityEvaluator(anchors, attachments, statics, 6.0).evaluate(position, rotation)
+    return capacity, wrenches(anchors, attachments, position, rotation, statics.moment_length)
+
+
 @given(st.one_of(loaded_robots(), boxed_robots()))
 def test_the_margin_says_whether_every_required_wrench_is_available(case):
     anchors, attachments, position, rotation, statics = case
-    evaluator = CapacityEvaluator(anchors, attachments, statics, 6.0)
-    capacity = evaluator.evaluate(position, rotation)
-    matrix = wrenches(anchors, attachments, position, rotation, statics.moment_length)
+    capacity, matrix = evaluated(case)
     assume(np.linalg.matrix_rank(matrix, tol=1e-6) == 6)
     assert capacity.state != SINGULAR
     size = float(statics.max_tensions.max())
@@ -183,9 +188,7 @@ def test_inside_the_margin_is_the_distance_to_the_boundary(case, directions):
 @given(st.one_of(loaded_robots(), boxed_robots()))
 def test_the_distribution_holds_the_platform_within_the_limits(case):
     anchors, attachments, position, rotation, statics = case
-    evaluator = CapacityEvaluator(anchors, attachments, statics, 6.0)
-    capacity = evaluator.evaluate(position, rotation)
-    matrix = wrenches(anchors, attachments, position, rotation, statics.moment_length)
+    capacity, matrix = evaluated(case)
     low, high = statics.min_tensions, statics.max_tensions
     weight = statics.mass * np.asarray(statics.gravity)
     nominal = -np.concatenate([weight, np.cross(rotation @ statics.centre_of_mass, weight)
