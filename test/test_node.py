@@ -330,8 +330,10 @@ def test_a_flipping_stream_leaves_diagnostics_bounded_and_prompt(ros, monkeypatc
     original, original_arrived = node._diagnostics.publish, node._publication.arrived
 
     def arrived(snapshot):
-        kind[0] = 'every status' if snapshot.only is None else 'changes'
-        return original_arrived(snapshot)
+        going = original_arrived(snapshot)
+        if going:  # a snapshot dropped is not published: the next publication is another's
+            kind[0] = 'every status' if snapshot.only is None else 'changes'
+        return going
 
     def record(message):
         published.append((current[0], kind[0]))

@@ -40,7 +40,7 @@ from wire_interference.live.step import ESCALATION
 from wire_interference.live.updates import checked_update
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.drawing import Drawing
-from wire_interference.ros.offload import Offload
+from wire_interference.ros.offload import Offload, OffloadError
 from wire_interference.ros.path_report import PathChecker
 from wire_interference.ros.status_printer import StatusPrinter
 from wire_interference.ros.worker import Worker
@@ -79,9 +79,21 @@ class InterferenceMonitor(Node):
         # Statuses are named for this node, namespace included: two monitors never mix.
         self.monitor = Monitor(robot_from_parameters(values), settings,
                                self.get_fully_qualified_name().lstrip('/'))
+        # The full status arrays come from a process a few steps below the node but not idle,
+        # started first: its imports overlap the node's warm-up.
+        self._printer = Offload(StatusPrinter, 'wire_interference statuses', STATUS_NICENESS)
+        self._printer.start()
         # Compile, or load from the cache, every kernel before the first pose can arrive.
         self.get_logger().info(kernels_note())
         self.monitor.warm_up()
+        # The status process loads its kernels from the cache just filled, before the first
+        # pose too: a pose stream that takes every core from its start would hold them back,
+        # and the diagnostics with them.
+        try:
+            self._printer.call_for(self.monitor.robot, 'warm_up')
+        except OffloadError:
+            self._printer.close()
+            raise
         self._pending = None
         self._section_key = None
         self._pose_dirty = False
@@ -91,9 +103,6 @@ class InterferenceMonitor(Node):
         # Path checks take their own process and thread: a long one delays no marker.
         self._paths = Offload(PathChecker, 'wire_interference paths')
         self._path_worker = Worker('paths', lambda: not self.context.ok())
-        # The full status arrays too, a few steps below the node but not idle.
-        self._printer = Offload(StatusPrinter, 'wire_interference statuses', STATUS_NICENESS)
-        self._printer.start()
         self._status_worker = Worker('statuses', lambda: not self.context.ok())
         # The look-ahead's path checks, in a thread of their own (their kernels release the
         # interpreter lock): no pose waits for one.
@@ -105,7 +114,6 @@ class InterferenceMonitor(Node):
         robot = self.monitor.robot
         self._worker.submit('warm up', lambda: self._offload.call_for(robot, 'warm_up'))
         self._path_worker.submit('warm up', lambda: self._paths.call('warm_up', robot))
-        self._status_worker.submit('warm up', lambda: self._printer.call_for(robot, 'warm_up'))
         self._paths_received = 0
         self._path_lock = threading.Lock()
         self._create_interfaces(settings)

@@ -16,6 +16,7 @@ import sys
 
 from wire_interference.errors import InputError
 from wire_interference.ros.console import ConsoleRelay
+from wire_interference.ros.offload import OffloadError
 
 #: The signal on which the node writes the Python stack of every thread to its stderr.
 STACK_DUMP_SIGNAL = signal.SIGUSR1
@@ -99,7 +100,11 @@ def spin_until_shutdown(node):
 
 
 def main(args=None):
-    """Run the node until shut down; return 2 when the robot description is invalid."""
+    """
+    Run the node until shut down; return 2 when it cannot start.
+
+    It cannot when the robot description is invalid or its status process does not start.
+    """
     relay = ConsoleRelay()
     stacks = open(relay.original(2), 'w', closefd=False)
     faulthandler.enable(stacks)
@@ -127,7 +132,7 @@ def main(args=None):
         node = InterferenceMonitor()
         stops.started()
         spin_until_shutdown(node)
-    except InputError as error:
+    except (InputError, OffloadError) as error:
         print(f'interference_monitor: error: {error}', file=sys.stderr)
         return 2
     except (KeyboardInterrupt, Terminated, ExternalShutdownException):
