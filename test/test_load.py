@@ -1,5 +1,11 @@
-"""Load: a pose flood against the node running as its own process."""
+"""
+Load: a pose flood against the node running as its own process, all of it on one core.
 
+One core is the machine on which a flood from the node's first pose once held its status
+process back, still loading its kernels, and the diagnostics with it for the flood's length.
+"""
+
+import os
 import time
 
 from node_process import Client, resident_memory
@@ -23,7 +29,18 @@ GAP_PERIODS = 4
 
 
 @pytest.fixture
-def node_and_client(node_process):
+def one_core():
+    """Run this thread, and the threads and processes it starts, on one core meanwhile."""
+    cores = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cores)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, cores)
+
+
+@pytest.fixture
+def node_and_client(one_core, node_process):
     node = node_process(PAPER_FILE, [('diagnostic_period', DIAGNOSTIC_PERIOD)])
     client = Client()
     try:
