@@ -40,7 +40,7 @@ from wire_interference.live.step import ESCALATION
 from wire_interference.live.updates import checked_update
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
 from wire_interference.ros.drawing import Drawing
-from wire_interference.ros.offload import Offload, OffloadError
+from wire_interference.ros.offload import Offload
 from wire_interference.ros.path_report import PathChecker
 from wire_interference.ros.status_printer import StatusPrinter
 from wire_interference.ros.worker import Worker
@@ -83,15 +83,15 @@ class InterferenceMonitor(Node):
         # started first: its imports overlap the node's warm-up.
         self._printer = Offload(StatusPrinter, 'wire_interference statuses', STATUS_NICENESS)
         self._printer.start()
-        # Compile, or load from the cache, every kernel before the first pose can arrive.
-        self.get_logger().info(kernels_note())
-        self.monitor.warm_up()
-        # The status process loads its kernels from the cache just filled, before the first
-        # pose too: a pose stream that takes every core from its start would hold them back,
-        # and the diagnostics with them.
         try:
+            # Compile, or load from the cache, every kernel before the first pose can arrive.
+            self.get_logger().info(kernels_note())
+            self.monitor.warm_up()
+            # The status process loads its kernels from the cache just filled, before the
+            # first pose too: a pose stream that takes every core from its start would hold
+            # them back, and the diagnostics with them.
             self._printer.call_for(self.monitor.robot, 'warm_up')
-        except OffloadError:
+        except BaseException:  # a failed start-up (or a stop signal) leaves no process behind
             self._printer.close()
             raise
         self._pending = None
