@@ -47,6 +47,30 @@ def test_a_bad_start_exits_2_with_one_line(tmp_path, arguments, text, expected):
     assert lines[0].startswith('interference_monitor: error: ') and expected in lines[0], lines
 
 
+#: A sitecustomize that ends the node's status process (a child run with ``-c``, its last
+#: argument its niceness) before it imports anything: the node's own process runs with ``-m``.
+ENDS_THE_STATUS_PROCESS = """
+import os, sys
+if sys.argv[:1] == ['-c'] and sys.argv[-1] == '{niceness}':
+    os._exit(3)
+"""
+
+
+def test_a_status_process_that_cannot_start_exits_2_with_one_line(tmp_path, monkeypatch):
+    """The node waits for its status process before it subscribes: one that ends, ends it."""
+    from wire_interference.ros.node import STATUS_NICENESS
+    hook = tmp_path / 'hook'
+    hook.mkdir()
+    (hook / 'sitecustomize.py').write_text(ENDS_THE_STATUS_PROCESS.format(
+        niceness=STATUS_NICENESS))
+    monkeypatch.setenv('PYTHONPATH', str(hook))
+    code, lines = start(tmp_path, '--params-file', 'PARAMS')
+    assert code == 2, lines
+    assert lines[-1] == ('interference_monitor: error: wire_interference statuses: the '
+                         'process ended (exit code 3)'), lines
+    assert len(lines) == 2 and lines[0].startswith('[INFO]'), lines  # the kernels' note
+
+
 def importing_rclpy(pid):
     """
     Whether the node's ``main`` has begun importing rclpy: its C extension is mapped.
