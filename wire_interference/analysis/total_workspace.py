@@ -15,10 +15,12 @@ pose is evaluated, and over B x Q
   *cut*, whose volume the leaf cannot count: for a length, the shell of its limit sphere
   centred at ``A_i - R* b_i``, thickened by ``s |b_i|`` (the centre's motion); for a pair, its
   contact slab (``workspace``: ``|n . (C - apex)|`` above ``(contact + allowance) l_i l_j``
-  proves it clear) about the plane P of R*, thickened by the mixed product's motion,
-  ``|d| |b_j - b_i| s (|C0 - apex| + h + |b_i| (1 + s))``, unless the box lies beside the
-  swept region, beyond one of its borders in P for every turn (``wires.pair.clear_of_region``:
-  then there is no cut); for a body whose region is a
+  proves it clear) about the plane P of R*, thickened by the mixed product's motion: with
+  e = R* (b_j - b_i), n = d x e and De = (R - R*) (b_j - b_i), |De| <= s |e|, the mixed
+  product moves by ``De . ((C - apex(R)) x d) + n . (R - R*) b_i``, at most
+  ``s (|e| (|(C0 - apex*) x d| + |d| (h + s |b_i|)) + |n| |b_i|)``, unless the box lies
+  beside the swept region, beyond one of its borders in P for every turn
+  (``wires.pair.clear_of_region``: then there is no cut); for a body whose region is a
   tangent cone, the side of one of its facets' planes, thickened by the anchor's motion seen
   from the platform, ``s (|A_i - C0| + h)`` (an obstacle's: ``s |b_i|``).
 
@@ -679,7 +681,7 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
     pairs = rows(ints_table(t.ints, PAIRS), 2)
     i, j = pairs[k, 0], pairs[k, 1]
     d, e, apex, normal = np.empty(3), np.empty(3), np.empty(3), np.empty(4)
-    along, gap, offset = 0.0, 0.0, 0.0
+    along, gap, height = 0.0, 0.0, 0.0
     for axis in range(3):
         d[axis] = anchors[j, axis] - anchors[i, axis]
         e[axis] = 0.0
@@ -691,17 +693,21 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
     normal[0] = d[1] * e[2] - d[2] * e[1]
     normal[1] = d[2] * e[0] - d[0] * e[2]
     normal[2] = d[0] * e[1] - d[1] * e[0]
-    centre, reach = 0.0, 0.0
+    centre, reach, across = 0.0, 0.0, 0.0
     for axis in range(3):
         centre += normal[axis] * (middle[axis] - apex[axis])
         reach += abs(normal[axis]) * 0.5 * size[axis]
         along += d[axis] * d[axis]
         gap += e[axis] * e[axis]
-        offset += (middle[axis] - apex[axis]) ** 2
+        height += normal[axis] * normal[axis]
+        # (C0 - apex*) x d: the first term's lever (module documentation).
+        first, second = (axis + 1) % 3, (axis + 2) % 3
+        across += ((middle[first] - apex[first]) * d[second]
+                   - (middle[second] - apex[second]) * d[first]) ** 2
     reach_i = math.sqrt(attachments[i, 0] ** 2 + attachments[i, 1] ** 2
                         + attachments[i, 2] ** 2)
-    sweep = math.sqrt(along) * math.sqrt(gap) * s * (math.sqrt(offset) + h
-                                                     + reach_i * (1.0 + s))
+    sweep = s * (math.sqrt(gap) * (math.sqrt(across) + math.sqrt(along) * (h + s * reach_i))
+                 + math.sqrt(height) * reach_i)
     thickness = ((limit + constants[DIAMETER] + constants[ALLOWANCE]) * max_lengths[i]
                  * max_lengths[j] + sweep)
     if centre - reach > thickness or centre + reach < -thickness:
