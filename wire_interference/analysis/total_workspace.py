@@ -16,9 +16,12 @@ pose is evaluated, and over B x Q
   centred at ``A_i - R* b_i``, thickened by ``s |b_i|`` (the centre's motion); for a pair, its
   contact slab (``workspace``: ``|n . (C - apex)|`` above ``(contact + allowance) l_i l_j``
   proves it clear) about the plane P of R*, thickened by the mixed product's motion: with
-  e = R* (b_j - b_i), n = d x e and De = (R - R*) (b_j - b_i), |De| <= s |e|, the mixed
-  product moves by ``De . ((C - apex(R)) x d) + n . (R - R*) b_i``, at most
-  ``s (|e| (|(C0 - apex*) x d| + |d| (h + s |b_i|)) + |n| |b_i|)``, unless the box lies
+  e = R* (b_j - b_i), n = d x e, b = R* b_i, w0 = C0 - apex* and R = D R*, D a turn by a
+  about the unit axis k, Dx - x = sin a k x x + (1 - cos a) k x (k x x); the mixed product
+  moves by ``(De - e) . ((C - apex(R)) x d) + n . (Db - b)``, whose part in sin a is
+  ``k . g0`` with g0 = e x (w0 x d) + b x n, but for the motion of C - apex(R) (at most
+  m = |d| (h + s |b_i|) across d). With sin a <= s and 1 - cos a = s^2 / 2: at most
+  ``s (|g0| + |e| m) + s^2 / 2 (|e| (|w0 x d| + m) + |n| |b_i|)``, unless the box lies
   beside the swept region, beyond one of its borders in P for every turn
   (``wires.pair.clear_of_region``: then there is no cut); for a body whose region is a
   tangent cone, the side of one of its facets' planes, thickened by the anchor's motion seen
@@ -693,21 +696,32 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
     normal[0] = d[1] * e[2] - d[2] * e[1]
     normal[1] = d[2] * e[0] - d[0] * e[2]
     normal[2] = d[0] * e[1] - d[1] * e[0]
-    centre, reach, across = 0.0, 0.0, 0.0
+    centre, reach = 0.0, 0.0
+    lever, turned_b = np.empty(3), np.empty(3)
     for axis in range(3):
         centre += normal[axis] * (middle[axis] - apex[axis])
         reach += abs(normal[axis]) * 0.5 * size[axis]
         along += d[axis] * d[axis]
         gap += e[axis] * e[axis]
         height += normal[axis] * normal[axis]
-        # (C0 - apex*) x d: the first term's lever (module documentation).
+        turned_b[axis] = 0.0
+        for other in range(3):
+            turned_b[axis] += rotation[3 * axis + other] * attachments[i, other]
+    for axis in range(3):  # w0 x d, w0 = C0 - apex*
         first, second = (axis + 1) % 3, (axis + 2) % 3
-        across += ((middle[first] - apex[first]) * d[second]
-                   - (middle[second] - apex[second]) * d[first]) ** 2
+        lever[axis] = ((middle[first] - apex[first]) * d[second]
+                       - (middle[second] - apex[second]) * d[first])
+    across, rate = 0.0, 0.0
+    for axis in range(3):  # g0 = e x (w0 x d) + R* b_i x n (module documentation)
+        first, second = (axis + 1) % 3, (axis + 2) % 3
+        across += lever[axis] * lever[axis]
+        rate += (e[first] * lever[second] - e[second] * lever[first]
+                 + turned_b[first] * normal[second] - turned_b[second] * normal[first]) ** 2
     reach_i = math.sqrt(attachments[i, 0] ** 2 + attachments[i, 1] ** 2
                         + attachments[i, 2] ** 2)
-    sweep = s * (math.sqrt(gap) * (math.sqrt(across) + math.sqrt(along) * (h + s * reach_i))
-                 + math.sqrt(height) * reach_i)
+    moved = math.sqrt(along) * (h + s * reach_i)  # of w x d beyond w0 x d, over B x Q
+    sweep = (s * (math.sqrt(rate) + math.sqrt(gap) * moved) + 0.5 * s * s * (
+        math.sqrt(gap) * (math.sqrt(across) + moved) + math.sqrt(height) * reach_i))
     thickness = ((limit + constants[DIAMETER] + constants[ALLOWANCE]) * max_lengths[i]
                  * max_lengths[j] + sweep)
     if centre - reach > thickness or centre + reach < -thickness:
