@@ -11,7 +11,8 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
                                                          tilt_cone)
-from wire_interference.analysis.total_workspace import analyse_total_workspace, TotalLeaf
+from wire_interference.analysis.total_workspace import (_covered, _joined, _spans_volume,
+                                                        analyse_total_workspace, TotalLeaf)
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.errors import InputError
@@ -185,6 +186,34 @@ def test_cells_and_fragments_partition_the_free_leaves(case):
         assert [part.volume for part in listed] == sorted((part.volume for part in listed),
                                                           reverse=True)
     assert all(part.volume <= part.volume_upper for part in parts)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_a_pair_s_slabs_are_joined_into_the_volume_they_cover(seed):
+    """The union of a pair's slabs on a box (``_joined``, ``_spans_volume``) against draws."""
+    generator = np.random.default_rng(seed)
+    low, size = generator.uniform(-1.0, 1.0, 3), generator.uniform(0.1, 1.0, 3)
+    middle, normal = low + 0.5 * size, generator.normal(size=3)
+    reach = 0.5 * np.abs(normal) @ size
+    spans, count, drawn = np.empty((16, 2)), 0, []
+    for _ in range(generator.integers(1, 12)):
+        centre, half = generator.uniform(-reach, reach), generator.uniform(0.0, reach / 3.0)
+        drawn.append((centre - half, centre + half))
+        count = _joined(spans, count, centre - half, centre + half)
+    assert (spans[:count, 0] <= spans[:count, 1]).all()
+    assert (spans[1:count, 0] > spans[:count - 1, 1]).all()  # disjoint, in order
+    assert all(_covered(spans, count, start, end) for start, end in drawn)
+    volume = _spans_volume(low, size, middle, np.concatenate([normal, [0.0, 0.0]]), spans,
+                           count)
+    points = low + generator.random((200_000, 3)) * size
+    along = (points - middle) @ normal
+    inside = np.zeros(len(points), dtype=bool)
+    for start, end in drawn:
+        inside |= (start <= along) & (along <= end)
+    share = volume / np.prod(size)
+    assert abs(inside.mean() - share) <= 5.0 * math.sqrt(share * (1.0 - share) / len(points)
+                                                         ) + 1e-9
 
 
 @settings(max_examples=200, deadline=None)

@@ -18,7 +18,7 @@ from wire_interference.analysis.total_workspace import analyse_total_workspace, 
 import workspace_oracle
 
 #: (bodies, the centre orientation, the spread, the share of the estimate proved at least).
-CASES = {'wires +-1 deg': (False, (70.0, 30.0, 0.0), 1.0, 0.87),
+CASES = {'wires +-1 deg': (False, (70.0, 30.0, 0.0), 1.0, 0.9),
          'plate +-1 deg': (True, (20.0, 30.0, 0.0), 1.0, 0.8)}
 #: Positions the estimate draws, and grid orientations per Euler angle.
 DRAWS, STEPS = 20_000, 5

@@ -27,8 +27,12 @@ pose is evaluated, and over B x Q
   tangent cone, the side of one of its facets' planes, thickened by the anchor's motion seen
   from the platform, ``s (|A_i - C0| + h)`` (an obstacle's: ``s |b_i|``).
 
-A point of B outside every cut of every box of parameters is free for every orientation:
-the leaf is proved free on its volume less the cuts' (``credit``). A box stops splitting when
+A pair's or a body's cut is also bounded on halves of the box of parameters, each thinner;
+at the finest level of C a pair's is the union of its halves' slabs, each seen along the
+normal of the whole box's, ``n_0 . (C - C0)`` within ``|n - n_0| . h_B`` (h_B the box's
+half edges) of its own (``_swept_cut``). A point of B outside every cut of every box of
+parameters is free for every orientation: the leaf is proved free on its volume less the
+cuts' (``credit``). A box stops splitting when
 its cuts take at most CUT_SHARE of it, or at the resolutions. Its classes:
 
 - ``free``: no cut; ``partly_free``: free but for the cuts' volume;
@@ -448,7 +452,8 @@ def _classify_into(t, c):
             for m in range(entries):
                 if room[m] > displacement(h, s, levers[m], anchored[m]):
                     continue
-                lost = _cut_volume(t, m, low, size, middle, h, s, rotation, volume, box)
+                lost = _cut_volume(t, m, low, size, middle, h, s, rotation, volume, box,
+                                   level == t.levels)
                 if lost >= 0.0:  # a cut, of a volume that may round to 0
                     loss += lost
                     found = True
@@ -528,41 +533,48 @@ def _has_cut(t, m):
 
 
 @kernel
-def _cut_volume(t, m, low, size, middle, h, s, rotation, volume, parameters):
+def _cut_volume(t, m, low, size, middle, h, s, rotation, volume, parameters, finest):
     """
     Return the volume of the box ``low + [0, size]`` that item m may not be proved clear on.
 
     Over the box of ``parameters`` (6,), whose representative is ``rotation`` (R*, row-major)
     and chord ``s``: the item's cut (module documentation), the whole box when it has none. A
     pair's and a body's cuts are looked at on the halves of the box of parameters too
-    (``_swept_cut``). Return -1 where the box lies wholly on the proved side of the cut's
-    planes: whether there is a cut is decided by the planes (``octree.plane_range``), not by
-    its volume, which may round to 0 where a plane just grazes a corner.
+    (``_swept_cut``; ``finest``: the box of C is at the finest level). Return -1 where the
+    box lies wholly on the proved side of the cut's planes: whether there is a cut is decided
+    by the planes (``octree.plane_range``), not by its volume, which may round to 0 where a
+    plane just grazes a corner.
     """
     n, p, b = ints_table(t.ints, SIZES)
     if m < n:
         return _length_cut(t, m, low, size, middle, h, s, rotation, volume)
-    return _swept_cut(t, m, low, size, middle, h, volume, parameters)
+    return _swept_cut(t, m, low, size, middle, h, volume, parameters, finest)
 
 
 @kernel
-def _swept_cut(t, m, low, size, middle, h, volume, parameters):
+def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
     """
     Return the cut of pair or body item m on the box of C, over a box of parameters.
 
     Where the item's cut over the whole box of parameters is not empty, it is looked at on
     their halves along their widest side, and so on down to ``angle_resolution`` or
     REGION_DEPTH halvings: each half's cut is thinner (its turns are smaller), and for a
-    body a different facet may clear each. No pose is evaluated for them. The sum of the
-    cuts of the halves where one is left, at most the cut of the whole box of parameters;
-    -1 where none is.
+    body a different facet may clear each. No pose is evaluated for them. The cut is the sum
+    of the halves' where one is left; for a pair on a box of C at the ``finest`` level, also
+    the union of their slabs along the first one's normal (``_span``), which counts once
+    what neighbouring halves share: a half whose slab lies within those found adds nothing
+    and is not halved. (A coarser box whose cut is large is split anyway.) At most the cut
+    of the whole box of parameters; -1 where none is.
     """
     n, p, b = ints_table(t.ints, SIZES)
     q, turned = np.empty(3), np.empty(9)
+    slab, first = np.empty(5), np.empty(5)
+    spans = np.empty((1 << REGION_DEPTH, 2))
     stack = np.empty((REGION_DEPTH + 2, 7))
     stack[0, :6] = parameters
     stack[0, 6] = 0
-    top, lost, whole, found = 1, 0.0, volume, False
+    joining = finest and m < n + p
+    top, lost, whole, found, count, reach = 1, 0.0, volume, False, 0, 0.0
     while top > 0:
         top -= 1
         box = stack[top, :6].copy()
@@ -573,14 +585,30 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters):
         set_rotation_into(t.kind, t.base, q, turned)
         s = chord(angle)
         if m < n + p:
-            cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, volume)
+            cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, volume, slab)
         else:
             cut = _body_cut(t, m - n - p, low, size, middle, h, s, turned, volume)
         if cut < 0.0:
             continue
         if depth == 0:
             whole = cut
-        if depth == REGION_DEPTH or angle <= t.angle_resolution:
+            if joining:
+                first[:] = slab
+                for axis in range(3):
+                    reach += abs(first[axis]) * 0.5 * size[axis]
+        last = depth == REGION_DEPTH or angle <= t.angle_resolution
+        if joining:
+            start, end = _span(slab, first, size, reach)
+            covered = _covered(spans, count, start, end)
+            if covered or last:
+                found = True
+                lost += cut
+                if not covered:
+                    count = _joined(spans, count, start, end)
+                    if _covered(spans, count, -reach, reach):
+                        return whole
+                continue
+        elif last:
             lost += cut
             found = True
             if lost >= whole:
@@ -595,7 +623,80 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters):
         stack[top + 1, widest] = middle_q
         stack[top + 1, 6] = depth + 1
         top += 2
-    return lost if found else -1.0
+    if not found:
+        return -1.0
+    if joining:
+        return min(whole, lost, _spans_volume(low, size, middle, first, spans, count))
+    return lost
+
+
+@kernel(inline=True)
+def _span(slab, first, size, reach):
+    """
+    Return the range (start, end) of u = n_0 . (C - C0) that a half's slab may hold C in.
+
+    ``slab`` and ``first`` as ``_pair_cut`` writes them, for the half and for the whole box
+    of parameters (n_0): with ``|n . (C - C0) + f0| <= thickness`` and
+    ``|(n - n_0) . (C - C0)| <= sum_a |n_a - n_0a| size_a / 2``, u is within both of -f0;
+    and within ``reach`` (the largest |u| on the box).
+    """
+    tilt = 0.0
+    for axis in range(3):
+        tilt += abs(slab[axis] - first[axis]) * 0.5 * size[axis]
+    return (max(-reach, -slab[3] - slab[4] - tilt), min(reach, -slab[3] + slab[4] + tilt))
+
+
+@kernel(inline=True)
+def _covered(spans, count, start, end):
+    """Return whether [start, end] lies within one of the joined ``spans[:count]``."""
+    for index in range(count):
+        if spans[index, 0] <= start and end <= spans[index, 1]:
+            return True
+    return False
+
+
+@kernel(inline=True)
+def _joined(spans, count, start, end):
+    """
+    Join [start, end] to ``spans[:count]`` (disjoint, in order); return their new count.
+
+    ``spans`` has room for one more.
+    """
+    kept = 0
+    for index in range(count):  # those wholly below or above stay, the others join it
+        if spans[index, 1] < start or spans[index, 0] > end:
+            spans[kept, 0], spans[kept, 1] = spans[index, 0], spans[index, 1]
+            kept += 1
+        else:
+            start, end = min(start, spans[index, 0]), max(end, spans[index, 1])
+    place = kept
+    while place > 0 and spans[place - 1, 0] > start:
+        spans[place, 0], spans[place, 1] = spans[place - 1, 0], spans[place - 1, 1]
+        place -= 1
+    spans[place, 0], spans[place, 1] = start, end
+    return kept + 1
+
+
+@kernel
+def _spans_volume(low, size, middle, first, spans, count):
+    """
+    Return the volume of the box where u = n_0 . (C - C0) lies in one of ``spans[:count]``.
+
+    n_0 is ``first[:3]``; each span is the part of the box between two planes of normal n_0
+    (``octree.half_volume``).
+    """
+    plane = np.empty(4)
+    level = 0.0
+    for axis in range(3):
+        plane[axis] = first[axis]
+        level += first[axis] * middle[axis]
+    total = 0.0
+    for index in range(count):
+        plane[3] = -level - spans[index, 0]  # u > start
+        inside = half_volume(low, size, plane)
+        plane[3] = -level - spans[index, 1]  # u > end
+        total += max(0.0, inside - half_volume(low, size, plane))
+    return total
 
 
 @kernel
@@ -666,14 +767,15 @@ def _offset_plane(toward, rho, centre, offset):
 
 
 @kernel
-def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
+def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
     """
     Return the part of the box a pair may touch on: its contact slab, swept over the turns.
 
     The slab is ``|f| <= thickness + sweep`` with f(C) = n* . (C - apex*) of R*, n* = d x R*
     (b_j - b_i) and apex* = A_j - R* b_i (``workspace._wall_table``): over the turns f moves
     by at most the sweep (module documentation); the parts beyond are closed forms. -1 where
-    the box lies beyond the slab or beside the swept region.
+    the box lies beyond the slab or beside the swept region. Writes ``slab`` (5,): n*, f at
+    the box's centre C0 and the slab's half-thickness.
     """
     n = ints_table(t.ints, SIZES)[0]
     anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
@@ -683,8 +785,7 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
     limit = floats_table(t.floats, t.ints, ITEM_LIMITS)[n + k]
     pairs = rows(ints_table(t.ints, PAIRS), 2)
     i, j = pairs[k, 0], pairs[k, 1]
-    d, e, apex, normal = np.empty(3), np.empty(3), np.empty(3), np.empty(4)
-    along, gap, height = 0.0, 0.0, 0.0
+    d, e, apex, w0 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     for axis in range(3):
         d[axis] = anchors[j, axis] - anchors[i, axis]
         e[axis] = 0.0
@@ -693,30 +794,27 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
             e[axis] += rotation[3 * axis + other] * (attachments[j, other]
                                                      - attachments[i, other])
             apex[axis] -= rotation[3 * axis + other] * attachments[i, other]
-    normal[0] = d[1] * e[2] - d[2] * e[1]
-    normal[1] = d[2] * e[0] - d[0] * e[2]
-    normal[2] = d[0] * e[1] - d[1] * e[0]
-    centre, reach = 0.0, 0.0
-    lever, turned_b = np.empty(3), np.empty(3)
+        w0[axis] = middle[axis] - apex[axis]
+    centre, reach, along, gap, height = 0.0, 0.0, 0.0, 0.0, 0.0
     for axis in range(3):
-        centre += normal[axis] * (middle[axis] - apex[axis])
-        reach += abs(normal[axis]) * 0.5 * size[axis]
+        first, second = (axis + 1) % 3, (axis + 2) % 3
+        slab[axis] = d[first] * e[second] - d[second] * e[first]
+        centre += slab[axis] * w0[axis]
+        reach += abs(slab[axis]) * 0.5 * size[axis]
         along += d[axis] * d[axis]
         gap += e[axis] * e[axis]
-        height += normal[axis] * normal[axis]
-        turned_b[axis] = 0.0
-        for other in range(3):
-            turned_b[axis] += rotation[3 * axis + other] * attachments[i, other]
-    for axis in range(3):  # w0 x d, w0 = C0 - apex*
+        height += slab[axis] * slab[axis]
+    lever = np.empty(3)  # w0 x d
+    for axis in range(3):
         first, second = (axis + 1) % 3, (axis + 2) % 3
-        lever[axis] = ((middle[first] - apex[first]) * d[second]
-                       - (middle[second] - apex[second]) * d[first])
+        lever[axis] = w0[first] * d[second] - w0[second] * d[first]
     across, rate = 0.0, 0.0
-    for axis in range(3):  # g0 = e x (w0 x d) + R* b_i x n (module documentation)
+    for axis in range(3):  # g0 = e x (w0 x d) + R* b_i x n, R* b_i = A_j - apex*
         first, second = (axis + 1) % 3, (axis + 2) % 3
         across += lever[axis] * lever[axis]
         rate += (e[first] * lever[second] - e[second] * lever[first]
-                 + turned_b[first] * normal[second] - turned_b[second] * normal[first]) ** 2
+                 + (anchors[j, first] - apex[first]) * slab[second]
+                 - (anchors[j, second] - apex[second]) * slab[first]) ** 2
     reach_i = math.sqrt(attachments[i, 0] ** 2 + attachments[i, 1] ** 2
                         + attachments[i, 2] ** 2)
     moved = math.sqrt(along) * (h + s * reach_i)  # of w x d beyond w0 x d, over B x Q
@@ -724,6 +822,7 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
         math.sqrt(gap) * (math.sqrt(across) + moved) + math.sqrt(height) * reach_i))
     thickness = ((limit + constants[DIAMETER] + constants[ALLOWANCE]) * max_lengths[i]
                  * max_lengths[j] + sweep)
+    slab[3], slab[4] = centre, thickness
     if centre - reach > thickness or centre + reach < -thickness:
         return -1.0
     half = np.empty(3)
@@ -733,16 +832,18 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume):
                        middle, half, h, limit + constants[DIAMETER] + constants[ALLOWANCE],
                        max_lengths[i], max_lengths[j]):
         return -1.0
-    # f(C) = normal . C - normal . apex: the box's parts beyond +thickness and -thickness.
+    # f(C) = n* . (C - C0) + f(C0): the box's parts beyond +thickness and -thickness.
+    plane = np.empty(4)
     level = 0.0
     for axis in range(3):
-        level += normal[axis] * apex[axis]
-    normal[3] = -level - thickness
-    above = half_volume(low, size, normal)
+        plane[axis] = slab[axis]
+        level += slab[axis] * middle[axis]
+    plane[3] = centre - level - thickness
+    above = half_volume(low, size, plane)
     for axis in range(3):
-        normal[axis] = -normal[axis]
-    normal[3] = level - thickness
-    below = half_volume(low, size, normal)
+        plane[axis] = -plane[axis]
+    plane[3] = level - centre - thickness
+    below = half_volume(low, size, plane)
     return max(0.0, volume - above - below)
 
 
