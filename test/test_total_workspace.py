@@ -11,8 +11,9 @@ from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.octree import leaves_of
 from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
                                                          tilt_cone)
-from wire_interference.analysis.total_workspace import (_covered, _joined, _spans_volume,
-                                                        analyse_total_workspace, TotalLeaf)
+from wire_interference.analysis.total_workspace import (_covered, _facet_bound, _joined,
+                                                        _spans_volume, analyse_total_workspace,
+                                                        TotalLeaf)
 from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.errors import InputError
@@ -214,6 +215,20 @@ def test_a_pair_s_slabs_are_joined_into_the_volume_they_cover(seed):
     share = volume / np.prod(size)
     assert abs(inside.mean() - share) <= 5.0 * math.sqrt(share * (1.0 - share) / len(points)
                                                          ) + 1e-9
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_a_facet_s_unproved_side_is_bounded_along_the_whole_box_s_normal(seed):
+    """Where a half's plane is <= 0 on a box, u = n_0 . (C - C0) is at most ``_facet_bound``."""
+    generator = np.random.default_rng(seed)
+    low, size = generator.uniform(-1.0, 1.0, 3), generator.uniform(0.1, 1.0, 3)
+    middle, normal = low + 0.5 * size, generator.normal(size=4)
+    plane = normal + generator.normal(0.0, 0.3, 4)
+    bound = _facet_bound(plane, normal, size, middle)
+    points = low + generator.random((20_000, 3)) * size
+    unproved = points @ plane[:3] + plane[3] <= 0.0
+    assert ((points[unproved] - middle) @ normal[:3] <= bound + 1e-12).all()
 
 
 @settings(max_examples=200, deadline=None)

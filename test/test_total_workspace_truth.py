@@ -5,8 +5,8 @@ The oracle shares no code with the analysis. Two questions: is what the analysis
 free really free (every point of its free boxes, at every orientation of a grid of the set),
 and is the proof useful (its free volume near the estimate, not a lower bound of 0 where the
 truth is far from 0). The estimates are seeded, so the thresholds are not a matter of luck:
-they sit a few percent below what the analysis reaches at the default resolutions
-(docs/analysis.md, "How tight", gives the figures).
+they are issue 36's 90 %, which the analysis reaches at the default resolutions
+(docs/analysis.md, "How tight", gives the figures: 93.3 % and 90.5 %).
 """
 
 import numpy as np
@@ -19,7 +19,7 @@ import workspace_oracle
 
 #: (bodies, the centre orientation, the spread, the share of the estimate proved at least).
 CASES = {'wires +-1 deg': (False, (70.0, 30.0, 0.0), 1.0, 0.9),
-         'plate +-1 deg': (True, (20.0, 30.0, 0.0), 1.0, 0.8)}
+         'plate +-1 deg': (True, (20.0, 30.0, 0.0), 1.0, 0.9)}
 #: Positions the estimate draws, and grid orientations per Euler angle.
 DRAWS, STEPS = 20_000, 5
 

@@ -560,11 +560,13 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
     their halves along their widest side, and so on down to ``angle_resolution`` or
     REGION_DEPTH halvings: each half's cut is thinner (its turns are smaller), and for a
     body a different facet may clear each. No pose is evaluated for them. The cut is the sum
-    of the halves' where one is left; for a pair on a box of C at the ``finest`` level, also
-    the union of their slabs along the first one's normal (``_span``), which counts once
-    what neighbouring halves share: a half whose slab lies within those found adds nothing
-    and is not halved. (A coarser box whose cut is large is split anyway.) At most the cut
-    of the whole box of parameters; -1 where none is.
+    of the halves' where one is left; on a box of C at the ``finest`` level, also the union
+    of the halves' cuts, which counts once what neighbouring halves share: for a pair, of
+    their slabs along the first one's normal (``_span``; a half whose slab lies within those
+    found adds nothing and is not halved); for a body, per facet, of the sides of its planes
+    along the whole box's plane (``_facet_bound``), the least of them. (A coarser box whose
+    cut is large is split anyway.) At most the cut of the whole box of parameters; -1 where
+    none is.
     """
     n, p, b = ints_table(t.ints, SIZES)
     q, turned = np.empty(3), np.empty(9)
@@ -573,7 +575,14 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
     stack = np.empty((REGION_DEPTH + 2, 7))
     stack[0, :6] = parameters
     stack[0, 6] = 0
+    facets = 0
+    if m >= n + p:
+        first_row, last_row, _ = _cone_rows(t, m - n - p)
+        facets = max(0, last_row - first_row)
+    planes, normals = np.empty((facets, 4)), np.empty((facets, 4))
+    bounds, reached = np.empty(facets), np.empty(facets)
     joining = finest and m < n + p
+    facing = finest and facets > 0
     top, lost, whole, found, count, reach = 1, 0.0, volume, False, 0, 0.0
     while top > 0:
         top -= 1
@@ -587,7 +596,7 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
         if m < n + p:
             cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, volume, slab)
         else:
-            cut = _body_cut(t, m - n - p, low, size, middle, h, s, turned, volume)
+            cut = _body_cut(t, m - n - p, low, size, middle, h, s, turned, volume, planes)
         if cut < 0.0:
             continue
         if depth == 0:
@@ -596,6 +605,11 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
                 first[:] = slab
                 for axis in range(3):
                     reach += abs(first[axis]) * 0.5 * size[axis]
+            if facing:
+                normals[:, :] = planes
+                for f in range(facets):
+                    bounds[f] = _facet_bound(planes[f], normals[f], size, middle)
+                    reached[f] = -math.inf
         last = depth == REGION_DEPTH or angle <= t.angle_resolution
         if joining:
             start, end = _span(slab, first, size, reach)
@@ -607,6 +621,22 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
                     count = _joined(spans, count, start, end)
                     if _covered(spans, count, -reach, reach):
                         return whole
+                continue
+        elif facing:
+            within = True  # this half's sides lie within those found, for every facet
+            for f in range(facets):
+                within = within and _facet_bound(planes[f], normals[f], size,
+                                                 middle) <= reached[f]
+            if within or last:
+                lost += cut
+                found = True
+                beyond = True  # the union holds the whole box's cut for every facet
+                for f in range(facets):
+                    reached[f] = max(reached[f], _facet_bound(planes[f], normals[f], size,
+                                                              middle))
+                    beyond = beyond and reached[f] >= bounds[f]
+                if beyond:
+                    return whole
                 continue
         elif last:
             lost += cut
@@ -627,7 +657,32 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
         return -1.0
     if joining:
         return min(whole, lost, _spans_volume(low, size, middle, first, spans, count))
+    if facing:
+        plane = np.empty(4)
+        for f in range(facets):
+            plane[:3] = normals[f, :3]
+            plane[3] = -reached[f]
+            for axis in range(3):
+                plane[3] -= normals[f, axis] * middle[axis]
+            lost = min(lost, volume - half_volume(low, size, plane))  # u_f <= reached_f
+        return min(whole, max(0.0, lost))
     return lost
+
+
+@kernel(inline=True)
+def _facet_bound(plane, normal, size, middle):
+    """
+    Return the most of u = n_0 . (C - C0) where a half's facet plane does not prove C clear.
+
+    ``plane`` (4,) as ``_body_cut`` writes it, > 0 proved, for the half; ``normal`` (3+,) n_0,
+    the whole box's: ``plane(C) <= 0`` holds C to ``u <= sum_a |n_a - n_0a| size_a / 2 -
+    plane(C0)``.
+    """
+    bound = -plane[3]
+    for axis in range(3):
+        bound += (abs(plane[axis] - normal[axis]) * 0.5 * size[axis]
+                  - plane[axis] * middle[axis])
+    return bound
 
 
 @kernel(inline=True)
@@ -848,7 +903,7 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
 
 
 @kernel
-def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
+def _body_cut(t, m, low, size, middle, h, s, rotation, volume, planes):
     """
     Return the part of the box a wire may meet a body on: inside a swept facet of its cone.
 
@@ -856,7 +911,8 @@ def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
     apex: ``bodies.interference``), the wire's free end q is clear beyond any facet's plane,
     ``n_f . (q - apex) > contact + allowance``; over the turns that height moves by at most
     the free end's motion. The smallest part of the box not beyond one plane is the cut (-1
-    where the whole box is beyond one); without a cone, the whole box.
+    where the whole box is beyond one); without a cone, the whole box. Writes each facet's
+    plane (> 0 beyond) into ``planes`` (facets, 4) where there is a cut.
     """
     n, p = ints_table(t.ints, SIZES)[0], ints_table(t.ints, SIZES)[1]
     w = m % n
@@ -874,9 +930,9 @@ def _body_cut(t, m, low, size, middle, h, s, rotation, volume):
     else:
         motion = s * math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
                                + attachments[w, 2] ** 2)
-    plane = np.empty(4)
     smallest = volume
     for f in range(first, last):
+        plane = planes[f - first]
         _height_plane(t, w, f, platform, rotation, plane)
         plane[3] -= limit + allowance + motion
         if plane_range(low, size, plane)[0] > 0.0:
