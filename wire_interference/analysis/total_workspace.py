@@ -28,12 +28,13 @@ pose is evaluated, and over B x Q
   from the platform, ``s (|A_i - C0| + h)`` (an obstacle's: ``s |b_i|``).
 
 A pair's or a body's cut is also bounded on halves of the box of parameters, each thinner;
-at the finest level of C a pair's is the union of its halves' slabs, each seen along the
-normal of the whole box's, ``n_0 . (C - C0)`` within ``|n - n_0| . h_B`` (h_B the box's
-half edges) of its own (``_swept_cut``). A point of B outside every cut of every box of
-parameters is free for every orientation: the leaf is proved free on its volume less the
-cuts' (``credit``). A box stops splitting when
-its cuts take at most CUT_SHARE of it, or at the resolutions. Its classes:
+at the finest level of C it is the union of its halves' cuts: a pair's slabs, and a body's
+sides of one facet's planes, each seen along the normal n_0 of the whole box's, with
+``n_0 . (C - C0)`` within ``|n - n_0| . h_B`` (h_B the box's half edges) of its own
+(``_swept_cut``). A point of B outside every cut of every box of parameters is free for
+every orientation: the leaf is proved free on its volume less the cuts' (``credit``). A box
+stops splitting when its cuts take at most CUT_SHARE of it, or at the resolutions. Its
+classes:
 
 - ``free``: no cut; ``partly_free``: free but for the cuts' volume;
 - ``out``: for every C of the box one orientation of the set, R*, is not free: a length is
