@@ -55,6 +55,12 @@ def draws_in(analysis, code, count, seed):
         leaves['upper'][chosen] - leaves['lower'][chosen])
 
 
+def box_and_normal(generator, length):
+    """Return a random box (low, size, its middle (3,) each) and a normal (``length``,)."""
+    low, size = generator.uniform(-1.0, 1.0, 3), generator.uniform(0.1, 1.0, 3)
+    return low, size, low + 0.5 * size, generator.normal(size=length)
+
+
 def free_pose(report):
     return bool(np.all(report.length_margins >= 0.0)) and not report.interfering
 
@@ -194,8 +200,7 @@ def test_cells_and_fragments_partition_the_free_leaves(case):
 def test_a_pair_s_slabs_are_joined_into_the_volume_they_cover(seed):
     """The union of a pair's slabs on a box (``_joined``, ``_spans_volume``) against draws."""
     generator = np.random.default_rng(seed)
-    low, size = generator.uniform(-1.0, 1.0, 3), generator.uniform(0.1, 1.0, 3)
-    middle, normal = low + 0.5 * size, generator.normal(size=3)
+    low, size, middle, normal = box_and_normal(generator, 3)
     reach = 0.5 * np.abs(normal) @ size
     spans, count, drawn = np.empty((16, 2)), 0, []
     for _ in range(generator.integers(1, 12)):
@@ -222,8 +227,7 @@ def test_a_pair_s_slabs_are_joined_into_the_volume_they_cover(seed):
 def test_a_facet_s_unproved_side_is_bounded_along_the_whole_box_s_normal(seed):
     """Where a half's plane is <= 0 on a box, u = n_0 . (C - C0) is at most ``_facet_bound``."""
     generator = np.random.default_rng(seed)
-    low, size = generator.uniform(-1.0, 1.0, 3), generator.uniform(0.1, 1.0, 3)
-    middle, normal = low + 0.5 * size, generator.normal(size=4)
+    low, size, middle, normal = box_and_normal(generator, 4)
     plane = normal + generator.normal(0.0, 0.3, 4)
     bound = _facet_bound(plane, normal, size, middle)
     points = low + generator.random((20_000, 3)) * size

@@ -581,10 +581,11 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
         first_row, last_row, _ = _cone_rows(t, m - n - p)
         facets = max(0, last_row - first_row)
     planes, normals = np.empty((facets, 4)), np.empty((facets, 4))
-    bounds, reached = np.empty(facets), np.empty(facets)
+    bounds, reached, own = np.empty(facets), np.empty(facets), np.empty(facets)
     joining = finest and m < n + p
     facing = finest and facets > 0
     top, lost, whole, found, count, reach = 1, 0.0, volume, False, 0, 0.0
+    start, end = 0.0, 0.0
     while top > 0:
         top -= 1
         box = stack[top, :6].copy()
@@ -608,41 +609,35 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
                     reach += abs(first[axis]) * 0.5 * size[axis]
             if facing:
                 normals[:, :] = planes
-                for f in range(facets):
-                    bounds[f] = _facet_bound(planes[f], normals[f], size, middle)
-                    reached[f] = -math.inf
-        last = depth == REGION_DEPTH or angle <= t.angle_resolution
+                reached[:] = -math.inf
+        # Whether this half adds nothing to the union of those found (then it is not halved).
+        covered = False
         if joining:
             start, end = _span(slab, first, size, reach)
             covered = _covered(spans, count, start, end)
-            if covered or last:
-                found = True
-                lost += cut
+        elif facing:
+            covered = True  # for every facet
+            for f in range(facets):
+                own[f] = _facet_bound(planes[f], normals[f], size, middle)
+                covered = covered and own[f] <= reached[f]
+            if depth == 0:
+                bounds[:] = own
+        if covered or depth == REGION_DEPTH or angle <= t.angle_resolution:
+            lost += cut
+            found = True
+            if joining:
                 if not covered:
                     count = _joined(spans, count, start, end)
                     if _covered(spans, count, -reach, reach):
                         return whole
-                continue
-        elif facing:
-            within = True  # this half's sides lie within those found, for every facet
-            for f in range(facets):
-                within = within and _facet_bound(planes[f], normals[f], size,
-                                                 middle) <= reached[f]
-            if within or last:
-                lost += cut
-                found = True
-                beyond = True  # the union holds the whole box's cut for every facet
+            elif facing:
+                held = True  # the union holds the whole box's cut for every facet
                 for f in range(facets):
-                    reached[f] = max(reached[f], _facet_bound(planes[f], normals[f], size,
-                                                              middle))
-                    beyond = beyond and reached[f] >= bounds[f]
-                if beyond:
+                    reached[f] = max(reached[f], own[f])
+                    held = held and reached[f] >= bounds[f]
+                if held:
                     return whole
-                continue
-        elif last:
-            lost += cut
-            found = True
-            if lost >= whole:
+            elif lost >= whole:
                 return whole
             continue
         widest = np.argmax(box[3:] - box[:3])
@@ -659,13 +654,8 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
     if joining:
         return min(whole, lost, _spans_volume(low, size, middle, first, spans, count))
     if facing:
-        plane = np.empty(4)
-        for f in range(facets):
-            plane[:3] = normals[f, :3]
-            plane[3] = -reached[f]
-            for axis in range(3):
-                plane[3] -= normals[f, axis] * middle[axis]
-            lost = min(lost, volume - half_volume(low, size, plane))  # u_f <= reached_f
+        for f in range(facets):  # u_f <= reached_f
+            lost = min(lost, volume - _beyond(low, size, middle, normals[f], reached[f]))
         return min(whole, max(0.0, lost))
     return lost
 
@@ -738,21 +728,24 @@ def _spans_volume(low, size, middle, first, spans, count):
     """
     Return the volume of the box where u = n_0 . (C - C0) lies in one of ``spans[:count]``.
 
-    n_0 is ``first[:3]``; each span is the part of the box between two planes of normal n_0
-    (``octree.half_volume``).
+    n_0 is ``first[:3]``; each span is the part of the box between two planes of normal n_0.
     """
-    plane = np.empty(4)
-    level = 0.0
-    for axis in range(3):
-        plane[axis] = first[axis]
-        level += first[axis] * middle[axis]
     total = 0.0
     for index in range(count):
-        plane[3] = -level - spans[index, 0]  # u > start
-        inside = half_volume(low, size, plane)
-        plane[3] = -level - spans[index, 1]  # u > end
-        total += max(0.0, inside - half_volume(low, size, plane))
+        total += max(0.0, _beyond(low, size, middle, first, spans[index, 0])
+                     - _beyond(low, size, middle, first, spans[index, 1]))
     return total
+
+
+@kernel(inline=True)
+def _beyond(low, size, middle, normal, level):
+    """Return the volume of the box where ``normal[:3] . (C - C0) > level`` (C0 = ``middle``)."""
+    plane = np.empty(4)
+    plane[3] = -level
+    for axis in range(3):
+        plane[axis] = normal[axis]
+        plane[3] -= normal[axis] * middle[axis]
+    return half_volume(low, size, plane)
 
 
 @kernel
@@ -888,19 +881,9 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
                        middle, half, h, limit + constants[DIAMETER] + constants[ALLOWANCE],
                        max_lengths[i], max_lengths[j]):
         return -1.0
-    # f(C) = n* . (C - C0) + f(C0): the box's parts beyond +thickness and -thickness.
-    plane = np.empty(4)
-    level = 0.0
-    for axis in range(3):
-        plane[axis] = slab[axis]
-        level += slab[axis] * middle[axis]
-    plane[3] = centre - level - thickness
-    above = half_volume(low, size, plane)
-    for axis in range(3):
-        plane[axis] = -plane[axis]
-    plane[3] = level - centre - thickness
-    below = half_volume(low, size, plane)
-    return max(0.0, volume - above - below)
+    # f(C) = n* . (C - C0) + f(C0): the box's part between -thickness and +thickness.
+    return max(0.0, _beyond(low, size, middle, slab, -centre - thickness)
+               - _beyond(low, size, middle, slab, thickness - centre))
 
 
 @kernel
