@@ -7,7 +7,6 @@ child answers with the MarkerArray already serialised, which the node publishes 
 The section itself is computed here too.
 """
 
-from builtin_interfaces.msg import Time
 import numpy as np
 from rclpy.serialization import serialize_message
 
@@ -36,21 +35,18 @@ class Drawing:
         """Return the serialised markers of a ``live.scene.PoseScene`` (stamp in ns)."""
         builder = self._builder('pose')
         return serialize_message(builder.array(ros_messages.pose_markers(builder, scene),
-                                               _time(stamp)))
+                                               ros_messages.time_message(stamp)))
 
     def section(self, rotation, heights, stamp):
         """Return the serialised section markers of R (3, 3) at ``heights`` (stamp in ns)."""
         builder = self._builder('section')
         scene = section_scene(self._robot, rotation, heights)
         return serialize_message(builder.array(
-            ros_messages.section_markers(builder, scene, self._robot), _time(stamp)))
+            ros_messages.section_markers(builder, scene, self._robot),
+            ros_messages.time_message(stamp)))
 
     def _builder(self, topic):
         builder = self._builders.get(topic)
         if builder is None:
             builder = self._builders[topic] = ros_messages.MarkerBuilder(self._robot)
         return builder
-
-
-def _time(nanoseconds):
-    return Time(sec=nanoseconds // 10**9, nanosec=nanoseconds % 10**9)

@@ -27,7 +27,7 @@ DELETEALL marker, so that RViz drops markers that no longer exist.
 
 import struct
 
-from builtin_interfaces.msg import Duration
+from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point
 from sensor_msgs.msg import JointState
@@ -99,6 +99,11 @@ def _strings(out, strings):
         out += _UINT32(len(data) + 1)
         out += data
         out.append(0)
+
+
+def time_message(nanoseconds):
+    """Return the builtin_interfaces/Time of a time in integer nanoseconds."""
+    return Time(sec=nanoseconds // 10**9, nanosec=nanoseconds % 10**9)
 
 
 def tension_message(robot, update, stamp):
