@@ -23,6 +23,7 @@ from idle_load import IdleLoad
 import numpy as np
 from parameter_files import write_parameter_file
 from per_pose import FLIPPING, flipping_poses
+from robots import cogiro_with_floor_wires
 from timing import HERE
 
 from visualization_msgs.msg import MarkerArray
@@ -153,12 +154,16 @@ def bench_node(smoke):
     rates = (100.0,) if smoke else (100.0, 1000.0)
     ladder = () if smoke else (200.0, 500.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0)
     robot = node_robot(box_frame_robot(twelve_facet_box()))
-    # CoGiRo (8 wires, no end-effector model) with its tension analysis on, and off.
+    # CoGiRo (8 wires, no end-effector model) with its tension analysis on, and off; with
+    # four more wires (12), whose tensions are deferred.
     cogiro = node_robot(load_robot(HERE.parent / 'config' / 'cogiro.yaml'))
     bare = dataclasses.replace(cogiro, statics=None)
+    twelve = node_robot(cogiro_with_floor_wires(4))
     cases = (('floor', 'floor', robot, {}), ('box_frame_8_wires_12_facets', 'monitor', robot, {}),
              ('cogiro_8_wires_tensions_on', 'monitor', bare, tension_parameters(cogiro)),
-             ('cogiro_8_wires_tensions_off', 'monitor', bare, {}))
+             ('cogiro_8_wires_tensions_off', 'monitor', bare, {}),
+             ('cogiro_12_wires_tensions_deferred', 'monitor',
+              dataclasses.replace(twelve, statics=None), tension_parameters(twelve)))
     results = {}
     with tempfile.TemporaryDirectory() as folder:
         nodes = {}

@@ -50,10 +50,11 @@ def table(results):
               'ratio | largest difference (N) | Monitor.pose, tensions on (us) | off (us) |',
               '|' + ' --- |' * 8]
     for row in results['tensions']:
+        deferred = ' (deferred)' if row['deferred'] else ''
         lines.append(f'| {row["wires"]} | {row["facet_sets"]} | {row["margin_us"]:.1f} | '
                      f'{row["pycapacity_us"]:.0f} | {row["speed_up"]:.0f}x | '
-                     f'{row["largest_difference_n"]:.1e} | {row["monitor_on_us"]:.1f} | '
-                     f'{row["monitor_off_us"]:.1f} |')
+                     f'{row["largest_difference_n"]:.1e} | {row["monitor_on_us"]:.1f}'
+                     f'{deferred} | {row["monitor_off_us"]:.1f} |')
     lines += ['', '| start-up (16 wires, 200 facets) | process (s) | imports (s) '
               '| Monitor (s) | kernels (s) |', '|' + ' --- |' * 5]
     for name, row in results['startup'].items():

@@ -1,20 +1,24 @@
 """
 ``make bench``, the tension analysis: the capacity margin beside pycapacity, and per pose.
 
-For 6, 8 and 12 wires (the paper's robot, CoGiRo, a 12-wire ring) on the same poses: the
-capacity margin alone (``tensions.capacity``, one compiled call, a distribution included)
-beside pycapacity's ``hyper_plane_shift_method`` (the H-representation of the available
-wrench set, from which the margin is one product) on the same structure matrices, with the
-largest difference of the two margins; and ``Monitor.pose`` with the tension analysis on and
-off.
+For 6, 8, 10 and 12 wires (the paper's robot, CoGiRo, and CoGiRo with two and four more
+wires from the floor) on the same poses: the capacity margin alone (``tensions.capacity``, one
+compiled call, a distribution included) beside pycapacity's ``hyper_plane_shift_method`` (the
+H-representation of the available wrench set, from which the margin is one product) on the
+same structure matrices, with the largest difference of the two margins; and ``Monitor.pose``
+with the tension analysis on and off. From 10 wires on the monitor defers the tensions: a
+pose is then judged on the newest computed for an earlier pose (here: the first, until they
+are older than ``pose_timeout``), which the worker's computation, the margin's time, keeps
+fresh.
 """
 
 import dataclasses
 import time
 
-from bench_robots import paper_robot, pose_path, ring_robot
+from bench_robots import paper_robot, pose_path
 import numpy as np
 from pycapacity.algorithms import hyper_plane_shift_method
+from robots import cogiro_with_floor_wires
 from timing import HERE, median_and_p99
 
 from wire_interference.analysis.parameter_file import load_robot
@@ -24,17 +28,16 @@ from wire_interference.live.settings import MonitorSettings
 from wire_interference.tensions.capacity import capacity_of, CapacityEvaluator, output_size
 from wire_interference.tensions.statics import make_statics
 
-#: The load of the paper's and the ring robots (CoGiRo has its own): kg, N.
+#: The load of the paper's robot (CoGiRo has its own): kg, N.
 MASS, LIMITS = 10.0, (10.0, 1000.0)
 
 
 def tension_robots():
     """Return the robots of the tension benchmark, by wire count, with a load and limits."""
-    robots = {}
-    for n, robot in ((6, paper_robot()), (12, ring_robot(12))):
-        robots[n] = dataclasses.replace(robot, statics=make_statics(n, MASS, LIMITS))
-    robots[8] = load_robot(HERE.parent / 'config' / 'cogiro.yaml')
-    return dict(sorted(robots.items()))
+    robots = {6: dataclasses.replace(paper_robot(), statics=make_statics(6, MASS, LIMITS)),
+              8: load_robot(HERE.parent / 'config' / 'cogiro.yaml')}
+    robots.update((8 + count, cogiro_with_floor_wires(count)) for count in (2, 4))
+    return robots
 
 
 def bench_tensions(smoke):
@@ -43,7 +46,7 @@ def bench_tensions(smoke):
     rows = []
     for n, robot in tension_robots().items():
         positions, quaternions = pose_path(count)
-        if n == 8:  # CoGiRo's box: positions up to 7 m across, C from 0 to 5 m high
+        if n >= 8:  # CoGiRo's box: positions up to 7 m across, C from 0 to 5 m high
             positions = positions * np.array([4.0, 3.0, 1.0]) + np.array([0.0, 0.0, 2.0])
         rotations = [quaternion_to_matrix(q) for q in quaternions]
         evaluator = CapacityEvaluator.of_robot(robot)
@@ -72,6 +75,7 @@ def bench_tensions(smoke):
                'pycapacity_us': 1e6 * median_and_p99(theirs)[0],
                'largest_difference_n': max(differences, default=0.0)}
         row['speed_up'] = row['pycapacity_us'] / row['margin_us']
+        row['deferred'] = Monitor(robot).tensions_deferred
         row.update(_monitor_us(robot, positions, quaternions, 10 * count))
         rows.append(row)
     return rows

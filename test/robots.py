@@ -26,6 +26,29 @@ def paper_robot(bodies=True):
     return robot if bodies else dataclasses.replace(robot, platform=None)
 
 
+#: Wires that CoGiRo can gain: anchors on the floor, attachments under the platform.
+FLOOR_ANCHORS = [[0.0, -5.0, 0.0], [0.0, 5.0, 0.0], [-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]]
+FLOOR_ATTACHMENTS = [[0.0, -0.3, 0.0], [0.0, 0.3, 0.0], [-0.3, 0.0, 0.0], [0.3, 0.0, 0.0]]
+
+
+def cogiro_with_floor_wires(count=2):
+    """
+    Return CoGiRo (config/cogiro.yaml) with ``count`` (up to 4) wires from the floor.
+
+    With 10 wires (252 facet sets) or 12 (792) its tensions are more than the monitor
+    computes per pose (deferred tensions). It holds its mass at the centre of its box.
+    """
+    robot = load_robot(CONFIG / 'cogiro.yaml')
+    n = robot.wire_count + count
+    statics = dataclasses.replace(robot.statics, min_tensions=np.full(n, 100.0),
+                                  max_tensions=np.full(n, 5000.0))
+    return dataclasses.replace(
+        robot, anchors=np.vstack([robot.anchors, FLOOR_ANCHORS[:count]]),
+        attachments=np.vstack([robot.attachments, FLOOR_ATTACHMENTS[:count]]),
+        min_lengths=np.full(n, 0.1), max_lengths=np.full(n, 20.0),
+        wire_names=tuple(str(k + 1) for k in range(n)), statics=statics)
+
+
 def box_frame_robot(crossed=False):
     """
     Return an 8-wire box-frame robot (IPAnema-like).

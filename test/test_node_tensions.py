@@ -3,13 +3,16 @@ The node's tensions: ~/capacity_margin, ~/tensions, the tensions status, ~/safe,
 
 CoGiRo (config/cogiro.yaml) holds its own mass at the centre of its box but not low in a
 corner, where three wires would have to pull less than their 100 N; an update of its limits
-is judged at once, a bad one refused by name.
+is judged at once, a bad one refused by name. With two more wires (10) its tensions are
+deferred: computed for the newest pose in a thread, and published for that pose.
 """
 
 from conftest import CONFIG
 import numpy as np
+from parameter_files import write_parameter_file
 import pytest
 from rclpy.parameter import Parameter
+from robots import cogiro_with_floor_wires
 from ros_harness import Harness
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
@@ -27,16 +30,22 @@ CENTRE, CORNER = (0.0, 0.0, 2.0), (6.0, 4.0, 0.5)
 TENSIONS = 'wire_interference: tensions'
 
 
-@pytest.fixture
-def cogiro():
-    """Yield the monitor node on CoGiRo, with probes of the tension topics and ~/safe."""
-    harness = Harness(COGIRO)
+def probed(params_file):
+    """Return the monitor node on a robot, with probes of the tension topics and ~/safe."""
+    harness = Harness(params_file)
     harness.margins_n, harness.tensions, harness.safe = [], [], []
     harness.probe.create_subscription(Float64, f'/{NODE_NAME}/capacity_margin',
                                       harness.margins_n.append, 50)
     harness.probe.create_subscription(JointState, f'/{NODE_NAME}/tensions',
                                       harness.tensions.append, 50)
     harness.probe.create_subscription(Bool, f'/{NODE_NAME}/safe', harness.safe.append, 50)
+    return harness
+
+
+@pytest.fixture
+def cogiro():
+    """Yield the monitor node on CoGiRo, probed."""
+    harness = probed(COGIRO)
     yield harness
     harness.close()
 
@@ -110,3 +119,43 @@ def test_limits_update_at_run_time_and_a_bad_one_is_refused(cogiro):
     # and the newest pose is judged again under the new limits at once, below the warning.
     assert cogiro.stream_until(CORNER, IDENTITY, lambda: level(cogiro) == 'WARN')
     assert cogiro.spin_until(lambda: cogiro.margins_n and cogiro.margins_n[-1].data > 0.0)
+
+
+@pytest.fixture
+def ten_wires(tmp_path):
+    """Yield the monitor node on CoGiRo with two floor wires (deferred tensions), probed."""
+    robot, statics = cogiro_with_floor_wires(), ROBOT.statics
+    harness = probed(write_parameter_file(
+        tmp_path / 'ten_wires.yaml', robot, platform_mass=statics.mass,
+        centre_of_mass=statics.centre_of_mass.tolist(), min_tension=100.0,
+        max_tension=5000.0))
+    yield harness
+    harness.close()
+
+
+def test_deferred_tensions_are_published_for_the_pose_they_were_computed_for(ten_wires):
+    robot = ten_wires.monitor.monitor.robot
+    assert ten_wires.monitor.monitor.tensions_deferred
+    assert ten_wires.send_until_accepted(CENTRE, IDENTITY)
+    # The first pose computes its own; then the worker computes the newest pose's.
+    assert ten_wires.stream_until(CENTRE, IDENTITY, lambda: len(ten_wires.tensions) >= 3)
+    evaluator = CapacityEvaluator.of_robot(robot)
+    capacity = evaluator.evaluate(CENTRE, np.eye(3))
+    stamps = [state.header.stamp.sec + 1e-9 * state.header.stamp.nanosec
+              for state in ten_wires.tensions]
+    assert all(a < b for a, b in zip(stamps, stamps[1:]))
+    for state in ten_wires.tensions:
+        assert list(state.name) == list(robot.wire_names)
+        assert np.allclose(state.effort, capacity.tensions, rtol=1e-12)
+    assert ten_wires.spin_until(lambda: len(ten_wires.margins_n) >= len(stamps))
+    assert all(margin.data == pytest.approx(capacity.margin, rel=1e-12)
+               for margin in ten_wires.margins_n)
+    # A pose judged on an earlier pose's tensions, unmoved: held, its margin a bound.
+    assert ten_wires.stream_until(CENTRE, IDENTITY, lambda: level(ten_wires) == 'OK' and float(
+        ten_wires.values('tensions')['age']) > 0.0)
+    values = ten_wires.values('tensions')
+    assert values['state'] == 'held'
+    assert float(values['age']) <= ten_wires.monitor.monitor.settings.pose_timeout
+    # The margin of a pose judged on earlier tensions is a bound: the proof allowance below.
+    assert 0.0 < ten_wires.monitor.monitor.last.capacity_margin <= capacity.margin
+    assert ten_wires.spin_until(lambda: ten_wires.safe and ten_wires.safe[-1].data)

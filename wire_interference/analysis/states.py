@@ -55,6 +55,9 @@ class TensionState(Labelled):
     NOT_HELD = capacity.NOT_HELD
     #: The structure matrix is rank deficient: no margin is a number.
     SINGULAR = capacity.SINGULAR
+    #: Judged on an earlier pose's tensions, neither proved held nor proved not held
+    #: (``tensions.capacity.carried_into``: the monitor's deferred tensions).
+    UNPROVED = capacity.UNPROVED
 
 
 class Level(enum.IntEnum):

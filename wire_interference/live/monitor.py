@@ -16,11 +16,17 @@ orchestrates, and is tested without rclpy:
   was published is remembered (``live.published``) for the rule of ``live.publication``;
 - the look-ahead (``live.lookahead``) runs at most every ``approach_period`` when
   ``approach_horizon`` is not 0;
+- with the tension analysis on, a pose's tensions are computed with it, unless the robot has
+  more than ``PER_POSE_FACET_SETS`` facet sets (from 10 wires on, for a platform with 6
+  degrees of freedom): then they are deferred (``live.step.DEFERRED``) and computed for the
+  newest pose at most every ``tension_period`` (``tension_job``, ``compute_tensions``, in
+  the node's worker thread); each pose carries the newest, their age in its statuses;
 - a new geometry or new settings (``replace``) judge the newest pose again at once.
 """
 
 import dataclasses
 import math
+import threading
 
 import numpy as np
 
@@ -37,11 +43,14 @@ from wire_interference.live.lookahead import LookAhead
 from wire_interference.live.published import PublishedLevels, SETTLED
 from wire_interference.live.settings import MonitorSettings
 from wire_interference.live.statuses import monitor_statuses
-from wire_interference.live.step import (ACCEPTED, BRIDGED, ERRORS, INTERFERENCE,
+from wire_interference.live.step import (ACCEPTED, BRIDGED, DEFERRED, ERRORS, INTERFERENCE,
                                          LEVELS_CHANGED, NEWLY_CROSSED, PoseUpdate,
                                          POSITION_NOT_FINITE, POSITION_UNREACHABLE,
                                          QUATERNION_BASE, REFUSAL, STAMP_NOT_FINITE, STAMP_ZERO,
-                                         StepArrays)
+                                         StepArrays, TENSION_LENGTHS, TENSION_POSITION,
+                                         TENSION_STAMP)
+from wire_interference.tensions.capacity import (capacity_of, CapacityEvaluator, output_size,
+                                                 PER_POSE_FACET_SETS)
 
 
 class Monitor:
@@ -60,6 +69,14 @@ class Monitor:
         #: The bodies of the reports' body rows (``PoseReport.body_rows``).
         self.body_rows = self.evaluator.body_rows
         self._arrays = StepArrays(self.evaluator, self.settings)
+        # The tension worker's own evaluator (its work arrays are not the kernel's), and the
+        # lock that keeps its installs apart from the poses' kernel.
+        self._tensions = CapacityEvaluator.of_robot(robot)
+        self._tension_lock = threading.Lock()
+        #: Whether the tensions are deferred (the module documentation).
+        self.tensions_deferred = (self._tensions is not None
+                                  and len(self._tensions.facet_sets) > PER_POSE_FACET_SETS)
+        self._tension_job = None  # the stamp of the newest tension job
         self._published = PublishedLevels(self._arrays.memory)
         self.counters = Counters()
         self._lookahead = LookAhead(self.settings, robot.frame_id, self.counters)
@@ -91,6 +108,8 @@ class Monitor:
         complete_body_margins(report.evaluator.floats, report.evaluator.ints,
                               report.values.copy())
         scratch.escalated(stamp)
+        if scratch.tensions_deferred:
+            scratch.compute_tensions(scratch.tension_job(stamp))
         scratch.record_error('warm up', RuntimeError('warm up'))
         scratch.reset()
         scratch.replace(self.robot, self.settings)
@@ -187,8 +206,10 @@ class Monitor:
         qx, qy, qz, qw = quaternion
         spare = 1 - self._current
         flags = spare | (BRIDGED if bridged else 0) | (
-            ERRORS if self.counters.errors_since_reset else 0)
-        code = self._arrays.step(flags, x, y, z, qx, qy, qz, qw, stamp, now)
+            ERRORS if self.counters.errors_since_reset else 0) | (
+            DEFERRED if self.tensions_deferred else 0)
+        with self._tension_lock:
+            code = self._arrays.step(flags, x, y, z, qx, qy, qz, qw, stamp, now)
         if code & REFUSAL != ACCEPTED:
             if counted:
                 self.reject(self._rejection(code & REFUSAL, (x, y, z), (qx, qy, qz, qw),
@@ -221,6 +242,41 @@ class Monitor:
     def look_ahead(self, job):
         """Run the look-ahead of an ``approach_job`` and keep it; return its Approach."""
         return self._lookahead.run(self.robot, self.evaluator, job)
+
+    def tension_job(self, now):
+        """
+        Return the newest pose for its tensions to be computed: its TENSION_POSE and R (3, 3).
+
+        None unless the tensions are deferred, the newest pose is fresh, carries earlier
+        tensions than its own and was not handed out already.
+        """
+        last = self.last
+        if (not self.tensions_deferred or self.stale(now) or last.tension_stamp == self.last_stamp
+                or self._tension_job == self.last_stamp):
+            return None
+        self._tension_job = self.last_stamp
+        quaternion = np.array(self._arrays.inputs(self._current)[1])
+        pose = np.concatenate([[self.last_stamp], last.position, quaternion / np.linalg.norm(
+            quaternion), last.report.lengths])
+        return pose, last.rotation.copy()
+
+    def compute_tensions(self, job):
+        """
+        Compute a ``tension_job``'s tensions and make them the newest that poses carry.
+
+        One thread at a time (the node's tension worker). Return the pose's stamp, its
+        Capacity and its wires' lengths (n,), or None when tensions of a later pose came first.
+        """
+        pose, rotation = job
+        size = output_size(self.robot.wire_count)
+        out = np.concatenate([np.empty(size), pose])
+        self._tensions.evaluate_into(pose[TENSION_POSITION:TENSION_POSITION + 3], rotation,
+                                     out[:size])
+        with self._tension_lock:
+            if not self._arrays.install_tensions(out):
+                return None
+        return (float(pose[TENSION_STAMP]), capacity_of(out[:size]),
+                pose[TENSION_LENGTHS:].copy())
 
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""
@@ -349,7 +405,7 @@ class Monitor:
         last = self.last
         pose = None if last is None else (last.report.values.copy(),
                                           last.report.verdicts.copy(), last.judgement.copy(),
-                                          last.code, last.capacity.copy())
+                                          last.code, last.tension_buffer.copy())
         return snapshots.StatusSnapshot(now, self.prefix, self.settings, self.last_time,
                                         self.last_stamp, pose, self.crossed.copy(),
                                         dataclasses.replace(self.counters), self.approach,

@@ -61,6 +61,10 @@ MONITOR_PARAMETERS = (
                   'Shortest interval (s) between two look-aheads, each for the newest pose '
                   '(in a thread of their own: they never hold up a pose).', 0.02,
                   minimum=1e-3),
+    ParameterSpec('tension_period', 'double',
+                  'Shortest interval (s) between two tension analyses of the newest pose, for '
+                  'a robot with too many wires to have them with every pose (in a thread of '
+                  'their own: they never hold up a pose).', 0.01, minimum=1e-3),
     ParameterSpec('min_time_to_interference', 'double',
                   '~/safe is false while the time to interference is below this (s); 0: '
                   '~/safe does not look ahead.', 0.0, minimum=0.0),
@@ -100,6 +104,7 @@ class MonitorSettings:
     path_resolution: float = _default('path_resolution')
     approach_horizon: float = _default('approach_horizon')
     approach_period: float = _default('approach_period')
+    tension_period: float = _default('tension_period')
     min_time_to_interference: float = _default('min_time_to_interference')
     safe_period: float = _default('safe_period')
     hardware_id: str = _default('hardware_id')

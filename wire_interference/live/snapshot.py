@@ -37,7 +37,7 @@ class StatusSnapshot:
     """
     What the statuses of a moment ``now`` are built from, in arrays of its own.
 
-    ``pose`` is the newest accepted pose's values, verdicts, judgement, code and capacity
+    ``pose`` is the newest accepted pose's values, verdicts, judgement, code and tension buffer
     (``live.step.PoseUpdate``; None before one), accepted at ``last_time`` and stamped
     ``last_stamp``; ``crossed`` the latched crossings, ``counters`` the monitor's
     ``live.counters.Counters``, ``approach`` the newest look-ahead; ``only`` the mask of the

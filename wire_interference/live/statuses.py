@@ -53,9 +53,9 @@ class _Moment:
         self.crossed, self.counters = snapshot.crossed, snapshot.counters
         self.last = None
         if snapshot.pose is not None:
-            values, verdicts, judgement, code, capacity = snapshot.pose
+            values, verdicts, judgement, code, tension_buffer = snapshot.pose
             self.last = PoseUpdate(PoseReport(evaluator, values, verdicts), judgement,
-                                   step_sizes(evaluator), capacity)
+                                   step_sizes(evaluator), tension_buffer)
             self.last.code = code
 
 
@@ -171,19 +171,30 @@ def _tension_status(moment, last):
     at_min = [robot.wire_names[k] for k in capacity.at_min]
     limiting = ', '.join([f'{wire} at max' for wire in at_max]
                          + [f'{wire} at min' for wire in at_min])
-    values = [('state', state.label), ('capacity_margin', status_number(capacity.margin)),
+    # The age of the tensions: 0 when computed with the pose, else how much earlier the pose
+    # they were computed for is stamped (deferred tensions, live.monitor).
+    age = moment.snapshot.last_stamp - last.tension_stamp
+    values = [('state', state.label), ('age', status_number(age)),
+              ('capacity_margin', status_number(capacity.margin)),
               ('static_margin', status_number(capacity.static_margin)),
               ('at_max_tension', ', '.join(at_max)), ('at_min_tension', ', '.join(at_min))]
     for k, wire in enumerate(robot.wire_names):
         values.append((f'{wire}.tension', 'none' if capacity.tensions is None
                        else status_number(capacity.tensions[k])))
+    # Tensions of an earlier pose bound this one's margin: from below held, above not held.
+    bound = '' if age == 0.0 else ('at most ' if state == TensionState.NOT_HELD
+                                   else 'at least ')
     if state == TensionState.SINGULAR:
         message = 'singular: the wires cannot balance every wrench'
     elif state == TensionState.NOT_HELD:
-        message = f'cannot be held: capacity margin {capacity.margin:.4g} N ({limiting})'
+        message = f'cannot be held: capacity margin {bound}{capacity.margin:.4g} N ({limiting})'
+    elif state == TensionState.UNPROVED:
+        message = f'not proved held, {age:.3g} s after the pose whose tensions were computed'
+        if math.isfinite(capacity.margin):
+            message += f' (capacity margin at least {capacity.margin:.4g} N)'
     else:
         message = (f'{"warning: " if level == Level.WARN else ""}held, capacity margin '
-                   f'{capacity.margin:.4g} N')
+                   f'{bound}{capacity.margin:.4g} N')
     return Status(level, name, message, tuple(values))
 
 
@@ -220,7 +231,8 @@ def _summary_status(moment, statuses):
     elif last.interference:
         message = 'INTERFERENCE'
     elif last.tension_level == Level.ERROR:
-        message = 'TENSIONS: the platform cannot be held'
+        message = ('TENSIONS: not proved held' if last.tension_state == TensionState.UNPROVED
+                   else 'TENSIONS: the platform cannot be held')
     elif counters.errors_since_reset:
         message = f'internal error: {counters.last_error}'
     else:

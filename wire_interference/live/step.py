@@ -12,8 +12,10 @@ MEMORY kept from pose to pose. Nothing is allocated per pose.
   not finite or zero, or it differs from the clock by more than the skew (0: no check).
 - An accepted pose is evaluated (``analysis.evaluation.evaluate_into``); with BRIDGED, the
   motion from the other buffer's pose is checked for crossings
-  (``wires.crossing.pair_crossed``), latched in the memory until the monitor's reset; then
-  the pose is judged (``states_into``, by ``analysis.states``' rules): every pair's State,
+  (``wires.crossing.pair_crossed``), latched in the memory until the monitor's reset; with
+  the tension analysis on, its tensions are computed (``tensions.capacity.capacity_into``),
+  or with DEFERRED carried from the newest computed for an earlier pose; then the pose is
+  judged (``states_into``, by ``analysis.states``' rules): every pair's State,
   every status's Level.
 - Its code then carries INTERFERENCE, LEVELS_CHANGED (levels other than those published),
   NEWLY_CROSSED and ESCALATION (``escalates``: what ``live.publication`` sends at once).
@@ -25,12 +27,13 @@ import numpy as np
 
 from wire_interference.analysis.evaluation import (ANCHORS, ATTACHMENT_POINTS, BODY_INTERFERING,
                                                    BODY_MARGINS, CAPACITY_BASE, CONSTANTS,
-                                                   DIAMETER,
-                                                   evaluate_into, ITEM_LIMITS, LENGTH_MARGINS,
+                                                   DIAMETER, evaluate_into, ITEM_LIMITS,
+                                                   LENGTH_MARGINS, LENGTHS,
                                                    PAIR_DISTANCES, PAIR_INTERFERING, PAIRS,
                                                    POSE, POSE_FIELDS, PoseReport, POSITION,
                                                    ROTATION, SCALE, SIZES, TABLE_COUNT,
                                                    VERDICT_FIELDS, VERDICTS)
+from wire_interference.analysis.path_check import turn_bound
 from wire_interference.analysis.states import (capacity_level, contact_state, CROSSED_CODE,
                                                ERROR_LEVEL, length_level, length_state,
                                                OK_LEVEL, state_level, summary_level)
@@ -39,17 +42,18 @@ from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, QUATERNION_OK
 from wire_interference.geometry.rotation import quaternion_problem
 from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
-from wire_interference.tensions.capacity import (capacity_into, COLUMNS, DISTRIBUTED, MARGIN,
-                                                 output_size, RESULT_SIZE,
+from wire_interference.tensions.capacity import (capacity_into, carried_into, COLUMNS,
+                                                 DISTRIBUTED, MARGIN, output_size, RESULT_SIZE,
                                                  STATE as CAPACITY_STATE, WORK)
 from wire_interference.wires.crossing import pair_crossed
 
 #: The monitor's limits (float64): the anchors' centre, the reach, the quaternion tolerance,
-#: the stamp skew, the warning distance and capacity.
+#: the stamp skew, the warning distance and capacity, and the oldest tensions a pose may
+#: carry (s, the pose timeout: see DEFERRED).
 LIMITS = Layout(centre=3, reach=1, norm_tolerance=1, skew=1, warning_distance=1,
-                warning_capacity=1)
-CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE, WARNING_CAPACITY = range(
-    len(LIMITS.names))
+                warning_capacity=1, tension_age=1)
+(CENTRE, REACH, NORM_TOLERANCE, SKEW, WARNING_DISTANCE, WARNING_CAPACITY,
+ TENSION_AGE) = range(len(LIMITS.names))
 #: What a pose came with, besides C (in POSE): its quaternion (x, y, z, w), its stamp and
 #: the monitor's clock when it came (float64), so that it can be judged again.
 INPUTS = Layout(quaternion=4, stamp=1, arrival=1)
@@ -67,16 +71,26 @@ PAIR_STATES, PAIR_LEVELS, BODY_LEVELS, LENGTH_LEVEL, TENSION_LEVEL, SUMMARY_LEVE
 #: the window of the status publication began (``live.publication``).
 MEMORY = Layout(latched='p', published='levels', worst='levels')
 LATCHED, PUBLISHED, WORST = range(len(MEMORY.names))
+#: What a pose's tensions say of the pose they were computed for, after their output
+#: (``tensions.capacity.capacity_into``): its stamp, C, unit quaternion and wire lengths.
+TENSION_POSE = Layout(tension_stamp=1, tension_position=3, tension_quaternion=4,
+                      tension_lengths='n')
+_TENSION_OFFSETS = TENSION_POSE.offsets({'n': 0})
+TENSION_STAMP, TENSION_POSITION, TENSION_QUATERNION, TENSION_LENGTHS = (
+    int(_TENSION_OFFSETS[k]) for k in range(len(TENSION_POSE.names)))
 #: The monitor's two arrays, as the kernel takes them: the floats (its limits, each wire's
-#: move since the pose before, two pose buffers, their inputs and their capacities: the
-#: output of ``tensions.capacity.capacity_into`` with the tension analysis on, else none)
-#: and the bytes (its memory, then two buffers of verdicts and of
-#: judgements); buffer k is the newest pose or the one before it, in turn.
+#: move since the pose before, two pose buffers, their inputs and their tensions, the newest
+#: tensions computed and each wire's shortest length on a motion) and the bytes (its memory,
+#: then two buffers of verdicts and of judgements); buffer k is the newest pose or the one
+#: before it, in turn. Tensions, with the tension analysis on (else none), are an output of
+#: ``capacity_into`` and the TENSION_POSE of the pose it was computed for.
 FLOATS = Layout(limit_values=LIMITS.size({}), moves='n', poses=(2, 'pose'),
-                input_buffers=(2, INPUTS.size({})), capacities=(2, 'capacity'))
+                input_buffers=(2, INPUTS.size({})), capacities=(2, 'capacity'),
+                newest_tensions='capacity', shortest='n')
 BYTES = Layout(memory_bytes='memory', verdict_buffers=(2, 'verdicts'),
                judgement_buffers=(2, 'judgement'))
-LIMIT_VALUES, MOVES, POSES, INPUT_BUFFERS, CAPACITIES = range(len(FLOATS.names))
+LIMIT_VALUES, MOVES, POSES, INPUT_BUFFERS, CAPACITIES, NEWEST_TENSIONS, SHORTEST = range(
+    len(FLOATS.names))
 MEMORY_BYTES, VERDICT_BUFFERS, JUDGEMENT_BUFFERS = range(len(BYTES.names))
 #: The monitor's own tables, after the evaluator's in its pack (the tension analysis' among
 #: those, from CAPACITY_BASE): its floats (FLOATS), and the field offsets of its layouts.
@@ -85,8 +99,12 @@ STATE, FLOAT_FIELDS, BYTE_FIELDS, JUDGEMENT_FIELDS, MEMORY_FIELDS = range(TABLE_
 _LIMIT_OFFSETS = LIMITS.offsets({})
 _INPUT_OFFSETS = INPUTS.offsets({})
 #: ``monitor_step``'s flags: the buffer to fill (the other holds the pose before), whether
-#: the motion from that pose is checked for crossings, whether a callback error is latched.
-SPARE, BRIDGED, ERRORS = 1, 2, 4
+#: the motion from that pose is checked for crossings, whether a callback error is latched,
+#: and whether the tensions are deferred: a pose is then judged on the newest tensions
+#: computed (by ``install_tensions``, or at a pose), and their bounds over the motion from
+#: their pose (``tensions.capacity.carried_into``), when that pose is stamped at most the
+#: tension age before it, and has its own computed otherwise.
+SPARE, BRIDGED, ERRORS, DEFERRED = 1, 2, 4, 8
 
 #: What ``monitor_step`` finds wrong with a pose (QUATERNION_* codes plus QUATERNION_BASE),
 #: in the order it checks; an accepted pose's code carries the flags below.
@@ -109,21 +127,26 @@ class PoseUpdate:
     ``length_level`` and ``summary_level`` the Levels of the statuses; ``newly_crossed`` the
     pairs whose wires passed through each other since the previous pose; ``levels_changed``
     that the levels differ from the statuses last published. With the tension analysis on,
-    ``capacity`` holds the pose's output of ``tensions.capacity.capacity_into``
-    (``tension_state``, ``capacity_margin``, ``tensions``; empty when it is off) and
-    ``tension_level`` its Level.
+    ``tension_buffer`` holds the pose's output of ``tensions.capacity.capacity_into``,
+    ``capacity`` (``tension_state``, ``capacity_margin``, ``tensions``; empty when the
+    analysis is off), then the TENSION_POSE of the pose it was computed for
+    (``tension_stamp``: this pose's, or with DEFERRED tensions an earlier one's, whose
+    output this pose's bounds: ``tensions.capacity.carried_into``), and ``tension_level``
+    is its Level.
 
     An update of a monitor is a view of one of its two buffers: it holds until the monitor's
     next pose, which may reuse its buffer; ``copy()`` keeps one for longer.
     """
 
-    __slots__ = ('report', 'judgement', 'fields', 'sizes', 'code', 'newly_crossed', 'capacity')
+    __slots__ = ('report', 'judgement', 'fields', 'sizes', 'code', 'newly_crossed',
+                 'tension_buffer', 'capacity')
 
-    def __init__(self, report, judgement, sizes, capacity):
+    def __init__(self, report, judgement, sizes, tension_buffer):
         self.report, self.judgement, self.sizes = report, judgement, sizes
         self.fields = JUDGEMENT.views(judgement, sizes)
         self.code, self.newly_crossed = 0, ()
-        self.capacity = capacity
+        self.tension_buffer = tension_buffer
+        self.capacity = tension_buffer[:output_size(sizes['n']) if len(tension_buffer) else 0]
 
     interference = property(lambda self: bool(self.code & INTERFERENCE),
                             doc='Any pair or wire interfering, or a crossing latched.')
@@ -157,6 +180,13 @@ class PoseUpdate:
         return float(self.capacity[MARGIN]) if len(self.capacity) else None
 
     @property
+    def tension_stamp(self):
+        """Return the stamp (s) of the pose whose tensions this one carries (None: off)."""
+        if not len(self.tension_buffer):
+            return None
+        return float(self.tension_buffer[len(self.capacity) + TENSION_STAMP])
+
+    @property
     def tensions(self):
         """Return the tension distribution (n,) in N, a view; None: none, or off."""
         if not len(self.capacity) or not self.capacity[DISTRIBUTED]:
@@ -173,7 +203,7 @@ class PoseUpdate:
         report = self.report
         update = PoseUpdate(PoseReport(report.evaluator, report.values.copy(),
                                        report.verdicts.copy()),
-                            self.judgement.copy(), self.sizes, self.capacity.copy())
+                            self.judgement.copy(), self.sizes, self.tension_buffer.copy())
         update.code, update.newly_crossed = self.code, self.newly_crossed
         return update
 
@@ -182,7 +212,8 @@ def step_sizes(evaluator):
     """Return the sizes of the monitor's layouts for an evaluator's robot."""
     n, p, b = evaluator.sizes['n'], evaluator.sizes['p'], evaluator.sizes['b']
     t = 0 if evaluator.robot.statics is None else 1
-    sizes = dict(evaluator.sizes, w=n if b else 0, t=t, capacity=t * output_size(n))
+    sizes = dict(evaluator.sizes, w=n if b else 0, t=t,
+                 capacity=t * (output_size(n) + TENSION_POSE.size({'n': n})))
     sizes.update(levels=JUDGEMENT.size(sizes) - p, pose=POSE.size(sizes),
                  verdicts=VERDICTS.size(sizes), judgement=JUDGEMENT.size(sizes))
     sizes['memory'] = MEMORY.size(sizes)
@@ -217,6 +248,11 @@ class StepArrays:
         limits['skew'][0] = settings.max_stamp_skew
         limits['warning_distance'][0] = settings.warning_distance
         limits['warning_capacity'][0] = settings.warning_capacity
+        limits['tension_age'][0] = settings.pose_timeout
+        self._newest = floats['newest_tensions']
+        self._stamp_at = output_size(robot.wire_count) + TENSION_STAMP
+        if len(self._newest):  # none yet: the first pose computes its own
+            self._newest[self._stamp_at] = math.nan
         self.memory = MEMORY.views(marks['memory_bytes'], sizes)
         self.memory['latched'] = self.memory['latched'].view(np.bool_)
         self._inputs = [INPUTS.views(floats['input_buffers'][k], {}) for k in range(2)]
@@ -229,6 +265,18 @@ class StepArrays:
         """Check, evaluate and judge one pose into buffer ``flags & SPARE``; return its code."""
         return _step(self._floats, self._ints, self._bytes, flags, x, y, z, qx, qy, qz, qw,
                      stamp, now)
+
+    def install_tensions(self, tensions):
+        """
+        Make ``tensions`` (an output and its TENSION_POSE) the newest, unless they are older.
+
+        For DEFERRED tensions: the caller holds the monitor's lock around this and ``step``.
+        """
+        newest, at = self._newest, self._stamp_at
+        if tensions[at] <= newest[at]:
+            return False
+        newest[:] = tensions
+        return True
 
     def judge(self, k, errors):
         """Judge the pose of buffer k again (after a reset, or an error); return the latch."""
@@ -302,6 +350,50 @@ def _crossings_into(floats, ints, previous, values, moves, marks):
             latched[k] = True
             newly = True
     return newly
+
+
+@kernel
+def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions, oldest):
+    """
+    Write a pose's tensions (``tensions``: output and TENSION_POSE) with its figures in values.
+
+    With DEFERRED and the newest tensions computed for a pose stamped at most ``oldest``
+    seconds before it, bounds from them (``carried_into``); otherwise its own, computed
+    (``capacity_into``), which become the newest. ``qx`` .. ``qw``: its quaternion.
+    """
+    n = ints_table(ints, SIZES)[0]
+    state = floats_table(floats, ints, STATE)
+    state_fields = ints_table(ints, FLOAT_FIELDS)
+    fields = ints_table(ints, POSE_FIELDS)
+    position, lengths = field(values, fields, POSITION), field(values, fields, LENGTHS)
+    newest = field(state, state_fields, NEWEST_TENSIONS)
+    size = output_size(n)
+    output, pose, computed = tensions[:size], tensions[size:], newest[size:]
+    norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
+    age = stamp - computed[TENSION_STAMP]  # not a number before the first tensions
+    if flags & DEFERRED and 0.0 <= age <= oldest:
+        before = computed[TENSION_POSITION:TENSION_POSITION + 3]
+        q = computed[TENSION_QUATERNION:TENSION_QUATERNION + 4]
+        step = math.sqrt((position[0] - before[0]) ** 2 + (position[1] - before[1]) ** 2
+                         + (position[2] - before[2]) ** 2)
+        carried_into(floats, ints, CAPACITY_BASE, newest[:size], step,
+                     turn_bound(q[0], q[1], q[2], q[3], qx, qy, qz, qw),
+                     computed[TENSION_LENGTHS:TENSION_LENGTHS + n], lengths,
+                     field(state, state_fields, SHORTEST), output)
+        pose[:] = computed
+        return
+    capacity_into(floats, ints, CAPACITY_BASE, position, rows(field(values, fields, ROTATION), 3),
+                  floats_table(floats, ints, CAPACITY_BASE + WORK),
+                  ints_table(ints, CAPACITY_BASE + COLUMNS), output)
+    pose[TENSION_STAMP] = stamp
+    for axis in range(3):
+        pose[TENSION_POSITION + axis] = position[axis]
+    at = TENSION_QUATERNION
+    pose[at], pose[at + 1], pose[at + 2], pose[at + 3] = qx, qy, qz, qw
+    for k in range(n):
+        pose[TENSION_LENGTHS + k] = lengths[k]
+    newest[:] = tensions
 
 
 @kernel
@@ -433,10 +525,8 @@ def monitor_step(floats, ints, marks, flags, x, y, z, qx, qy, qz, qw, stamp, now
                                 limits[limit_fields[WARNING_DISTANCE]])
     capacity = _float_buffer(floats, ints, CAPACITIES, spare)
     if len(capacity):
-        rotation = rows(field(values, fields, ROTATION), 3)
-        capacity_into(floats, ints, CAPACITY_BASE, position, rotation,
-                      floats_table(floats, ints, CAPACITY_BASE + WORK),
-                      ints_table(ints, CAPACITY_BASE + COLUMNS), capacity)
+        _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, capacity,
+                       limits[limit_fields[TENSION_AGE]])
     code = ACCEPTED
     if flags & BRIDGED and _crossings_into(floats, ints,
                                            _float_buffer(floats, ints, POSES, 1 - spare),

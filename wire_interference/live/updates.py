@@ -16,7 +16,7 @@ from wire_interference.errors import InputError
 from wire_interference.live.settings import monitor_settings_from_parameters, MonitorSettings
 
 #: The settings whose change restarts the node's timers.
-PERIODS = ('diagnostic_period', 'marker_period', 'approach_period')
+PERIODS = ('diagnostic_period', 'marker_period', 'approach_period', 'tension_period')
 
 
 @dataclass(frozen=True)

@@ -106,18 +106,18 @@ def time_message(nanoseconds):
     return Time(sec=nanoseconds // 10**9, nanosec=nanoseconds % 10**9)
 
 
-def tension_message(robot, update, stamp):
+def tension_message(robot, lengths, tensions, stamp):
     """
     Return the sensor_msgs/JointState of a pose's wires: names, lengths (m), tensions (N).
 
-    Each wire is the joint of its winch: ``position`` its length, ``effort`` its tension
-    from the distribution, empty when no tension vector holds the platform; ``velocity``
-    empty. ``stamp`` is the pose's (builtin_interfaces/Time).
+    Each wire is the joint of its winch: ``position`` its length (``lengths`` (n,)),
+    ``effort`` its tension from the distribution (``tensions`` (n,)), empty when no tension
+    vector holds the platform (None); ``velocity`` empty. ``stamp`` is the pose's
+    (builtin_interfaces/Time).
     """
-    message = JointState(name=list(robot.wire_names), position=update.report.lengths.tolist())
+    message = JointState(name=list(robot.wire_names), position=lengths.tolist())
     message.header.stamp = stamp
     message.header.frame_id = robot.frame_id
-    tensions = update.tensions
     if tensions is not None:
         message.effort = tensions.tolist()
     return message

@@ -107,6 +107,8 @@ class InterferenceMonitor(Node):
         # The look-ahead's path checks, in a thread of their own (their kernels release the
         # interpreter lock): no pose waits for one.
         self._lookahead_worker = Worker('lookahead', lambda: not self.context.ok())
+        # Deferred tensions (a robot with many wires) likewise.
+        self._tension_worker = Worker('tensions', lambda: not self.context.ok())
         self._printed = collections.deque()  # (snapshot, bytes or None) built
         self._publication = StatusPublication(self.monitor, settings.status_min_interval,
                                               self._send_statuses, self._hand_off)
@@ -169,6 +171,8 @@ class InterferenceMonitor(Node):
                                          self._guarded('markers', self._publish_markers)),
             'lookahead': self.create_timer(settings.approach_period,
                                            self._guarded('lookahead', self._look_ahead)),
+            'tensions': self.create_timer(settings.tension_period,
+                                          self._guarded('tensions', self._defer_tensions)),
         }
 
     def _publish_safe(self):
@@ -239,10 +243,9 @@ class InterferenceMonitor(Node):
             return
         self._interference.publish(Bool(data=update.interference))
         self._min_margin.publish(Float64(data=update.min_margin))
-        if update.capacity_margin is not None:
-            self._capacity_margin.publish(Float64(data=update.capacity_margin))
-            self._tensions.publish(ros_messages.tension_message(self.monitor.robot, update,
-                                                                header.stamp))
+        if update.tension_stamp is not None and update.tension_stamp == self.monitor.last_stamp:
+            self._publish_tensions(update.capacity_margin, update.report.lengths,
+                                   update.tensions, header.stamp)
         time_left = self.monitor.time_left()
         if time_left is not None:
             self._time_to_interference.publish(Float64(data=time_left))
@@ -268,6 +271,28 @@ class InterferenceMonitor(Node):
         if job is not None:
             self._lookahead_worker.submit('lookahead', lambda: monitor.look_ahead(job))
 
+    def _publish_tensions(self, margin, lengths, tensions, stamp):
+        """Publish the tensions of one pose (stamped ``stamp``, a Time) as they were computed."""
+        self._capacity_margin.publish(Float64(data=margin))
+        self._tensions.publish(ros_messages.tension_message(self.monitor.robot, lengths,
+                                                            tensions, stamp))
+
+    def _defer_tensions(self):
+        """Hand the newest pose's deferred tensions, when due, to their worker."""
+        monitor = self.monitor
+        job = monitor.tension_job(self._now())
+        if job is not None:
+            self._tension_worker.submit('tensions', lambda: self._tensions_computed(
+                monitor, monitor.compute_tensions(job)))
+
+    def _tensions_computed(self, monitor, computed):
+        """Publish deferred tensions (in their worker) unless later ones or a new geometry came."""
+        if computed is None or monitor is not self.monitor:
+            return
+        stamp, capacity, lengths = computed
+        self._publish_tensions(capacity.margin, lengths, capacity.tensions,
+                               ros_messages.time_message(round(stamp * 1e9)))
+
     def _on_reset(self, request, response):
         cleared = self.monitor.reset()
         response.success = True
@@ -278,7 +303,8 @@ class InterferenceMonitor(Node):
 
     def _on_watchdog(self):
         for key, error in (self._worker.errors() + self._path_worker.errors()
-                           + self._status_worker.errors() + self._lookahead_worker.errors()):
+                           + self._status_worker.errors() + self._lookahead_worker.errors()
+                           + self._tension_worker.errors()):
             self._record_error(key, error)
         now = self._now()
         while self._printed:
@@ -368,7 +394,7 @@ class InterferenceMonitor(Node):
         for offload in (self._offload, self._paths, self._printer):
             offload.close()
         for worker in (self._worker, self._path_worker, self._status_worker,
-                       self._lookahead_worker):
+                       self._lookahead_worker, self._tension_worker):
             worker.stop()
         return super().destroy_node()
 

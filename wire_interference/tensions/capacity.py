@@ -59,6 +59,16 @@ its normal part over |v|), and the moment ``(R b_k) x u_k / L`` changes at most 
 (``|du_k|`` alone for a point mass). A bound L_M of the margin's rate on a piece of a path
 then proves it held on the whole piece as the geometric items are proved clear: M >= 0 at
 both ends and ``min(m_0, m_1, (m_0 + m_1 - L_M h) / 2)`` beyond ``CAPACITY_ALLOWANCE``.
+
+**A pose judged on an earlier pose's tensions** (``carried_into``, the monitor's deferred
+tensions). M is a function of the pose alone, so the straight motion from the earlier pose to
+the later one (C on the segment, R by slerp: whatever the platform did in between) bounds its
+change by L_M of that motion at s = 1: ``M_1 >= M_0 - L_M`` and ``M_1 <= M_0 + L_M``. Held at
+the earlier pose (margin m_0 = M_0 >= 0), the later pose is proved held when
+``m_0 - L_M`` is beyond the allowance, and is otherwise UNPROVED, its margin at least that.
+Not held there, M_0 <= m_0 (M is the least over more normals) and the later pose is proved
+not held when ``m_0 + L_M`` stays below minus the allowance (its margin then at most that);
+otherwise, and after a singular pose, it is UNPROVED with no bound (-inf).
 """
 
 from dataclasses import dataclass
@@ -72,8 +82,9 @@ from wire_interference.geometry.tolerances import (BALANCE_TOLERANCE, PROOF_ALLO
                                                    RANK_TOLERANCE, RELATIVE_TOLERANCE)
 
 #: The kernel's states of a pose's tensions: every required wrench is available (held), one
-#: is not (not held), or W is rank deficient (singular: no margin is a number).
-HELD, NOT_HELD, SINGULAR = range(3)
+#: is not (not held), or W is rank deficient (singular: no margin is a number); a pose judged
+#: on an earlier pose's tensions may be neither proved held nor not held (unproved).
+HELD, NOT_HELD, SINGULAR, UNPROVED = range(4)
 #: A result's numbers (float64): the state, the capacity and static margins (N; -inf when
 #: singular), the limiting facet (its index in the facet sets, -1: none) and side (+1, -1),
 #: whether a tension distribution was found (1.0) and the Newton steps it took.
@@ -92,6 +103,11 @@ TABLE_COUNT = 13
 #: RELATIVE_TOLERANCE of it has no direction), and the proof allowance of a margin in N:
 #: PROOF_ALLOWANCE (``analysis.margins``) of the largest forces, |m g| + sum t_max.
 MOMENT_LENGTH, SCALE, CAPACITY_ALLOWANCE = range(3)
+#: The most facet sets whose margin the monitor computes with every pose: 9 wires of a
+#: platform with 6 degrees of freedom (126 sets, about 55 us a pose here; 10 wires take 104
+#: us, 12 wires 330 us). With more, the newest pose's are computed in a thread of their own
+#: (``live.monitor``).
+PER_POSE_FACET_SETS = 126
 #: The most Newton steps of the distribution, and of halvings in one line search.
 DISTRIBUTION_STEPS = 100
 HALVINGS = 60
@@ -453,6 +469,37 @@ def margin_rate(floats, ints, base, step, turn, lengths):
         rate += turn * lever * math.sqrt(weight[0] ** 2 + weight[1] ** 2
                                          + weight[2] ** 2) / length
     return rate
+
+
+@kernel
+def carried_into(floats, ints, base, computed, step, turn, before, after, shortest, out):
+    """
+    Write the tensions of a pose judged on an earlier pose's (``computed``) into ``out``.
+
+    Module documentation: the bounds. ``step`` is |C_1 - C_0|, ``turn`` a bound of the
+    angle between the two orientations, ``before`` and ``after`` (m,) the wires' lengths at
+    the two poses; ``shortest`` (m,) gets each wire's length from below on the straight
+    motion. ``out`` is ``computed`` (``output_size``: its limiting facet and distribution
+    too) with the state and the two margins of the later pose: bounds, not values.
+    """
+    m = ints_table(ints, base + SIZES)[0]
+    attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
+    allowance = floats_table(floats, ints, base + CONSTANTS)[CAPACITY_ALLOWANCE]
+    for k in range(m):
+        reach = step + turn * math.sqrt(attachments[k, 0] ** 2 + attachments[k, 1] ** 2
+                                        + attachments[k, 2] ** 2)
+        shortest[k] = min(before[k], after[k], 0.5 * (before[k] + after[k] - reach))
+    change = margin_rate(floats, ints, base, step, turn, shortest) + allowance
+    out[:] = computed
+    margin, static = computed[MARGIN], computed[STATIC_MARGIN]
+    if computed[STATE] == HELD:
+        out[MARGIN] = margin - change
+        out[STATE] = HELD if margin - change >= 0.0 else UNPROVED
+    elif computed[STATE] == NOT_HELD and margin + change < 0.0:
+        out[MARGIN] = margin + change
+    else:
+        out[STATE], out[MARGIN] = UNPROVED, -math.inf
+    out[STATIC_MARGIN] = static - change if static >= 0.0 else -math.inf
 
 
 @kernel(inline=True)
