@@ -165,5 +165,5 @@ def test_a_pose_that_did_not_move_keeps_its_state():
     for stamp in (1.0, 1.01):
         update = monitor.pose('world', stamp, stamp, corner, IDENTITY)
     assert update.tension_stamp == 1.0 and update.tension_state == TensionState.NOT_HELD
-    assert own(corner).margin < update.capacity_margin < 0.0
-    assert status(monitor, 1.01).message.startswith('cannot be held: capacity margin at most')
+    assert own(corner).margin < update.capacity_margin < 0.0  # m_0 + the proof allowance
+    assert status(monitor, 1.01).message.startswith('cannot be held, proved 0.01 s after')

@@ -20,7 +20,8 @@ orchestrates, and is tested without rclpy:
   more than ``PER_POSE_FACET_SETS`` facet sets (from 10 wires on, for a platform with 6
   degrees of freedom): then they are deferred (``live.step.DEFERRED``) and computed for the
   newest pose at most every ``tension_period`` (``tension_job``, ``compute_tensions``, in
-  the node's worker thread); each pose carries the newest, their age in its statuses;
+  the node's worker thread); each pose is judged on the newest and on their bound over the
+  motion since (``tensions.capacity.carried_into``), their age in its statuses;
 - a new geometry or new settings (``replace``) judge the newest pose again at once.
 """
 
@@ -47,8 +48,7 @@ from wire_interference.live.step import (ACCEPTED, BRIDGED, DEFERRED, ERRORS, IN
                                          LEVELS_CHANGED, NEWLY_CROSSED, PoseUpdate,
                                          POSITION_NOT_FINITE, POSITION_UNREACHABLE,
                                          QUATERNION_BASE, REFUSAL, STAMP_NOT_FINITE, STAMP_ZERO,
-                                         StepArrays, TENSION_LENGTHS, TENSION_POSITION,
-                                         TENSION_STAMP)
+                                         StepArrays, TENSION_POSE)
 from wire_interference.tensions.capacity import (capacity_of, CapacityEvaluator, output_size,
                                                  PER_POSE_FACET_SETS)
 
@@ -268,15 +268,15 @@ class Monitor:
         Capacity and its wires' lengths (n,), or None when tensions of a later pose came first.
         """
         pose, rotation = job
-        size = output_size(self.robot.wire_count)
-        out = np.concatenate([np.empty(size), pose])
-        self._tensions.evaluate_into(pose[TENSION_POSITION:TENSION_POSITION + 3], rotation,
-                                     out[:size])
+        n = self.robot.wire_count
+        fields = TENSION_POSE.views(pose, {'n': n})
+        out = np.concatenate([np.empty(output_size(n)), pose])
+        self._tensions.evaluate_into(fields['tension_position'], rotation, out[:output_size(n)])
         with self._tension_lock:
             if not self._arrays.install_tensions(out):
                 return None
-        return (float(pose[TENSION_STAMP]), capacity_of(out[:size]),
-                pose[TENSION_LENGTHS:].copy())
+        return (float(fields['tension_stamp'][0]), capacity_of(out[:output_size(n)]),
+                fields['tension_lengths'].copy())
 
     def stale(self, now):
         """Return True when no pose was accepted within ``pose_timeout`` of ``now``."""

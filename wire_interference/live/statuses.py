@@ -181,13 +181,14 @@ def _tension_status(moment, last):
     for k, wire in enumerate(robot.wire_names):
         values.append((f'{wire}.tension', 'none' if capacity.tensions is None
                        else status_number(capacity.tensions[k])))
-    # Tensions of an earlier pose bound this one's margin: from below held, above not held.
-    bound = '' if age == 0.0 else ('at most ' if state == TensionState.NOT_HELD
-                                   else 'at least ')
+    # Tensions of an earlier pose bound this one's margin (tensions.capacity.carried_into).
+    bound = '' if age == 0.0 else 'at least '
     if state == TensionState.SINGULAR:
         message = 'singular: the wires cannot balance every wrench'
+    elif state == TensionState.NOT_HELD and age:
+        message = f'cannot be held, proved {age:.3g} s after a pose not held ({limiting})'
     elif state == TensionState.NOT_HELD:
-        message = f'cannot be held: capacity margin {bound}{capacity.margin:.4g} N ({limiting})'
+        message = f'cannot be held: capacity margin {capacity.margin:.4g} N ({limiting})'
     elif state == TensionState.UNPROVED:
         message = f'not proved held, {age:.3g} s after the pose whose tensions were computed'
         if math.isfinite(capacity.margin):

@@ -75,9 +75,9 @@ LATCHED, PUBLISHED, WORST = range(len(MEMORY.names))
 #: (``tensions.capacity.capacity_into``): its stamp, C, unit quaternion and wire lengths.
 TENSION_POSE = Layout(tension_stamp=1, tension_position=3, tension_quaternion=4,
                       tension_lengths='n')
-_TENSION_OFFSETS = TENSION_POSE.offsets({'n': 0})
-TENSION_STAMP, TENSION_POSITION, TENSION_QUATERNION, TENSION_LENGTHS = (
-    int(_TENSION_OFFSETS[k]) for k in range(len(TENSION_POSE.names)))
+TENSION_STAMP, TENSION_POSITION, TENSION_QUATERNION, TENSION_LENGTHS = range(
+    len(TENSION_POSE.names))
+_TENSION_OFFSETS = TENSION_POSE.offsets({'n': 0})  # the lengths come last
 #: The monitor's two arrays, as the kernel takes them: the floats (its limits, each wire's
 #: move since the pose before, two pose buffers, their inputs and their tensions, the newest
 #: tensions computed and each wire's shortest length on a motion) and the bytes (its memory,
@@ -130,9 +130,9 @@ class PoseUpdate:
     ``tension_buffer`` holds the pose's output of ``tensions.capacity.capacity_into``,
     ``capacity`` (``tension_state``, ``capacity_margin``, ``tensions``; empty when the
     analysis is off), then the TENSION_POSE of the pose it was computed for
-    (``tension_stamp``: this pose's, or with DEFERRED tensions an earlier one's, whose
-    output this pose's bounds: ``tensions.capacity.carried_into``), and ``tension_level``
-    is its Level.
+    (``tension_stamp``: this pose's, or with DEFERRED tensions an earlier one's, from whose
+    output this pose's state and margins are bounds: ``tensions.capacity.carried_into``),
+    and ``tension_level`` is its Level.
 
     An update of a monitor is a view of one of its two buffers: it holds until the monitor's
     next pose, which may reuse its buffer; ``copy()`` keeps one for longer.
@@ -184,7 +184,7 @@ class PoseUpdate:
         """Return the stamp (s) of the pose whose tensions this one carries (None: off)."""
         if not len(self.tension_buffer):
             return None
-        return float(self.tension_buffer[len(self.capacity) + TENSION_STAMP])
+        return float(self.tension_buffer[len(self.capacity) + _TENSION_OFFSETS[TENSION_STAMP]])
 
     @property
     def tensions(self):
@@ -250,7 +250,7 @@ class StepArrays:
         limits['warning_capacity'][0] = settings.warning_capacity
         limits['tension_age'][0] = settings.pose_timeout
         self._newest = floats['newest_tensions']
-        self._stamp_at = output_size(robot.wire_count) + TENSION_STAMP
+        self._stamp_at = output_size(robot.wire_count) + _TENSION_OFFSETS[TENSION_STAMP]
         if len(self._newest):  # none yet: the first pose computes its own
             self._newest[self._stamp_at] = math.nan
         self.memory = MEMORY.views(marks['memory_bytes'], sizes)
@@ -371,28 +371,31 @@ def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions,
     output, pose, computed = tensions[:size], tensions[size:], newest[size:]
     norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
     qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
-    age = stamp - computed[TENSION_STAMP]  # not a number before the first tensions
+    at_stamp, at_position, at_quaternion, at_lengths = (
+        _TENSION_OFFSETS[TENSION_STAMP], _TENSION_OFFSETS[TENSION_POSITION],
+        _TENSION_OFFSETS[TENSION_QUATERNION], _TENSION_OFFSETS[TENSION_LENGTHS])
+    age = stamp - computed[at_stamp]  # not a number before the first tensions
     if flags & DEFERRED and 0.0 <= age <= oldest:
-        before = computed[TENSION_POSITION:TENSION_POSITION + 3]
-        q = computed[TENSION_QUATERNION:TENSION_QUATERNION + 4]
+        before = computed[at_position:at_position + 3]
+        q = computed[at_quaternion:at_quaternion + 4]
         step = math.sqrt((position[0] - before[0]) ** 2 + (position[1] - before[1]) ** 2
                          + (position[2] - before[2]) ** 2)
         carried_into(floats, ints, CAPACITY_BASE, newest[:size], step,
                      turn_bound(q[0], q[1], q[2], q[3], qx, qy, qz, qw),
-                     computed[TENSION_LENGTHS:TENSION_LENGTHS + n], lengths,
+                     computed[at_lengths:at_lengths + n], lengths,
                      field(state, state_fields, SHORTEST), output)
         pose[:] = computed
         return
     capacity_into(floats, ints, CAPACITY_BASE, position, rows(field(values, fields, ROTATION), 3),
                   floats_table(floats, ints, CAPACITY_BASE + WORK),
                   ints_table(ints, CAPACITY_BASE + COLUMNS), output)
-    pose[TENSION_STAMP] = stamp
+    pose[at_stamp] = stamp
     for axis in range(3):
-        pose[TENSION_POSITION + axis] = position[axis]
-    at = TENSION_QUATERNION
+        pose[at_position + axis] = position[axis]
+    at = at_quaternion
     pose[at], pose[at + 1], pose[at + 2], pose[at + 3] = qx, qy, qz, qw
     for k in range(n):
-        pose[TENSION_LENGTHS + k] = lengths[k]
+        pose[at_lengths + k] = lengths[k]
     newest[:] = tensions
 
 

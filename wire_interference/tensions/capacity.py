@@ -67,8 +67,9 @@ change by L_M of that motion at s = 1: ``M_1 >= M_0 - L_M`` and ``M_1 <= M_0 + L
 the earlier pose (margin m_0 = M_0 >= 0), the later pose is proved held when
 ``m_0 - L_M`` is beyond the allowance, and is otherwise UNPROVED, its margin at least that.
 Not held there, M_0 <= m_0 (M is the least over more normals) and the later pose is proved
-not held when ``m_0 + L_M`` stays below minus the allowance (its margin then at most that);
-otherwise, and after a singular pose, it is UNPROVED with no bound (-inf).
+not held when ``m_0 + L_M`` stays below minus the allowance: that sum, its figure, bounds M_1
+from above (its margin lies between M_1 and 0). Otherwise, and after a singular pose, it is
+UNPROVED with no bound (-inf).
 """
 
 from dataclasses import dataclass
@@ -480,7 +481,8 @@ def carried_into(floats, ints, base, computed, step, turn, before, after, shorte
     angle between the two orientations, ``before`` and ``after`` (m,) the wires' lengths at
     the two poses; ``shortest`` (m,) gets each wire's length from below on the straight
     motion. ``out`` is ``computed`` (``output_size``: its limiting facet and distribution
-    too) with the state and the two margins of the later pose: bounds, not values.
+    too) with the state and the two margins of the later pose: bounds, not values (from
+    below, except a not held pose's margin, ``m_0 + L_M``).
     """
     m = ints_table(ints, base + SIZES)[0]
     attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
