@@ -49,8 +49,7 @@ from wire_interference.live.step import (ACCEPTED, BRIDGED, DEFERRED, ERRORS, IN
                                          POSITION_NOT_FINITE, POSITION_UNREACHABLE,
                                          QUATERNION_BASE, REFUSAL, STAMP_NOT_FINITE, STAMP_ZERO,
                                          StepArrays, TENSION_POSE)
-from wire_interference.tensions.capacity import (capacity_of, CapacityEvaluator, output_size,
-                                                 PER_POSE_FACET_SETS)
+from wire_interference.tensions.capacity import capacity_of, output_size, PER_POSE_FACET_SETS
 
 
 class Monitor:
@@ -69,13 +68,12 @@ class Monitor:
         #: The bodies of the reports' body rows (``PoseReport.body_rows``).
         self.body_rows = self.evaluator.body_rows
         self._arrays = StepArrays(self.evaluator, self.settings)
-        # The tension worker's own evaluator (its work arrays are not the kernel's), and the
-        # lock that keeps its installs apart from the poses' kernel.
-        self._tensions = CapacityEvaluator.of_robot(robot)
+        # The lock that keeps the tension worker's installs apart from the poses' kernel.
         self._tension_lock = threading.Lock()
         #: Whether the tensions are deferred (the module documentation).
-        self.tensions_deferred = (self._tensions is not None
-                                  and len(self._tensions.facet_sets) > PER_POSE_FACET_SETS)
+        tensions = self.evaluator.tensions
+        self.tensions_deferred = (tensions is not None
+                                  and len(tensions.facet_sets) > PER_POSE_FACET_SETS)
         self._tension_job = None  # the stamp of the newest tension job
         self._published = PublishedLevels(self._arrays.memory)
         self.counters = Counters()
@@ -255,23 +253,30 @@ class Monitor:
                 or self._tension_job == self.last_stamp):
             return None
         self._tension_job = self.last_stamp
+        pose = np.empty(TENSION_POSE.size({'n': self.robot.wire_count}))
+        fields = TENSION_POSE.views(pose, {'n': self.robot.wire_count})
         quaternion = np.array(self._arrays.inputs(self._current)[1])
-        pose = np.concatenate([[self.last_stamp], last.position, quaternion / np.linalg.norm(
-            quaternion), last.report.lengths])
+        fields['tension_stamp'][0] = self.last_stamp
+        fields['tension_position'][:] = last.position
+        fields['tension_quaternion'][:] = quaternion / np.linalg.norm(quaternion)
+        fields['tension_lengths'][:] = last.report.lengths
         return pose, last.rotation.copy()
 
     def compute_tensions(self, job):
         """
         Compute a ``tension_job``'s tensions and make them the newest that poses carry.
 
-        One thread at a time (the node's tension worker). Return the pose's stamp, its
-        Capacity and its wires' lengths (n,), or None when tensions of a later pose came first.
+        One thread at a time (the node's tension worker): it works in the evaluator's tension
+        arrays, which nothing else of the monitor uses (the kernel and the path check have
+        their own). Return the pose's stamp, its Capacity and its wires' lengths (n,), or None
+        when tensions of a later pose came first.
         """
         pose, rotation = job
         n = self.robot.wire_count
         fields = TENSION_POSE.views(pose, {'n': n})
         out = np.concatenate([np.empty(output_size(n)), pose])
-        self._tensions.evaluate_into(fields['tension_position'], rotation, out[:output_size(n)])
+        self.evaluator.tensions.evaluate_into(fields['tension_position'], rotation,
+                                              out[:output_size(n)])
         with self._tension_lock:
             if not self._arrays.install_tensions(out):
                 return None

@@ -359,7 +359,8 @@ def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions,
 
     With DEFERRED and the newest tensions computed for a pose stamped at most ``oldest``
     seconds before it, bounds from them (``carried_into``); otherwise its own, computed
-    (``capacity_into``), which become the newest. ``qx`` .. ``qw``: its quaternion.
+    (``capacity_into``), which with DEFERRED become the newest, its TENSION_POSE recorded
+    (without, only its stamp: nothing else reads it). ``qx`` .. ``qw``: its quaternion.
     """
     n = ints_table(ints, SIZES)[0]
     state = floats_table(floats, ints, STATE)
@@ -369,13 +370,15 @@ def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions,
     newest = field(state, state_fields, NEWEST_TENSIONS)
     size = output_size(n)
     output, pose, computed = tensions[:size], tensions[size:], newest[size:]
-    norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
-    qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
     at_stamp, at_position, at_quaternion, at_lengths = (
         _TENSION_OFFSETS[TENSION_STAMP], _TENSION_OFFSETS[TENSION_POSITION],
         _TENSION_OFFSETS[TENSION_QUATERNION], _TENSION_OFFSETS[TENSION_LENGTHS])
+    deferred = flags & DEFERRED != 0
+    if deferred:
+        norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+        qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
     age = stamp - computed[at_stamp]  # not a number before the first tensions
-    if flags & DEFERRED and 0.0 <= age <= oldest:
+    if deferred and 0.0 <= age <= oldest:
         before = computed[at_position:at_position + 3]
         q = computed[at_quaternion:at_quaternion + 4]
         step = math.sqrt((position[0] - before[0]) ** 2 + (position[1] - before[1]) ** 2
@@ -390,6 +393,8 @@ def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions,
                   floats_table(floats, ints, CAPACITY_BASE + WORK),
                   ints_table(ints, CAPACITY_BASE + COLUMNS), output)
     pose[at_stamp] = stamp
+    if not deferred:
+        return
     for axis in range(3):
         pose[at_position + axis] = position[axis]
     at = at_quaternion
