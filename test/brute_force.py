@@ -51,9 +51,17 @@ def segment_distance(p0, p1, q0, q1):
 
 
 def wire_distance(robot, rotation, position, i, j):
-    """Return the distance between wires i and j with C at ``position``."""
+    """
+    Return the distance between wires i and j with C at ``position``.
+
+    Wires that share their attachment (b_i = b_j) meet at B by design: the distance that
+    matters is then the smaller one from one wire's anchor to the other wire.
+    """
     attachments = robot.attachment_points(position, rotation)
-    return segment_distance(robot.anchors[i], attachments[i], robot.anchors[j], attachments[j])
+    a_i, a_j, b_i, b_j = robot.anchors[i], robot.anchors[j], attachments[i], attachments[j]
+    if np.array_equal(robot.attachments[i], robot.attachments[j]):
+        return min(point_segment_distance(a_i, a_j, b_j), point_segment_distance(a_j, a_i, b_i))
+    return segment_distance(a_i, b_i, a_j, b_j)
 
 
 def ray_distance(point, origin, direction):

@@ -61,6 +61,26 @@ def segment_distances(starts_a, vectors_a, starts_b, vectors_b):
     return np.sqrt(dot(gap, gap))
 
 
+def wire_distances(starts_a, vectors_a, starts_b, vectors_b, shared):
+    """
+    Return the distances of pairs of wires ``s + t v`` (row-wise), ``shared`` (k,) bool.
+
+    Wires that share their free end s + v are apart by the smaller distance from one's start
+    (its anchor) to the other wire; others by their segments' distance.
+    """
+    zero = np.zeros_like(vectors_a)
+    tips = np.minimum(segment_distances(starts_a, zero, starts_b, vectors_b),
+                      segment_distances(starts_b, zero, starts_a, vectors_a))
+    return np.where(shared, tips, segment_distances(starts_a, vectors_a, starts_b, vectors_b))
+
+
+def shared_pairs(robot, first, second):
+    """Return, per pair (indices ``first``, ``second`` (p,)), whether its attachments coincide."""
+    apart = np.sqrt(dot(robot.attachments[first] - robot.attachments[second],
+                        robot.attachments[first] - robot.attachments[second]))
+    return apart <= RELATIVE_TOLERANCE * robot.scale
+
+
 def concatenated(pieces, axis=-1):
     """Return the pieces of several batches joined along a batch axis (shapes broadcast)."""
     shape = np.broadcast_shapes(*(p.valid.shape[:-1] for p in pieces))
@@ -145,9 +165,9 @@ class ReferencePose:
         self.lengths = np.sqrt(dot(wires, wires))
         self.length_margins = np.minimum(self.lengths - robot.min_lengths,
                                          robot.max_lengths - self.lengths)
-        self.pair_distances = segment_distances(
-            robot.anchors[first], wires[first], robot.anchors[second],
-            wires[second]) - robot.wire_diameter
+        self.pair_distances = wire_distances(
+            robot.anchors[first], wires[first], robot.anchors[second], wires[second],
+            shared_pairs(robot, first, second)) - robot.wire_diameter
         self.pair_interfering = self.pair_distances <= RELATIVE_TOLERANCE * robot.scale
         rows = []
         if robot.platform is not None:
@@ -188,7 +208,9 @@ def _wedge_distances(offset, first, second, normal, area, degenerate):
 
 
 def _ray_distances(offset, direction):
-    t = np.maximum(dot(offset, direction) / dot(direction, direction), 0.0)
+    squared = dot(direction, direction)  # 0: the ray of a shared pair's e, its origin
+    t = np.where(squared > 0.0, np.maximum(dot(offset, direction) / np.where(
+        squared > 0.0, squared, 1.0), 0.0), 0.0)
     gap = offset - t[:, None] * direction
     return np.sqrt(dot(gap, gap))
 

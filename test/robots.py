@@ -68,13 +68,21 @@ def box_frame_robot(crossed=False):
 
 
 @st.composite
-def nearly_coincident(draw, points):
-    """Return ``points`` (n, 3), one of them moved to within 1e-7 to 1e-3 of another, or not."""
+def nearly_coincident(draw, points, coincident=False):
+    """
+    Return ``points`` (n, 3), one of them moved to within 1e-7 to 1e-3 of another, or not.
+
+    With ``coincident``, a third of the moves put it on the other (attachments may coincide:
+    a shared pair, ``analysis.margins``).
+    """
     points = np.array(points, dtype=float)
     if len(points) < 2 or not draw(st.booleans()):
         return points
     moved, near = draw(st.lists(st.integers(0, len(points) - 1), min_size=2, max_size=2,
                                 unique=True))
+    if coincident and draw(st.integers(0, 2)) == 0:
+        points[moved] = points[near]
+        return points
     direction = np.array(draw(st.tuples(*[st.floats(-1.0, 1.0)] * 3)))
     assume(np.linalg.norm(direction) > 0.1)
     distance = 10.0 ** draw(st.floats(-7.0, -3.0))
@@ -83,13 +91,14 @@ def nearly_coincident(draw, points):
 
 
 @st.composite
-def random_robots(draw, min_wires=6, max_wires=16):
+def random_robots(draw, min_wires=6, max_wires=16, shared=False):
     """
     Draw a valid robot: anchors in a 6 m box, attachments within 0.6 m of C.
 
     Half the time two anchors, and half the time two attachment points, lie within 1e-7 to
-    1e-3 of each other (the robot refuses closer than 1e-9 of its size): near-coincident
-    points, whose pairs are ill-conditioned, are drawn as often as any.
+    1e-3 of each other (the robot refuses anchors closer than 1e-9 of its size): near-coincident
+    points, whose pairs are ill-conditioned, are drawn as often as any; with ``shared``, a
+    third of those attachments coincide.
     """
     n = draw(st.integers(min_wires, max_wires))
     coordinate = st.floats(-3.0, 3.0, allow_nan=False)
@@ -97,7 +106,7 @@ def random_robots(draw, min_wires=6, max_wires=16):
     anchors = draw(nearly_coincident(draw(st.lists(
         st.tuples(coordinate, coordinate, coordinate), min_size=n, max_size=n))))
     attachments = draw(nearly_coincident(draw(st.lists(
-        st.tuples(small, small, small), min_size=n, max_size=n))))
+        st.tuples(small, small, small), min_size=n, max_size=n)), shared))
     try:
         return WireRobot(anchors, attachments, 0.2, 8.0)
     except InputError:
@@ -112,7 +121,7 @@ def robots_with_bodies(draw):
     The end-effector is a box (then, half the time, every attachment is moved onto its
     surface: its region is a tangent cone) or a small non-convex prism.
     """
-    robot = draw(random_robots(max_wires=10))
+    robot = draw(random_robots(max_wires=10, shared=True))
     attachments = robot.attachments.copy()
     platform = None
     shape = draw(st.sampled_from(['none', 'box', 'ell', 'you']))

@@ -47,7 +47,8 @@ SMALL_ATTACHMENT = (WireRobot(np.array([[0.0, 1e-3, 0.0], [0.0, 0.0, 0.0]]),
                     np.array([0.0, 0.0, 2.0]))
 
 
-@given(random_robots(max_wires=10), rotations(), points, st.randoms(use_true_random=False))
+@given(random_robots(shared=True, max_wires=10), rotations(), points,
+       st.randoms(use_true_random=False))
 @example(*FLAT_WEDGE, None)
 @example(*SMALL_ATTACHMENT, None)
 def test_translational_margins_are_the_distances_to_the_regions(
@@ -94,7 +95,7 @@ ZERO_LENGTH = (WireRobot(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.5], [0.5, 0.375
                np.zeros(3))
 
 
-@given(random_robots(max_wires=8), rotations(), points)
+@given(random_robots(shared=True, max_wires=8), rotations(), points)
 @example(*ZERO_LENGTH)
 def test_lengths_and_their_margins(robot, rotation, position):
     report = PoseEvaluator(robot).evaluate(position, rotation)

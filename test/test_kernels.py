@@ -57,11 +57,12 @@ def assert_matches_reference(robot, position, rotation):
     rotated = robot.attachments @ rotation.T
     e = rotated[pairs[:, 1]] - rotated[pairs[:, 0]]
     lengths = np.linalg.norm(d, axis=1), np.linalg.norm(e, axis=1)
-    sine = np.linalg.norm(np.cross(d, e), axis=1) / (lengths[0] * lengths[1])
+    sine = np.linalg.norm(np.cross(d, e), axis=1) / np.maximum(lengths[0] * lengths[1], 1e-300)
     shortest = np.maximum(np.minimum(*lengths), 1e-300)
     general = reference.pair_kinds == PairKind.GENERAL.code
     conditioning = 1e-12 * scale + np.where(
-        general, 1e-14 * scale * (scale / shortest) / np.maximum(sine, 1e-300), 0.0)
+        general, 1e-14 * scale * (scale / np.where(general, shortest, 1.0))
+        / np.maximum(np.where(general, sine, 1.0), 1e-300), 0.0)
     assert np.all(np.abs(report.pair_margins - reference.pair_margins)
                   <= 1e-9 * np.abs(reference.pair_margins) + conditioning)
     border = np.minimum(report.body_margins, reference.body_margins)
@@ -142,7 +143,7 @@ ENDING_IN_CONTACT = (WireRobot(np.array([[0.0, 0.0, 0.5], [0.625, 0.0, 0.0]]),
                      np.array([0.0, 0.0, 1.0]), 0.0, (0.0, 0.0, 1.0))
 
 
-@given(random_robots(max_wires=8), rotations(), positions, positions,
+@given(random_robots(shared=True, max_wires=8), rotations(), positions, positions,
        st.floats(0.0, 0.05), st.tuples(*[st.floats(-1.0, 1.0)] * 3))
 @example(*ENDING_IN_CONTACT)
 def test_the_monitors_crossings_are_the_references(robot, rotation, start, end, angle, axis):
@@ -295,7 +296,7 @@ def test_rows_are_the_reshaped_table_and_share_its_memory(width, count, dtype):
         assert flat[-1] == 7
 
 
-@given(random_robots())
+@given(random_robots(shared=True))
 def test_a_monitor_calls_its_kernel_with_arrays_of_its_signature(robot):
     """
     The arrays a monitor passes to ``monitor_step`` are of the kernel's signature.

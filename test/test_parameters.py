@@ -46,7 +46,6 @@ B = paper_parameters()['attachments']
     ({'anchors': [math.nan] + A[1:]}, 'anchors', 'A_1 x is nan'),
     ({'attachments': B[:4] + [math.inf] + B[5:]}, 'attachments', 'B_2 y is inf'),
     ({'anchors': A[:3] + A[:3] + A[6:]}, 'anchors', 'A_1 and A_2 coincide'),
-    ({'attachments': B[:15] + B[:3]}, 'attachments', 'B_1 and B_6 coincide'),
     ({'min_wire_length': 6.0}, 'min_wire_length', 'exceeds max_wire_length'),
     ({'min_wire_length': -1.0}, 'min_wire_length', 'finite value >= 0'),
     ({'max_wire_length': [5.0, 5.0]}, 'max_wire_length', '2 values for 6 wires'),

@@ -18,7 +18,7 @@ import math
 from hypothesis import assume, given, settings, strategies as st
 import numpy as np
 import pytest
-from reference_evaluation import segment_distances
+from reference_evaluation import segment_distances, shared_pairs, wire_distances
 from robots import CLEAR_POSE, paper_robot, random_robots
 
 from wire_interference.analysis.path_check import (check_path, DEFAULT_RESOLUTION,
@@ -105,9 +105,10 @@ class Oracle:
         m, p = len(s), len(pairs)
         starts_i = np.broadcast_to(robot.anchors[i], (m, p, 3)).reshape(-1, 3)
         starts_j = np.broadcast_to(robot.anchors[j], (m, p, 3)).reshape(-1, 3)
-        self.distances = segment_distances(
+        shared = np.broadcast_to(shared_pairs(robot, i, j), (m, p)).reshape(-1)
+        self.distances = wire_distances(
             starts_i, (points[:, i] - robot.anchors[i]).reshape(-1, 3), starts_j,
-            (points[:, j] - robot.anchors[j]).reshape(-1, 3)).reshape(m, p)
+            (points[:, j] - robot.anchors[j]).reshape(-1, 3), shared).reshape(m, p)
         self.pair_gap = step[i] + step[j]
         self.crossed = np.zeros(p, dtype=bool)
         determinants = self._determinants(robot, s, start, end, q0, q1)
@@ -173,7 +174,7 @@ class Oracle:
 @st.composite
 def paths(draw):
     """Draw a robot, up to one box obstacle and a path of 2 to 4 poses turning up to 20°."""
-    robot = draw(random_robots(max_wires=7))
+    robot = draw(random_robots(max_wires=7, shared=True))
     boxes = []
     if draw(st.booleans()):
         centre = np.array(draw(st.tuples(*[st.floats(-2.0, 2.0)] * 3)))

@@ -53,14 +53,14 @@ PAIR_INTERFERING, BODY_INTERFERING = range(len(VERDICTS.names))
  SHADOW_PIECES, CONE_NORMALS, ITEM_LIMITS, ITEM_LEVERS) = range(12)
 #: ... and its int tables: sizes (n, p, b), pairs (p, 2), the frame of each body row, each
 #: row's offsets into the body tables, each wire's ranges in its row (bodies.interference),
-#: which items are anchored (``margins.ItemTable``), and the field offsets of the two
-#: per-pose layouts for this robot.
+#: which items are anchored and which pairs share their attachment (``margins.ItemTable``),
+#: and the field offsets of the two per-pose layouts for this robot.
 (SIZES, PAIRS, ROW_FRAMES, ROW_OFFSETS, RANGES, TRIANGLE_LISTS, EXCLUDED, ITEM_ANCHORED,
- POSE_FIELDS, VERDICT_FIELDS) = range(12, 22)
+ SHARED_PAIRS, POSE_FIELDS, VERDICT_FIELDS) = range(12, 23)
 #: Then the tension analysis' tables (``tensions.capacity``, empty when it is off), from
 #: CAPACITY_BASE on. How many tables the evaluator packs: a kernel that needs more packs them
 #: after these.
-CAPACITY_BASE = 22
+CAPACITY_BASE = 23
 TABLE_COUNT = CAPACITY_BASE + CAPACITY_TABLES
 #: CONSTANTS: the proof allowance (``margins``), the wire diameter, the robot's scale.
 ALLOWANCE, DIAMETER, SCALE = range(3)
@@ -238,7 +238,7 @@ class PoseEvaluator:
                     frames, _row_offsets(regions), _stacked([r.ranges for r in regions], (0, 8)),
                     _stacked([r.triangle_list for r in regions], (0,)),
                     _stacked([r.excluded for r in regions], (0,)), self.items.anchored,
-                    POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
+                    self.items.shared, POSE.offsets(self.sizes), VERDICTS.offsets(self.sizes))]
         #: The robot's tension analysis (None: off); its tables follow, from CAPACITY_BASE.
         self.tensions = CapacityEvaluator.of_robot(robot)
         self.tables += tables_off() if self.tensions is None else self.tensions.tables
@@ -293,6 +293,7 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
     constants = floats_table(floats, ints, CONSTANTS)
     limits = floats_table(floats, ints, ITEM_LIMITS)
     pairs = rows(ints_table(ints, PAIRS), 2)
+    shared = ints_table(ints, SHARED_PAIRS)
     fields, marks = ints_table(ints, POSE_FIELDS), ints_table(ints, VERDICT_FIELDS)
     position, r = field(values, fields, POSITION), field(values, fields, ROTATION)
     points = rows(field(values, fields, ATTACHMENT_POINTS), 3)
@@ -312,12 +313,18 @@ def evaluate_into(floats, ints, values, verdicts, needed_below):
     interfering = False
     for k in range(p):
         i, j = pairs[k, 0], pairs[k, 1]
-        distance = offset_segment_distance(
-            anchors[i, 0] - anchors[j, 0], anchors[i, 1] - anchors[j, 1],
-            anchors[i, 2] - anchors[j, 2], points[i, 0] - anchors[i, 0],
-            points[i, 1] - anchors[i, 1], points[i, 2] - anchors[i, 2],
-            points[j, 0] - anchors[j, 0], points[j, 1] - anchors[j, 1],
-            points[j, 2] - anchors[j, 2]) - constants[DIAMETER]
+        rx, ry, rz = (anchors[i, 0] - anchors[j, 0], anchors[i, 1] - anchors[j, 1],
+                      anchors[i, 2] - anchors[j, 2])
+        ux, uy, uz = (points[i, 0] - anchors[i, 0], points[i, 1] - anchors[i, 1],
+                      points[i, 2] - anchors[i, 2])
+        vx, vy, vz = (points[j, 0] - anchors[j, 0], points[j, 1] - anchors[j, 1],
+                      points[j, 2] - anchors[j, 2])
+        if shared[k]:  # from each anchor to the other wire (``margins``: a shared pair)
+            distance = min(offset_segment_distance(rx, ry, rz, 0.0, 0.0, 0.0, vx, vy, vz),
+                           offset_segment_distance(-rx, -ry, -rz, 0.0, 0.0, 0.0, ux, uy, uz))
+        else:
+            distance = offset_segment_distance(rx, ry, rz, ux, uy, uz, vx, vy, vz)
+        distance -= constants[DIAMETER]
         distances[k] = distance
         contacts[k] = touching(distance, limits[n + k], False)
         interfering = interfering or contacts[k] != 0
@@ -469,7 +476,8 @@ def _wedge_distance(offset, first, second, normal, area, degenerate):
 
 @kernel(inline=True)
 def _ray_distance(offset, direction):
-    """Distance of a point at ``offset`` from a ray's origin to the ray."""
-    t = max(dot(offset, direction) / dot(direction, direction), 0.0)
+    """Distance of a point at ``offset`` from a ray's origin to the ray (a point: its origin)."""
+    squared = dot(direction, direction)
+    t = max(dot(offset, direction) / squared, 0.0) if squared > 0.0 else 0.0
     gap = difference(offset, scaled(direction, t))
     return math.sqrt(dot(gap, gap))

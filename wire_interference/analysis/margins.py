@@ -9,7 +9,13 @@ contact rule, and has a lever of a turn:
   lever ``|b_i|``;
 - ``PAIR`` k of wires i and j, index n + k: the distance between the two wire segments less
   ``wire_diameter``; touching at most ``PAIR_CONTACT`` x the robot's scale; lever
-  ``max(|b_i|, |b_j|, |b_i - b_j|)``;
+  ``max(|b_i|, |b_j|, |b_i - b_j|)``. A *shared* pair, whose attachments coincide (within
+  ``RELATIVE_TOLERANCE`` x the scale: a point mass, wires tied at one point), always meets
+  at B: its distance is instead the smaller distance from one wire's anchor to the other
+  wire, ``min(dist(A_i, [A_j, B_j]), dist(A_j, [A_i, B_i]))``, less ``wire_diameter``. It is
+  0 exactly when the shorter wire lies along the longer, B in line with the anchors beyond
+  one of them: the two rays of a parallel pair's region (§3: e = 0). Same contact rule and
+  lever;
 - ``BODY`` row r (the end-effector first, then the obstacles), wire i, index n + p + r n + i:
   the distance from the wire's free end to its region T (§4); touching at most
   ``BODY_CONTACT`` x the body's bounding diagonal; lever ``|A_i - C|`` for the end-effector,
@@ -30,7 +36,8 @@ t of wire i is ``A_i + t (B_i - A_i)``), or the anchor seen from the platform
 a moves those points by at most ``h + chord(a) lever`` (``chord(a) = 2 sin(a/2) <= a``): the
 lever of a pair is the largest ``|t b_i - u b_j|`` over t, u in [0, 1], reached at a corner,
 and the gap between its closest points moves by ``(t - u)`` times C's move, at most C's
-move. An end-effector item's lever is ``|A_i - C|`` at the C it is taken at: over a box of C
+move (a shared pair's distance is from the point t = 0 of one wire to the other wire: the
+same bound). An end-effector item's lever is ``|A_i - C|`` at the C it is taken at: over a box of C
 it grows by the box's own half diagonal (``ANCHORED``).
 
 **Proved clear.** A proof bounds an item's margin from below over a set of poses (a piece of
@@ -77,7 +84,8 @@ class ItemTable:
 
     ``limits`` (items,) the contact limit of each item, ``levers`` (items,) its lever of a
     turn (0 for an ANCHORED one, whose lever is ``|A_i - C|``), ``anchored`` (items,) int64,
-    1 for the end-effector's items; ``allowance`` the proof allowance; ``n``, ``p``, ``b``;
+    1 for the end-effector's items; ``shared`` (p,) int64, 1 for a shared pair (module doc);
+    ``allowance`` the proof allowance; ``n``, ``p``, ``b``;
     ``count`` the geometric items, ``tension`` whether the TENSION item follows them.
     """
 
@@ -90,6 +98,7 @@ class ItemTable:
         apart = np.linalg.norm(robot.attachments[pairs[:, 0]] - robot.attachments[pairs[:, 1]],
                                axis=1)
         pair_levers = np.maximum(np.maximum(reach[pairs[:, 0]], reach[pairs[:, 1]]), apart)
+        self.shared = (apart <= RELATIVE_TOLERANCE * robot.scale).astype(np.int64)
         rows = np.array([0.0 if row in platform_rows else 1.0 for row in range(b)])
         self.limits = np.concatenate([
             np.zeros(n), np.full(p, PAIR_CONTACT * robot.scale),

@@ -4,7 +4,10 @@ The robot model of the paper (§2): anchors A_i on the base, attachments B_i on 
 Lengths are in the units of the frame (metres for ROS). Wire i runs from A_i (base frame) to
 ``B_i = C + R b_i``, where C is the reference point of the platform and ``b_i`` the
 attachment point in the platform frame. Optionally the end-effector is a closed polyhedron
-(§4, platform frame) and fixed obstacles are polyhedra in the base frame.
+(§4, platform frame) and fixed obstacles are polyhedra in the base frame. No two anchors
+may coincide; attachments may (within RELATIVE_TOLERANCE of the scale they are made one):
+wires that share B_i (a point mass, where every b_i = 0, or wires tied at one point) are a
+pair of their own in the margin model (``margins``).
 """
 
 from dataclasses import dataclass, field
@@ -64,7 +67,7 @@ class WireRobot:
                 'attachments', f'{len(attachments)} attachment points for {n} anchors')
         scale = _scale(anchors, attachments)
         _reject_coincident(anchors, 'anchors', 'A', scale)
-        _reject_coincident(attachments, 'attachments', 'B', scale)
+        attachments = _shared_points(attachments, scale)
         names = _wire_names(self.wire_names, n)
         min_lengths = _lengths(self.min_lengths, 'min_wire_length', names)
         max_lengths = _lengths(self.max_lengths, 'max_wire_length', names)
@@ -143,6 +146,21 @@ def _reject_coincident(points, parameter, letter, scale):
     for i, j in itertools.combinations(range(len(points)), 2):
         if np.linalg.norm(points[i] - points[j]) <= tolerance:
             raise InputError(parameter, f'{letter}_{i + 1} and {letter}_{j + 1} coincide')
+
+
+def _shared_points(points, scale):
+    """
+    Return ``points`` (n, 3), each within RELATIVE_TOLERANCE x scale of an earlier one on it.
+
+    Wires whose attachments coincide share B exactly (a shared pair, ``margins``), so that
+    every analysis sees e = R (b_j - b_i) = 0 for them.
+    """
+    points = points.copy()
+    tolerance = RELATIVE_TOLERANCE * scale
+    for i, j in itertools.combinations(range(len(points)), 2):
+        if np.linalg.norm(points[i] - points[j]) <= tolerance:
+            points[j] = points[i]
+    return points
 
 
 def _reject_inside(body, points, parameter, letter, what, advice):
