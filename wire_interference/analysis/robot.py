@@ -19,6 +19,7 @@ import numpy as np
 from wire_interference.bodies.interference import surface_distances
 from wire_interference.errors import InputError
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE, TINY
+from wire_interference.tensions.capacity import is_point_mass
 
 #: Largest accepted number of wires: the per-pose work grows with the n(n-1)/2 pairs.
 MAX_WIRES = 64
@@ -93,6 +94,8 @@ class WireRobot:
         if self.statics is not None and len(self.statics.max_tensions) != n:
             raise InputError('max_tension', f'{len(self.statics.max_tensions)} values for {n} '
                                             'wires')
+        if self.statics is not None and is_point_mass(attachments, scale):
+            _reject_moments(self.statics)
         object.__setattr__(self, 'obstacles', tuple(self.obstacles))
         for name, value in (('anchors', anchors), ('attachments', attachments),
                             ('min_lengths', min_lengths), ('max_lengths', max_lengths)):
@@ -161,6 +164,17 @@ def _shared_points(points, scale):
         if np.linalg.norm(points[i] - points[j]) <= tolerance:
             points[j] = points[i]
     return points
+
+
+def _reject_moments(statics):
+    """Refuse what a point mass (3 degrees of freedom: forces only) cannot take: moments."""
+    why = 'must be 0 for a point mass (every attachment at C: the wires take no moment)'
+    if np.any(statics.centre_of_mass != 0.0):
+        raise InputError('centre_of_mass', why)
+    if np.any(statics.external_box[3:] != 0.0):
+        raise InputError('external_wrench_box', f'the half-widths of moments {why}')
+    if np.any(statics.external[:, 3:] != 0.0):
+        raise InputError('external_wrench_vertices', f'the moments {why}')
 
 
 def _reject_inside(body, points, parameter, letter, what, advice):

@@ -117,6 +117,12 @@ HALVINGS = 60
 ROUNDING = 8.0 * np.finfo(np.float64).eps
 
 
+def is_point_mass(attachments, scale):
+    """Return whether every attachment (m, 3) is at C, within RELATIVE_TOLERANCE x scale."""
+    return bool((np.abs(np.asarray(attachments, dtype=float))
+                 <= RELATIVE_TOLERANCE * scale).all())
+
+
 def tables_off():
     """Return empty tables in the places of an evaluator's, for a pack without tensions."""
     ints = (SIZES, FACET_SETS, COLUMNS)
@@ -158,8 +164,7 @@ class CapacityEvaluator:
         anchors = np.asarray(anchors, dtype=float)
         attachments = np.asarray(attachments, dtype=float)
         m = len(anchors)
-        point_mass = bool((np.abs(attachments) <= RELATIVE_TOLERANCE * scale).all())
-        self.dof = d = 3 if point_mass else 6
+        self.dof = d = 3 if is_point_mass(attachments, scale) else 6
         self.wire_count = m
         self.statics = statics
         if m < d:
