@@ -27,7 +27,9 @@ With the tension analysis on, one more item comes last, index n + p + b n:
   held) or when W is singular; its rate over a motion is ``tensions.capacity.margin_rate``
   (from the levers |b_k|, the wires' lengths and the tension limits), and it is proved held
   beyond its own allowance in N, ``CAPACITY_ALLOWANCE``. The path check proves it with the
-  others; the workspaces do not take it yet.
+  others; the fixed-orientation workspace proves boxes held or not held by a first-order
+  bound of its own (``tensions.capacity.tensions_on_box``); the total workspace does not
+  take it yet.
 
 Each geometric margin is 1-Lipschitz in the points it measures: the attachment point
 B_i = C + R b_i (a length, an obstacle), every point of the two wires (a pair: the point at

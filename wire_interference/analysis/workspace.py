@@ -46,6 +46,13 @@ two convex pieces). A free leaf is ``clear`` of every pair, ``split`` by exactly
 crossing it, or ``walls`` (not resolved at ``resolution``: a wall's edge, two walls, or a
 parallel pair's rays).
 
+With the tension analysis on (``tensions.capacity``), a box that may hold a free point is
+also proved *held* on the whole box (every required wrench available at every C of it) or
+*not held* on it (a ``tensions`` leaf, not free), by ``tensions.capacity.tensions_on_box``;
+else it is split until one is proved or it is of ``resolution``. Held is inherited by a
+box's parts. A leaf free of interference and within the limits whose tensions are not proved
+counts as undecided, and its pieces as unknown.
+
 The pieces of the clear leaves and of the halves of the split ones are proved free; those
 that share a face of positive area within both are joined into *parts* (a motion across
 stays free: ``witness_path``). Every leaf that may hold a free point (``walls``,
@@ -62,7 +69,8 @@ from typing import NamedTuple
 import numpy as np
 
 from wire_interference.analysis.evaluation import (ALLOWANCE, ANCHORS, ATTACHMENTS,
-                                                   BODY_MARGINS, CONSTANTS, DIAMETER,
+                                                   BODY_MARGINS, CAPACITY_BASE, CONSTANTS,
+                                                   DIAMETER,
                                                    evaluate_into, ITEM_LIMITS, PAIR_DISTANCES,
                                                    PAIRS, POSE_FIELDS, PoseEvaluator, POSITION,
                                                    ROTATION, SIZES)
@@ -77,6 +85,7 @@ from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
 from wire_interference.geometry.tolerances import SAME_PLANE, WEDGE_SLACK
+from wire_interference.tensions.capacity import HELD, NOT_HELD, output_size, tensions_on_box
 from wire_interference.wires.pair import clear_of_region, GENERAL_CODE, pair_kind, PARALLEL_CODE
 
 #: Default resolution, as a fraction of the robot's scale (``WireRobot.scale``): fine enough
@@ -98,11 +107,12 @@ class WorkspaceLeaf(Labelled):
     BODY_BORDER = 7
     LIMIT_SPLIT = 8
     REGION_SPLIT = 9
+    TENSIONS = 10
 
 
 #: The classes as the kernels' codes.
 (_OUT, _BODY, _FREE, _SPLIT, _WALLS, _UNDECIDED, _LENGTH_BORDER, BODY_BORDER, _LIMIT_SPLIT,
- _REGION_SPLIT) = (int(leaf) for leaf in WorkspaceLeaf)
+ _REGION_SPLIT, _TENSIONS) = (int(leaf) for leaf in WorkspaceLeaf)
 #: Levels by which a length-border leaf that several limits cross is split further, for its
 #: volumes only.
 BORDER_LEVELS = 4
@@ -117,11 +127,20 @@ BODY_BORDER_SHARE = 1.0 / 128.0
 #: lies wholly in a body region; and the code of a box that must still be classified.
 NOTHING, BODIES_FREE, IN_BODY = range(3)
 UNKNOWN = -1
+#: Added to what the children inherit: the wires hold the platform on the whole box.
+HELD_ON_BOX = 4
 #: What a point in a leaf of each class is, in words (``WorkspaceAnalysis.place``).
 PLACES = ('outside the length limits', 'in a body region', 'free, in no cell', 'on a wall',
           'near a wall (not resolved)', 'undecided', 'near a length limit (not resolved)',
           'in a body region, near a length limit', 'near a length limit (not resolved)',
-          'near a body region (not resolved)')
+          'near a body region (not resolved)', 'where the wires cannot hold the platform')
+#: Where a point of a leaf free of interference and within the limits lies when the wires'
+#: hold on it is not proved.
+TENSIONS_UNPROVED = 'where the tensions are not proved held'
+#: The leaves whose free part the geometry proves (the rest of the free-type classes'
+#: volumes are bounds in ``border``); with the tension analysis on, each counts as free
+#: only where the tensions are proved held on it (``held``).
+_FREE_TYPES = (_FREE, _SPLIT, _WALLS)
 #: The corner offsets of a box, by bit (x: 1, y: 2, z: 4).
 _CORNERS = np.array([[(c >> axis) & 1 for axis in range(3)] for c in range(8)],
                     dtype=np.float64)
@@ -139,8 +158,9 @@ class BoxTables(NamedTuple):
     and wedges (``_wall_table``), ``thickness`` (p,) the half thickness of each pair's
     contact slab (``_wall_table``); ``spaces``, ``ranges``, ``slacks`` the body regions
     (``_region_table``); ``distances_only`` whether the walls are not cut (a wire of
-    positive diameter, a pair crossing everywhere). The root box is ``lower + [0, span]``,
-    subdivided at most ``levels`` times.
+    positive diameter, a pair crossing everywhere); ``capacity`` a pose's tension output
+    (``tensions.capacity.output_size``; empty: the analysis is off). The root box is
+    ``lower + [0, span]``, subdivided at most ``levels`` times.
     """
 
     floats: np.ndarray
@@ -161,6 +181,7 @@ class BoxTables(NamedTuple):
     ranges: np.ndarray
     slacks: np.ndarray
     distances_only: bool
+    capacity: np.ndarray
 
 
 class LeafColumns(NamedTuple):
@@ -170,7 +191,9 @@ class LeafColumns(NamedTuple):
     Its (level, i, j, k) ``keys`` (k, 4), its class code, for a split leaf its wall's pair
     (``wall``, else -1), the volumes of a border or undecided leaf proved free, outside
     the limits and in a body (``border`` (k, 3)), and for a limit-split leaf the half-space
-    ``plane . (C, 1) > 0`` of its box proved within the limits (``plane`` (k, 4)).
+    ``plane . (C, 1) > 0`` of its box proved within the limits (``plane`` (k, 4)), and
+    whether the wires are proved to hold the platform on it (``held`` (k,); always with the
+    tension analysis off).
     """
 
     keys: np.ndarray
@@ -178,6 +201,7 @@ class LeafColumns(NamedTuple):
     wall: np.ndarray
     border: np.ndarray
     plane: np.ndarray
+    held: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,6 +256,8 @@ class WorkspaceAnalysis(LeafTree):
         leaf = self.leaf_at(point)
         if leaf is None:
             return 'outside the box'
+        if not self.leaves['held'][leaf] and self.leaves['class'][leaf] != _TENSIONS:
+            return TENSIONS_UNPROVED
         return PLACES[self.leaves['class'][leaf]]
 
     @property
@@ -244,7 +270,7 @@ class WorkspaceAnalysis(LeafTree):
         leaf = self.leaf_at(point)
         if leaf is None:
             return self.whole  # beyond the default box no length is within its limits
-        return self.leaves['class'][leaf] in (_OUT, _BODY, BODY_BORDER)
+        return self.leaves['class'][leaf] in (_OUT, _BODY, BODY_BORDER, _TENSIONS)
 
     def piece_point(self, piece):
         """
@@ -279,29 +305,50 @@ def analyse_workspace(robot, rotation, box=None, resolution=None):
         evaluator.floats, evaluator.ints, report.values, report.verdicts,
         rotation.ravel().copy(), robot.anchors - robot.attachments @ rotation.T, lower,
         upper - lower, levels, robot.min_lengths, robot.max_lengths, walls, kinds, thickness,
-        *_region_table(evaluator, rotation), robot.wire_diameter > 0.0 or bool(everywhere))
+        *_region_table(evaluator, rotation), robot.wire_diameter > 0.0 or bool(everywhere),
+        np.zeros(0 if evaluator.tensions is None else output_size(robot.wire_count)))
     leaves = _classified_leaves(tables, lower, upper, levels)
     pieces = _pieces(leaves, walls, thickness)
     cells, fragments = _cells(leaves, pieces)
-    sizes = leaves['upper'] - leaves['lower']
-    volume = np.prod(sizes, axis=1)
-    by_class = {leaf.label: float(volume[leaves['class'] == leaf].sum())
-                for leaf in WorkspaceLeaf}
-    within, outside, inside = leaves['border'].sum(axis=0)
-    undecided = (by_class['undecided'] + by_class['length_border'] + by_class['body_border']
-                 + by_class['limit_split'] + by_class['region_split'] - within - outside
-                 - inside)
-    free = by_class['free'] + by_class['split'] + by_class['walls'] + within
-    body = by_class['body'] + inside
-    volumes = {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside,
-               'length_feasible': body + free,
-               'length_feasible_upper': body + free + undecided,
-               'body': body, 'free': free, 'free_upper': free + undecided,
-               'undecided': undecided, 'walls_unresolved': by_class['walls']}
+    volumes = _volumes(leaves, lower, upper)
     volumes['fragments'] = float(sum(fragment.volume for fragment in fragments))
     return WorkspaceAnalysis(rotation, (*lower, *upper), resolution, leaves, volumes, cells,
                              fragments, everywhere, time.perf_counter() - started, pieces,
                              box is None)
+
+
+def _volumes(leaves, lower, upper):
+    """
+    Return the volumes of the leaves by what they are proved to be (``WorkspaceAnalysis``).
+
+    ``free`` is proved free of interference, within the limits and held; ``tensions`` is
+    proved not held (and not proved outside the limits), ``tensions_unproved`` free but for
+    the tensions, which are not proved held there: undecided.
+    """
+    classes, border, held = leaves['class'], leaves['border'], leaves['held']
+    volume = np.prod(leaves['upper'] - leaves['lower'], axis=1)
+    by_class = {leaf.label: float(volume[classes == leaf].sum()) for leaf in WorkspaceLeaf}
+    tension = classes == _TENSIONS
+    within, outside, inside = border[~tension].sum(axis=0)
+    # What the geometry proves free, leaf by leaf: whole boxes, or the bounds in ``border``.
+    proven = np.where(np.isin(classes, _FREE_TYPES), volume, border[:, 0])
+    proven[tension] = 0.0
+    free_geometry = float(proven.sum())
+    free = float(proven[held].sum())
+    unproved = free_geometry - free
+    tension_out = float(border[tension, 1].sum())
+    not_held = by_class['tensions'] - tension_out
+    undecided = (by_class['undecided'] + by_class['length_border'] + by_class['body_border']
+                 + by_class['limit_split'] + by_class['region_split'] - within - outside
+                 - inside)
+    body = by_class['body'] + inside
+    feasible = body + free_geometry + float(border[tension, 0].sum())
+    return {'box': float(np.prod(upper - lower)), 'out': by_class['out'] + outside + tension_out,
+            'length_feasible': feasible,
+            'length_feasible_upper': body + free_geometry + undecided + not_held,
+            'body': body, 'free': free, 'free_upper': free + undecided + unproved,
+            'undecided': undecided + unproved, 'walls_unresolved': by_class['walls'],
+            'tensions': not_held, 'tensions_unproved': unproved}
 
 
 def _wall_table(evaluator, rotation):
@@ -379,7 +426,8 @@ def _classified_leaves(tables, lower, upper, levels):
     count = int(state[1])
     return leaf_table(columns.keys[:count], lower, upper, levels, {
         'class': columns.classes[:count], 'wall': columns.wall[:count],
-        'border': columns.border[:count], 'plane': columns.plane[:count]})
+        'border': columns.border[:count], 'plane': columns.plane[:count],
+        'held': columns.held[:count]})
 
 
 def _new_columns(capacity):
@@ -387,7 +435,7 @@ def _new_columns(capacity):
     return LeafColumns(np.zeros((capacity, 4), dtype=np.int64),
                        np.zeros(capacity, dtype=np.int8),
                        np.full(capacity, -1, dtype=np.int64), np.zeros((capacity, 3)),
-                       np.zeros((capacity, 4)))
+                       np.zeros((capacity, 4)), np.ones(capacity, dtype=np.bool_))
 
 
 @kernel
@@ -407,9 +455,14 @@ def _classify_into(t, columns, stack, state):
     while top > 0:
         top -= 1
         level, i, j, k = box_of(stack, top, t.lower, t.span, low, size)
-        code = _inherited_code(t, low, size, stack[top, 4])
+        code = _inherited_code(t, low, size, stack[top, 4] % HELD_ON_BOX)
         if code == UNKNOWN:
             code = _classify_box(t, low, size)
+        held = len(t.capacity) == 0 or stack[top, 4] >= HELD_ON_BOX
+        if not held and code != _OUT and code != _BODY and code != BODY_BORDER:
+            verdict = _tensions_on(t, low, size)
+            held = verdict == HELD
+            code = _TENSIONS if verdict == NOT_HELD else code
         if (code == _LENGTH_BORDER and t.levels - SPHERE_LEVELS <= level < t.levels
                 and _limit_plane(t, low, size, plane)
                 and _walls_code(t, low, size, _evaluate_centre(t, low, size)) == _FREE):
@@ -423,11 +476,14 @@ def _classify_into(t, columns, stack, state):
             within, outside = _length_volumes(t, low, size, 0)
             volume = size[0] * size[1] * size[2]
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
-        if (code == _WALLS or code == _UNDECIDED or code == _LENGTH_BORDER or not settled) and (
-                level < t.levels):
+        unproved = not held and code != _TENSIONS and (
+            code != _OUT and code != _BODY and code != BODY_BORDER)
+        if (code == _WALLS or code == _UNDECIDED or code == _LENGTH_BORDER or not settled
+                or unproved) and level < t.levels:
             inherited = (BODIES_FREE if code == _LENGTH_BORDER else
                          IN_BODY if code == BODY_BORDER else NOTHING)
-            top = push_children(stack, top, level, i, j, k, inherited)
+            top = push_children(stack, top, level, i, j, k,
+                                inherited + (HELD_ON_BOX if held else 0))
             continue
         if count == len(columns.classes):
             state[0], state[1] = top + 1, count
@@ -437,8 +493,9 @@ def _classify_into(t, columns, stack, state):
         # A code below -1 is a split leaf: -2 - code is the pair whose wall crosses it.
         columns.classes[count] = _SPLIT if code < 0 else code
         columns.wall[count] = -2 - code if code < 0 else -1
+        columns.held[count] = held
         border = columns.border
-        if code == _LENGTH_BORDER:
+        if code == _LENGTH_BORDER or code == _TENSIONS:
             border[count, 0], border[count, 1] = _length_volumes(t, low, size, 0)
         elif code == _LIMIT_SPLIT:
             border[count, 0], border[count, 1] = _length_volumes(t, low, size, t.levels - level)
@@ -454,6 +511,17 @@ def _classify_into(t, columns, stack, state):
         count += 1
     state[0], state[1] = 0, count
     return 0
+
+
+@kernel
+def _tensions_on(t, low, size):
+    """Return the tensions' verdict on a box (``tensions.capacity.tensions_on_box``)."""
+    centre, half = np.empty(3), np.empty(3)
+    for axis in range(3):
+        half[axis] = 0.5 * size[axis]
+        centre[axis] = low[axis] + half[axis]
+    return tensions_on_box(t.floats, t.ints, CAPACITY_BASE, centre, half,
+                           t.rotation.reshape((3, 3)), t.capacity)
 
 
 @kernel(inline=True)
@@ -943,7 +1011,7 @@ def _pieces(leaves, walls, thickness):
     side[first[both] + 1] = -1
     side[first[limited]] = 1
     known = np.isin(classes[leaf], (_FREE, _SPLIT, _LIMIT_SPLIT, _REGION_SPLIT)) & (
-        (classes[leaf] == _FREE) | (side != 0))
+        (classes[leaf] == _FREE) | (side != 0)) & leaves['held'][leaf]
     planes = np.zeros((total, 4))
     planes[first[limited]] = leaves['plane'][limited]
     wall = leaves['wall'][leaf]

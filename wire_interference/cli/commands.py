@@ -241,6 +241,15 @@ def _robot(arguments):
     robot = load_robot(arguments.params_file, arguments.node_name)
     if getattr(arguments, 'no_bodies', False):
         robot = dataclasses.replace(robot, platform=None, obstacles=())
+    payload = getattr(arguments, 'payload', None)
+    if payload is not None:
+        if robot.statics is None:
+            raise InputError('--payload', 'the robot has no tension analysis: set '
+                                          'platform_mass and max_tension')
+        if not (math.isfinite(payload) and payload >= 0.0):
+            raise InputError('--payload', f'{payload:g} kg is not a finite mass >= 0')
+        robot = dataclasses.replace(robot, statics=dataclasses.replace(
+            robot.statics, mass=robot.statics.mass + payload))
     return robot
 
 

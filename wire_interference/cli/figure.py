@@ -227,8 +227,9 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     Each section shows the boxes of the analysis that it cuts: every interference-free cell
     in a colour of its own, the same in every section (cell k as in the JSON's ``cells``),
     the walls (the pair interference regions) as dark lines, the boxes near a wall that are
-    not resolved dark, the body regions orange and the undecided boxes grey; fragments (parts
-    not proved separate from a cell) in black.
+    not resolved dark, the body regions orange, the boxes where the wires cannot hold the
+    platform purple and the undecided boxes grey (with the boxes free but for tensions not
+    proved held); fragments (parts not proved separate from a cell) in black.
     """
     from matplotlib.collections import LineCollection, PolyCollection
     from wire_interference.analysis.workspace import WorkspaceLeaf as Leaf
@@ -247,13 +248,15 @@ def draw_workspace(analysis, path, orientation='', heights=6):
     colours = colormaps['tab20']
     fixed = {Leaf.BODY: 'orange', Leaf.BODY_BORDER: 'orange', Leaf.WALLS: 'dimgrey',
              Leaf.UNDECIDED: 'lightgrey', Leaf.LENGTH_BORDER: 'lightgrey',
-             Leaf.LIMIT_SPLIT: 'lightgrey', Leaf.REGION_SPLIT: 'orange'}
+             Leaf.LIMIT_SPLIT: 'lightgrey', Leaf.REGION_SPLIT: 'orange',
+             Leaf.TENSIONS: 'mediumpurple'}
     for axes, z in zip(grid.ravel(), z0 + (np.arange(heights) + 0.5) / heights * (z1 - z0)):
         shown = np.flatnonzero((low[:, 2] <= z) & (z < high[:, 2]) & (leaves['class'] != Leaf.OUT))
         rectangles = [[(low[k, 0], low[k, 1]), (high[k, 0], low[k, 1]),
                        (high[k, 0], high[k, 1]), (low[k, 0], high[k, 1])] for k in shown]
         faces = [colours(cell_of_leaf[k] % colours.N) if cell_of_leaf[k] >= 0
                  else 'black' if fragment[k] else fixed[int(leaves['class'][k])]
+                 if leaves['held'][k] or leaves['class'][k] == Leaf.TENSIONS else 'lightgrey'
                  for k in shown]
         axes.add_collection(PolyCollection(rectangles, facecolors=faces, edgecolors='none'))
         walls = [_wall_trace(low[k], high[k], pieces['plane'][pieces['first'][k]], z)
@@ -266,9 +269,10 @@ def draw_workspace(analysis, path, orientation='', heights=6):
         axes.set_title(f'Z = {z:.3g}', fontsize=10)
     for axes in grid.ravel()[heights:]:
         axes.set_axis_off()
+    held = ', not held purple' if np.any(leaves['class'] == Leaf.TENSIONS) else ''
     figure.suptitle(f'{len(analysis.cells)} interference-free cell(s) in colours, '
                     f'{len(analysis.fragments)} fragment(s) black, walls black, body regions '
-                    f'orange, undecided grey. {orientation}', fontsize=11)
+                    f'orange{held}, undecided grey. {orientation}', fontsize=11)
     figure.savefig(path, dpi=110, bbox_inches='tight')
 
 

@@ -48,6 +48,7 @@ def parser():
                        help='report "warning" for margins below W (default 0)')
     check.add_argument('--json', action='store_true', help='print the report as JSON')
     _no_bodies_argument(check)
+    _payload_argument(check)
     check.set_defaults(command=run_check)
     path = commands.add_parser(
         'path', help='certified check of a planned path through poses',
@@ -66,13 +67,15 @@ def parser():
     path.add_argument('--json', action='store_true', help='print the report as JSON')
     path.add_argument('--figure', metavar='OUT.png|OUT.svg',
                       help='write the margins along the path here')
+    _payload_argument(path)
     path.set_defaults(command=run_path)
     workspace = commands.add_parser(
         'workspace', help='certified 3-D workspace and interference-free cells',
         description='The constant-orientation workspace in 3-D, certified: which boxes of '
-                    'positions are outside the length limits, in a body region, free, or '
-                    'undecided at --resolution, and the interference-free cells into which '
-                    'the wire-wire interference regions cut the free part.')
+                    'positions are outside the length limits, in a body region, where the '
+                    'wires cannot hold the platform (tensions on), free, or undecided at '
+                    '--resolution, and the interference-free cells into which the wire-wire '
+                    'interference regions cut the free part.')
     _robot_arguments(workspace)
     _orientation_arguments(workspace)
     workspace.add_argument('--box', type=float, nargs=6,
@@ -87,6 +90,7 @@ def parser():
                            help='report the cell containing this point (repeatable)')
     _connect_arguments(workspace)
     _no_bodies_argument(workspace)
+    _payload_argument(workspace)
     workspace.add_argument('--json', metavar='OUT|-', help='write the JSON document here')
     workspace.add_argument('--figure', metavar='OUT.png|OUT.svg',
                            help='write the figure (a stack of Z sections) here')
@@ -164,6 +168,12 @@ def _connect_arguments(parser):
                              'undecided (3)')
     parser.add_argument('--witness', metavar='PATH.csv',
                         help='with --connect: write the witness path here, as a path file')
+
+
+def _payload_argument(parser):
+    parser.add_argument('--payload', type=float, metavar='KG',
+                        help='add this mass (kg) to platform_mass, at its centre of mass '
+                             '(the tension analysis on)')
 
 
 def _no_bodies_argument(parser):

@@ -43,6 +43,9 @@ def total_workspace_summary(robot, document):
              f'{volumes["free"]:.6g}, at most {volumes["free_upper"]:.6g}; proved out '
              f'{volumes["out"]:.6g}; witnessed not free (partly) {volumes["witnessed"]:.6g}; '
              f'undecided {volumes["undecided"]:.6g}']
+    if robot.statics is not None:
+        lines.append('tensions not analysed over a set of orientations: the free volume is '
+                     'of the lengths and interference (workspace, at one orientation, has them)')
     lines += cell_lines(document)
     for entry in document.get('located', []):
         lines.append(f'point {point_text(entry["point"])}: {entry["where"]}')
@@ -62,6 +65,10 @@ def workspace_summary(robot, document, figure):
              f'; free {volumes["free"]:.6g} to {volumes["free_upper"]:.6g}; undecided '
              f'{volumes["undecided"]:.6g}, and {volumes["walls_unresolved"]:.6g} free but '
              'near a wall not resolved']
+    if robot.statics is not None:
+        lines.append(f'tensions: the wires cannot hold the platform on {volumes["tensions"]:.6g}'
+                     f' proved; {volumes["tensions_unproved"]:.6g} free of interference and '
+                     'within the lengths is not proved held (in the undecided)')
     undecided, upper = volumes['undecided'], volumes['length_feasible_upper']
     if volumes['body'] > 0.0:
         lines.append(f'the body regions take {volumes["body"] / upper:.1%} to '

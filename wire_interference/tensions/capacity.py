@@ -60,6 +60,39 @@ its normal part over |v|), and the moment ``(R b_k) x u_k / L`` changes at most 
 then proves it held on the whole piece as the geometric items are proved clear: M >= 0 at
 both ends and ``min(m_0, m_1, (m_0 + m_1 - L_M h) / 2)`` beyond ``CAPACITY_ALLOWANCE``.
 
+**A box of positions at one orientation** (``tensions_on_box``, the 3-D workspace's), C =
+C_0 + delta, |delta_a| <= half_a, |delta| <= h: proved held, proved not held, or neither.
+With c_k = A_k - R b_k at rho_k = |c_k - C_0| > h, u_k = (c_k - C) / |c_k - C| moves by at
+most ``h / (rho_k - h)``; its Jacobian is ``J_k = -(I - u_k u_k^T) / rho_k`` and its second
+derivative is at most ``2 / (sqrt 3 r^2)`` (of x / |x|, r = |x|), so that
+``|u_k - u_k0 - J_k delta| <= h^2 / (sqrt 3 (rho_k - h)^2)``. w_k = G_k u_k with
+``G_k = [I; [R b_k]x / L]``, ``|G_k| = sqrt(1 + |b_k|^2 / L^2)``.
+
+*Held*, for each vertex r of the required set: t_0, the distribution for r at C_0, and
+``K = -W_0^+ M``, M = sum_k t_0,k G_k J_k (d, 3), the first-order change of the tensions that
+keeps ``W t = r``; ``s_k = sum_a |K_ka| half_a`` bounds ``|K_k delta|``. The residual ``F =
+W(C) (t_0 + K delta) - r`` has no first-order term: ``|F| <= |W_0 t_0 - r| + |W_0 K + M| h +
+sum_k |G_k| (h s_k / rho_k + h^2 (t_0,k + s_k) / (sqrt 3 (rho_k - h)^2))``. W(C) keeps full
+rank: its least singular value is at least ``sigma = sqrt(lambda) - sqrt(sum_k (|G_k| h /
+(rho_k - h))^2)`` (Weyl), lambda <= the least eigenvalue of W_0 W_0^T (``_least_singular``),
+and ``t = t_0 + K delta - W(C)^+ F`` balances r exactly, each t_k within ``t_0,k +- (s_k +
+|F| / sigma)``. When those lie within the limits (by the allowance) for every vertex, every
+required wrench is available on the whole box (Z(C) is convex). The bounds are first order
+in the box: t_0 needs that much slack, so when the distribution nearest the middle lacks it,
+it is computed once more within limits narrowed by 1.5 times the bounds it needed.
+
+*Not held*: ``M(C) <= h_Z(C)(nu) - h_R(nu)`` for any unit nu, and for any nu != 0 the sign
+is nu / |nu|'s (both are positively homogeneous). From the limiting facet at C_0 (its normal
+nu_0 and its wires S), ``nu = nu_0 + D delta`` turns with the facet: D = W_S Y,
+``(W_S^T W_S) Y = -P`` with rows ``P_k = (J_k^T a_k)^T``, a_k = G_k^T nu_0, so that ``nu .
+w_k`` has no first-order term for k in S. Then ``nu . w_k(C) <= a_k . u_k0 + (J_k^T a_k +
+D^T w_k0) . delta + |a_k| q_k + |D delta| |G_k| (h / rho_k + q_k)``, q_k = h^2 / (sqrt 3
+(rho_k - h)^2), and ``h_R(nu) >= h_R(nu_0) + g_R . D delta`` (h_R is convex, g_R its
+gradient at nu_0: r_0, the box's corner and the external vertex that nu_0 picks).
+max(t_min x, t_max x) grows with x and the sum of these is convex in delta, so the bound's
+largest value on the box is at a corner. The box is not held when it stays below minus the
+allowance there, with |D delta| < 1 (nu != 0).
+
 **A pose judged on an earlier pose's tensions** (``carried_into``, the monitor's deferred
 tensions). M is a function of the pose alone, so the straight motion from the earlier pose to
 the later one (C on the segment, R by slerp: whatever the platform did in between) bounds its
@@ -109,8 +142,14 @@ MOMENT_LENGTH, SCALE, CAPACITY_ALLOWANCE = range(3)
 #: us, 12 wires 330 us). With more, the newest pose's are computed in a thread of their own
 #: (``live.monitor``).
 PER_POSE_FACET_SETS = 126
-#: The most Newton steps of the distribution, and of halvings in one line search.
+#: sqrt(3), of the bound of the second derivative of x / |x| (``tensions_on_box``), and the
+#: halvings of the bisection for the least singular value of W.
+SQRT3 = math.sqrt(3.0)
+BISECTIONS = 16
+#: The most Newton steps of the distribution, and of halvings in one line search; the most
+#: of a box's distribution (``tensions_on_box``), where one not found proves nothing.
 DISTRIBUTION_STEPS = 100
+BOX_STEPS = 20
 HALVINGS = 60
 #: The rounding of a sum of squares of tensions, as a fraction of it: a few units in the
 #: last place.
@@ -440,7 +479,8 @@ def capacity_into(floats, ints, base, position, rotation, work, columns, out):
     for j in range(d - 1):
         limits[sets[facet, j]] = 0.0
     if static >= 0.0:
-        steps = _distribute_into(matrix, low, high, nominal, norms, work[start:], tensions)
+        steps = _distribute_into(matrix, low, high, nominal, norms, work[start:], tensions,
+                                 DISTRIBUTION_STEPS)
         result[DISTRIBUTED], result[STEPS] = (1.0 if steps >= 0 else 0.0), abs(steps)
 
 
@@ -509,6 +549,335 @@ def carried_into(floats, ints, base, computed, step, turn, before, after, shorte
     out[STATIC_MARGIN] = static - change if static >= 0.0 else -math.inf
 
 
+@kernel
+def tensions_on_box(floats, ints, base, centre, half, rotation, out):
+    """
+    Return HELD or NOT_HELD when proved on the whole box ``centre +- half`` (3,), else UNPROVED.
+
+    At orientation ``rotation`` (3, 3); module documentation: the two proofs. Held is tried
+    first, from W alone; then ``out`` (``output_size``) gets the output of ``capacity_into``
+    at the centre, whose limiting facet the proof of not held takes. The pack's work arrays
+    are used.
+    """
+    sizes = ints_table(ints, base + SIZES)
+    m, d = sizes[0], sizes[1]
+    work = floats_table(floats, ints, base + WORK)
+    anchors = rows(floats_table(floats, ints, base + ANCHORS), 3)
+    attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
+    allowance = floats_table(floats, ints, base + CONSTANTS)[CAPACITY_ALLOWANCE]
+    h = math.sqrt(half[0] ** 2 + half[1] ** 2 + half[2] ** 2)
+    units, arms, reach = np.empty((m, 3)), np.empty((m, 3)), np.empty(m)
+    for k in range(m):
+        for i in range(3):
+            arms[k, i] = (rotation[i, 0] * attachments[k, 0] + rotation[i, 1] * attachments[k, 1]
+                          + rotation[i, 2] * attachments[k, 2])
+            units[k, i] = anchors[k, i] - arms[k, i] - centre[i]
+        reach[k] = math.sqrt(units[k, 0] ** 2 + units[k, 1] ** 2 + units[k, 2] ** 2)
+        if reach[k] <= h:
+            return UNPROVED
+        units[k] /= reach[k]
+    matrix = rows(work[:d * m], m)
+    if structure_matrix_into(floats, ints, base, centre, rotation, matrix) and _held_on_box(
+            floats, ints, base, rotation, work, units, arms, reach, half, h, allowance):
+        return HELD
+    capacity_into(floats, ints, base, centre, rotation, work, ints_table(ints, base + COLUMNS),
+                  out)
+    if out[STATE] != NOT_HELD:
+        return UNPROVED
+    return NOT_HELD if _not_held_on_box(floats, ints, base, rotation, work, out, units, arms,
+                                        reach, half, h, allowance) else UNPROVED
+
+
+@kernel
+def _not_held_on_box(floats, ints, base, rotation, work, out, units, arms, reach, half, h,
+                     allowance):
+    """
+    Return whether the required set is proved not available on the whole box (module doc).
+
+    From the limiting facet of ``out`` at the centre (W, its normal in ``work``).
+    """
+    sizes = ints_table(ints, base + SIZES)
+    m, d, v = sizes[0], sizes[1], sizes[3]
+    members = rows(ints_table(ints, base + FACET_SETS), d - 1)[int(out[FACET])]
+    low = floats_table(floats, ints, base + MIN_TENSIONS)
+    high = floats_table(floats, ints, base + MAX_TENSIONS)
+    box = floats_table(floats, ints, base + EXTERNAL_BOX)
+    external = rows(floats_table(floats, ints, base + EXTERNAL), d)
+    length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
+    matrix = rows(work[:d * m], m)
+    start = d * m + d  # the limiting facet's normal (``capacity_into``)
+    normal = work[start:start + d] * out[SIDE]
+    nominal = np.zeros(d)
+    _nominal_into(floats, ints, base, rotation, d, nominal)
+    # h_R(nu) and a subgradient g_R of it: r_0, the box's corner and the external vertex.
+    chosen, least = 0, math.inf
+    for e in range(v):
+        along = 0.0
+        for i in range(d):
+            along += normal[i] * external[e, i]
+        if along < least:
+            chosen, least = e, along
+    required, pull = -least, np.empty(d)
+    for i in range(d):
+        corner = box[i] if normal[i] >= 0.0 else -box[i]
+        required += normal[i] * (nominal[i] + corner)
+        pull[i] = nominal[i] + corner - external[chosen, i]
+    lever, slope, level = np.empty(3), np.empty((m, 3)), np.empty(m)
+    sizes_a, gains = np.empty(m), np.empty(m)
+    for k in range(m):
+        _lever_into(normal, arms[k], length, d, lever)
+        level[k] = lever[0] * units[k, 0] + lever[1] * units[k, 1] + lever[2] * units[k, 2]
+        sizes_a[k] = math.sqrt(lever[0] ** 2 + lever[1] ** 2 + lever[2] ** 2)
+        for i in range(3):
+            slope[k, i] = -(lever[i] - level[k] * units[k, i]) / reach[k]
+        gains[k] = math.sqrt(1.0 + (arms[k, 0] ** 2 + arms[k, 1] ** 2 + arms[k, 2] ** 2)
+                             / length ** 2) if d == 6 else 1.0
+    # The normal turned with the facet's wires: nu + D delta, D = W_S Y with
+    # (W_S^T W_S) Y = -P (rows P_k = slope_k, k in S): first order, nu . w_k stays 0 on S.
+    gram, vector = np.empty((d - 1, d - 1)), np.empty(d - 1)
+    turn = np.zeros((d, 3))
+    for a in range(3):
+        for p in range(d - 1):
+            vector[p] = -slope[members[p], a]
+            for q in range(d - 1):
+                total = 0.0
+                for i in range(d):
+                    total += matrix[i, members[p]] * matrix[i, members[q]]
+                gram[p, q] = total
+        _solve(gram, vector, d - 1)
+        for i in range(d):
+            for p in range(d - 1):
+                turn[i, a] += matrix[i, members[p]] * vector[p]
+    reach_turn = 0.0  # |D delta| at most
+    for a in range(3):
+        total = 0.0
+        for i in range(d):
+            total += turn[i, a] ** 2
+        reach_turn += half[a] * math.sqrt(total)
+    if not reach_turn < 1.0:
+        return False
+    coefficient, drift = np.empty((m, 3)), np.zeros(3)
+    for a in range(3):
+        for i in range(d):
+            drift[a] += turn[i, a] * pull[i]
+        for k in range(m):
+            total = slope[k, a]
+            for i in range(d):
+                total += turn[i, a] * matrix[i, k]
+            coefficient[k, a] = total
+    for k in range(m):
+        square = h * h / (SQRT3 * (reach[k] - h) ** 2)
+        level[k] += sizes_a[k] * square + reach_turn * gains[k] * (h / reach[k] + square)
+    most = -math.inf
+    for corner in range(8):
+        total = 0.0
+        for a in range(3):
+            total -= drift[a] * (half[a] if (corner >> a) & 1 else -half[a])
+        for k in range(m):
+            x = level[k]
+            for a in range(3):
+                x += coefficient[k, a] * (half[a] if (corner >> a) & 1 else -half[a])
+            total += max(low[k] * x, high[k] * x)
+        most = max(most, total)
+    return most - required < -allowance
+
+
+@kernel(inline=True)
+def _lever_into(normal, arm, length, d, lever):
+    """Write a = G^T nu (3,): ``nu . w = a . u`` for a wire of arm R b (module doc)."""
+    for i in range(3):
+        lever[i] = normal[i]
+    if d == 6:
+        lever[0] += (normal[4] * arm[2] - normal[5] * arm[1]) / length
+        lever[1] += (normal[5] * arm[0] - normal[3] * arm[2]) / length
+        lever[2] += (normal[3] * arm[1] - normal[4] * arm[0]) / length
+
+
+@kernel
+def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, half, h, allowance):
+    """Return whether every vertex of the required set is available on the box (module doc)."""
+    sizes = ints_table(ints, base + SIZES)
+    m, d, v = sizes[0], sizes[1], sizes[3]
+    low = floats_table(floats, ints, base + MIN_TENSIONS)
+    high = floats_table(floats, ints, base + MAX_TENSIONS)
+    box = floats_table(floats, ints, base + EXTERNAL_BOX)
+    external = rows(floats_table(floats, ints, base + EXTERNAL), d)
+    length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
+    matrix = rows(work[:d * m], m)
+    start = d * m + 3 * d + (d - 1) * d  # the distribution's work (``capacity_into``)
+    norms = work[len(work) - 2 * m:len(work) - m]
+    for k in range(m):
+        total = 0.0
+        for i in range(d):
+            total += matrix[i, k] * matrix[i, k]
+        norms[k] = math.sqrt(total)
+    nominal = np.zeros(d)
+    _nominal_into(floats, ints, base, rotation, d, nominal)
+    wide = np.flatnonzero(box > 0.0)
+    target, tensions, spread = np.empty(d), np.empty(m), np.empty(m)
+    narrow_low, narrow_high = np.empty(m), np.empty(m)
+    gains = np.empty(m)
+    for k in range(m):
+        gains[k] = math.sqrt(1.0 + (arms[k, 0] ** 2 + arms[k, 1] ** 2 + arms[k, 2] ** 2)
+                             / length ** 2) if d == 6 else 1.0
+    moved = 0.0  # |W(C) - W_0|_F at most
+    for k in range(m):
+        moved += (gains[k] * h / (reach[k] - h)) ** 2
+    sigma = _least_singular(matrix) - math.sqrt(moved)
+    if not sigma > 0.0:
+        return False
+    for corner in range(1 << len(wide)):
+        for e in range(v):
+            for i in range(d):
+                target[i] = nominal[i] - external[e, i]
+            for j in range(len(wide)):
+                i = wide[j]
+                target[i] -= box[i] if (corner >> j) & 1 else -box[i]
+            if _distribute_into(matrix, low, high, target, norms, work[start:], tensions,
+                                BOX_STEPS) < 0:
+                return False
+            _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half,
+                            h, sigma, spread)
+            if _within(tensions, spread, low, high, allowance):
+                continue
+            for k in range(m):
+                narrow_low[k] = low[k] + 1.5 * spread[k]
+                narrow_high[k] = high[k] - 1.5 * spread[k]
+                if narrow_low[k] >= narrow_high[k]:
+                    return False
+            if _distribute_into(matrix, narrow_low, narrow_high, target, norms, work[start:],
+                                tensions, BOX_STEPS) < 0:
+                return False
+            _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half,
+                            h, sigma, spread)
+            if not _within(tensions, spread, low, high, allowance):
+                return False
+    return True
+
+
+@kernel(inline=True)
+def _within(tensions, spread, low, high, allowance):
+    """Return whether every t_k +- spread_k lies within its limits by the allowance."""
+    for k in range(len(tensions)):
+        if tensions[k] - spread[k] < low[k] + allowance or (
+                tensions[k] + spread[k] > high[k] - allowance):
+            return False
+    return True
+
+
+@kernel
+def _gram_into(matrix, gram):
+    """Write W W^T (d, d) of W (d, m) (loops: numba's matmul would need scipy's BLAS)."""
+    d, m = matrix.shape
+    for i in range(d):
+        for j in range(d):
+            total = 0.0
+            for k in range(m):
+                total += matrix[i, k] * matrix[j, k]
+            gram[i, j] = total
+
+
+@kernel
+def _least_singular(matrix):
+    """
+    Return a lower bound of the least singular value of W (d, m).
+
+    The square root of the largest mu (bisection, BISECTIONS halvings) for which the
+    Cholesky factorisation of ``W W^T - mu I`` succeeds, which proves it positive definite;
+    less the rounding of the factorisation.
+    """
+    d = matrix.shape[0]
+    gram, factor = np.empty((d, d)), np.empty((d, d))
+    _gram_into(matrix, gram)
+    trace = 0.0
+    for i in range(d):
+        trace += gram[i, i]
+    low, high = 0.0, trace
+    for _ in range(BISECTIONS):
+        middle = 0.5 * (low + high)
+        if _definite(gram, middle, factor):
+            low = middle
+        else:
+            high = middle
+    low -= ROUNDING * d * trace
+    return math.sqrt(low) if low > 0.0 else 0.0
+
+
+@kernel(inline=True)
+def _definite(gram, shift, factor):
+    """Return whether the Cholesky factorisation of ``gram - shift I`` (d, d) succeeds."""
+    d = gram.shape[0]
+    for j in range(d):
+        total = gram[j, j] - shift
+        for k in range(j):
+            total -= factor[j, k] * factor[j, k]
+        if not total > 0.0:
+            return False
+        factor[j, j] = math.sqrt(total)
+        for i in range(j + 1, d):
+            total = gram[i, j]
+            for k in range(j):
+                total -= factor[i, k] * factor[j, k]
+            factor[i, j] = total / factor[j, j]
+    return True
+
+
+@kernel
+def _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half, h,
+                    sigma, spread):
+    """Write each t_k's reach over the box around t_0 = ``tensions`` (module doc: held)."""
+    d, m = matrix.shape
+    change = np.zeros((d, 3))  # M = sum_k t_k G_k J_k
+    column = np.empty(3)
+    for k in range(m):
+        for a in range(3):
+            for i in range(3):  # J_k e_a
+                column[i] = -((1.0 if i == a else 0.0) - units[k, i] * units[k, a]) / reach[k]
+            for i in range(3):
+                change[i, a] += tensions[k] * column[i]
+            if d == 6:
+                change[3, a] += tensions[k] * (arms[k, 1] * column[2]
+                                               - arms[k, 2] * column[1]) / length
+                change[4, a] += tensions[k] * (arms[k, 2] * column[0]
+                                               - arms[k, 0] * column[2]) / length
+                change[5, a] += tensions[k] * (arms[k, 0] * column[1]
+                                               - arms[k, 1] * column[0]) / length
+    gram, copy, solved = np.empty((d, d)), np.empty((d, d)), np.empty((d, 3))
+    _gram_into(matrix, gram)
+    vector = np.empty(d)
+    for a in range(3):
+        copy[:, :] = gram
+        for i in range(d):
+            vector[i] = change[i, a]
+        _solve(copy, vector, d)
+        for i in range(d):
+            solved[i, a] = vector[i]
+    gain = np.zeros((m, 3))  # K = -W^T (W W^T)^-1 M
+    for k in range(m):
+        for a in range(3):
+            for i in range(d):
+                gain[k, a] -= matrix[i, k] * solved[i, a]
+    rest, residual = 0.0, 0.0  # |W_0 K + M|_F (rounding) and |W_0 t_0 - r|
+    for i in range(d):
+        for a in range(3):
+            total = change[i, a]
+            for k in range(m):
+                total += matrix[i, k] * gain[k, a]
+            rest += total * total
+        total = -target[i]
+        for k in range(m):
+            total += matrix[i, k] * tensions[k]
+        residual += total * total
+    bound = math.sqrt(residual) + math.sqrt(rest) * h
+    for k in range(m):  # |K_k delta| at most its first-order reach
+        spread[k] = (abs(gain[k, 0]) * half[0] + abs(gain[k, 1]) * half[1]
+                     + abs(gain[k, 2]) * half[2])
+        bound += gains[k] * (h * spread[k] / reach[k] + h * h * (tensions[k] + spread[k])
+                             / (SQRT3 * (reach[k] - h) ** 2))
+    for k in range(m):
+        spread[k] += bound / sigma
+
+
 @kernel(inline=True)
 def _dual_into(matrix, low, high, target, nominal, multipliers, tensions, residual):
     """
@@ -535,11 +904,11 @@ def _dual_into(matrix, low, high, target, nominal, multipliers, tensions, residu
 
 
 @kernel
-def _distribute_into(matrix, low, high, nominal, norms, work, tensions):
+def _distribute_into(matrix, low, high, nominal, norms, work, tensions, most):
     """
     Write the tensions nearest the middle of the limits with W t = r_0 (module doc).
 
-    Return the Newton steps taken, or minus them when the balance was not reached.
+    Return the Newton steps taken, or minus them when the balance was not reached in ``most``.
     """
     d, m = matrix.shape
     hessian = rows(work[:d * d], d)
@@ -560,7 +929,7 @@ def _distribute_into(matrix, low, high, nominal, norms, work, tensions):
     tolerance *= BALANCE_TOLERANCE
     multipliers[:] = 0.0
     value = _dual_into(matrix, low, high, target, nominal, multipliers, tensions, residual)
-    for count in range(DISTRIBUTION_STEPS):
+    for count in range(most):
         gap = 0.0
         for i in range(d):
             gap += residual[i] * residual[i]
@@ -599,7 +968,7 @@ def _distribute_into(matrix, low, high, nominal, norms, work, tensions):
             multipliers[i], residual[i] = trial[i], trial_residual[i]
         for k in range(m):
             tensions[k] = trial_tensions[k]
-    return -DISTRIBUTION_STEPS
+    return -most
 
 
 @kernel(inline=True)
