@@ -102,6 +102,10 @@ def test_a_grid_of_orientations_and_the_sets_of_a_total_workspace_sweep():
     ({'speed': 1}, 'sweep.speed'),
     ({'bodies': 'no'}, 'sweep.bodies'),
     ({'designs': {'anchor_scale': [1.0, 1.0]}}, 'sweep'),
+    ({'designs': {'payload_mass': [100.0]}}, 'sweep.designs.payload_mass'),  # tensions off
+    ({'box': [0, 0, 0, 1, 1]}, 'sweep.box'),
+    ({'box': [0, 0, 0, 1, -1, 1]}, 'sweep.box'),
+    ({'analysis': 'section', 'z': [0.0], 'box': [0, 0, 0, 1, 1, 1]}, 'sweep.box'),
 ])
 def test_a_bad_sweep_file_is_refused_naming_the_entry(change, entry):
     with pytest.raises(InputError) as raised:
@@ -228,6 +232,24 @@ def test_the_command_refuses_bad_options_with_exit_code_2(tmp_path, capsys, opti
 def test_the_example_sweep_file_is_valid():
     sweep = load_sweep(CONFIG / 'merlet2004_sweep.yaml', BASE)
     assert len(sweep.cases) == 30 and sweep.axis == 'anchor_scale'
+
+
+def test_a_payload_case_is_the_workspace_of_the_heavier_platform_in_the_sweeps_box():
+    """CoGiRo's example: each case adds its payload to platform_mass; the box is the file's."""
+    base = load_parameter_file(CONFIG / 'cogiro.yaml', DEFAULT_NODE_NAME)
+    sweep = load_sweep(CONFIG / 'cogiro_payload_sweep.yaml', base)
+    assert [c.values['payload_mass'] for c in sweep.cases] == [0, 100, 200, 300, 400, 500]
+    assert sweep.settings['box'] == (-7.0, -5.0, 0.0, 7.0, 5.0, 5.0)
+    assert 'tensions' in sweep.measures
+    case = sweep.cases[3]
+    record = run_case(Job('workspace', dict(sweep.settings, resolution=0.6), base, case.index,
+                          case.key, case.values))
+    robot = load_robot(CONFIG / 'cogiro.yaml')
+    heavier = dataclasses.replace(robot, statics=dataclasses.replace(
+        robot.statics, mass=robot.statics.mass + 300.0))
+    analysis = analyse_workspace(heavier, np.eye(3), sweep.settings['box'], 0.6)
+    assert record['error'] == '' and record['free'] == analysis.volumes['free']
+    assert record['tensions'] == analysis.volumes['tensions'] > 0.0
 
 
 def _wait(condition, what, timeout=PROCESS_TIMEOUT):

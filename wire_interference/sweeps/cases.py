@@ -42,7 +42,8 @@ def case_parameters(base, settings, values):
 
     ``base`` maps parameter names to values (a parameter file's); ``values`` holds the case's
     ``anchor_scale``, ``anchor_offset`` (along ``settings['anchor_move']``),
-    ``min_wire_length``, ``max_wire_length`` and ``platform_scale``, those it varies.
+    ``min_wire_length``, ``max_wire_length``, ``platform_scale`` and ``payload_mass``, those
+    it varies.
     """
     parameters = dict(base)
     anchors = np.asarray(base['anchors'], dtype=float).reshape(-1, 3)
@@ -61,6 +62,8 @@ def case_parameters(base, settings, values):
         for name in ('attachments', 'platform_vertices'):
             if base.get(name):
                 parameters[name] = [values['platform_scale'] * float(v) for v in base[name]]
+    if 'payload_mass' in values:
+        parameters['platform_mass'] = float(base['platform_mass']) + values['payload_mass']
     return parameters
 
 
@@ -106,14 +109,16 @@ def _measures(job):
     spreads = [values.get(name, 0.0) for name in ('spread_psi', 'spread_theta', 'spread_phi',
                                                   'tilt', 'yaw_spread')]
     if job.analysis == 'workspace' and not any(spreads):
-        analysis = analyse_workspace(robot, rotation, None, resolution)
+        analysis = analyse_workspace(robot, rotation, job.settings['box'], resolution)
     elif 'tilt' in values:
         analysis = analyse_total_workspace(robot, tilt_cone(rotation, values['tilt'],
                                                             values['yaw_spread']),
-                                           None, resolution, job.settings['angle_resolution'])
+                                           job.settings['box'], resolution,
+                                           job.settings['angle_resolution'])
     else:
-        analysis = analyse_total_workspace(robot, euler_box(euler, spreads[:3]), None,
-                                           resolution, job.settings['angle_resolution'])
+        analysis = analyse_total_workspace(robot, euler_box(euler, spreads[:3]),
+                                           job.settings['box'], resolution,
+                                           job.settings['angle_resolution'])
     volumes = [cell.volume for cell in analysis.cells]
     return {**{name: analysis.volumes.get(name) for name in MEASURES[job.analysis][:-3]},
             'cells': len(volumes), 'largest_cell': max(volumes, default=0.0),

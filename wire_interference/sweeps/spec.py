@@ -12,11 +12,15 @@ A sweep file (YAML) holds one mapping, ``sweep``:
   tilt cones ``{tilt: [...], yaw_spread: [...]}`` about each orientation;
 - ``designs``: changes of the robot's parameters, each a list of values: ``anchor_scale``
   (the anchors about their centroid), ``anchor_move: {wire, direction, offsets}`` (one anchor
-  along a line), ``min_wire_length`` and ``max_wire_length`` (every wire's), and
-  ``platform_scale`` (the attachment points and the end-effector about C);
-- ``z`` (``section`` only), ``resolution`` (frame units), ``angle_resolution`` (degrees),
-  ``bodies`` (default true: the end-effector and the obstacles count), and the figure's
-  ``measure`` (a column) against ``axis`` (a varied parameter).
+  along a line), ``min_wire_length`` and ``max_wire_length`` (every wire's),
+  ``platform_scale`` (the attachment points and the end-effector about C) and
+  ``payload_mass`` (kg added to ``platform_mass`` at its centre of mass: the tension
+  analysis on);
+- ``z`` (``section`` only), ``box`` (the workspaces' box of positions, x0 y0 z0 x1 y1 z1;
+  default: every position within the maximum lengths), ``resolution`` (frame units),
+  ``angle_resolution`` (degrees), ``bodies`` (default true: the end-effector and the
+  obstacles count), and the figure's ``measure`` (a column) against ``axis`` (a varied
+  parameter).
 
 The cases are every combination, in a fixed order. A case's ``key`` is a digest of all its
 result depends on (the robot's parameters, the analysis and its settings, the case's values):
@@ -33,26 +37,27 @@ from wire_interference.analysis.parameter_file import read_yaml
 from wire_interference.errors import InputError
 
 #: What each analysis reports per case, in the table's order (``sweeps.cases``): for the
-#: workspaces, their volumes (``free``: proved), then the count of cells (proved separate),
+#: workspaces, their volumes (``free``: proved; ``tensions``: proved not held, the tension
+#: analysis on), then the count of cells (proved separate),
 #: the largest's volume and the fragments' (not proved separate from a cell); a section's
 #: areas alike. A workspace sweep's case of an orientation set (``sets``, a spread or tilt
 #: not 0) is its total workspace's, without ``body``.
 MEASURES = {
-    'workspace': ('free', 'free_upper', 'out', 'body', 'undecided', 'cells', 'largest_cell',
-                  'fragments'),
+    'workspace': ('free', 'free_upper', 'out', 'body', 'tensions', 'undecided', 'cells',
+                  'largest_cell', 'fragments'),
     'total-workspace': ('free', 'free_upper', 'witnessed', 'out', 'undecided', 'cells',
                         'largest_cell', 'fragments'),
     'section': ('area', 'free_area', 'cells', 'largest_cell', 'fragments'),
 }
 #: The changes of the robot a sweep may vary (``designs``), in the table's order.
 DESIGNS = ('anchor_scale', 'anchor_offset', 'min_wire_length', 'max_wire_length',
-           'platform_scale')
+           'platform_scale', 'payload_mass')
 #: Most cases a sweep may have.
 MAX_CASES = 100_000
 #: Changes when what a key covers changes, so that no older result is taken for a new one.
-KEY_VERSION = 2
-_KEYS = {'analysis', 'orientations', 'sets', 'designs', 'z', 'resolution', 'angle_resolution',
-         'bodies', 'measure', 'axis'}
+KEY_VERSION = 3
+_KEYS = {'analysis', 'orientations', 'sets', 'designs', 'z', 'box', 'resolution',
+         'angle_resolution', 'bodies', 'measure', 'axis'}
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,8 @@ class Sweep:
     """
     A checked sweep: the analysis, its settings, the varied parameters and the cases.
 
-    ``settings``: ``resolution`` (None: the analysis' default for each design),
+    ``settings``: ``box`` (six numbers, or None: the analysis' default), ``resolution``
+    (None: the analysis' default for each design),
     ``angle_resolution`` (radians or None), ``bodies``, ``anchor_move`` (the wire's index and
     the unit direction, or None). ``parameters`` are the columns of the cases' values.
     """
@@ -112,7 +118,7 @@ def sweep_from_mapping(spec, base):
         raise InputError('sweep.analysis', f'{analysis!r} is not one of {", ".join(MEASURES)}')
     for entry, owners in (('sets', ('total-workspace', 'workspace')),
                           ('angle_resolution', ('total-workspace', 'workspace')),
-                          ('z', ('section',))):
+                          ('box', ('total-workspace', 'workspace')), ('z', ('section',))):
         if entry in spec and analysis not in owners:
             raise InputError(f'sweep.{entry}', f'only a {" or ".join(owners)} sweep has it, '
                                                f'not {analysis}')
@@ -131,7 +137,9 @@ def sweep_from_mapping(spec, base):
     combinations = [{name: value for part in parts for name, value in part.items()}
                     for parts in itertools.product(*factors)]
     angle = _optional_positive(spec.get('angle_resolution'), 'sweep.angle_resolution')
+    box = spec.get('box')
     settings = {
+        'box': None if box is None else _box(box),
         'resolution': _optional_positive(spec.get('resolution'), 'sweep.resolution'),
         'angle_resolution': None if angle is None else math.radians(angle),
         'bodies': _boolean(spec.get('bodies', True), 'sweep.bodies'),
@@ -225,6 +233,9 @@ def _designs(entry, base):
             move, offsets = _anchor_move(entry['anchor_move'], base)
             factors.append(_factor(name, offsets))
         elif name in entry:
+            if name == 'payload_mass' and base.get('platform_mass') is None:
+                raise InputError(f'sweep.designs.{name}', 'the robot has no platform_mass: '
+                                                          'the tension analysis is off')
             positive = name in ('anchor_scale', 'platform_scale')
             values = _numbers(entry[name], f'sweep.designs.{name}', 0.0)
             if positive and min(values) <= 0.0:
@@ -250,6 +261,14 @@ def _anchor_move(entry, base):
     unit = tuple(v / length for v in direction)
     return (names.index(str(entry['wire'])), unit), _numbers(entry['offsets'],
                                                              f'{where}.offsets')
+
+
+def _box(entry):
+    """Return ``box``: six finite numbers, each lower corner below its upper one."""
+    values = _numbers(entry, 'sweep.box')
+    if len(values) != 6 or not all(values[k] < values[k + 3] for k in range(3)):
+        raise InputError('sweep.box', f'{entry!r} is not x0 y0 z0 x1 y1 z1 with each x0 < x1')
+    return tuple(values)
 
 
 def _triple(item, where, minimum=-math.inf):
