@@ -45,6 +45,11 @@ demo: venv
 	    > out/cogiro_centre.txt; tail -n 2 out/cogiro_centre.txt
 	$(BIN)/wire-interference check --params-file config/cogiro.yaml --pose 6 4 0.5 \
 	    --euler 0 0 0 > out/cogiro_corner.txt; test $$? = 1 && tail -n 2 out/cogiro_corner.txt
+	@echo "--- the second limit in 3-D: where CoGiRo's wires hold it in its box, empty and with 300 kg"
+	$(BIN)/wire-interference workspace --params-file config/cogiro.yaml --euler 0 0 0 \
+	    --box -7 -5 0 7 5 5 --resolution 0.12 --figure docs/workspace_cogiro.png
+	$(BIN)/wire-interference workspace --params-file config/cogiro.yaml --euler 0 0 0 \
+	    --box -7 -5 0 7 5 5 --resolution 0.12 --payload 300
 	@echo "--- the paper's question in 3-D: the cells at Fig. 1's orientation, wires only"
 	$(BIN)/wire-interference workspace --params-file config/merlet2004_6wire.yaml --no-bodies \
 	    --euler 70 30 0 --figure docs/workspace_merlet2004.png --json out/workspace_fig1.json

@@ -150,6 +150,15 @@ def table(results):
                      f'{row["estimate"]:.2f} ({row["estimate_low"]:.2f} to '
                      f'{row["estimate_high"]:.2f}) | {row["estimate_seconds"]:.1f} | '
                      f'{100 * row["ratio"]:.0f}% |')
+    lines += ['', "| CoGiRo's box, three limits | resolution | certified (s) | boxes "
+              '| proved free | upper bound | proved not held | sampled estimate of held '
+              '| proved / estimate | box proof / pose margin (us) |', '|' + ' --- |' * 10]
+    for row in results['workspace_tensions']:
+        lines.append(f'| {row["payload_kg"]:.0f} kg payload | {row["resolution"]:g} | '
+                     f'{row["seconds"]:.1f} | {row["boxes"]} | {row["free"]:.1f} | '
+                     f'{row["free_upper"]:.1f} | {row["not_held"]:.1f} | '
+                     f'{row["estimate"]:.1f} | {100 * row["ratio"]:.0f}% | '
+                     f'{row["box_us"]:.1f} / {row["margin_us"]:.1f} |')
     sweep = results['sweep']
     lines += ['', f'| sweep ({sweep["cases"]} cases of {sweep["analysis"]}) | workers | wall (s) '
               '| cases per minute | case median (s) |', '|' + ' --- |' * 5]

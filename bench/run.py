@@ -24,7 +24,8 @@ The same robots, seed and poses every run. Prints the tables and writes them as 
    total workspace over three orientation sets beside a sampled estimate of the truth (the
    tests' oracle), in the same run.
 6. The tension analysis at 6, 8 and 12 wires: the capacity margin beside pycapacity's
-   ``hyper_plane_shift_method`` on the same matrices, and ``Monitor.pose`` with it on and off.
+   ``hyper_plane_shift_method`` on the same matrices, and ``Monitor.pose`` with it on and off;
+   CoGiRo's workspace of the three limits beside a sampled estimate of where it is held.
 7. The example design sweep on a local Dask cluster of 1 and of 2 workers, the scheduler's
    cost per task, and what a 10 000-case study would take on more workers (projected).
 
@@ -41,7 +42,7 @@ from node_runs import bench_node
 from per_pose import (bench_core_sharing, bench_lookahead, bench_per_pose, bench_startup,
                       bench_statuses)
 from report import machine, table
-from tensions import bench_tensions
+from tensions import bench_tensions, bench_workspace_tensions
 from timing import HERE
 
 
@@ -61,6 +62,7 @@ def main():
                'workspace': bench_workspace(arguments.smoke),
                'orientation_sets': bench_orientation_sets(arguments.smoke),
                'tensions': bench_tensions(arguments.smoke),
+               'workspace_tensions': bench_workspace_tensions(arguments.smoke),
                'sweep': bench_sweep(arguments.smoke),
                'statuses': bench_statuses(arguments.smoke),
                'node': bench_node(arguments.smoke)}

@@ -10,6 +10,10 @@ with the tension analysis on and off. From 10 wires on the monitor defers the te
 pose is then judged on the newest computed for an earlier pose (here: the first, until they
 are older than ``pose_timeout``), which the worker's computation, the margin's time, keeps
 fresh.
+
+And the 3-D workspace of the three limits in CoGiRo's box (``workspace``), beside a sampled
+estimate of where its wires hold it (the kernel's margin at random positions): the certified
+free volume over the estimate, and what a box's proof costs beside a pose's margin.
 """
 
 import dataclasses
@@ -22,14 +26,19 @@ from robots import cogiro_with_floor_wires
 from timing import HERE, median_and_p99
 
 from wire_interference.analysis.parameter_file import load_robot
+from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.geometry.rotation import quaternion_to_matrix
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.settings import MonitorSettings
-from wire_interference.tensions.capacity import capacity_of, CapacityEvaluator, output_size
+from wire_interference.tensions.capacity import (capacity_of, CapacityEvaluator, MARGIN,
+                                                 output_size, tensions_on_box)
 from wire_interference.tensions.statics import make_statics
 
 #: The load of the paper's robot (CoGiRo has its own): kg, N.
 MASS, LIMITS = 10.0, (10.0, 1000.0)
+#: CoGiRo's box of positions (its file's comment), and the workspace's resolutions there.
+FRAME = (-7.0, -5.0, 0.0, 7.0, 5.0, 5.0)
+RESOLUTIONS = (0.25, 0.12)
 
 
 def tension_robots():
@@ -97,3 +106,41 @@ def _monitor_us(robot, positions, quaternions, count):
             times.append(time.perf_counter() - start)
         figures[name] = 1e6 * median_and_p99(times[count // 10:])[0]
     return figures
+
+
+def bench_workspace_tensions(smoke):
+    """Time CoGiRo's workspace of the three limits, empty and with 300 kg, beside an estimate."""
+    robot = load_robot(HERE.parent / 'config' / 'cogiro.yaml')
+    rng = np.random.default_rng(3)
+    points = rng.uniform(FRAME[:3], FRAME[3:], size=(500 if smoke else 20000, 3))
+    box = float(np.prod(np.subtract(FRAME[3:], FRAME[:3])))
+    analyse_workspace(robot, np.eye(3), FRAME, 2.0)  # the kernels loaded, not timed
+    rows = []
+    for payload in (0.0, 300.0):
+        loaded = dataclasses.replace(robot, statics=dataclasses.replace(
+            robot.statics, mass=robot.statics.mass + payload))
+        evaluator = CapacityEvaluator.of_robot(loaded)
+        out = np.zeros(output_size(8))
+        half = np.full(3, 0.05)
+        tensions_on_box(evaluator.floats, evaluator.ints, 0, points[0], half, np.eye(3), out)
+        start = time.perf_counter()
+        held = []
+        for point in points:
+            evaluator.evaluate_into(point, np.eye(3), out)
+            held.append(out[MARGIN] >= 0.0)
+        margin_us = 1e6 * (time.perf_counter() - start) / len(points)
+        start = time.perf_counter()
+        for point in points:
+            tensions_on_box(evaluator.floats, evaluator.ints, 0, point, half, np.eye(3), out)
+        box_us = 1e6 * (time.perf_counter() - start) / len(points)
+        share = float(np.mean(held))
+        for resolution in RESOLUTIONS[:1] if smoke else RESOLUTIONS:
+            analysis = analyse_workspace(loaded, np.eye(3), FRAME, resolution)
+            volumes = analysis.volumes
+            rows.append({'payload_kg': payload, 'resolution': resolution,
+                         'seconds': analysis.seconds, 'boxes': len(analysis.leaves['class']),
+                         'free': volumes['free'], 'free_upper': volumes['free_upper'],
+                         'not_held': volumes['tensions'], 'estimate': share * box,
+                         'ratio': volumes['free'] / (share * box), 'margin_us': margin_us,
+                         'box_us': box_us})
+    return rows

@@ -235,7 +235,7 @@ def test_the_example_sweep_file_is_valid():
 
 
 def test_a_payload_case_is_the_workspace_of_the_heavier_platform_in_the_sweeps_box():
-    """CoGiRo's example: each case adds its payload to platform_mass; the box is the file's."""
+    """The example of CoGiRo: each case adds its payload to platform_mass, in the file's box."""
     base = load_parameter_file(CONFIG / 'cogiro.yaml', DEFAULT_NODE_NAME)
     sweep = load_sweep(CONFIG / 'cogiro_payload_sweep.yaml', base)
     assert [c.values['payload_mass'] for c in sweep.cases] == [0, 100, 200, 300, 400, 500]
