@@ -9,6 +9,7 @@ references with the other pairs' (``test_kernels``, ``test_evaluation``, ``test_
 parameter file, and the analyses on it against oracles written here.
 """
 
+import dataclasses
 import itertools
 
 from brute_force import wire_distance
@@ -143,7 +144,8 @@ def test_the_workspace_proves_free_what_the_lengths_allow_and_no_point_on_a_ray(
     Sampled positions within every length limit (the rays have no volume) bound the free
     volume; the rays themselves, where the shared pairs touch, must lie in no free piece.
     """
-    analysis = analyse_workspace(REACHING, np.eye(3), resolution=REACHING.scale / 48)
+    geometry = dataclasses.replace(REACHING, statics=None)  # the wires alone, no tensions
+    analysis = analyse_workspace(geometry, np.eye(3), resolution=REACHING.scale / 48)
     lower, upper = np.array(analysis.box[:3]), np.array(analysis.box[3:])
     rng = np.random.default_rng(7)
     samples = rng.uniform(lower, upper, size=(20000, 3))

@@ -17,7 +17,8 @@ from robots import CONFIG
 from test_tensions import available, boxed_robots, loaded_robots, required_wrenches, wrenches
 
 from wire_interference.analysis.parameter_file import load_robot
-from wire_interference.analysis.workspace import analyse_workspace, WorkspaceLeaf
+from wire_interference.analysis.workspace import (analyse_workspace, TENSIONS_UNPROVED,
+                                                  WorkspaceLeaf)
 from wire_interference.cli.main import main
 from wire_interference.tensions.capacity import (CapacityEvaluator, HELD, NOT_HELD,
                                                  output_size, tensions_on_box)
@@ -59,6 +60,27 @@ def test_a_box_proof_is_never_contradicted_by_a_point_of_the_box(case, size, sha
     for offset in np.vstack([corners, rng.uniform(-1.0, 1.0, size=(4, 3))]):
         assert held(anchors, attachments, statics, position + offset * half, rotation) == (
             verdict == HELD), offset
+
+
+@settings(deadline=None)
+@given(st.tuples(*[st.floats(-2.5, 2.5)] * 2), st.floats(0.2, 2.8), st.floats(0.01, 0.5))
+def test_a_point_mass_box_proof_is_never_contradicted(xy, z, size):
+    """The 8-wire point mass (3 degrees of freedom): forces only, HiGHS at the corners."""
+    robot = load_robot(CONFIG / 'point_mass_8wire.yaml')
+    evaluator = CapacityEvaluator.of_robot(robot)
+    centre, half = np.array([*xy, z]), np.full(3, size)
+    verdict = tensions_on_box(evaluator.floats, evaluator.ints, 0, centre, half, np.eye(3),
+                              np.zeros(output_size(8)))
+    event(f'verdict {verdict}')
+    if verdict not in (HELD, NOT_HELD):
+        return
+    statics = robot.statics
+    weight = -statics.mass * np.asarray(statics.gravity)
+    for c in range(8):
+        corner = centre + half * (2.0 * np.array([(c >> a) & 1 for a in range(3)]) - 1.0)
+        matrix = wrenches(robot.anchors, robot.attachments, corner, np.eye(3), 1.0, True)
+        found = available(matrix, weight, statics.min_tensions, statics.max_tensions)
+        assert (found is not None) == (verdict == HELD), corner
 
 
 def test_a_box_well_inside_or_well_outside_cogiro_is_proved():
@@ -121,13 +143,19 @@ def test_cogiros_proved_leaves_agree_with_the_oracle_at_sampled_points(
         cogiro_workspace, cogiro_samples):
     points, truth = cogiro_samples
     leaves = cogiro_workspace.leaves
+    places = set()
     for point, is_held in zip(points, truth):
         leaf = cogiro_workspace.leaf_at(point)
+        places.add(cogiro_workspace.place(point))
         if leaves['class'][leaf] == WorkspaceLeaf.TENSIONS:
             assert not is_held, point
             assert cogiro_workspace.proved_not_free(point)
+            assert cogiro_workspace.place(point) == 'where the wires cannot hold the platform'
         elif cogiro_workspace.locate(point) is not None:
             assert is_held, point
+        elif not leaves['held'][leaf]:
+            assert cogiro_workspace.place(point) == TENSIONS_UNPROVED
+    assert {'cell 0', TENSIONS_UNPROVED, 'where the wires cannot hold the platform'} <= places
     free = [cogiro_workspace.locate(point) is not None for point in points]
     assert sum(free) > 0.5 * len(points)
 

@@ -256,9 +256,10 @@ class WorkspaceAnalysis(LeafTree):
         leaf = self.leaf_at(point)
         if leaf is None:
             return 'outside the box'
-        if not self.leaves['held'][leaf] and self.leaves['class'][leaf] != _TENSIONS:
+        code = self.leaves['class'][leaf]
+        if not self.leaves['held'][leaf] and code not in (_OUT, _BODY, BODY_BORDER, _TENSIONS):
             return TENSIONS_UNPROVED
-        return PLACES[self.leaves['class'][leaf]]
+        return PLACES[code]
 
     @property
     def path_rotation(self):
