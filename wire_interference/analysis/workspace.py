@@ -257,7 +257,7 @@ class WorkspaceAnalysis(LeafTree):
         if leaf is None:
             return 'outside the box'
         code = self.leaves['class'][leaf]
-        if not self.leaves['held'][leaf] and code not in (_OUT, _BODY, BODY_BORDER, _TENSIONS):
+        if not self.leaves['held'][leaf] and code != _TENSIONS and _may_be_free(code):
             return TENSIONS_UNPROVED
         return PLACES[code]
 
@@ -460,7 +460,7 @@ def _classify_into(t, columns, stack, state):
         if code == UNKNOWN:
             code = _classify_box(t, low, size)
         held = len(t.capacity) == 0 or stack[top, 4] >= HELD_ON_BOX
-        if not held and code != _OUT and code != _BODY and code != BODY_BORDER:
+        if not held and _may_be_free(code):
             verdict = _tensions_on(t, low, size)
             held = verdict == HELD
             code = _TENSIONS if verdict == NOT_HELD else code
@@ -477,8 +477,7 @@ def _classify_into(t, columns, stack, state):
             within, outside = _length_volumes(t, low, size, 0)
             volume = size[0] * size[1] * size[2]
             settled = volume - within - outside <= BODY_BORDER_SHARE * volume
-        unproved = not held and code != _TENSIONS and (
-            code != _OUT and code != _BODY and code != BODY_BORDER)
+        unproved = not held and code != _TENSIONS and _may_be_free(code)
         if (code == _WALLS or code == _UNDECIDED or code == _LENGTH_BORDER or not settled
                 or unproved) and level < t.levels:
             inherited = (BODIES_FREE if code == _LENGTH_BORDER else
@@ -512,6 +511,12 @@ def _classify_into(t, columns, stack, state):
         count += 1
     state[0], state[1] = 0, count
     return 0
+
+
+@kernel(inline=True)
+def _may_be_free(code):
+    """Return whether a box of this code may hold a free point by its lengths and bodies."""
+    return code != _OUT and code != _BODY and code != BODY_BORDER
 
 
 @kernel

@@ -367,6 +367,17 @@ def structure_matrix_into(floats, ints, base, position, rotation, matrix):
 
 
 @kernel(inline=True)
+def _norms_into(matrix, norms):
+    """Write each column's norm of W (d, m) into ``norms`` (m,)."""
+    d, m = matrix.shape
+    for k in range(m):
+        total = 0.0
+        for i in range(d):
+            total += matrix[i, k] * matrix[i, k]
+        norms[k] = math.sqrt(total)
+
+
+@kernel(inline=True)
 def _nominal_into(floats, ints, base, rotation, d, nominal):
     """Write r_0 = -g (d,): minus gravity's wrench about C, its moment / L."""
     weight = floats_table(floats, ints, base + WEIGHT)
@@ -419,11 +430,7 @@ def capacity_into(floats, ints, base, position, rotation, work, columns, out):
     if not structure_matrix_into(floats, ints, base, position, rotation, matrix):
         return
     _nominal_into(floats, ints, base, rotation, d, nominal)
-    for k in range(m):
-        total = 0.0
-        for i in range(d):
-            total += matrix[i, k] * matrix[i, k]
-        norms[k] = math.sqrt(total)
+    _norms_into(matrix, norms)
     margin = static = math.inf
     for f in range(count):
         if not _normal_into(matrix, sets[f], reduced, columns, normal) > 0.0:
@@ -566,7 +573,9 @@ def tensions_on_box(floats, ints, base, centre, half, rotation, out):
     attachments = rows(floats_table(floats, ints, base + ATTACHMENTS), 3)
     allowance = floats_table(floats, ints, base + CONSTANTS)[CAPACITY_ALLOWANCE]
     h = math.sqrt(half[0] ** 2 + half[1] ** 2 + half[2] ** 2)
+    length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
     units, arms, reach = np.empty((m, 3)), np.empty((m, 3)), np.empty(m)
+    gains = np.empty(m)  # |G_k|
     for k in range(m):
         for i in range(3):
             arms[k, i] = (rotation[i, 0] * attachments[k, 0] + rotation[i, 1] * attachments[k, 1]
@@ -576,21 +585,23 @@ def tensions_on_box(floats, ints, base, centre, half, rotation, out):
         if reach[k] <= h:
             return UNPROVED
         units[k] /= reach[k]
+        gains[k] = math.sqrt(1.0 + (arms[k, 0] ** 2 + arms[k, 1] ** 2 + arms[k, 2] ** 2)
+                             / length ** 2) if d == 6 else 1.0
     matrix = rows(work[:d * m], m)
     if structure_matrix_into(floats, ints, base, centre, rotation, matrix) and _held_on_box(
-            floats, ints, base, rotation, work, units, arms, reach, half, h, allowance):
+            floats, ints, base, rotation, work, units, arms, reach, gains, half, h, allowance):
         return HELD
     capacity_into(floats, ints, base, centre, rotation, work, ints_table(ints, base + COLUMNS),
                   out)
     if out[STATE] != NOT_HELD:
         return UNPROVED
     return NOT_HELD if _not_held_on_box(floats, ints, base, rotation, work, out, units, arms,
-                                        reach, half, h, allowance) else UNPROVED
+                                        reach, gains, half, h, allowance) else UNPROVED
 
 
 @kernel
-def _not_held_on_box(floats, ints, base, rotation, work, out, units, arms, reach, half, h,
-                     allowance):
+def _not_held_on_box(floats, ints, base, rotation, work, out, units, arms, reach, gains, half,
+                     h, allowance):
     """
     Return whether the required set is proved not available on the whole box (module doc).
 
@@ -622,16 +633,13 @@ def _not_held_on_box(floats, ints, base, rotation, work, out, units, arms, reach
         corner = box[i] if normal[i] >= 0.0 else -box[i]
         required += normal[i] * (nominal[i] + corner)
         pull[i] = nominal[i] + corner - external[chosen, i]
-    lever, slope, level = np.empty(3), np.empty((m, 3)), np.empty(m)
-    sizes_a, gains = np.empty(m), np.empty(m)
+    lever, slope, level, sizes_a = np.empty(3), np.empty((m, 3)), np.empty(m), np.empty(m)
     for k in range(m):
         _lever_into(normal, arms[k], length, d, lever)
         level[k] = lever[0] * units[k, 0] + lever[1] * units[k, 1] + lever[2] * units[k, 2]
         sizes_a[k] = math.sqrt(lever[0] ** 2 + lever[1] ** 2 + lever[2] ** 2)
         for i in range(3):
             slope[k, i] = -(lever[i] - level[k] * units[k, i]) / reach[k]
-        gains[k] = math.sqrt(1.0 + (arms[k, 0] ** 2 + arms[k, 1] ** 2 + arms[k, 2] ** 2)
-                             / length ** 2) if d == 6 else 1.0
     # The normal turned with the facet's wires: nu + D delta, D = W_S Y with
     # (W_S^T W_S) Y = -P (rows P_k = slope_k, k in S): first order, nu . w_k stays 0 on S.
     gram, vector = np.empty((d - 1, d - 1)), np.empty(d - 1)
@@ -694,7 +702,8 @@ def _lever_into(normal, arm, length, d, lever):
 
 
 @kernel
-def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, half, h, allowance):
+def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, gains, half, h,
+                 allowance):
     """Return whether every vertex of the required set is available on the box (module doc)."""
     sizes = ints_table(ints, base + SIZES)
     m, d, v = sizes[0], sizes[1], sizes[3]
@@ -706,24 +715,18 @@ def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, half, h
     matrix = rows(work[:d * m], m)
     start = d * m + 3 * d + (d - 1) * d  # the distribution's work (``capacity_into``)
     norms = work[len(work) - 2 * m:len(work) - m]
-    for k in range(m):
-        total = 0.0
-        for i in range(d):
-            total += matrix[i, k] * matrix[i, k]
-        norms[k] = math.sqrt(total)
+    _norms_into(matrix, norms)
     nominal = np.zeros(d)
     _nominal_into(floats, ints, base, rotation, d, nominal)
     wide = np.flatnonzero(box > 0.0)
     target, tensions, spread = np.empty(d), np.empty(m), np.empty(m)
     narrow_low, narrow_high = np.empty(m), np.empty(m)
-    gains = np.empty(m)
-    for k in range(m):
-        gains[k] = math.sqrt(1.0 + (arms[k, 0] ** 2 + arms[k, 1] ** 2 + arms[k, 2] ** 2)
-                             / length ** 2) if d == 6 else 1.0
+    gram = np.empty((d, d))  # W_0 W_0^T, once for the box
+    _gram_into(matrix, gram)
     moved = 0.0  # |W(C) - W_0|_F at most
     for k in range(m):
         moved += (gains[k] * h / (reach[k] - h)) ** 2
-    sigma = _least_singular(matrix) - math.sqrt(moved)
+    sigma = _least_singular(gram) - math.sqrt(moved)
     if not sigma > 0.0:
         return False
     for corner in range(1 << len(wide)):
@@ -736,8 +739,8 @@ def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, half, h
             if _distribute_into(matrix, low, high, target, norms, work[start:], tensions,
                                 BOX_STEPS) < 0:
                 return False
-            _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half,
-                            h, sigma, spread)
+            _tension_spread(matrix, gram, units, arms, reach, gains, length, tensions, target,
+                            half, h, sigma, spread)
             if _within(tensions, spread, low, high, allowance):
                 continue
             for k in range(m):
@@ -748,8 +751,8 @@ def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, half, h
             if _distribute_into(matrix, narrow_low, narrow_high, target, norms, work[start:],
                                 tensions, BOX_STEPS) < 0:
                 return False
-            _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half,
-                            h, sigma, spread)
+            _tension_spread(matrix, gram, units, arms, reach, gains, length, tensions, target,
+                            half, h, sigma, spread)
             if not _within(tensions, spread, low, high, allowance):
                 return False
     return True
@@ -778,17 +781,16 @@ def _gram_into(matrix, gram):
 
 
 @kernel
-def _least_singular(matrix):
+def _least_singular(gram):
     """
-    Return a lower bound of the least singular value of W (d, m).
+    Return a lower bound of the least singular value of W (d, m), of ``gram`` W W^T (d, d).
 
     The square root of the largest mu (bisection, BISECTIONS halvings) for which the
     Cholesky factorisation of ``W W^T - mu I`` succeeds, which proves it positive definite;
     less the rounding of the factorisation.
     """
-    d = matrix.shape[0]
-    gram, factor = np.empty((d, d)), np.empty((d, d))
-    _gram_into(matrix, gram)
+    d = gram.shape[0]
+    factor = np.empty((d, d))
     trace = 0.0
     for i in range(d):
         trace += gram[i, i]
@@ -823,7 +825,7 @@ def _definite(gram, shift, factor):
 
 
 @kernel
-def _tension_spread(matrix, units, arms, reach, gains, length, tensions, target, half, h,
+def _tension_spread(matrix, gram, units, arms, reach, gains, length, tensions, target, half, h,
                     sigma, spread):
     """Write each t_k's reach over the box around t_0 = ``tensions`` (module doc: held)."""
     d, m = matrix.shape
@@ -842,9 +844,7 @@ def _tension_spread(matrix, units, arms, reach, gains, length, tensions, target,
                                                - arms[k, 0] * column[2]) / length
                 change[5, a] += tensions[k] * (arms[k, 0] * column[1]
                                                - arms[k, 1] * column[0]) / length
-    gram, copy, solved = np.empty((d, d)), np.empty((d, d)), np.empty((d, 3))
-    _gram_into(matrix, gram)
-    vector = np.empty(d)
+    copy, solved, vector = np.empty((d, d)), np.empty((d, 3)), np.empty(d)
     for a in range(3):
         copy[:, :] = gram
         for i in range(d):
