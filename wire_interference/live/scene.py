@@ -64,19 +64,22 @@ class SectionKey:
     time: float
 
 
-def section_outdated(key, rotation, z, now, period):
+def section_outdated(key, rotation, z):
     """
-    Return whether the section markers drawn for ``key`` (None: none yet) must be redrawn.
+    Return whether the section markers drawn for ``key`` (None: none yet) are outdated.
 
-    At most every ``period`` seconds, and only when the orientation turned by more than
-    SECTION_REFRESH_ANGLE or Z moved by more than SECTION_REFRESH_HEIGHT.
+    They are when the orientation turned by more than SECTION_REFRESH_ANGLE or Z moved by more
+    than SECTION_REFRESH_HEIGHT since.
     """
     if key is None:
         return True
-    if now - key.time < period:
-        return False
     return (rotation_angle_between(key.rotation, rotation) > SECTION_REFRESH_ANGLE
             or abs(z - key.z) > SECTION_REFRESH_HEIGHT)
+
+
+def section_due(key, now, period):
+    """Return whether outdated section markers drawn for ``key`` may be redrawn at ``now``."""
+    return key is None or now - key.time >= period
 
 
 def pose_scene(robot, update, warning_distance, approach=None):

@@ -34,11 +34,13 @@ from wire_interference.geometry.jit import kernels_note
 from wire_interference.live.log_throttle import LogThrottle
 from wire_interference.live.monitor import Monitor
 from wire_interference.live.publication import StatusPublication
-from wire_interference.live.scene import pose_scene, section_outdated, SectionKey
+from wire_interference.live.scene import (pose_scene, section_due, section_outdated,
+                                          SectionKey)
 from wire_interference.live.settings import monitor_settings_from_parameters, SAFE_DEADLINE
 from wire_interference.live.step import ESCALATION
 from wire_interference.live.updates import checked_update
 from wire_interference.ros import messages as ros_messages, parameters as ros_parameters
+from wire_interference.ros.demand_timer import DemandTimer
 from wire_interference.ros.drawing import Drawing
 from wire_interference.ros.offload import Offload
 from wire_interference.ros.path_report import PathChecker
@@ -134,8 +136,7 @@ class InterferenceMonitor(Node):
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self._interference = self.create_publisher(Bool, '~/interference', 10)
         self._min_margin = self.create_publisher(Float64, '~/min_margin', 10)
-        self._time_to_interference = self.create_publisher(Float64, '~/time_to_interference',
-                                                           10)
+        self._time_to_interference = self.create_publisher(Float64, '~/time_to_interference', 10)
         self._capacity_margin = self.create_publisher(Float64, '~/capacity_margin', 10)
         self._tensions = self.create_publisher(JointState, '~/tensions', 10)
         self.create_subscription(
@@ -158,21 +159,24 @@ class InterferenceMonitor(Node):
         # executor stops it, and its consumers' deadline fires.
         self._safe = self.create_publisher(Bool, '~/safe', safe_qos(settings.safe_period))
         self.create_timer(settings.safe_period, self._guarded('safe', self._publish_safe))
-        self._periodic = {}
+        self._diagnostics_timer, self.demand = None, {}
         self._start_timers(settings)
 
     def _start_timers(self, settings):
-        for timer in self._periodic.values():
-            self.destroy_timer(timer)
-        self._periodic = {
-            'diagnostics': self.create_timer(settings.diagnostic_period,
-                                             self._guarded('diagnostics', self._print_statuses)),
-            'markers': self.create_timer(settings.marker_period,
-                                         self._guarded('markers', self._publish_markers)),
-            'lookahead': self.create_timer(settings.approach_period,
-                                           self._guarded('lookahead', self._look_ahead)),
-            'tensions': self.create_timer(settings.tension_period,
-                                          self._guarded('tensions', self._defer_tensions)),
+        if self._diagnostics_timer is not None:
+            self.destroy_timer(self._diagnostics_timer)
+        for timer in self.demand.values():
+            timer.destroy()
+        self._diagnostics_timer = self.create_timer(
+            settings.diagnostic_period, self._guarded('diagnostics', self._print_statuses))
+        #: The timers whose work comes with poses and updates (ros/demand_timer.py).
+        self.demand = {
+            'markers': DemandTimer(self, settings.marker_period,
+                                   self._guarded('markers', self._publish_markers)),
+            'lookahead': DemandTimer(self, settings.approach_period,
+                                     self._guarded('lookahead', self._look_ahead)),
+            'tensions': DemandTimer(self, settings.tension_period,
+                                    self._guarded('tensions', self._defer_tensions)),
         }
 
     def _publish_safe(self):
@@ -250,6 +254,11 @@ class InterferenceMonitor(Node):
         if time_left is not None:
             self._time_to_interference.publish(Float64(data=time_left))
         self._pose_dirty = True
+        demand = self.demand
+        demand['markers'].wake()
+        demand['lookahead'].wake()
+        if self.monitor.tensions_deferred:
+            demand['tensions'].wake()
         if update.levels_changed:
             self._publication.after_pose(update, self._now())
             if update.code & ESCALATION:  # the heartbeat tells it now, not at its next beat
@@ -265,11 +274,13 @@ class InterferenceMonitor(Node):
             self._log('warning', ('twist', reason.split(':')[0]), f'twist refused: {reason}')
 
     def _look_ahead(self):
-        """Hand the newest pose's look-ahead, if there is a new one, to its worker."""
+        """Hand the newest pose's look-ahead, if there is a new one, to its worker; say if so."""
         monitor = self.monitor
         job = monitor.approach_job(self._now())
-        if job is not None:
-            self._lookahead_worker.submit('lookahead', lambda: monitor.look_ahead(job))
+        if job is None:
+            return False
+        self._lookahead_worker.submit('lookahead', lambda: monitor.look_ahead(job))
+        return True
 
     def _publish_tensions(self, margin, lengths, tensions, stamp):
         """Publish the tensions of one pose (stamped ``stamp``, a Time) as they were computed."""
@@ -278,12 +289,14 @@ class InterferenceMonitor(Node):
                                                             tensions, stamp))
 
     def _defer_tensions(self):
-        """Hand the newest pose's deferred tensions, when due, to their worker."""
+        """Hand the newest pose's deferred tensions, when due, to their worker; say if so."""
         monitor = self.monitor
         job = monitor.tension_job(self._now())
-        if job is not None:
-            self._tension_worker.submit('tensions', lambda: self._tensions_computed(
-                monitor, monitor.compute_tensions(job)))
+        if job is None:
+            return False
+        self._tension_worker.submit('tensions', lambda: self._tensions_computed(
+            monitor, monitor.compute_tensions(job)))
+        return True
 
     def _tensions_computed(self, monitor, computed):
         """Publish deferred tensions (in their worker) unless later ones or a new geometry came."""
@@ -340,24 +353,32 @@ class InterferenceMonitor(Node):
                                    build)
 
     def _publish_markers(self):
-        """Hand the markers of the newest pose, and of its section when outdated, to the worker."""
+        """
+        Hand the markers of the newest pose, and of its section when outdated, to the worker.
+
+        Return whether it handed any, or outdated section markers wait for ``section_period``.
+        """
         last, robot, settings = self.monitor.last, self.monitor.robot, self.monitor.settings
         if last is None:
-            return
+            return False
         last = last.copy()  # the worker draws it while the next poses come
         stamp = self.get_clock().now().nanoseconds
-        if self._pose_dirty:
+        handed = self._pose_dirty
+        if handed:
             approach = None if self.monitor.time_left() is None else self.monitor.approach
             self._worker.submit('pose markers', lambda: self._markers.publish(
                 self._offload.call_for(robot, 'pose', pose_scene(
                     robot, last, settings.warning_distance, approach), stamp)))
             self._pose_dirty = False
         z, now = float(last.position[2]), self._now()
-        if section_outdated(self._section_key, last.rotation, z, now, settings.section_period):
+        outdated = section_outdated(self._section_key, last.rotation, z)
+        if outdated and section_due(self._section_key, now, settings.section_period):
             heights = (z,) + settings.section_heights
             self._section_key = SectionKey(last.rotation, z, now)
             self._worker.submit('section markers', lambda: self._section_markers.publish(
                 self._offload.call_for(robot, 'section', last.rotation, heights, stamp)))
+            handed, outdated = True, False
+        return handed or outdated
 
     def _on_path(self, raw):
         """Queue a serialised nav_msgs/Path for the path worker (at most MAX_WAITING_PATHS)."""
@@ -460,6 +481,8 @@ class InterferenceMonitor(Node):
         if update.periods_changed:
             self._start_timers(update.settings)
         self._redraw()
+        for timer in self.demand.values():  # a look-ahead or tensions to redo, markers
+            timer.wake()
         names = ', '.join(p.name for p in parameters)
         self._log('info', ('update accepted',), f'parameters accepted: {names}' + (
             f' (geometry: {update.robot.wire_count} wires)' if update.geometry else ''))
