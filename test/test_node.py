@@ -413,3 +413,13 @@ def test_changes_handed_off_are_built_in_the_status_process(ros, monkeypatch):
 
 
 LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
+
+
+def test_only_the_inputs_and_safe_carry_qos_event_handlers(ros):
+    node = ros.monitor
+    # Each handler is in every wait of the executor (ros/node.py, InterferenceMonitor._output).
+    handled = {entity.topic_name for entity in [*node.publishers, *node.subscriptions]
+               if entity.event_handlers}
+    prefix = f'/{node.get_name()}'
+    assert handled == {'/pose', '/twist', f'{prefix}/check_path', f'{prefix}/safe',
+                       '/parameter_events'}

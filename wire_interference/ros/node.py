@@ -19,6 +19,7 @@ from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.duration import Duration
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
@@ -49,6 +50,8 @@ from wire_interference.ros.worker import Worker
 
 #: Period (s) of the watchdog that turns statuses STALE and publishes level changes.
 WATCHDOG_PERIOD = 0.05
+#: Publishers' QoS events: none (``InterferenceMonitor._output``).
+NO_QOS_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 #: The most paths that wait for their check (each is answered, in order); beyond, refused.
 MAX_WAITING_PATHS = 10
 #: How much lower than the node's the status process's priority is (``nice`` steps): below
@@ -133,26 +136,26 @@ class InterferenceMonitor(Node):
         self._pose = self.create_subscription(
             PoseStamped, 'pose', self._guarded('pose', self.on_pose),
             QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
-        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self._interference = self.create_publisher(Bool, '~/interference', 10)
-        self._min_margin = self.create_publisher(Float64, '~/min_margin', 10)
-        self._time_to_interference = self.create_publisher(Float64, '~/time_to_interference', 10)
-        self._capacity_margin = self.create_publisher(Float64, '~/capacity_margin', 10)
-        self._tensions = self.create_publisher(JointState, '~/tensions', 10)
+        self._diagnostics = self._output(DiagnosticArray, '/diagnostics', 10)
+        self._interference = self._output(Bool, '~/interference', 10)
+        self._min_margin = self._output(Float64, '~/min_margin', 10)
+        self._time_to_interference = self._output(Float64, '~/time_to_interference', 10)
+        self._capacity_margin = self._output(Float64, '~/capacity_margin', 10)
+        self._tensions = self._output(JointState, '~/tensions', 10)
         self.create_subscription(
             TwistStamped, 'twist', self._guarded('twist', self._on_twist),
             QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=reliability))
-        self._markers = self.create_publisher(MarkerArray, '~/markers', 1)
+        self._markers = self._output(MarkerArray, '~/markers', 1)
         latched = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              reliability=ReliabilityPolicy.RELIABLE)
-        self._section_markers = self.create_publisher(MarkerArray, '~/section_markers', latched)
+        self._section_markers = self._output(MarkerArray, '~/section_markers', latched)
         # A path is taken as it arrived, serialised: the path process reads it.
         self.create_subscription(Path, '~/check_path', self._guarded('check_path', self._on_path),
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
                                  raw=True)
-        self._path_report = self.create_publisher(DiagnosticArray, '~/path_report', latched)
-        self._path_markers = self.create_publisher(MarkerArray, '~/path_markers', latched)
+        self._path_report = self._output(DiagnosticArray, '~/path_report', latched)
+        self._path_markers = self._output(MarkerArray, '~/path_markers', latched)
         self.create_service(Trigger, '~/reset', self._guarded('reset', self._on_reset))
         self.create_timer(WATCHDOG_PERIOD, self._guarded('watchdog', self._on_watchdog))
         # The heartbeat runs in the executor's thread, as the poses do: a hung or starved
@@ -161,6 +164,16 @@ class InterferenceMonitor(Node):
         self.create_timer(settings.safe_period, self._guarded('safe', self._publish_safe))
         self._diagnostics_timer, self.demand = None, {}
         self._start_timers(settings)
+
+    def _output(self, msg_type, topic, qos):
+        """
+        Return a publisher without the default handlers of QoS events (incompatible QoS, type).
+
+        Each handler is an entity of every wait of the executor, which costs it at every pose
+        (``ros/demand_timer.py``); a subscriber whose QoS cannot match is told on its own side.
+        The inputs keep theirs, and so does ``~/safe``, whose consumers stop the robot.
+        """
+        return self.create_publisher(msg_type, topic, qos, event_callbacks=NO_QOS_EVENTS)
 
     def _start_timers(self, settings):
         if self._diagnostics_timer is not None:
