@@ -1,13 +1,20 @@
-"""The DiagnosticArray bytes the node publishes, against rclpy's own serialisation."""
+"""The bytes the node publishes (DiagnosticArray, JointState, Float64, Bool) read back."""
+
+import types
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hypothesis import given, strategies as st
+from hypothesis.extra.numpy import arrays
+import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float64
 
 from wire_interference.analysis.states import Level
 from wire_interference.live.statuses import Status
-from wire_interference.ros.messages import diagnostic_bytes
+from wire_interference.ros.messages import (bool_bytes, diagnostic_bytes, float64_bytes,
+                                            tension_bytes)
 
 pytestmark = pytest.mark.ros
 
@@ -39,3 +46,32 @@ def test_the_bytes_are_rclpys_serialisation_of_the_message(statuses, sec, nanose
     assert len(written) == len(serialised)
     assert deserialize_message(written, DiagnosticArray) == expected
     assert deserialize_message(serialised, DiagnosticArray) == expected
+
+
+VALUES = st.integers(1, 12).flatmap(lambda n: st.tuples(*(
+    arrays(np.float64, n, elements=st.floats(-1e4, 1e4)) for _ in range(2))))
+
+
+@given(TEXT, st.lists(TEXT, min_size=12, max_size=12, unique=True), VALUES, st.booleans(),
+       st.integers(0, 2**31 - 1), st.integers(0, 10**9 - 1))
+def test_the_tension_bytes_read_back_as_the_joint_state(frame, names, values, held, sec,
+                                                        nanosec):
+    lengths, tensions = values
+    names = tuple(names[:len(lengths)])
+    expected = JointState(name=list(names), position=lengths.tolist(),
+                          effort=tensions.tolist() if held else [])
+    expected.header.frame_id = frame
+    expected.header.stamp.sec, expected.header.stamp.nanosec = sec, nanosec
+    robot = types.SimpleNamespace(frame_id=frame, wire_names=names)
+    written = tension_bytes(robot, lengths, tensions if held else None, sec, nanosec)
+    assert deserialize_message(written, JointState) == expected
+
+
+@given(st.floats(allow_nan=False) | st.sampled_from([np.float64(-0.0), np.float64(1e-300)]))
+def test_the_float64_bytes_read_back_as_the_value(value):
+    assert deserialize_message(float64_bytes(value), Float64) == Float64(data=float(value))
+
+
+def test_the_bool_bytes_read_back_as_the_value():
+    for value in (False, True, np.False_, np.True_):
+        assert deserialize_message(bool_bytes(value), Bool) == Bool(data=bool(value))

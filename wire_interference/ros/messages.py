@@ -1,5 +1,5 @@
 """
-Results of the core as ROS messages: diagnostics (as their CDR bytes), tensions, markers.
+Results of the core as ROS messages: per-pose outputs, diagnostics, tensions (CDR), markers.
 
 ``diagnostic_bytes`` writes a DiagnosticArray straight to the bytes rclpy would serialise
 it to, which the node publishes as they are: building tens of KeyValue messages and
@@ -8,7 +8,9 @@ CDR, little-endian, offsets after the 4-byte encapsulation header): the header's
 (int32 sec, uint32 nanosec) and frame id, then the uint32 count of statuses; per status its
 level (one byte), name, message and hardware id, the uint32 count of its values and each
 value's key and value. A string is its uint32 length with the NUL (aligned to 4), its UTF-8
-bytes and the NUL; every uint32 is aligned to 4.
+bytes and the NUL; every uint32 is aligned to 4. ``tension_bytes`` writes a JointState the same
+way: the header, the uint32 count of names and each name, then position, velocity and effort,
+each a uint32 count and its float64 values, aligned to 8.
 
 Markers (namespaces and ids are stable, documented in the README):
 
@@ -25,12 +27,12 @@ An array whose number of markers differs from the previous one on its topic star
 DELETEALL marker, so that RViz drops markers that no longer exist.
 """
 
+import functools
 import struct
 
 from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point
-from sensor_msgs.msg import JointState
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -106,21 +108,61 @@ def time_message(nanoseconds):
     return Time(sec=nanoseconds // 10**9, nanosec=nanoseconds % 10**9)
 
 
-def tension_message(robot, lengths, tensions, stamp):
-    """
-    Return the sensor_msgs/JointState of a pose's wires: names, lengths (m), tensions (N).
+_FLOAT64 = struct.Struct('<4sd').pack
+#: The serialised std_msgs/Bool of False and True, padded to 4 bytes as rclpy writes it.
+_BOOLS = (CDR_HEADER + bytes(4), CDR_HEADER + b'\x01' + bytes(3))
 
-    Each wire is the joint of its winch: ``position`` its length (``lengths`` (n,)),
-    ``effort`` its tension from the distribution (``tensions`` (n,)), empty when no tension
-    vector holds the platform (None); ``velocity`` empty. ``stamp`` is the pose's
-    (builtin_interfaces/Time).
+
+def float64_bytes(value):
+    """Return the serialised std_msgs/Float64 of ``value`` (a third faster than the message)."""
+    return _FLOAT64(CDR_HEADER, value)
+
+
+def bool_bytes(value):
+    """Return the serialised std_msgs/Bool of ``value``."""
+    return _BOOLS[1 if value else 0]
+
+
+def tension_bytes(robot, lengths, tensions, sec, nanosec):
     """
-    message = JointState(name=list(robot.wire_names), position=lengths.tolist())
-    message.header.stamp = stamp
-    message.header.frame_id = robot.frame_id
+    Return the serialised sensor_msgs/JointState of a pose's wires: names, lengths, tensions.
+
+    Each wire is the joint of its winch: ``position`` its length (m, ``lengths`` (n,)),
+    ``effort`` its tension from the distribution (N, ``tensions`` (n,)), empty when no tension
+    vector holds the platform (None); ``velocity`` empty. The stamp is the pose's, the frame
+    the robot's. Written into a template of the robot's names (module documentation): a
+    JointState message took ten times as long to build and publish.
+    """
+    template, positions, efforts = _joint_templates(robot.frame_id, robot.wire_names,
+                                                    tensions is not None)
+    out = bytearray(template)
+    _STAMP(out, len(CDR_HEADER), sec, nanosec)
+    out[positions:positions + 8 * len(lengths)] = lengths.astype('<f8', copy=False).tobytes()
     if tensions is not None:
-        message.effort = tensions.tolist()
-    return message
+        out[efforts:efforts + 8 * len(tensions)] = tensions.astype('<f8', copy=False).tobytes()
+    return bytes(out)
+
+
+_STAMP = struct.Struct('<iI').pack_into
+
+
+@functools.lru_cache(maxsize=8)
+def _joint_templates(frame_id, names, efforts):
+    """Return a JointState's bytes with zero stamp and values, and its values' offsets."""
+    out = bytearray(CDR_HEADER) + bytes(8)
+    _strings(out, (frame_id.encode(),))
+    _count(out, len(names))
+    _strings(out, [name.encode() for name in names])
+    _count(out, len(names))
+    out += bytes(-(len(out) - len(CDR_HEADER)) % 8)
+    positions = len(out)
+    out += bytes(8 * len(names))
+    _count(out, 0)
+    _count(out, len(names) if efforts else 0)
+    if not efforts:
+        return bytes(out), positions, None
+    out += bytes(-(len(out) - len(CDR_HEADER)) % 8)
+    return bytes(out) + bytes(8 * len(names)), positions, len(out)
 
 
 class MarkerBuilder:

@@ -193,7 +193,7 @@ class InterferenceMonitor(Node):
         }
 
     def _publish_safe(self):
-        self._safe.publish(Bool(data=self.monitor.safe(self._now())))
+        self._safe.publish(ros_messages.bool_bytes(self.monitor.safe(self._now())))
 
     def _redraw(self):
         """Draw everything anew with the next marker period (the geometry or settings changed)."""
@@ -258,14 +258,15 @@ class InterferenceMonitor(Node):
             reason = self.monitor.counters.last_rejection
             self._log('warning', ('pose', reason.split(':')[0]), f'pose refused: {reason}')
             return
-        self._interference.publish(Bool(data=update.interference))
-        self._min_margin.publish(Float64(data=update.min_margin))
+        self._interference.publish(ros_messages.bool_bytes(update.interference))
+        self._min_margin.publish(ros_messages.float64_bytes(update.min_margin))
         if update.tension_stamp is not None and update.tension_stamp == self.monitor.last_stamp:
-            self._publish_tensions(update.capacity_margin, update.report.lengths,
-                                   update.tensions, header.stamp)
+            self._publish_tensions(self.monitor.robot, update.capacity_margin,
+                                   update.report.lengths, update.tensions, header.stamp.sec,
+                                   header.stamp.nanosec)
         time_left = self.monitor.time_left()
         if time_left is not None:
-            self._time_to_interference.publish(Float64(data=time_left))
+            self._time_to_interference.publish(ros_messages.float64_bytes(time_left))
         self._pose_dirty = True
         demand = self.demand
         demand['markers'].wake()
@@ -295,11 +296,11 @@ class InterferenceMonitor(Node):
         self._lookahead_worker.submit('lookahead', lambda: monitor.look_ahead(job))
         return True
 
-    def _publish_tensions(self, margin, lengths, tensions, stamp):
-        """Publish the tensions of one pose (stamped ``stamp``, a Time) as they were computed."""
-        self._capacity_margin.publish(Float64(data=margin))
-        self._tensions.publish(ros_messages.tension_message(self.monitor.robot, lengths,
-                                                            tensions, stamp))
+    def _publish_tensions(self, robot, margin, lengths, tensions, sec, nanosec):
+        """Publish the tensions of one pose of ``robot`` (stamped ``sec``, ``nanosec``)."""
+        self._capacity_margin.publish(ros_messages.float64_bytes(margin))
+        self._tensions.publish(ros_messages.tension_bytes(robot, lengths, tensions, sec,
+                                                          nanosec))
 
     def _defer_tensions(self):
         """Hand the newest pose's deferred tensions, when due, to their worker; say if so."""
@@ -316,8 +317,8 @@ class InterferenceMonitor(Node):
         if computed is None or monitor is not self.monitor:
             return
         stamp, capacity, lengths = computed
-        self._publish_tensions(capacity.margin, lengths, capacity.tensions,
-                               ros_messages.time_message(round(stamp * 1e9)))
+        self._publish_tensions(monitor.robot, capacity.margin, lengths, capacity.tensions,
+                               *divmod(round(stamp * 1e9), 10**9))
 
     def _on_reset(self, request, response):
         cleared = self.monitor.reset()
@@ -501,10 +502,10 @@ class InterferenceMonitor(Node):
             f' (geometry: {update.robot.wire_count} wires)' if update.geometry else ''))
         last = self.monitor.last
         if last is not None:
-            self._interference.publish(Bool(data=last.interference))
-            self._min_margin.publish(Float64(data=last.min_margin))
+            self._interference.publish(ros_messages.bool_bytes(last.interference))
+            self._min_margin.publish(ros_messages.float64_bytes(last.min_margin))
             if last.capacity_margin is not None:
-                self._capacity_margin.publish(Float64(data=last.capacity_margin))
+                self._capacity_margin.publish(ros_messages.float64_bytes(last.capacity_margin))
         self._publish_markers()
         self._publication.now(self._now())
         self._publish_safe()
