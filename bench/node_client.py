@@ -64,7 +64,10 @@ class NodeClient:
 
         ``answers`` maps the value the node publishes on ``~/min_margin`` to the index of the
         pose it answers (None: ambiguous, not timed), so that each answer is timed from its
-        own pose's publication.
+        own pose's publication, and so that the poses it dropped are known: ``sent_late``
+        counts the poses sent within a quarter period of the one before (the client ran late),
+        ``spaced_dropped_percent`` is the share of those the node had a period to take that it
+        dropped.
         """
         count = len(positions)
         # Warm-up at the first pose for longer than section_period: the node draws its
@@ -92,8 +95,19 @@ class NodeClient:
         latencies = np.array([received - sent[answers[value]] for value, received in
                               self.received if answers.get(value) is not None]) * 1e3
         identifiable = sum(1 for k in answers.values() if k is not None)
+        # The poses the node had a period to take (the next one came 3/4 of a period later or
+        # more, or none came): one of them unanswered was dropped by the node, not by the client
+        # running late and sending two at once.
+        taken, known = np.zeros(count, bool), np.zeros(count, bool)
+        known[[k for k in answers.values() if k is not None]] = True
+        taken[[answers[value] for value, _ in self.received
+               if answers.get(value) is not None]] = True
+        spaced = known & np.append(np.diff(sent) >= 0.75 / rate, True)
         return {
             'sent': count, 'processed_by_node': processed, 'dropped': count - processed,
+            'sent_late': int(np.count_nonzero(np.diff(sent) < 0.25 / rate)),
+            'spaced_dropped_percent': (100.0 * np.count_nonzero(spaced & ~taken)
+                                       / max(np.count_nonzero(spaced), 1)),
             'answers_timed': len(latencies), 'answers_lost': identifiable - len(latencies),
             'achieved_rate_hz': count / elapsed, 'answered': len(self.received) / count,
             'diagnostics_per_s': diagnostics / elapsed,

@@ -121,6 +121,11 @@ class NodeUnderTest:
         return dict(self.client.run('world', positions, quaternions, answers, rate,
                                     self.process.pid), rate_hz=rate)
 
+    def cpu_seconds(self):
+        """Return the CPU time the node and its helper processes took so far (s)."""
+        from node_client import _cpu_seconds
+        return _cpu_seconds(self.process.pid)
+
     def report(self):
         """Return the node's last log lines."""
         return f'the {self.kind}, last lines:\n{self.log.read_text(errors="replace")[-4000:]}'
@@ -142,15 +147,33 @@ def _median_run(runs):
     return {key: float(np.median([run[key] for run in runs])) for key in runs[0]}
 
 
+def _idle_cpu(nodes, seconds):
+    """
+    Return {key: share of a core} that each of ``nodes``, all up, takes receiving nothing.
+
+    Measured over ``seconds`` after as many of quiet, which the work of the last poses (their
+    statuses and markers) takes to end.
+    """
+    time.sleep(seconds)
+    before, start = {key: node.cpu_seconds() for key, node in nodes.items()}, time.monotonic()
+    time.sleep(seconds)
+    elapsed = time.monotonic() - start
+    return {key: (node.cpu_seconds() - before[key]) / elapsed for key, node in nodes.items()}
+
+
 def bench_node(smoke):
     """
     Run the floor and the monitor side by side, then the load case and the section markers.
 
-    Both nodes run at once, each in its own ROS domain with its own client, and take turns:
-    each fixed rate ``rounds`` times in alternation (the medians are reported), then a
-    ladder of rates, each once per node, until a node drops a pose.
+    The nodes run at once, each in its own ROS domain with its own client, and take turns:
+    each fixed rate ``rounds`` times in alternation (the medians are reported), then a ladder
+    of rates, each once per node, until a node drops a pose; last, with all of them up, what
+    each takes of a core receiving nothing. Beside the drops, which include the poses that a
+    late client sent two at once, the share of the poses that the node had a period to take
+    that it dropped (``NodeClient.run``), and the median over the rounds of its excess over the
+    floor's in the same round, in points.
     """
-    duration, rounds = (1.0, 1) if smoke else (5.0, 3)
+    duration, rounds = (1.0, 1) if smoke else (5.0, 5)
     rates = (100.0,) if smoke else (100.0, 1000.0)
     ladder = () if smoke else (200.0, 500.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0)
     robot = node_robot(box_frame_robot(twelve_facet_box()))
@@ -178,6 +201,9 @@ def bench_node(smoke):
                     for key, node in nodes.items():
                         turns[key].append(node.run(*run_path(int(rate * duration)), rate))
                 for key in nodes:
+                    for run, floor in zip(turns[key], turns['floor']):
+                        run['beyond_floor_points'] = (run['spaced_dropped_percent']
+                                                      - floor['spaced_dropped_percent'])
                     runs[key].append(_median_run(turns[key]))
             sustained, climbing = dict.fromkeys(nodes), set(nodes)
             for rate in ladder:
@@ -186,11 +212,12 @@ def bench_node(smoke):
                         climbing.discard(key)
                     else:
                         sustained[key] = rate
+            idle = _idle_cpu(nodes, 1.0 if smoke else 5.0)
             for key, node in nodes.items():
                 platform = node.robot.platform
                 results[key] = {'kind': node.kind, 'wires': node.robot.wire_count,
                                 'facets': 0 if platform is None else len(platform.facets),
-                                'rounds': rounds, 'runs': runs[key]}
+                                'rounds': rounds, 'idle_cpu': idle[key], 'runs': runs[key]}
                 if ladder:
                     results[key]['highest_rate_without_drops_hz'] = sustained[key]
         except BaseException:

@@ -75,11 +75,12 @@ def table(results):
               f'{path["poses"]} | {path["turn_deg"]:.0f}° | {path["pieces"]} | '
               f'{"valid" if path["valid"] else "not valid"} | {path["total_ms"]:.2f} | '
               f'{path["per_segment_us"]:.2f} |']
-    lines += ['', '| node | rate (Hz) | sent | dropped by the node | latency p50 (ms) '
-              '| p99 (ms) | max (ms) | node CPU |', '|' + ' --- |' * 8]
+    lines += ['', '| node | rate (Hz) | sent | sent late | dropped by the node | of those it had a '
+              'period for (%) | beyond the floor (points) | latency p50 (ms) | p99 (ms) '
+              '| max (ms) | node CPU | idle CPU |', '|' + ' --- |' * 12]
     sections = results['node'].get('section_markers')
-    runs = [(_node_name(key, node), run) for key, node in results['node'].items()
-            if 'runs' in node for run in node['runs']]
+    runs = [(_node_name(key, node), dict(run, idle_cpu=node.get('idle_cpu')))
+            for key, node in results['node'].items() if 'runs' in node for run in node['runs']]
     if sections is not None:
         runs += [(f'monitor, {sections["wires"]} wires, section markers {name}'
                   f' ({sections[name]["sections_drawn"]:.0f} drawn; median of '
@@ -95,10 +96,14 @@ def table(results):
                       ('idle_load', 'no path, beside a process spinning at the priority of '
                                     'the path process'))]
     for name, run in runs:
+        beyond, idle = run.get('beyond_floor_points'), run.get('idle_cpu')
         lines.append(f'| {name} | {run["rate_hz"]:.0f} | {run["sent"]:.0f} | '
-                     f'{run["dropped"]:.0f} | '
+                     f'{run["sent_late"]:.0f} | {run["dropped"]:.0f} | '
+                     f'{run["spaced_dropped_percent"]:.1f} | '
+                     f'{"" if beyond is None else f"{beyond:+.1f}"} | '
                      f'{run["latency_p50_ms"]:.2f} | {run["latency_p99_ms"]:.2f} | '
-                     f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% |')
+                     f'{run["latency_max_ms"]:.2f} | {100 * run["node_cpu"]:.0f}% | '
+                     f'{"" if idle is None else f"{100 * idle:.1f}%"} |')
     lines += ['', '| statuses, executor thread | poses | publications | statuses each '
               '| median (ms) | max (ms) |', '|' + ' --- |' * 6]
     for row in results['statuses']:
