@@ -4,12 +4,11 @@ Timers of work that comes with events: they wake the executor only while there i
 Each wake of rclpy's executor builds its wait set anew, in Python and in the middleware, for
 every entity of the node: a fraction of a millisecond here. The look-ahead, the deferred
 tensions and the markers have work only after a pose (or a parameter update); ticking at their
-periods regardless, they took about a fifth of a core of an idle monitor, and as much from a
-pose stream beside them.
+periods regardless, they took 13 to 18 % of a core of an idle monitor.
 
 A ``DemandTimer`` ticks at its period while its callback finds work. The first tick that finds
 none cancels it, and ``wake`` (called by the event that makes work) starts it again, its first
-tick a period later. So its callback runs at most once per period, as that of a plain timer,
+tick a period later. So its callback runs no more often than a plain timer's of that period,
 and never in the waking event's callback.
 """
 

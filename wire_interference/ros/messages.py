@@ -109,6 +109,7 @@ def time_message(nanoseconds):
 
 
 _FLOAT64 = struct.Struct('<4sd').pack
+_STAMP = struct.Struct('<iI').pack_into
 #: The serialised std_msgs/Bool of False and True, padded to 4 bytes as rclpy writes it.
 _BOOLS = (CDR_HEADER + bytes(4), CDR_HEADER + b'\x01' + bytes(3))
 
@@ -141,9 +142,6 @@ def tension_bytes(robot, lengths, tensions, sec, nanosec):
     if tensions is not None:
         out[efforts:efforts + 8 * len(tensions)] = tensions.astype('<f8', copy=False).tobytes()
     return bytes(out)
-
-
-_STAMP = struct.Struct('<iI').pack_into
 
 
 @functools.lru_cache(maxsize=8)
