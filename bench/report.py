@@ -75,9 +75,10 @@ def table(results):
               f'{path["poses"]} | {path["turn_deg"]:.0f}° | {path["pieces"]} | '
               f'{"valid" if path["valid"] else "not valid"} | {path["total_ms"]:.2f} | '
               f'{path["per_segment_us"]:.2f} |']
-    lines += ['', '| node | rate (Hz) | sent | sent late | dropped by the node | of those it had a '
-              'period for (%) | beyond the floor (points) | latency p50 (ms) | p99 (ms) '
-              '| max (ms) | node CPU | idle CPU |', '|' + ' --- |' * 12]
+    lines += ['', '| node | rate (Hz) | sent | sent late | dropped by the node '
+              '| of those it had a period for (%) | beyond the floor (points) '
+              '| latency p50 (ms) | p99 (ms) | max (ms) | node CPU | idle CPU |',
+              '|' + ' --- |' * 12]
     sections = results['node'].get('section_markers')
     runs = [(_node_name(key, node), dict(run, idle_cpu=node.get('idle_cpu')))
             for key, node in results['node'].items() if 'runs' in node for run in node['runs']]

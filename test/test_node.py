@@ -9,6 +9,7 @@ from conftest import PROCESS_TIMEOUT
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message
 from robots import CLEAR_POSE as CLEAR, PAPER_FILE, paper_robot
 from ros_harness import Harness
 from std_msgs.msg import Bool
@@ -384,7 +385,8 @@ def test_a_pose_that_escalates_beats_the_heartbeat_at_once(ros, monkeypatch):
     assert ros.send_until_accepted(*CLEAR)
     node._publication.now(node._now())  # what was published is the clear pose's
     beats = []
-    monkeypatch.setattr(node._safe, 'publish', lambda message: beats.append(message.data))
+    monkeypatch.setattr(node._safe, 'publish', lambda message: beats.append(
+        deserialize_message(message, Bool).data))
     contact = plate_thresholds(node.monitor.settings.warning_distance)[1]
     node.on_pose(pose_message(node.get_clock().now().to_msg(), 'world',
                               [0.0, contact - 1e-3, 0.0], CLEAR[1]))
