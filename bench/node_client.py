@@ -92,16 +92,16 @@ class NodeClient:
         processed = self._accepted_now() - accepted_before
         diagnostics = sum(1 for t in self.diagnostics if start <= t <= start + elapsed)
         self.diagnostics.clear()
-        latencies = np.array([received - sent[answers[value]] for value, received in
-                              self.received if answers.get(value) is not None]) * 1e3
-        identifiable = sum(1 for k in answers.values() if k is not None)
+        answered = [(answers[value], received) for value, received in self.received
+                    if answers.get(value) is not None]
+        latencies = np.array([received - sent[k] for k, received in answered]) * 1e3
         # The poses the node had a period to take (the next one came 3/4 of a period later or
         # more, or none came): one of them unanswered was dropped by the node, not by the client
         # running late and sending two at once.
         taken, known = np.zeros(count, bool), np.zeros(count, bool)
         known[[k for k in answers.values() if k is not None]] = True
-        taken[[answers[value] for value, _ in self.received
-               if answers.get(value) is not None]] = True
+        taken[[k for k, _ in answered]] = True
+        identifiable = int(np.count_nonzero(known))
         spaced = known & np.append(np.diff(sent) >= 0.75 / rate, True)
         return {
             'sent': count, 'processed_by_node': processed, 'dropped': count - processed,

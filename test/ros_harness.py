@@ -78,12 +78,7 @@ class Harness:
 
     def spin_until(self, condition, timeout=10.0):
         """Spin both nodes until ``condition()`` or the timeout; return whether it held."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if condition():
-                return True
-            self.executor.spin_once(timeout_sec=0.01)
-        return bool(condition())
+        return spin_until(self.executor, condition, timeout)
 
     def spin_for(self, seconds):
         """Spin both nodes for a while."""
@@ -157,3 +152,13 @@ class Harness:
         """Spin until a future completes and return its result."""
         assert self.spin_until(future.done, timeout), 'no answer'
         return future.result()
+
+
+def spin_until(executor, condition, timeout=10.0):
+    """Spin ``executor`` until ``condition()`` or the timeout; return whether it held."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        executor.spin_once(timeout_sec=0.01)
+    return bool(condition())

@@ -13,6 +13,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from robots import CLEAR_POSE as CLEAR
+from ros_harness import spin_until
 
 from wire_interference.geometry.rotation import euler_zxz_to_matrix, matrix_to_quaternion
 from wire_interference.ros.demand_timer import DemandTimer
@@ -35,14 +36,6 @@ def executor():
     executor.shutdown()
     node.destroy_node()
     rclpy.try_shutdown(context=context)
-
-
-def spin_until(executor, condition, timeout=10.0):
-    """Spin until ``condition()`` or the timeout; return whether it held."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not condition():
-        executor.spin_once(timeout_sec=0.01)
-    return bool(condition())
 
 
 def test_it_stops_when_it_finds_no_work_and_a_wake_starts_it(executor):
