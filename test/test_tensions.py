@@ -4,6 +4,8 @@ The tension analysis (tensions.capacity) against oracles that share no code with
 - The sign of the capacity margin is whether every required wrench is available: a linear
   program (HiGHS through scipy) decides each vertex of the required set, with W built here
   from the definitions.
+- Its value: the least over every set of 5 wires and both sides of the hyperplane they span
+  (its normal by numpy's SVD) of the support of the available set less the required set's.
 - Its size: inside, the required wrench moved by just under the margin in any direction is
   still available, and moved by just over it along the limiting facet's normal is not.
 - The distribution holds the platform (W t = r_0 within 1e-9 of the wrenches involved),
@@ -154,6 +156,25 @@ def test_the_margin_says_whether_every_required_wrench_is_available(case):
     event(f'every required wrench available: {every}')
     assert every == (capacity.margin > 0.0)
     assert capacity.state == (HELD if every else NOT_HELD)
+
+
+@given(st.one_of(loaded_robots(), boxed_robots()))
+def test_the_margin_is_the_least_over_every_facet_set(case):
+    anchors, attachments, position, rotation, statics = case
+    capacity, matrix = evaluated(case)
+    low, high = statics.min_tensions, statics.max_tensions
+    required = required_wrenches(statics, rotation, 6)
+    least = math.inf
+    for wires in itertools.combinations(range(len(anchors)), 5):
+        values = np.linalg.svd(matrix[:, wires].T)
+        # A set near dependence gives a normal of no facet: leave such cases out.
+        assume(values[1][-1] > 1e-6 * values[1][0])
+        normal = values[2][-1]
+        for side in (normal, -normal):
+            reach = side @ matrix
+            least = min(least, np.maximum(low * reach, high * reach).sum()
+                        - (required @ side).max())
+    assert capacity.margin == pytest.approx(least, abs=1e-9 * (high.sum() + statics.mass * 10))
 
 
 @given(st.one_of(loaded_robots(), boxed_robots()),

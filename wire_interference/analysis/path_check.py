@@ -442,19 +442,19 @@ def _margins_into(floats, ints, values, min_lengths, margins, bad, below, capaci
 
     ``bad`` marks an item in violation at this pose, ``below`` a wire shorter than its
     minimum. With the TENSION item (``margins`` one longer than the geometric items), the
-    capacity margin is computed (``capacity``: a work array, an int array and an output of
+    capacity margin is computed (``capacity``: a work array and an output of
     ``tensions.capacity``, the check's own) and is in violation when not held.
     """
-    geometric = len(margins) - 1 if len(capacity[2]) else len(margins)
+    geometric = len(margins) - 1 if len(capacity[1]) else len(margins)
     item_values_into(floats, ints, values, margins[:geometric], bad[:geometric])
     fields = ints_table(ints, POSE_FIELDS)
     lengths = field(values, fields, LENGTHS)
     for k in range(len(below)):
         below[k] = lengths[k] < min_lengths[k]
     if geometric < len(margins):
-        work, columns, out = capacity
+        work, out = capacity
         capacity_into(floats, ints, CAPACITY_BASE, field(values, fields, POSITION),
-                      rows(field(values, fields, ROTATION), 3), work, columns, out)
+                      rows(field(values, fields, ROTATION), 3), work, out)
         margins[geometric] = out[CAPACITY_MARGIN]
         bad[geometric] = out[CAPACITY_STATE] != HELD
 
@@ -487,11 +487,10 @@ def check_path_into(floats, ints, path):
     # 0 and its allowance in N (``margins``).
     if len(tension_sizes):
         m, d = tension_sizes[0], tension_sizes[1]
-        capacity = (np.empty(work_size(m, d)), np.empty(d, dtype=np.int64),
-                    np.empty(output_size(m)))
+        capacity = (np.empty(work_size(m, d)), np.empty(output_size(m)))
         items = geometric + 1
     else:
-        capacity = (np.empty(0), np.empty(0, dtype=np.int64), np.empty(0))
+        capacity = (np.empty(0), np.empty(0))
         items = geometric
     item_limits, allowances = np.zeros(items), np.full(items, allowance)
     item_limits[:geometric] = limits

@@ -42,7 +42,7 @@ from wire_interference.geometry.layout import field, Layout
 from wire_interference.geometry.rotation import quaternion_matrix_into, QUATERNION_OK
 from wire_interference.geometry.rotation import quaternion_problem
 from wire_interference.geometry.tolerances import MAX_REACH, QUATERNION_NORM_TOLERANCE
-from wire_interference.tensions.capacity import (capacity_into, carried_into, COLUMNS,
+from wire_interference.tensions.capacity import (capacity_into, carried_into,
                                                  DISTRIBUTED, MARGIN, output_size, RESULT_SIZE,
                                                  STATE as CAPACITY_STATE, WORK)
 from wire_interference.wires.crossing import pair_crossed
@@ -390,8 +390,7 @@ def _tensions_into(floats, ints, flags, values, qx, qy, qz, qw, stamp, tensions,
         pose[:] = computed
         return
     capacity_into(floats, ints, CAPACITY_BASE, position, rows(field(values, fields, ROTATION), 3),
-                  floats_table(floats, ints, CAPACITY_BASE + WORK),
-                  ints_table(ints, CAPACITY_BASE + COLUMNS), output)
+                  floats_table(floats, ints, CAPACITY_BASE + WORK), output)
     pose[at_stamp] = stamp
     if not deferred:
         return

@@ -16,19 +16,23 @@ L). The *nominal* wrench is ``r_0 = -g``.
 **The capacity margin** (hyperplane shifting: Bouchard, Gosselin and Moore; Gouttefarde and
 Krut). The available set ``Z = {W t : t_min <= t <= t_max}`` is a zonotope. Each set of
 d - 1 wires whose wrenches are independent gives the unit normal nu of the hyperplane they
-span, their generalised cross product (``nu_i = (-1)^i`` times the minor of
-``[w_k1 .. w_k(d-1)]`` without row i, normalised). Z lies below ``nu . x = h(nu)``, its
-support ``h(nu) = sum_k max(t_min,k nu.w_k, t_max,k nu.w_k)``, and every facet of Z lies on
-one of these planes, at nu or -nu: Z is the intersection of those half-spaces. The margin is
-the least of ``h(s nu) - max_r s nu . r`` over the normals, both signs s and the required
-set. Only a set whose elimination meets an exact zero is left out: Z lies below the plane of
-*any* unit nu at h(nu), so a normal computed from nearly dependent wires can never raise the
-margin above its true value, while leaving out a thin facet would. The margin is >= 0
-exactly when every required wrench is available; for a required set inside Z it is its
-distance from Z's boundary, and outside it is minus the largest violation of a facet's plane
-(at most the distance to Z). The *limiting facet* is the one of the least: the
-wires of its set are free along it, each other wire is at its limit, t_max where
-``s nu . w_k > 0`` and t_min where it is below. The *static margin* is the same for ``r_0``.
+span (the normalised generalised cross product of their wrenches, up to sign). In the
+sets' lexicographic order consecutive sets share their first wires, and so the orthogonal
+complement of those wires' wrenches: each complement is kept and narrowed by one
+Householder reflection per further wire (``_extend_into``), 125 reflections for the 56 sets
+of 8 wires rather than 56 eliminations. Z lies below ``nu . x = h(nu)``, its support
+``h(nu) = sum_k max(t_min,k nu.w_k, t_max,k nu.w_k)``, and every facet of Z lies on one of
+these planes, at nu or -nu: Z is the intersection of those half-spaces. The margin is the
+least of ``h(s nu) - max_r s nu . r`` over the normals, both signs s and the required set.
+Only a set whose wrenches are found exactly dependent (a projection of exactly zero) is
+left out: Z lies below the plane of *any* unit nu at h(nu), so a normal computed from
+nearly dependent wires can never raise the margin above its true value, while leaving out
+a thin facet would. The margin is >= 0 exactly when every required wrench is available; for
+a required set inside Z it is its distance from Z's boundary, and outside it is minus the
+largest violation of a facet's plane (at most the distance to Z). The *limiting facet* is
+the one of the least: the wires of its set are free along it, each other wire is at its
+limit, t_max where ``s nu . w_k > 0`` and t_min where it is below. The *static margin* is
+the same for ``r_0``.
 
 **Singular.** A wire of no length (B_k at A_k) has no direction; when no d - 1 wires are
 independent, or every w_k lies within ``RANK_TOLERANCE`` of its norm of one normal's plane,
@@ -127,19 +131,19 @@ RESULT_SIZE = 7
 #: The packed tables: anchors (m, 3), attachments (m, 3), the limits (m,) each, gravity's
 #: force m g (3,), the centre of mass (3,), the external box's half-widths (d,) and vertices
 #: (v, d; moments / L) and the constants; ints: the sizes (m, d, facet sets, v) and the facet
-#: sets (sets, d - 1); then the kernel's work arrays (``work_size`` floats, d ints). Another
-#: user of the tables packs them after its own, from its table ``base`` on.
+#: sets (sets, d - 1, in lexicographic order); then the kernel's work array (``work_size``
+#: floats). Another user of the tables packs them after its own, from its table ``base`` on.
 (ANCHORS, ATTACHMENTS, MIN_TENSIONS, MAX_TENSIONS, WEIGHT, MASS_CENTRE, EXTERNAL_BOX, EXTERNAL,
  CONSTANTS) = range(9)
-SIZES, FACET_SETS, WORK, COLUMNS = range(9, 13)
-TABLE_COUNT = 13
+SIZES, FACET_SETS, WORK = range(9, 12)
+TABLE_COUNT = 12
 #: CONSTANTS: the moment length L, the robot's scale (a length: a wire shorter than
 #: RELATIVE_TOLERANCE of it has no direction), and the proof allowance of a margin in N:
 #: PROOF_ALLOWANCE (``analysis.margins``) of the largest forces, |m g| + sum t_max.
 MOMENT_LENGTH, SCALE, CAPACITY_ALLOWANCE = range(3)
 #: The most facet sets whose margin the monitor computes with every pose: 9 wires of a
-#: platform with 6 degrees of freedom (126 sets, about 55 us a pose here; 10 wires take 104
-#: us, 12 wires 330 us). With more, the newest pose's are computed in a thread of their own
+#: platform with 6 degrees of freedom (126 sets, about 30 us a pose here; 10 wires take 55
+#: us, 12 wires 160 us). With more, the newest pose's are computed in a thread of their own
 #: (``live.monitor``).
 PER_POSE_FACET_SETS = 126
 #: sqrt(3), of the bound of the second derivative of x / |x| (``tensions_on_box``), and the
@@ -164,7 +168,7 @@ def is_point_mass(attachments, scale):
 
 def tables_off():
     """Return empty tables in the places of an evaluator's, for a pack without tensions."""
-    ints = (SIZES, FACET_SETS, COLUMNS)
+    ints = (SIZES, FACET_SETS)
     return [np.zeros(0, dtype=np.int64 if k in ints else np.float64)
             for k in range(TABLE_COUNT)]
 
@@ -215,17 +219,16 @@ class CapacityEvaluator:
         box[3:] /= statics.moment_length
         external = np.array(statics.external, dtype=float)
         external[:, 3:] /= statics.moment_length
-        #: The tables in their order (ANCHORS .. COLUMNS): the work arrays last.
+        #: The tables in their order (ANCHORS .. WORK): the work array last.
         self.tables = [
             anchors, attachments, statics.min_tensions, statics.max_tensions,
             statics.gravity_force, statics.centre_of_mass, box[:d], external[:, :d],
             np.array([statics.moment_length, scale, PROOF_ALLOWANCE * (
                 np.linalg.norm(statics.gravity_force) + statics.max_tensions.sum())]),
             np.array([m, d, len(sets), len(external)], dtype=np.int64), sets,
-            np.zeros(work_size(m, d)), np.zeros(d, dtype=np.int64)]
+            np.zeros(work_size(m, d))]
         self.floats, self.ints = pack(self.tables)
         self.work = self.floats[self.ints[2 * WORK]:self.ints[2 * WORK + 1]]
-        self.columns = self.ints[self.ints[2 * COLUMNS]:self.ints[2 * COLUMNS + 1]]
 
     @classmethod
     def of_robot(cls, robot):
@@ -237,7 +240,7 @@ class CapacityEvaluator:
     def evaluate_into(self, position, rotation, out):
         """Write the tensions of pose (C (3,), R (3, 3)) into ``out`` (``output_size``)."""
         capacity_into(self.floats, self.ints, 0, np.asarray(position, dtype=float),
-                      np.asarray(rotation, dtype=float), self.work, self.columns, out)
+                      np.asarray(rotation, dtype=float), self.work, out)
 
     def evaluate(self, position, rotation):
         """Return the Capacity of a pose."""
@@ -270,67 +273,72 @@ def capacity_of(out):
 
 
 @kernel(inline=True)
+def distribution_start(m, d):
+    """
+    Return where the distribution's work begins in a kernel's work array (m wires, d rows).
+
+    Before it: W (d m), the normal at hand and the limiting one (d each), the nominal wrench
+    (d), and the complements of the facet sets' prefixes (``_extend_into``: d levels of at
+    most d rows of d, and a reflection's d).
+    """
+    return d * m + 3 * d + d * d * d + d
+
+
+@kernel(inline=True)
 def work_size(m, d):
     """
     Return the size of a kernel's work array for m wires and d rows.
 
-    W (d m), the normal at hand and the limiting one (d each), the nominal wrench (d), the
-    rows reduced for a normal ((d - 1) d), the Hessian of the distribution (d^2), its multipliers,
+    ``distribution_start``'s, then the Hessian of the distribution (d^2), its multipliers,
     trial multipliers, step, residual and trial residual (d each), and the trial tensions,
     the columns' norms and the target tensions (m each).
     """
-    return d * m + 3 * d + (d - 1) * d + d * d + 5 * d + 3 * m
+    return distribution_start(m, d) + d * d + 5 * d + 3 * m
 
 
 @kernel(inline=True)
-def _normal_into(matrix, wires, reduced, columns, normal):
+def _extend_into(matrix, wire, bases, level, reflected):
     """
-    Write the unit normal of the hyperplane that the wrenches of ``wires`` (d - 1,) span.
+    Write the complement of one more wire's wrench as level ``level + 1``; False: none.
 
-    Return the size of their generalised cross product (0 when they are dependent). The rows
-    w_k^T, (d - 1, d), are reduced with full pivoting to ``[U_1 | u]``, U_1 upper triangular:
-    the row operations keep the rows' span and volume, the column swaps are a permutation.
-    The null vector ``(y, 1)`` of ``[U_1 | u]``, permuted back, is the normal; the cross
-    product is ``det(U_1) (y, 1)``, of size ``|prod pivots| |(y, 1)|``.
+    ``bases`` (d d, d) holds a level l's rows at ``l d`` on: d - l orthonormal rows B that
+    span the orthogonal complement of the wrenches of a facet set's first l wires (level 0:
+    the identity). The wrench w of ``wire`` has coordinates ``c = B w`` in it; when c is
+    exactly zero (or not a number) w depends on those wires, and so does every facet set that
+    starts with them. Otherwise the Householder reflection ``H = I - 2 v v^T / v^T v``,
+    ``v = c + sign(c_0) |c| e_0``, maps c onto a multiple of e_0: the rows of ``H B`` are
+    orthonormal, the first along w's projection and the others orthogonal to w, so rows
+    1 .. of ``H B`` span the complement with w. After d - 1 wires one row is left: the unit
+    normal of the hyperplane they span (its sign either: the margin takes both). ``reflected``
+    (d,) gets ``v^T B`` meanwhile.
     """
     d = matrix.shape[0]
-    for r in range(d - 1):
+    at, to = level * d, (level + 1) * d
+    count = d - level
+    total = 0.0
+    for r in range(count):
+        along = 0.0
         for j in range(d):
-            reduced[r, j] = matrix[j, wires[r]]
+            along += bases[at + r, j] * matrix[j, wire]
+        bases[to + r, 0] = along  # c, in column 0 of the level's rows until it is used
+        total += along * along
+    size = math.sqrt(total)
+    if not size > 0.0:
+        return False
+    first = bases[to, 0]
+    lead = first + size if first >= 0.0 else first - size
+    scale = 1.0 / (size * (size + abs(first)))  # 2 / v^T v
     for j in range(d):
-        columns[j] = j
-    volume = 1.0
-    for r in range(d - 1):
-        row, column, largest = r, r, 0.0
-        for i in range(r, d - 1):
-            for j in range(r, d):
-                if abs(reduced[i, j]) > largest:
-                    row, column, largest = i, j, abs(reduced[i, j])
-        if largest == 0.0:
-            return 0.0
+        reflected[j] = lead * bases[at, j]
+    for r in range(1, count):
+        along = bases[to + r, 0]
         for j in range(d):
-            reduced[r, j], reduced[row, j] = reduced[row, j], reduced[r, j]
-        for i in range(d - 1):
-            reduced[i, r], reduced[i, column] = reduced[i, column], reduced[i, r]
-        columns[r], columns[column] = columns[column], columns[r]
-        volume *= largest
-        for i in range(r + 1, d - 1):
-            factor = reduced[i, r] / reduced[r, r]
-            for j in range(r, d):
-                reduced[i, j] -= factor * reduced[r, j]
-    size = 1.0
-    normal[columns[d - 1]] = 1.0
-    for r in range(d - 2, -1, -1):
-        total = reduced[r, d - 1]
-        for j in range(r + 1, d - 1):
-            total += reduced[r, j] * normal[columns[j]]
-        value = -total / reduced[r, r]
-        normal[columns[r]] = value
-        size += value * value
-    size = math.sqrt(size)
-    for j in range(d):
-        normal[j] /= size
-    return volume * size
+            reflected[j] += along * bases[at + r, j]
+    for r in range(1, count):
+        factor = scale * bases[to + r, 0]
+        for j in range(d):
+            bases[to + r - 1, j] = bases[at + r, j] - factor * reflected[j]
+    return True
 
 
 @kernel
@@ -394,17 +402,16 @@ def _nominal_into(floats, ints, base, rotation, d, nominal):
 
 
 @kernel
-def capacity_into(floats, ints, base, position, rotation, work, columns, out):
+def capacity_into(floats, ints, base, position, rotation, work, out):
     """
     Write the tensions of pose (C (3,), R (3, 3)) into ``out`` (``output_size``).
 
     ``out`` holds the result (RESULT_SIZE,) as laid out by STATE .. STEPS, the tension
     distribution (m,) and each wire's limit on the limiting facet (m,: 1.0 at t_max, -1.0
     at t_min, 0.0 free, or no facet); the tables are the pack's from table ``base`` on
-    (CapacityEvaluator.tables); ``work`` (``work_size``) holds
-    W and the limiting facet's normal afterwards; ``columns`` (d,) int64 holds a
-    permutation meanwhile. Module documentation: the margins, the limiting facet, SINGULAR
-    and the distribution.
+    (CapacityEvaluator.tables); ``work`` (``work_size``) holds W and the limiting facet's
+    normal afterwards. Module documentation: the margins, the limiting facet, SINGULAR and
+    the distribution.
     """
     sizes = ints_table(ints, base + SIZES)
     m, d, count, v = sizes[0], sizes[1], sizes[2], sizes[3]
@@ -418,8 +425,9 @@ def capacity_into(floats, ints, base, position, rotation, work, columns, out):
     normal, best, nominal = (work[start:start + d], work[start + d:start + 2 * d],
                              work[start + 2 * d:start + 3 * d])
     start += 3 * d
-    reduced = rows(work[start:start + (d - 1) * d], d)
-    start += (d - 1) * d
+    bases = rows(work[start:start + d * d * d], d)
+    reflected = work[start + d * d * d:start + d * d * d + d]
+    start = distribution_start(m, d)
     norms = work[len(work) - 2 * m:len(work) - m]
     result, tensions = out[:RESULT_SIZE], out[RESULT_SIZE:RESULT_SIZE + m]
     limits = out[RESULT_SIZE + m:]
@@ -432,9 +440,21 @@ def capacity_into(floats, ints, base, position, rotation, work, columns, out):
     _nominal_into(floats, ints, base, rotation, d, nominal)
     _norms_into(matrix, norms)
     margin = static = math.inf
+    for r in range(d):
+        for j in range(d):
+            bases[r, j] = 1.0 if r == j else 0.0
+    found = 0  # the levels of the set at hand's prefix known (``_extend_into``)
     for f in range(count):
-        if not _normal_into(matrix, sets[f], reduced, columns, normal) > 0.0:
-            continue  # an exact zero in the elimination (or not a number): no normal
+        shared = 0  # the wires this set shares with the one before, in order
+        while f > 0 and shared < d - 1 and sets[f, shared] == sets[f - 1, shared]:
+            shared += 1
+        found = min(found, shared)
+        while found < d - 1 and _extend_into(matrix, sets[f, found], bases, found, reflected):
+            found += 1
+        if found < d - 1:
+            continue  # dependent wires (an exact zero): no normal
+        for i in range(d):
+            normal[i] = bases[(d - 1) * d, i]
         up = down = 0.0
         flat = True
         for k in range(m):
@@ -591,8 +611,7 @@ def tensions_on_box(floats, ints, base, centre, half, rotation, out):
     if structure_matrix_into(floats, ints, base, centre, rotation, matrix) and _held_on_box(
             floats, ints, base, rotation, work, units, arms, reach, gains, half, h, allowance):
         return HELD
-    capacity_into(floats, ints, base, centre, rotation, work, ints_table(ints, base + COLUMNS),
-                  out)
+    capacity_into(floats, ints, base, centre, rotation, work, out)
     if out[STATE] != NOT_HELD:
         return UNPROVED
     return NOT_HELD if _not_held_on_box(floats, ints, base, rotation, work, out, units, arms,
@@ -713,7 +732,7 @@ def _held_on_box(floats, ints, base, rotation, work, units, arms, reach, gains, 
     external = rows(floats_table(floats, ints, base + EXTERNAL), d)
     length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
     matrix = rows(work[:d * m], m)
-    start = d * m + 3 * d + (d - 1) * d  # the distribution's work (``capacity_into``)
+    start = distribution_start(m, d)
     norms = work[len(work) - 2 * m:len(work) - m]
     _norms_into(matrix, norms)
     nominal = np.zeros(d)
