@@ -142,9 +142,9 @@ TABLE_COUNT = 12
 #: PROOF_ALLOWANCE (``analysis.margins``) of the largest forces, |m g| + sum t_max.
 MOMENT_LENGTH, SCALE, CAPACITY_ALLOWANCE = range(3)
 #: The most facet sets whose margin the monitor computes with every pose: 9 wires of a
-#: platform with 6 degrees of freedom (126 sets, about 30 us a pose here; 10 wires take 55
-#: us, 12 wires 160 us). With more, the newest pose's are computed in a thread of their own
-#: (``live.monitor``).
+#: platform with 6 degrees of freedom (126 sets, about 40 us a pose here; 10 wires take 60
+#: to 100 us, 12 wires 150 to 200 us). With more, the newest pose's are computed in a
+#: thread of their own (``live.monitor``).
 PER_POSE_FACET_SETS = 126
 #: sqrt(3), of the bound of the second derivative of x / |x| (``tensions_on_box``), and the
 #: halvings of the bisection for the least singular value of W.
