@@ -277,11 +277,18 @@ def distribution_start(m, d):
     """
     Return where the distribution's work begins in a kernel's work array (m wires, d rows).
 
-    Before it: W (d m), the normal at hand and the limiting one (d each), the nominal wrench
-    (d), and the complements of the facet sets' prefixes (``_extend_into``: d levels of at
-    most d rows of d, and a reflection's d).
+    Before it: W (d m), the limiting facet's normal (``limiting_normal``) and the nominal
+    wrench (d each), and the complements of the facet sets' prefixes (``_extend_into``: d
+    levels of at most d rows of d, the last level's row the normal at hand, and a
+    reflection's d).
     """
-    return d * m + 3 * d + d * d * d + d
+    return d * m + 2 * d + d * d * d + d
+
+
+@kernel(inline=True)
+def limiting_normal(work, m, d):
+    """Return the limiting facet's normal (d,) in a kernel's work array (``capacity_into``)."""
+    return work[d * m:d * m + d]
 
 
 @kernel(inline=True)
@@ -410,8 +417,8 @@ def capacity_into(floats, ints, base, position, rotation, work, out):
     distribution (m,) and each wire's limit on the limiting facet (m,: 1.0 at t_max, -1.0
     at t_min, 0.0 free, or no facet); the tables are the pack's from table ``base`` on
     (CapacityEvaluator.tables); ``work`` (``work_size``) holds W and the limiting facet's
-    normal afterwards. Module documentation: the margins, the limiting facet, SINGULAR and
-    the distribution.
+    normal (``limiting_normal``) afterwards. Module documentation: the margins, the limiting
+    facet, SINGULAR and the distribution.
     """
     sizes = ints_table(ints, base + SIZES)
     m, d, count, v = sizes[0], sizes[1], sizes[2], sizes[3]
@@ -421,11 +428,12 @@ def capacity_into(floats, ints, base, position, rotation, work, out):
     box = floats_table(floats, ints, base + EXTERNAL_BOX)
     external = rows(floats_table(floats, ints, base + EXTERNAL), d)
     matrix = rows(work[:d * m], m)
-    start = d * m
-    normal, best, nominal = (work[start:start + d], work[start + d:start + 2 * d],
-                             work[start + 2 * d:start + 3 * d])
-    start += 3 * d
+    best = limiting_normal(work, m, d)
+    start = d * m + d
+    nominal = work[start:start + d]
+    start += d
     bases = rows(work[start:start + d * d * d], d)
+    normal = bases[(d - 1) * d]  # the last level's one row
     reflected = work[start + d * d * d:start + d * d * d + d]
     start = distribution_start(m, d)
     norms = work[len(work) - 2 * m:len(work) - m]
@@ -453,8 +461,6 @@ def capacity_into(floats, ints, base, position, rotation, work, out):
             found += 1
         if found < d - 1:
             continue  # dependent wires (an exact zero): no normal
-        for i in range(d):
-            normal[i] = bases[(d - 1) * d, i]
         up = down = 0.0
         flat = True
         for k in range(m):
@@ -635,8 +641,7 @@ def _not_held_on_box(floats, ints, base, rotation, work, out, units, arms, reach
     external = rows(floats_table(floats, ints, base + EXTERNAL), d)
     length = floats_table(floats, ints, base + CONSTANTS)[MOMENT_LENGTH]
     matrix = rows(work[:d * m], m)
-    start = d * m + d  # the limiting facet's normal (``capacity_into``)
-    normal = work[start:start + d] * out[SIDE]
+    normal = limiting_normal(work, m, d) * out[SIDE]
     nominal = np.zeros(d)
     _nominal_into(floats, ints, base, rotation, d, nominal)
     # h_R(nu) and a subgradient g_R of it: r_0, the box's corner and the external vertex.
