@@ -9,8 +9,10 @@ from robots import paper_robot
 
 from wire_interference.analysis.evaluation import PoseEvaluator
 from wire_interference.analysis.octree import leaves_of
-from wire_interference.analysis.orientation_sets import (euler_box, orientation_margin,
-                                                         tilt_cone)
+from wire_interference.analysis.orientation_sets import (EULER_BOX, euler_box,
+                                                         orientation_margin,
+                                                         representative_into, tilt_cone,
+                                                         turn_axes_into)
 from wire_interference.analysis.total_workspace import (_covered, _facet_bound, _joined,
                                                         _spans_volume, analyse_total_workspace,
                                                         TotalLeaf)
@@ -18,6 +20,7 @@ from wire_interference.analysis.workspace import analyse_workspace
 from wire_interference.analysis.workspace import WorkspaceLeaf
 from wire_interference.errors import InputError
 from wire_interference.geometry.rotation import euler_zxz_to_matrix
+import workspace_oracle
 
 #: Coarse enough for the tests to be quick; the proofs do not depend on it.
 RESOLUTION = 5.0 / 32.0
@@ -85,6 +88,47 @@ def test_the_angle_between_two_orientations_of_a_set_is_bounded(name, seed):
     assert angle <= bound + 1e-12
     assert angle_between(orientations.rotation(0.5 * (orientations.lower + orientations.upper)),
                          orientations.rotation(first)) <= orientations.spread + 1e-12
+
+
+def oracle_rotation(kind, base, q):
+    """Return R(q) of a set of ``kind`` by the oracle's rotations (no code shared)."""
+    if kind == EULER_BOX:
+        return workspace_oracle.rotation_zxz(*q)
+    angle = math.hypot(q[0], q[1])
+    tilt = np.eye(3) if angle == 0.0 else workspace_oracle.axis_angle(
+        (q[0] / angle, q[1] / angle, 0.0), angle)
+    return base @ tilt @ workspace_oracle.rotation_zxz(q[2], 0.0, 0.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from((0, 1)), st.integers(0, 2**32 - 1))
+def test_a_box_of_parameters_turns_as_its_first_order_axes_say(kind, seed):
+    """
+    Taylor's form of ``turn_axes_into``: g . v(D) is its axes' linear part within the remainder.
+
+    D = R(q') R(q)^T, v(D) the axial vector of its skew part; a wrong axis is off to first
+    order in the box's size, far beyond the remainder, which is second order.
+    """
+    generator = np.random.default_rng(seed)
+    base = workspace_oracle.rotation_zxz(*generator.uniform(-math.pi, math.pi, 3))
+    centre = generator.uniform(-1.0, 1.0, 3) * (1.0 if kind == EULER_BOX else 0.3)
+    half = generator.uniform(0.0, 0.1, 3)
+    lower, upper = centre - half, centre + half
+    q, axes = np.empty(3), np.empty((3, 3))
+    if representative_into(kind, 1.0, lower, upper, q) < 0.0:
+        return
+    rotation = oracle_rotation(kind, base, q)
+    remainder = turn_axes_into(kind, base.ravel(), lower, upper, q, rotation.ravel(), axes)
+    reach = np.maximum(q - lower, upper - q)
+    for other in lower + generator.random((20, 3)) * (upper - lower):
+        turn = oracle_rotation(kind, base, other) @ rotation.T
+        v = 0.5 * np.array([turn[2, 1] - turn[1, 2], turn[0, 2] - turn[2, 0],
+                            turn[1, 0] - turn[0, 1]])
+        g = generator.normal(size=3)
+        linear = sum((g @ axes[k]) * (other[k] - q[k]) / reach[k]
+                     for k in range(3) if reach[k] > 0.0)
+        assert abs(g @ v - linear) <= remainder * np.linalg.norm(g) + 1e-12
+        assert abs(g @ v) <= np.abs(axes @ g).sum() + remainder * np.linalg.norm(g) + 1e-12
 
 
 def test_a_cone_tilts_the_platform_s_axis_within_its_tilt():

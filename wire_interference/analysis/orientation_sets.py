@@ -18,7 +18,9 @@ angle from it to every R of the box. A turn by an angle a moves a vector v by at
 ``2 sin(a/2) |v|`` (the *chord*, ``margins.chord``), so with the pose's margins and their
 levers (``margin_levers_into``, the margin model's) a displacement bound proves a whole box of
 poses free, and a pose alone gives ``orientation_margin``: how far the platform may turn
-about any axis through C.
+about any axis through C. Where a bound needs the direction of the turns, not only their
+angle, ``turn_axes_into`` gives their first-order axes over a box and a second-order
+remainder.
 """
 
 from dataclasses import dataclass
@@ -229,3 +231,54 @@ def representative_into(kind, tilt, lower, upper, q):
             return -1.0
     dx, dy = max(q[0] - lower[0], upper[0] - q[0]), max(q[1] - lower[1], upper[1] - q[1])
     return math.sqrt(dx * dx + dy * dy) + 0.5 * (upper[2] - lower[2])
+
+
+@kernel
+def turn_axes_into(kind, base, lower, upper, q, rotation, axes):
+    """
+    Bound the turns R(q') R(q)^T of a box of parameters to first order; return the remainder.
+
+    For every q' of the box ``lower`` to ``upper`` and every vector g (3,), with D =
+    R(q') R(q)^T (``rotation``: R(q), row-major (9,); q in the box) and v(D) =
+    vee((D - D^T) / 2), which is sin(a) k for a turn by a about k: ``|g . v(D)| <= sum_k
+    |g . axes[k]| + remainder |g|``. Row k of ``axes`` (3, 3) is u_k d_k: dR/dq_k = [u_k]x R
+    at q, d_k the box's largest |q'_k - q_k|. Euler box: u = (e_z, Rz(psi) e_x, R e_z);
+    tilt cone: u = (R0 J(t) e_x, R0 J(t) e_y, R e_z), J the left Jacobian of exp at t.
+
+    g . v(D) = -tr([g]x R(q') R(q)^T) / 2 is 0 at q, its gradient there is (g . u_k), and
+    each of its second derivatives is -tr([g]x X R(q)^T) / 2 with X a second derivative of
+    R, so at most sqrt(2) |g| sqrt(3) |X| / 2 (Frobenius norms, |X| spectral). |X| <= 1 for
+    an Euler box (rotations and generators [e]x) and <= e^tau for a cone (the series of exp,
+    tau the box's largest |t|). Taylor's remainder is then at most
+    ``sqrt(3/8) e^tau (sum_k d_k)^2 |g|``.
+    """
+    spread, tau = 0.0, 0.0
+    for axis in range(3):
+        spread += max(q[axis] - lower[axis], upper[axis] - q[axis])
+    for axis in range(3):
+        axes[2, axis] = rotation[3 * axis + 2]  # R e_z
+    if kind == EULER_BOX:
+        axes[0, 0], axes[0, 1], axes[0, 2] = 0.0, 0.0, 1.0
+        axes[1, 0], axes[1, 1], axes[1, 2] = math.cos(q[0]), math.sin(q[0]), 0.0
+    else:
+        tau = math.hypot(max(abs(lower[0]), abs(upper[0])), max(abs(lower[1]), abs(upper[1])))
+        angle = math.hypot(q[0], q[1])
+        if angle > 1e-4:
+            alpha = (1.0 - math.cos(angle)) / angle ** 2
+            beta = (angle - math.sin(angle)) / angle ** 3
+        else:  # their series, exact to rounding there
+            alpha, beta = 0.5 - angle * angle / 24.0, 1.0 / 6.0 - angle * angle / 120.0
+        tx, ty = q[0], q[1]
+        # J e_x = e_x + alpha t x e_x + beta t x (t x e_x), t = (tx, ty, 0); likewise e_y.
+        local = np.empty((2, 3))
+        local[0, 0], local[0, 1], local[0, 2] = 1.0 - beta * ty * ty, beta * tx * ty, -alpha * ty
+        local[1, 0], local[1, 1], local[1, 2] = beta * tx * ty, 1.0 - beta * tx * tx, alpha * tx
+        for k in range(2):
+            for axis in range(3):
+                axes[k, axis] = (base[3 * axis] * local[k, 0] + base[3 * axis + 1] * local[k, 1]
+                                 + base[3 * axis + 2] * local[k, 2])
+    for k in range(3):
+        reach = max(q[k] - lower[k], upper[k] - q[k])
+        for axis in range(3):
+            axes[k, axis] *= reach
+    return math.sqrt(3.0 / 8.0) * math.exp(tau) * spread * spread

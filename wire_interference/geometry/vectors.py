@@ -49,3 +49,19 @@ def rotated(r, b):
     """Return R b for R as a row-major (9,) array."""
     return (r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
             r[6] * b[0] + r[7] * b[1] + r[8] * b[2])
+
+
+@kernel(inline=True)
+def turned_bound(g, chord, axes, remainder):
+    """
+    Return a bound of |g . sin(a) k| over turns by a about k: of chord at most ``chord``.
+
+    At most ``chord |g|``; and, where the turns are those of a box of parameters with
+    first-order ``axes`` (3, 3) and ``remainder`` (``analysis.orientation_sets``), at most
+    ``sum_k |g . axes[k]| + remainder |g|``: the less of the two.
+    """
+    size = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) ** 0.5
+    bound = remainder * size
+    for k in range(3):
+        bound += abs(g[0] * axes[k, 0] + g[1] * axes[k, 1] + g[2] * axes[k, 2])
+    return min(chord * size, bound)
