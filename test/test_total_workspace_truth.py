@@ -6,7 +6,7 @@ free really free (every point of its free boxes, at every orientation of a grid 
 and is the proof useful (its free volume near the estimate, not a lower bound of 0 where the
 truth is far from 0). The estimates are seeded, so the thresholds are not a matter of luck:
 they are issue 36's 90 %, which the analysis reaches at the default resolutions
-(docs/analysis.md, "How tight", gives the figures: 93.3 % and 90.5 %).
+(docs/analysis.md, "How tight", gives the figures: 96.2 % and 90.9 %).
 """
 
 import numpy as np

@@ -13,7 +13,9 @@ pose is evaluated, and over B x Q
   of B): an item whose margin exceeds it is proved clear on B x Q (``margins.proved_clear``);
 - otherwise the part of B where the item may fail is bounded by closed forms, the item's
   *cut*, whose volume the leaf cannot count: for a length, the shell of its limit sphere
-  centred at ``A_i - R* b_i``, thickened by ``s |b_i|`` (the centre's motion); for a pair, its
+  centred at ``A_i - R* b_i``, thickened by the centre's motion toward the box (at most
+  ``s |b_i|``, and to first order by the box of parameters' turn axes,
+  ``orientation_sets.turn_axes_into``); for a pair, its
   contact slab (``workspace``: ``|n . (C - apex)|`` above ``(contact + allowance) l_i l_j``
   proves it clear) about the plane P of R*, thickened by the mixed product's motion: with
   e = R* (b_j - b_i), n = d x e, b = R* b_i, w0 = C0 - apex* and R = D R*, D a turn by a
@@ -21,7 +23,9 @@ pose is evaluated, and over B x Q
   moves by ``(De - e) . ((C - apex(R)) x d) + n . (Db - b)``, whose part in sin a is
   ``k . g0`` with g0 = e x (w0 x d) + b x n, but for the motion of C - apex(R) (at most
   m = |d| (h + s |b_i|) across d). With sin a <= s and 1 - cos a = s^2 / 2: at most
-  ``s (|g0| + |e| m) + s^2 / 2 (|e| (|w0 x d| + m) + |n| |b_i|)``, unless the box lies
+  ``s (|g0| + |e| m) + s^2 / 2 (|e| (|w0 x d| + m) + |n| |b_i|)``, where ``k . g0 sin a``
+  is bounded by the turn axes u_k d_k and their remainder instead of s |g0| when that is
+  the less (``sum_k |g0 . u_k| d_k``: the first-order range itself), unless the box lies
   beside the swept region, beyond one of its borders in P for every turn
   (``wires.pair.clear_of_region``: then there is no cut); for a body whose region is a
   tangent cone, the side of one of its facets' planes, thickened by the anchor's motion seen
@@ -74,12 +78,13 @@ from wire_interference.analysis.octree import (box_of, Cell, checked_box, checke
                                                subdivision_levels)
 from wire_interference.analysis.orientation_sets import (margin_levers_into,
                                                          representative_into,
-                                                         set_rotation_into)
+                                                         set_rotation_into, turn_axes_into)
 from wire_interference.analysis.states import Labelled
 from wire_interference.bodies.interference import CONES
 from wire_interference.errors import InputError
 from wire_interference.geometry.jit import floats_table, ints_table, kernel, rows
 from wire_interference.geometry.layout import field
+from wire_interference.geometry.vectors import cross, scaled, turned_bound
 from wire_interference.wires.pair import clear_of_region
 
 #: Default resolutions: of positions, as a fraction of the robot's scale, and of angles, as a
@@ -548,7 +553,11 @@ def _cut_volume(t, m, low, size, middle, h, s, rotation, volume, parameters, fin
     """
     n, p, b = ints_table(t.ints, SIZES)
     if m < n:
-        return _length_cut(t, m, low, size, middle, h, s, rotation, volume)
+        q, axes = np.empty(3), np.empty((3, 3))
+        representative_into(t.kind, t.tilt, parameters[:3], parameters[3:], q)
+        remainder = turn_axes_into(t.kind, t.base, parameters[:3], parameters[3:], q, rotation,
+                                   axes)
+        return _length_cut(t, m, low, size, middle, h, s, rotation, axes, remainder, volume)
     return _swept_cut(t, m, low, size, middle, h, volume, parameters, finest)
 
 
@@ -570,7 +579,7 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
     none is.
     """
     n, p, b = ints_table(t.ints, SIZES)
-    q, turned = np.empty(3), np.empty(9)
+    q, turned, axes = np.empty(3), np.empty(9), np.empty((3, 3))
     slab, first = np.empty(5), np.empty(5)
     spans = np.empty((1 << REGION_DEPTH, 2))
     stack = np.empty((REGION_DEPTH + 2, 7))
@@ -596,7 +605,9 @@ def _swept_cut(t, m, low, size, middle, h, volume, parameters, finest):
         set_rotation_into(t.kind, t.base, q, turned)
         s = chord(angle)
         if m < n + p:
-            cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, volume, slab)
+            remainder = turn_axes_into(t.kind, t.base, box[:3], box[3:], q, turned, axes)
+            cut = _pair_cut(t, m - n, low, size, middle, h, s, turned, axes, remainder, volume,
+                            slab)
         else:
             cut = _body_cut(t, m - n - p, low, size, middle, h, s, turned, volume, planes)
         if cut < 0.0:
@@ -749,29 +760,36 @@ def _beyond(low, size, middle, normal, level):
 
 
 @kernel
-def _length_cut(t, w, low, size, middle, h, s, rotation, volume):
+def _length_cut(t, w, low, size, middle, h, s, rotation, axes, remainder, volume):
     """
     Return the part of the box a length may leave its limits on: its sphere shells' volume.
 
     The sphere's centre is c = A_w - R b_w, within ``s |b_w|`` of c* = A_w - R* b_w; with n
     the direction from c* to the box's centre and t the part of C - C0 across n (at most h),
     ``n . (C - c*) <= sqrt(r^2 - h^2)`` proves ``|C - c*| <= r`` and ``n . (C - c*) >= r``
-    proves ``|C - c*| >= r``, each with r moved by the centre's motion and the allowance; -1
-    where the whole box is proved so.
+    proves ``|C - c*| >= r``, each with r moved by the centre's motion and the allowance.
+    Along n the centre moves by at most mu = ``min(s |b|, sum_k |g . axes[k]| + (remainder
+    + s^2 / 2) |b|)``: n . (c - c*) = -n . (D - I) b* (b* = R* b_w), whose part in sin(a) is
+    g . sin(a) k with g = b* x n (``orientation_sets.turn_axes_into``) and the rest at most
+    (1 - cos a) |b|. So ``n . (C - c*) <= sqrt(r^2 - (h + s |b|)^2) - mu`` proves the
+    maximum too, and ``n . (C - c*) >= r + mu`` the minimum; each plane is the nearer of
+    the two. -1 where the whole box is proved so.
     """
     anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
     attachments = rows(floats_table(t.floats, t.ints, ATTACHMENTS), 3)
     shortest = floats_table(t.floats, t.ints, MIN_LENGTHS)[w]
     longest = floats_table(t.floats, t.ints, MAX_LENGTHS)[w]
     allowance = floats_table(t.floats, t.ints, CONSTANTS)[ALLOWANCE]
-    motion = s * math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
-                           + attachments[w, 2] ** 2) + allowance
-    centre, toward = np.empty(3), np.empty(3)
+    reach_w = math.sqrt(attachments[w, 0] ** 2 + attachments[w, 1] ** 2
+                        + attachments[w, 2] ** 2)
+    motion = s * reach_w + allowance
+    centre, toward, turned = np.empty(3), np.empty(3), np.empty(3)
     near, far, rho = 0.0, 0.0, 0.0
     for axis in range(3):
-        centre[axis] = anchors[w, axis] - (rotation[3 * axis] * attachments[w, 0]
-                                           + rotation[3 * axis + 1] * attachments[w, 1]
-                                           + rotation[3 * axis + 2] * attachments[w, 2])
+        turned[axis] = (rotation[3 * axis] * attachments[w, 0]
+                        + rotation[3 * axis + 1] * attachments[w, 1]
+                        + rotation[3 * axis + 2] * attachments[w, 2])
+        centre[axis] = anchors[w, axis] - turned[axis]
         start, end = low[axis], low[axis] + size[axis]
         gap = start - centre[axis] if centre[axis] < start else (
             centre[axis] - end if centre[axis] > end else 0.0)
@@ -781,13 +799,21 @@ def _length_cut(t, w, low, size, middle, h, s, rotation, volume):
         toward[axis] = middle[axis] - centre[axis]
         rho += toward[axis] ** 2
     near, far, rho = math.sqrt(near), math.sqrt(far), math.sqrt(rho)
+    along = s * reach_w  # mu, with g = b* x n
+    if rho > 0.0:
+        along = min(along, turned_bound(scaled(cross(turned, toward), 1.0 / rho), s, axes,
+                                        remainder) + 0.5 * s * s * reach_w)
     lost, found = 0.0, False
     if far + motion > longest:  # the maximum is not proved
         radius = longest - motion
         if near - motion > longest or rho <= h or radius <= h:
             return volume
         # Beyond s = sqrt(r^2 - h^2) along n: not proved within.
-        beyond = _offset_plane(toward, rho, centre, math.sqrt(radius * radius - h * h))
+        offset = math.sqrt(radius * radius - h * h)
+        across = h + s * reach_w
+        if longest - allowance > across:
+            offset = max(offset, math.sqrt((longest - allowance) ** 2 - across * across) - along)
+        beyond = _offset_plane(toward, rho, centre, offset)
         if plane_range(low, size, beyond)[1] > 0.0:
             lost += half_volume(low, size, beyond)
             found = True
@@ -795,7 +821,7 @@ def _length_cut(t, w, low, size, middle, h, s, rotation, volume):
         if far + motion < shortest or rho <= h:
             return volume
         # Below s = r along n: not proved outside the minimum's sphere.
-        below = _offset_plane(toward, rho, centre, shortest + motion)
+        below = _offset_plane(toward, rho, centre, shortest + along + allowance)
         for axis in range(4):
             below[axis] = -below[axis]
         if plane_range(low, size, below)[1] > 0.0:
@@ -816,15 +842,17 @@ def _offset_plane(toward, rho, centre, offset):
 
 
 @kernel
-def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
+def _pair_cut(t, k, low, size, middle, h, s, rotation, axes, remainder, volume, slab):
     """
     Return the part of the box a pair may touch on: its contact slab, swept over the turns.
 
     The slab is ``|f| <= thickness + sweep`` with f(C) = n* . (C - apex*) of R*, n* = d x R*
     (b_j - b_i) and apex* = A_j - R* b_i (``workspace._wall_table``): over the turns f moves
-    by at most the sweep (module documentation); the parts beyond are closed forms. -1 where
-    the box lies beyond the slab or beside the swept region. Writes ``slab`` (5,): n*, f at
-    the box's centre C0 and the slab's half-thickness.
+    by at most the sweep (module documentation), its part in sin(a) by the box of
+    parameters' turn ``axes`` (3, 3) and ``remainder`` (``orientation_sets.turn_axes_into``)
+    where that is the less; the parts beyond are closed forms. -1 where the box lies beyond
+    the slab or beside the swept region. Writes ``slab`` (5,): n*, f at the box's centre C0
+    and the slab's half-thickness.
     """
     n = ints_table(t.ints, SIZES)[0]
     anchors = rows(floats_table(t.floats, t.ints, ANCHORS), 3)
@@ -853,21 +881,21 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
         along += d[axis] * d[axis]
         gap += e[axis] * e[axis]
         height += slab[axis] * slab[axis]
-    lever = np.empty(3)  # w0 x d
+    lever, g0 = np.empty(3), np.empty(3)  # w0 x d
     for axis in range(3):
         first, second = (axis + 1) % 3, (axis + 2) % 3
         lever[axis] = w0[first] * d[second] - w0[second] * d[first]
-    across, rate = 0.0, 0.0
+    across = 0.0
     for axis in range(3):  # g0 = e x (w0 x d) + R* b_i x n, R* b_i = A_j - apex*
         first, second = (axis + 1) % 3, (axis + 2) % 3
         across += lever[axis] * lever[axis]
-        rate += (e[first] * lever[second] - e[second] * lever[first]
-                 + (anchors[j, first] - apex[first]) * slab[second]
-                 - (anchors[j, second] - apex[second]) * slab[first]) ** 2
+        g0[axis] = (e[first] * lever[second] - e[second] * lever[first]
+                    + (anchors[j, first] - apex[first]) * slab[second]
+                    - (anchors[j, second] - apex[second]) * slab[first])
     reach_i = math.sqrt(attachments[i, 0] ** 2 + attachments[i, 1] ** 2
                         + attachments[i, 2] ** 2)
     moved = math.sqrt(along) * (h + s * reach_i)  # of w x d beyond w0 x d, over B x Q
-    sweep = (s * (math.sqrt(rate) + math.sqrt(gap) * moved) + 0.5 * s * s * (
+    sweep = (turned_bound(g0, s, axes, remainder) + s * math.sqrt(gap) * moved + 0.5 * s * s * (
         math.sqrt(gap) * (math.sqrt(across) + moved) + math.sqrt(height) * reach_i))
     thickness = ((limit + constants[DIAMETER] + constants[ALLOWANCE]) * max_lengths[i]
                  * max_lengths[j] + sweep)
@@ -878,8 +906,9 @@ def _pair_cut(t, k, low, size, middle, h, s, rotation, volume, slab):
     for axis in range(3):
         half[axis] = 0.5 * size[axis]
     if clear_of_region(anchors[i], anchors[j], attachments[i], attachments[j], rotation, s,
-                       middle, half, h, limit + constants[DIAMETER] + constants[ALLOWANCE],
-                       max_lengths[i], max_lengths[j]):
+                       axes, remainder, middle, half, h,
+                       limit + constants[DIAMETER] + constants[ALLOWANCE], max_lengths[i],
+                       max_lengths[j]):
         return -1.0
     # f(C) = n* . (C - C0) + f(C0): the box's part between -thickness and +thickness.
     return max(0.0, _beyond(low, size, middle, slab, -centre - thickness)

@@ -852,6 +852,10 @@ def _walls_code(t, low, size, half_diagonal):
     return _FREE if crossing < 0 else -2 - crossing
 
 
+#: The turn axes of one orientation (``clear_of_region``): none.
+_NO_TURN = np.zeros((3, 3))
+
+
 @kernel
 def _beside_region(t, k, low, size, half_diagonal):
     """Return whether pair k is clear on the box beside its region (``clear_of_region``)."""
@@ -868,8 +872,8 @@ def _beside_region(t, k, low, size, half_diagonal):
         half[axis] = 0.5 * size[axis]
         middle[axis] = low[axis] + half[axis]
     return clear_of_region(anchors[i], anchors[j], attachments[i], attachments[j], t.rotation,
-                           0.0, middle, half, half_diagonal, contact, t.max_lengths[i],
-                           t.max_lengths[j])
+                           0.0, _NO_TURN, 0.0, middle, half, half_diagonal, contact,
+                           t.max_lengths[i], t.max_lengths[j])
 
 
 @kernel(inline=True)

@@ -28,7 +28,7 @@ from wire_interference.geometry.arrangement import line_from_coefficients, regio
 from wire_interference.geometry.jit import kernel
 from wire_interference.geometry.tolerances import RELATIVE_TOLERANCE
 from wire_interference.geometry.vectors import (cross, difference, dot, rotated, scaled, sum_of,
-                                                vector)
+                                                turned_bound, vector)
 
 
 class PairKind(enum.Enum):
@@ -438,13 +438,15 @@ AFFINE_WEDGES = tuple(tuple(float(c) for v in wedge for c in v) for wedge in aff
 
 
 @kernel
-def clear_of_region(a_i, a_j, b_i, b_j, rotation, turn, middle, half, reach, contact,
-                    longest_i, longest_j):
+def clear_of_region(a_i, a_j, b_i, b_j, rotation, turn, axes, remainder, middle, half, reach,
+                    contact, longest_i, longest_j):
     """
     Return whether wires i and j are more than ``contact`` apart for every C of a box and turn.
 
     The box is ``middle +- half`` (3,) of half diagonal ``reach``; the turns R are those
-    within a chord ``turn`` of ``rotation`` (R*, row-major (9,)); ``a_*`` are the anchors,
+    within a chord ``turn`` of ``rotation`` (R*, row-major (9,)), with the first-order
+    ``axes`` (3, 3) and ``remainder`` of a box of parameters (zeros and 0 for one
+    orientation: ``geometry.vectors.turned_bound``); ``a_*`` are the anchors,
     ``b_*`` the attachments in the platform frame; the lengths are at most ``longest_*``.
 
     With d = A_j - A_i, e = R (b_j - b_i), apex = A_j - R b_i, n = d x e and f = n . (C -
@@ -463,7 +465,9 @@ def clear_of_region(a_i, a_j, b_i, b_j, rotation, turn, middle, half, reach, con
 
     The ranges of f, alpha and beta over the box and the turns are bounded by interval
     arithmetic on the dot products they are made of. A turn R = T R* by an angle a, of chord
-    s >= sin a, moves a vector v to T v with ``|x . (T v - v)| <= s |v x x| + s^2 |v| |x| / 2``.
+    s >= sin a, moves a vector v to T v with ``|x . (T v - v)| <= s |v x x| + s^2 |v| |x| / 2``,
+    whose part in sin a, ``(v x x) . sin(a) k``, is bounded with the box's turn axes where
+    that is less (``turned_bound``; the parts of one dot product's change in one bound).
     """
     d = (a_j[0] - a_i[0], a_j[1] - a_i[1], a_j[2] - a_i[2])
     delta = (b_j[0] - b_i[0], b_j[1] - b_i[1], b_j[2] - b_i[2])
@@ -481,21 +485,23 @@ def clear_of_region(a_i, a_j, b_i, b_j, rotation, turn, middle, half, reach, con
         return False
     # The box's own reach along a vector x: sum |x_a| half_a.
     f = dot(n, w)
-    f_width = (_spread(n, half) + turn * (_norm(cross(e, cross(w, d))) + _norm(cross(p, n)))
+    f_width = (_spread(n, half) + turned_bound(sum_of(cross(e, cross(w, d)), cross(p, n)), turn,
+                                               axes, remainder)
                + second * (e_norm * _norm(cross(w, d)) + p_norm * n_norm)
                + (turn + second) * e_norm * (reach * d_norm + p_norm * (turn + second) * d_norm))
     lengths = longest_i * longest_j
     if abs(f) - f_width > contact * lengths:
         return True
     x = dot(w, d)
-    x_width = (_spread(d, half) + turn * _norm(cross(p, d)) + second * p_norm * d_norm)
+    x_width = (_spread(d, half) + turned_bound(cross(p, d), turn, axes, remainder)
+               + second * p_norm * d_norm)
     y = dot(w, e)
     y_width = (_spread(e, half) + reach * (turn + second) * e_norm
-               + turn * (_norm(cross(e, w)) + _norm(cross(p, e)))
+               + turned_bound(sum_of(cross(e, w), cross(p, e)), turn, axes, remainder)
                + second * (e_norm * w_norm + p_norm * e_norm)
                + (turn + second) ** 2 * p_norm * e_norm)
     z = dot(e, d)
-    z_width = turn * _norm(cross(e, d)) + second * e_norm * d_norm
+    z_width = turned_bound(cross(e, d), turn, axes, remainder) + second * e_norm * d_norm
     z_square = max(abs(z - z_width), abs(z + z_width)) ** 2
     denominator = dd * ee - z_square
     if denominator <= 0.0:
