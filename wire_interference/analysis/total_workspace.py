@@ -389,6 +389,7 @@ def _classify_into(t, c):
     room, levers = np.empty(entries), np.empty(entries)
     violated = np.empty(entries, dtype=np.bool_)
     q, box, proof, centres = np.empty(3), np.empty(6), np.empty(6), np.empty((n, 3))
+    axes = np.empty((3, 3))  # the turn axes of the box of parameters at hand
     stack, pool, work = c.stack, c.pool, c.work
     top, count, evaluations = c.state[0], c.state[1], c.state[2]
     low, size, middle = np.zeros(3), np.zeros(3), np.zeros(3)
@@ -455,11 +456,12 @@ def _classify_into(t, c):
                 needed += 1
                 break
             loss, turning, found = 0.0, -1.0, False
+            remainder = turn_axes_into(t.kind, t.base, box[:3], box[3:], q, rotation, axes)
             for m in range(entries):
                 if room[m] > displacement(h, s, levers[m], anchored[m]):
                     continue
-                lost = _cut_volume(t, m, low, size, middle, h, s, rotation, volume, box,
-                                   level == t.levels)
+                lost = _cut_volume(t, m, low, size, middle, h, s, rotation, axes, remainder,
+                                   volume, box, level == t.levels)
                 if lost >= 0.0:  # a cut, of a volume that may round to 0
                     loss += lost
                     found = True
@@ -539,24 +541,22 @@ def _has_cut(t, m):
 
 
 @kernel
-def _cut_volume(t, m, low, size, middle, h, s, rotation, volume, parameters, finest):
+def _cut_volume(t, m, low, size, middle, h, s, rotation, axes, remainder, volume, parameters,
+                finest):
     """
     Return the volume of the box ``low + [0, size]`` that item m may not be proved clear on.
 
-    Over the box of ``parameters`` (6,), whose representative is ``rotation`` (R*, row-major)
-    and chord ``s``: the item's cut (module documentation), the whole box when it has none. A
-    pair's and a body's cuts are looked at on the halves of the box of parameters too
-    (``_swept_cut``; ``finest``: the box of C is at the finest level). Return -1 where the
+    Over the box of ``parameters`` (6,), whose representative is ``rotation`` (R*, row-major),
+    chord ``s`` and turn ``axes`` and ``remainder`` (``orientation_sets.turn_axes_into``):
+    the item's cut (module documentation), the whole box when it has none. A pair's and a
+    body's cuts are looked at on the halves of the box of parameters too (``_swept_cut``;
+    ``finest``: the box of C is at the finest level). Return -1 where the
     box lies wholly on the proved side of the cut's planes: whether there is a cut is decided
     by the planes (``octree.plane_range``), not by its volume, which may round to 0 where a
     plane just grazes a corner.
     """
     n, p, b = ints_table(t.ints, SIZES)
     if m < n:
-        q, axes = np.empty(3), np.empty((3, 3))
-        representative_into(t.kind, t.tilt, parameters[:3], parameters[3:], q)
-        remainder = turn_axes_into(t.kind, t.base, parameters[:3], parameters[3:], q, rotation,
-                                   axes)
         return _length_cut(t, m, low, size, middle, h, s, rotation, axes, remainder, volume)
     return _swept_cut(t, m, low, size, middle, h, volume, parameters, finest)
 
